@@ -1,0 +1,3 @@
+from lnhd_cli.cli import main
+
+main()

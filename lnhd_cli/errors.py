@@ -1,0 +1,71 @@
+"""The project's exceptions: one base, flat subclasses, each mapped to an exit code.
+
+``InputError`` and its subclasses mean the user gave something invalid (exit 2);
+``WorkError`` means valid input but the work could not be done (exit 1).
+"""
+
+from __future__ import annotations
+
+
+class LnhdError(Exception):
+    """Base of every error lnhd raises on purpose."""
+
+    exit_code = 1
+
+    def __init__(self, message: str, *, file: str | None = None, line: int | None = None,
+                 column: int | None = None, path: tuple = ()):
+        super().__init__(message)
+        self.message = message
+        self.file = file
+        self.line = line  # 1-based
+        self.column = column  # 1-based
+        self.path = tuple(path)  # location inside a document, resolved to line/column by loaders
+
+    def located(self) -> str:
+        """One line: ``file:line:column: message`` with whatever location is known."""
+        where = ""
+        if self.file is not None:
+            where = self.file
+            if self.line is not None:
+                where += f":{self.line}"
+                if self.column is not None:
+                    where += f":{self.column}"
+            where += ": "
+        return f"{where}{self.message}"
+
+    def __str__(self) -> str:
+        return self.located()
+
+
+class InputError(LnhdError):
+    """Invalid input from the user: files, options, values (exit 2)."""
+
+    exit_code = 2
+
+
+class RuleBaseError(InputError):
+    """A rule base that does not follow FORMAT.md section 2."""
+
+
+class FuzzyNumberError(InputError):
+    """Text that is not a fuzzy number in the notation of FORMAT.md section 1."""
+
+
+class DataError(InputError):
+    """A sensor log that does not follow FORMAT.md section 3."""
+
+
+class ScenarioError(InputError):
+    """A scenario file that does not follow FORMAT.md section 4."""
+
+
+class MismatchError(InputError):
+    """Rule bases that should share variables and terms but do not."""
+
+
+class WorkError(LnhdError):
+    """Valid input, but the work failed (exit 1)."""
+
+
+class SimulationError(WorkError):
+    """The simulation could not run to its end."""

@@ -1,0 +1,420 @@
+"""The one fuzzy inference engine: Mamdani over a batch, vectorized.
+
+``Engine(rule_base)(inputs)`` takes an (N, n_inputs) array (columns in the rule
+base's input order) and returns N outputs. Every command evaluates rule bases
+through this class.
+
+Semantics (also in the README):
+
+- Inputs outside a variable's range are clipped to it; a NaN input gives NaN.
+- A rule's firing strength is the AND (min, prod or Lukasiewicz) of its
+  antecedent memberships; an input a rule leaves out counts as 1. With
+  ``weights: multiply`` the strength is multiplied by the rule's DOB.
+- Implication clips (min) or scales (prod) the consequent term; aggregation
+  combines the rules' outputs by max, probabilistic sum or (unbounded) sum.
+- Centroid, bisector, mom, som and lom work on ``resolution`` evenly spaced
+  points of the output range (bisector: the first point where the cumulated
+  area reaches half). ``wavg`` is sum(strength x term centre) / sum(strength)
+  over the rules, the centre being the term's mean of maximum.
+- When no rule fires (every strength 0) the output is NaN; :meth:`Engine.fired`
+  tells which rows fired.
+
+Speed: for the common min implication with max (or sum) aggregation and a
+centroid, the engine never builds the (N, points) aggregated membership. The
+output membership is max over terms of min(level_t, term_t(y)); by
+inclusion-exclusion over the terms that overlap on the grid this becomes a sum
+of sum_y min(h, m_S(y)) over fixed functions m_S, each of which is a sorted
+table read with one ``searchsorted``. Results equal the grid computation to
+rounding; other combinations use the grid, in chunks.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from bisect import bisect_left
+
+import numpy as np
+
+from lnhd_cli.errors import InputError
+from lnhd_cli.fuzzy.rulebase import RuleBase
+
+_MAX_OVERLAP = 10  # beyond this many terms overlapping at one point, use the grid
+_CHUNK_ELEMENTS = 4_000_000
+_NEGLIGIBLE = 1e-12  # firing strengths below this count as zero
+
+
+class _ClipTables:
+    """sum_y min(h, m_S(y)) and sum_y y min(h, m_S(y)) for many fixed m_S, vectorized in h."""
+
+    def __init__(self, functions: list[np.ndarray], grid: np.ndarray):
+        keys, cum_m, cum_ym, tot_y, starts = [], [], [], [], []
+        offset = 0
+        for s, values in enumerate(functions):
+            keep = values > 0
+            m, y = values[keep], grid[keep]
+            order = np.argsort(m, kind="stable")
+            m, y = m[order], y[order]
+            keys.append(m + 2.0 * s)  # disjoint bands: one searchsorted serves every table
+            cum_m.append(np.concatenate([[0.0], np.cumsum(m)]))
+            cum_ym.append(np.concatenate([[0.0], np.cumsum(y * m)]))
+            tot_y.append(np.concatenate([[0.0], np.cumsum(y)]))
+            starts.append(offset)
+            offset += len(m)
+        self.keys = np.concatenate(keys) if keys else np.zeros(0)
+        self.starts = np.array(starts, dtype=np.int64)
+        self.sizes = np.array([len(k) for k in keys], dtype=np.int64)
+        self.band = 2.0 * np.arange(len(functions))
+        # cumulated tables, one row per function, padded to the longest
+        width = int(self.sizes.max()) + 1 if len(functions) else 1
+        self.cum_m = np.zeros((len(functions), width))
+        self.cum_ym = np.zeros((len(functions), width))
+        self.cum_y = np.zeros((len(functions), width))
+        for s in range(len(functions)):
+            n = self.sizes[s] + 1
+            self.cum_m[s, :n], self.cum_ym[s, :n], self.cum_y[s, :n] = cum_m[s], cum_ym[s], tot_y[s]
+        self.rows = np.arange(len(functions))
+
+    def __call__(self, levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """levels (N, S) -> (area (N, S), moment (N, S))."""
+        j = np.searchsorted(self.keys, levels + self.band, side="left") - self.starts
+        j = np.clip(j, 0, self.sizes)
+        rows = self.rows
+        cm = self.cum_m[rows, j]
+        cym = self.cum_ym[rows, j]
+        cy = self.cum_y[rows, j]
+        count_above = self.sizes - j
+        area = cm + levels * count_above
+        moment = cym + levels * (self.cum_y[rows, self.sizes] - cy)
+        return area, moment
+
+
+class Engine:
+    """Evaluate a :class:`RuleBase` on batches of inputs (see the module doc)."""
+
+    def __init__(self, rule_base: RuleBase):
+        self.rule_base = rule_base
+        rb = rule_base
+        inf = rb.inference
+        self.input_names = rb.input_names
+        self.n_inputs = len(self.input_names)
+        self.lows = np.array([v.range[0] for v in rb.inputs.values()])
+        self.highs = np.array([v.range[1] for v in rb.inputs.values()])
+        # Flat membership columns: every input's terms in order, then one column of ones.
+        self._columns = []
+        self._term_offset = {}
+        for name, var in rb.inputs.items():
+            self._term_offset[name] = len(self._columns)
+            self._columns += [(self.input_names.index(name), term) for term in var.terms.values()]
+        self._ones_column = len(self._columns)
+        self._pl_groups = self._group_piecewise_linear()
+
+        out = rb.output
+        self.output_terms = out.term_names
+        self.n_rules = len(rb.rules)
+        self.rule_inputs = np.full((self.n_rules, self.n_inputs), self._ones_column, dtype=np.int64)
+        for r, rule in enumerate(rb.rules):
+            for var, term in rule.antecedent.items():
+                col = self._term_offset[var] + rb.inputs[var].term_names.index(term)
+                self.rule_inputs[r, self.input_names.index(var)] = col
+        self.rule_output = np.array([self.output_terms.index(r.consequent) for r in rb.rules],
+                                    dtype=np.int64)
+        dobs = np.array([r.dob for r in rb.rules], dtype=float)
+        self.rule_weight = dobs if inf.weights == "multiply" else np.ones(self.n_rules)
+        self.and_norm, self.implication = inf.and_, inf.implication
+        self.aggregation, self.defuzzifier = inf.aggregation, inf.defuzzifier
+        lo, hi = out.range
+        self.grid = np.linspace(lo, hi, inf.resolution)
+        self.term_grid = np.stack([t.membership(self.grid) for t in out.terms.values()])
+        self.term_centres = np.array(out.centres())
+        self.rule_centre = self.term_centres[self.rule_output] if self.n_rules else np.zeros(0)
+        # rules sorted by consequent term, for per-term levels by reduceat
+        self._order = np.argsort(self.rule_output, kind="stable")
+        sorted_terms = self.rule_output[self._order]
+        self._present = np.unique(sorted_terms)
+        self._starts = np.searchsorted(sorted_terms, self._present)
+        self._fast = self._build_fast_path()
+        self._one = self._build_single_sample()
+
+    # ------------------------------------------------------------------ memberships
+    def _group_piecewise_linear(self):
+        """Triangles and trapezoids evaluated together as one broadcast per input."""
+        groups = []
+        for i, name in enumerate(self.input_names):
+            cols, params, others = [], [], []
+            for col, (_, term) in enumerate(self._columns):
+                if self._columns[col][0] != i:
+                    continue
+                if term.kind in ("tri", "trap") and not term.is_point:
+                    p = term.params
+                    params.append((p[0], p[1], p[1], p[2]) if term.kind == "tri" else p)
+                    cols.append(col)
+                else:
+                    others.append((col, term))
+            p = np.array(params, dtype=float).reshape(-1, 4)
+            with np.errstate(divide="ignore"):
+                rise = np.where(p[:, 1] > p[:, 0], 1.0 / (p[:, 1] - p[:, 0] + 1e-300), 0.0)
+                fall = np.where(p[:, 3] > p[:, 2], 1.0 / (p[:, 3] - p[:, 2] + 1e-300), 0.0)
+            groups.append((np.array(cols, dtype=np.int64), p, rise, fall, others))
+        return groups
+
+    def memberships(self, x: np.ndarray) -> np.ndarray:
+        """(N, n_inputs) clipped inputs -> (N, n_columns + 1) term memberships (last: ones)."""
+        n = x.shape[0]
+        mu = np.ones((n, len(self._columns) + 1))
+        for i, (cols, p, rise, fall, others) in enumerate(self._pl_groups):
+            xi = x[:, i:i + 1]
+            if len(cols):
+                up = np.where(rise > 0, (xi - p[:, 0]) * rise, 1.0)
+                down = np.where(fall > 0, (p[:, 3] - xi) * fall, 1.0)
+                mu[:, cols] = np.clip(np.minimum(up, down), 0.0, 1.0)
+                if np.isnan(xi).any():
+                    mu[:, cols] = np.where(np.isnan(xi), np.nan, mu[:, cols])
+            for col, term in others:
+                mu[:, col] = term.membership(xi[:, 0])
+        return mu
+
+    def prepare(self, inputs) -> np.ndarray:
+        """Inputs as an (N, n_inputs) float array, clipped to the ranges."""
+        x = np.asarray(inputs, dtype=float)
+        if x.ndim == 1:
+            x = x.reshape(1, -1) if x.shape[0] == self.n_inputs else x.reshape(-1, 1)
+        if x.ndim != 2 or x.shape[1] != self.n_inputs:
+            raise InputError(f"{self.rule_base.name} takes {self.n_inputs} inputs "
+                             f"({', '.join(self.input_names)}), got shape {x.shape}")
+        return np.clip(x, self.lows, self.highs)
+
+    def strengths(self, inputs) -> np.ndarray:
+        """(N, n_rules) firing strengths, DOB weighting applied."""
+        x = self.prepare(inputs)
+        return self._strengths(self.memberships(x))
+
+    def _strengths(self, mu: np.ndarray) -> np.ndarray:
+        gathered = mu[:, self.rule_inputs]  # (N, R, n_inputs)
+        if self.and_norm == "min":
+            s = gathered.min(axis=2)
+        elif self.and_norm == "prod":
+            s = gathered.prod(axis=2)
+        else:
+            s = np.maximum(0.0, gathered.sum(axis=2) - (self.n_inputs - 1))
+        s = s * self.rule_weight
+        s[s < _NEGLIGIBLE] = 0.0  # rounding dust at a term's foot is not a firing
+        return s
+
+    def _levels(self, s: np.ndarray, reduce) -> np.ndarray:
+        """Per-output-term level: ``reduce`` over the rules concluding that term."""
+        levels = np.zeros((s.shape[0], len(self.output_terms)))
+        if self.n_rules:
+            levels[:, self._present] = reduce.reduceat(s[:, self._order], self._starts, axis=1)
+        return levels
+
+    # ------------------------------------------------------------------ inference
+    def __call__(self, inputs) -> np.ndarray:
+        x = self.prepare(inputs)
+        out = np.empty(x.shape[0])
+        per_row = max(1, len(self._columns) + self.n_rules * self.n_inputs
+                      + (len(self.grid) * max(self.n_rules, 1) if self._fast is None else 0))
+        chunk = max(1, _CHUNK_ELEMENTS // per_row)
+        for start in range(0, x.shape[0], chunk):
+            part = x[start:start + chunk]
+            out[start:start + chunk] = self._infer(self._strengths(self.memberships(part)))
+        return out
+
+    def fired(self, inputs) -> np.ndarray:
+        """Boolean per row: did any rule fire?"""
+        return (self.strengths(inputs) > 0).any(axis=1)
+
+    def _infer(self, s: np.ndarray) -> np.ndarray:
+        if self.n_rules == 0:
+            return np.full(s.shape[0], np.nan)
+        if self.defuzzifier == "wavg":
+            total = s.sum(axis=1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                return np.where(total > 0, (s @ self.rule_centre) / np.where(total > 0, total, 1), np.nan)
+        if self._fast is not None:
+            return self._fast(s)
+        return self._defuzzify_grid(self._aggregate_grid(s))
+
+    def _aggregate_grid(self, s: np.ndarray) -> np.ndarray:
+        """(N, R) strengths -> (N, points) aggregated output membership."""
+        if self.aggregation == "max" or (self.aggregation == "sum" and self.implication == "prod"):
+            reduce = np.maximum if self.aggregation == "max" else np.add
+            levels = self._levels(s, reduce)[:, :, None]
+            shapes = self.term_grid[None, :, :]
+            clipped = np.minimum(levels, shapes) if self.implication == "min" else levels * shapes
+            return clipped.max(axis=1) if self.aggregation == "max" else clipped.sum(axis=1)
+        shapes = self.term_grid[self.rule_output][None, :, :]
+        clipped = (np.minimum(s[:, :, None], shapes) if self.implication == "min"
+                   else s[:, :, None] * shapes)
+        if self.aggregation == "sum":
+            return clipped.sum(axis=1)
+        return 1.0 - np.prod(1.0 - clipped, axis=1)
+
+    def _defuzzify_grid(self, agg: np.ndarray) -> np.ndarray:
+        y = self.grid
+        area = agg.sum(axis=1)
+        empty = ~(area > 0)
+        safe = np.where(empty, 1.0, area)
+        kind = self.defuzzifier
+        if kind == "centroid":
+            result = (agg @ y) / safe
+        elif kind == "bisector":
+            cumulated = np.cumsum(agg, axis=1)
+            index = np.argmax(cumulated >= 0.5 * area[:, None], axis=1)
+            result = y[index]
+        else:
+            top = agg.max(axis=1, keepdims=True)
+            at_top = agg >= top * (1.0 - 1e-9)
+            if kind == "mom":
+                result = (at_top @ y) / at_top.sum(axis=1)
+            elif kind == "som":
+                result = y[np.argmax(at_top, axis=1)]
+            else:
+                result = y[len(y) - 1 - np.argmax(at_top[:, ::-1], axis=1)]
+        return np.where(empty, np.nan, result)
+
+    # ------------------------------------------------------------------ fast centroid
+    def _build_fast_path(self):
+        if self.defuzzifier != "centroid" or self.implication != "min" or self.n_rules == 0:
+            return None
+        if self.aggregation == "sum":
+            tables = _ClipTables(list(self.term_grid), self.grid)
+            rule_term = self.rule_output
+
+            def summed(s):
+                area, moment = _per_rule(tables, s, rule_term)
+                return _ratio(moment, area)
+            return summed
+        if self.aggregation != "max":
+            return None
+        positive = self.term_grid > 0
+        if positive.sum(axis=0).max() > _MAX_OVERLAP:
+            return None
+        subsets = set()
+        for point in range(positive.shape[1]):
+            members = tuple(np.flatnonzero(positive[:, point]))
+            for size in range(1, len(members) + 1):
+                subsets.update(itertools.combinations(members, size))
+        subsets = sorted(subsets, key=lambda c: (len(c), c))
+        width = max(len(c) for c in subsets)
+        padded = np.full((len(subsets), width), len(self.output_terms), dtype=np.int64)
+        for k, c in enumerate(subsets):
+            padded[k, :len(c)] = c
+        signs = np.array([1.0 if len(c) % 2 else -1.0 for c in subsets])
+        functions = [self.term_grid[list(c)].min(axis=0) for c in subsets]
+        tables = _ClipTables(functions, self.grid)
+        self._subsets = subsets
+
+        def clipped_max(s):
+            levels = self._levels(s, np.maximum)
+            levels = np.concatenate([levels, np.full((levels.shape[0], 1), np.inf)], axis=1)
+            subset_levels = levels[:, padded].min(axis=2)
+            area, moment = tables(np.minimum(subset_levels, 1.0))
+            return _ratio(moment @ signs, area @ signs)
+        return clipped_max
+
+    # ------------------------------------------------------------------ one sample
+    def _build_single_sample(self):
+        """Pure-Python tables for one input vector: numpy's per-call cost dominates there."""
+        if self._fast is None or self.aggregation != "max" or self.and_norm != "min":
+            return None
+        if any(term.kind not in ("tri", "trap") or term.is_point for _, term in self._columns):
+            return None
+        per_input = []
+        for i, name in enumerate(self.input_names):
+            cols, p, rise, fall, _ = self._pl_groups[i]
+            entries = []
+            for k, col in enumerate(cols):
+                masks = 0
+                for r in range(self.n_rules):
+                    if self.rule_inputs[r, i] in (col, self._ones_column):
+                        masks |= 1 << r
+                entries.append((float(p[k, 0]), float(p[k, 1]), float(p[k, 2]), float(p[k, 3]),
+                                float(rise[k]), float(fall[k]), masks, int(col)))
+            free = 0
+            for r in range(self.n_rules):
+                if self.rule_inputs[r, i] == self._ones_column:
+                    free |= 1 << r
+            per_input.append((entries, free))
+        tables = []
+        for c, function in zip(self._subsets, [self.term_grid[list(c)].min(axis=0) for c in self._subsets]):
+            keep = function > 0
+            m, y = function[keep], self.grid[keep]
+            order = np.argsort(m, kind="stable")
+            m, y = m[order], y[order]
+            tables.append((list(c), 1.0 if len(c) % 2 else -1.0, m.tolist(),
+                           np.concatenate([[0.0], np.cumsum(m)]).tolist(),
+                           np.concatenate([[0.0], np.cumsum(y * m)]).tolist(),
+                           np.concatenate([[0.0], np.cumsum(y)]).tolist()))
+        rule_cols = self.rule_inputs.tolist()
+        return per_input, tables, rule_cols, self.rule_weight.tolist(), self.rule_output.tolist()
+
+    def evaluate_one(self, *values: float) -> float:
+        """One input vector -> one output, the same value as ``self([values])[0]``."""
+        if self._one is None:
+            return float(self(np.array([values], dtype=float))[0])
+        per_input, tables, rule_cols, weights, rule_term = self._one
+        mu = {}
+        candidates = -1
+        for i, (entries, free) in enumerate(per_input):
+            x = min(max(values[i], self.lows[i]), self.highs[i])
+            if x != x:
+                return math.nan
+            hits = free
+            for a, b, c, d, rise, fall, mask, col in entries:
+                up = (x - a) * rise if rise > 0 else 1.0
+                down = (d - x) * fall if fall > 0 else 1.0
+                m = up if up < down else down
+                if m > 0.0:
+                    mu[col] = m if m < 1.0 else 1.0
+                    hits |= mask
+            candidates &= hits
+        levels = [0.0] * len(self.output_terms)
+        ones = self._ones_column
+        r = 0
+        while candidates:
+            if candidates & 1:
+                strength = 1.0
+                for col in rule_cols[r]:
+                    if col != ones:
+                        m = mu.get(col, 0.0)
+                        if m < strength:
+                            strength = m
+                strength *= weights[r]
+                if strength < _NEGLIGIBLE:
+                    strength = 0.0
+                t = rule_term[r]
+                if strength > levels[t]:
+                    levels[t] = strength
+            candidates >>= 1
+            r += 1
+        area = moment = 0.0
+        for members, sign, m, cum_m, cum_ym, cum_y in tables:
+            h = min(levels[t] for t in members)
+            if h <= 0.0:
+                continue
+            h = min(h, 1.0)
+            j = bisect_left(m, h)
+            n = len(m)
+            area += sign * (cum_m[j] + h * (n - j))
+            moment += sign * (cum_ym[j] + h * (cum_y[n] - cum_y[j]))
+        return moment / area if area > 1e-300 else math.nan
+
+
+def _per_rule(tables: _ClipTables, s: np.ndarray, rule_term: np.ndarray):
+    """Sum over rules of the clip tables of each rule's consequent term at its strength."""
+    band = tables.band[rule_term]
+    j = np.searchsorted(tables.keys, np.minimum(s, 1.0) + band, side="left") - tables.starts[rule_term]
+    j = np.clip(j, 0, tables.sizes[rule_term])
+    h = np.minimum(s, 1.0)
+    rows = rule_term
+    size = tables.sizes[rule_term]
+    area = tables.cum_m[rows, j] + h * (size - j)
+    moment = tables.cum_ym[rows, j] + h * (tables.cum_y[rows, size] - tables.cum_y[rows, j])
+    return area.sum(axis=1), moment.sum(axis=1)
+
+
+def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:
+    positive = denominator > 1e-300
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(positive, numerator / np.where(positive, denominator, 1.0), np.nan)

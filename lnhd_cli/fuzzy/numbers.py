@@ -1,0 +1,270 @@
+"""Fuzzy numbers in the one text notation of FORMAT.md section 1.
+
+Every membership function and every fuzzy datum is a :class:`FuzzyNumber`:
+parsed here, evaluated here on numpy arrays, compared here by possibility.
+Rule files and CSV cells both go through :func:`parse_fuzzy_number`.
+
+Shoulders: ``tri(a, a, c)`` and ``trap(a, a, c, d)`` are open to the left
+(membership 1 for every x <= a), ``tri(a, c, c)`` and ``trap(a, b, c, c)`` open
+to the right. Inside a variable's range this is the usual end term of a partition.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from lnhd_cli.errors import FuzzyNumberError
+
+# Number of parameters of each shape; "interval" and "crisp" only appear in data cells.
+ARITY = {"tri": 3, "trap": 4, "gauss": 2, "gbell": 3, "sigmoid": 2, "singleton": 1,
+         "interval": 2, "crisp": 1}
+RULE_FILE_KINDS = ("tri", "trap", "gauss", "gbell", "sigmoid", "singleton")
+
+_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_CALL = re.compile(r"^\s*([A-Za-z_]\w*)\s*\((.*)\)\s*$", re.S)
+_INTERVAL = re.compile(r"^\s*\[(.*)\]\s*$", re.S)
+_CRISP = re.compile(rf"^\s*{_NUMBER}\s*$")
+
+
+def format_number(value: float) -> str:
+    """Shortest text that reads back as the same float (canonical output)."""
+    value = float(value)
+    if value == 0.0:
+        return "0"  # also folds -0.0
+    text = repr(value)
+    if text.endswith(".0"):
+        text = text[:-2]
+    return text
+
+
+@dataclass(frozen=True)
+class FuzzyNumber:
+    """A fuzzy set on the real line: a shape name and its parameters."""
+
+    kind: str
+    params: tuple[float, ...]
+
+    def __post_init__(self):
+        _validate(self.kind, self.params)
+
+    # ----- text -------------------------------------------------------------
+    def __str__(self) -> str:
+        if self.kind == "crisp":
+            return format_number(self.params[0])
+        body = ", ".join(format_number(p) for p in self.params)
+        if self.kind == "interval":
+            return f"[{body}]"
+        return f"{self.kind}({body})"
+
+    # ----- shape ------------------------------------------------------------
+    @property
+    def is_point(self) -> bool:
+        return self.kind in ("singleton", "crisp") or (
+            self.kind == "tri" and self.params[0] == self.params[2])
+
+    @property
+    def is_piecewise_linear(self) -> bool:
+        return self.kind in ("tri", "trap", "singleton", "crisp", "interval")
+
+    def membership(self, x) -> np.ndarray:
+        """Membership degrees of ``x`` (any array shape), as float64 in [0, 1]."""
+        x = np.asarray(x, dtype=float)
+        k, p = self.kind, self.params
+        if self.is_point:
+            return (np.abs(x - p[0]) <= 1e-12 * max(1.0, abs(p[0]))).astype(float)
+        if k == "tri":
+            a, b, c = p
+            return _ramps(x, a, b, b, c)
+        if k == "trap":
+            return _ramps(x, *p)
+        if k == "interval":
+            return ((x >= p[0]) & (x <= p[1])).astype(float)
+        if k == "gauss":
+            return np.exp(-0.5 * ((x - p[0]) / p[1]) ** 2)
+        if k == "gbell":
+            a, b, c = p
+            return 1.0 / (1.0 + np.abs((x - c) / a) ** (2.0 * b))
+        if k == "sigmoid":
+            slope, centre = p
+            with np.errstate(over="ignore"):
+                return 1.0 / (1.0 + np.exp(-slope * (x - centre)))
+        raise AssertionError(k)
+
+    def core(self, lo: float = -math.inf, hi: float = math.inf) -> tuple[float, float]:
+        """The set where membership is highest, intersected with [lo, hi]."""
+        k, p = self.kind, self.params
+        if self.is_point or k in ("gauss", "gbell"):
+            left = right = p[0] if k != "gbell" else p[2]
+        elif k == "tri":
+            left = -math.inf if p[0] == p[1] else p[1]
+            right = math.inf if p[1] == p[2] else p[1]
+        elif k == "trap":
+            left = -math.inf if p[0] == p[1] else p[1]
+            right = math.inf if p[2] == p[3] else p[2]
+        elif k == "interval":
+            left, right = p
+        else:  # sigmoid: rises towards one end
+            left, right = (math.inf, math.inf) if p[0] > 0 else (-math.inf, -math.inf)
+        left, right = min(max(left, lo), hi), max(min(right, hi), lo)
+        return left, right
+
+    def centre(self, lo: float = -math.inf, hi: float = math.inf) -> float:
+        """Mean of maximum inside [lo, hi]: the value ``wavg`` uses for a term."""
+        left, right = self.core(lo, hi)
+        return 0.5 * (left + right)
+
+    def support(self) -> tuple[float, float]:
+        """Where membership is not (practically) zero; infinite for open shapes."""
+        k, p = self.kind, self.params
+        if self.is_point:
+            return p[0], p[0]
+        if k == "tri":
+            return (-math.inf if p[0] == p[1] else p[0]), (math.inf if p[1] == p[2] else p[2])
+        if k == "trap":
+            return (-math.inf if p[0] == p[1] else p[0]), (math.inf if p[2] == p[3] else p[3])
+        if k == "interval":
+            return p
+        if k == "gauss":
+            return p[0] - 8.0 * p[1], p[0] + 8.0 * p[1]
+        if k == "gbell":  # membership below 1e-6 outside
+            reach = abs(p[0]) * (1e6) ** (1.0 / (2.0 * p[1]))
+            return p[2] - reach, p[2] + reach
+        return -math.inf, math.inf
+
+    def breakpoints(self) -> list[float]:
+        k, p = self.kind, self.params
+        if k in ("tri", "trap", "interval", "singleton", "crisp"):
+            return list(p)
+        if k == "gbell":
+            return [p[2]]
+        return [p[0]] if k == "gauss" else [p[1]]
+
+
+def _ramps(x, a, b, c, d):
+    """Trapezoid with open shoulders where a == b or c == d."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rise = np.ones_like(x) if a == b else (x - a) / (b - a)
+        fall = np.ones_like(x) if c == d else (d - x) / (d - c)
+    return np.clip(np.minimum(rise, fall), 0.0, 1.0)
+
+
+def _validate(kind: str, params: tuple[float, ...]) -> None:
+    if kind not in ARITY:
+        raise FuzzyNumberError(
+            f"unknown fuzzy number '{kind}': expected one of {', '.join(RULE_FILE_KINDS)}")
+    if len(params) != ARITY[kind]:
+        raise FuzzyNumberError(f"{kind} takes {ARITY[kind]} numbers, got {len(params)}")
+    if not all(math.isfinite(v) for v in params):
+        raise FuzzyNumberError(f"{kind}: parameters must be finite numbers")
+    if kind in ("tri", "trap", "interval") and any(
+            params[i] > params[i + 1] for i in range(len(params) - 1)):
+        names = {"tri": "a <= b <= c", "trap": "a <= b <= c <= d", "interval": "a <= b"}[kind]
+        shown = ", ".join(format_number(v) for v in params)
+        raise FuzzyNumberError(f"{kind}({shown}) is out of order: need {names}")
+    if kind == "gauss" and params[1] <= 0:
+        raise FuzzyNumberError("gauss(mean, sigma) needs sigma > 0")
+    if kind == "gbell" and (params[0] == 0 or params[1] <= 0):
+        raise FuzzyNumberError("gbell(a, b, c) needs a != 0 and b > 0")
+    if kind == "sigmoid" and params[0] == 0:
+        raise FuzzyNumberError("sigmoid(slope, center) needs slope != 0")
+
+
+def _numbers(body: str, what: str) -> tuple[float, ...]:
+    parts = [s.strip() for s in body.split(",")]
+    values = []
+    for part in parts:
+        if not re.fullmatch(_NUMBER, part):
+            raise FuzzyNumberError(f"{what}: '{part}' is not a number")
+        values.append(float(part))
+    return tuple(values)
+
+
+def parse_fuzzy_number(text, *, data: bool = False) -> FuzzyNumber:
+    """Parse ``tri(a, b, c)`` and friends; with ``data=True`` also ``[a, b]`` and numbers.
+
+    Term names (linguistic data cells) need a variable to resolve and are
+    handled by the caller; anything else that does not parse raises
+    :class:`FuzzyNumberError`.
+    """
+    if isinstance(text, FuzzyNumber):
+        return text
+    if isinstance(text, bool) or not isinstance(text, (str, int, float)):
+        raise FuzzyNumberError(f"expected a fuzzy number such as tri(a, b, c), got {text!r}")
+    if isinstance(text, (int, float)):
+        if not data:
+            raise FuzzyNumberError(
+                f"a bare number ({text}) is only a datum; a term needs singleton({text})")
+        return FuzzyNumber("crisp", (float(text),))
+    if data and _CRISP.match(text):
+        return FuzzyNumber("crisp", (float(text),))
+    match = _INTERVAL.match(text)
+    if match:
+        if not data:
+            raise FuzzyNumberError(f"an interval ({text.strip()}) is only a datum, not a term")
+        return FuzzyNumber("interval", _numbers(match.group(1), "interval"))
+    match = _CALL.match(text)
+    if not match:
+        raise FuzzyNumberError(f"'{text.strip()}' is not a fuzzy number (e.g. tri(a, b, c))")
+    kind = match.group(1).lower()
+    if kind not in RULE_FILE_KINDS:
+        raise FuzzyNumberError(
+            f"unknown fuzzy number '{match.group(1)}': expected one of {', '.join(RULE_FILE_KINDS)}")
+    return FuzzyNumber(kind, _numbers(match.group(2), kind))
+
+
+def possibility(a: FuzzyNumber, b: FuzzyNumber) -> float:
+    """``sup_u min(a(u), b(u))``: how possible it is that a and b name the same value.
+
+    Exact for piecewise-linear shapes (breakpoints and crossings are examined);
+    smooth shapes are searched on a dense grid and refined around its best point.
+    """
+    if a.is_point:
+        return float(b.membership(a.params[0]))
+    if b.is_point:
+        return float(a.membership(b.params[0]))
+    lo_a, hi_a = a.support()
+    lo_b, hi_b = b.support()
+    lo, hi = max(lo_a, lo_b), min(hi_a, hi_b)
+    if lo > hi:
+        return 0.0
+    points = [v for v in a.breakpoints() + b.breakpoints()]
+    finite = [v for v in points + [lo, hi] if math.isfinite(v)]
+    if not math.isfinite(lo):
+        lo = min(finite) - 1.0
+    if not math.isfinite(hi):
+        hi = max(finite) + 1.0
+    candidates = sorted({min(max(v, lo), hi) for v in points} | {lo, hi})
+    if a.is_piecewise_linear and b.is_piecewise_linear:
+        xs = np.array(candidates)
+        # Between consecutive breakpoints both are linear: add where a - b changes sign.
+        mid_l = xs[:-1] + 1e-9 * (xs[1:] - xs[:-1])
+        mid_r = xs[1:] - 1e-9 * (xs[1:] - xs[:-1])
+        da = a.membership(mid_l) - b.membership(mid_l)
+        db = a.membership(mid_r) - b.membership(mid_r)
+        cross = (da * db) < 0
+        t = da[cross] / (da[cross] - db[cross])
+        roots = mid_l[cross] + t * (mid_r[cross] - mid_l[cross])
+        probe = np.concatenate([xs, roots, mid_l, mid_r])
+        return float(np.max(np.minimum(a.membership(probe), b.membership(probe))))
+    grid = np.unique(np.concatenate([np.linspace(lo, hi, 4001), np.array(candidates)]))
+    values = np.minimum(a.membership(grid), b.membership(grid))
+    best = int(np.argmax(values))
+    step = (hi - lo) / 4000
+    fine = np.linspace(grid[best] - step, grid[best] + step, 201)
+    return float(max(values[best], np.max(np.minimum(a.membership(fine), b.membership(fine)))))
+
+
+def interval_possibility(low: np.ndarray, high: np.ndarray, term: FuzzyNumber) -> np.ndarray:
+    """Vectorized possibility of closed intervals [low, high] with a unimodal term.
+
+    For a unimodal membership function the supremum over an interval is 1 where
+    the interval meets the core, else the larger of its values at the two ends.
+    """
+    core_lo, core_hi = term.core()
+    meets_core = (low <= core_hi) & (high >= core_lo)
+    ends = np.maximum(term.membership(low), term.membership(high))
+    return np.where(meets_core, 1.0, ends)

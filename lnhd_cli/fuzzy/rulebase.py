@@ -1,0 +1,459 @@
+"""The rule-base model: one representation for every command (FORMAT.md section 2).
+
+Two layers, both pydantic with ``extra="forbid"``:
+
+- ``RuleBaseFile`` is the YAML document as an expert writes it (shorthand terms,
+  rule strings, mappings, a table). It checks structure and gives the JSON Schema.
+- :class:`RuleBase` is the normalized model every command works on: variables
+  with explicit fuzzy numbers, one flat list of :class:`Rule`.
+
+:func:`load_rule_base` goes from text to ``RuleBase``, naming file, line and
+column for every error; :meth:`RuleBase.to_yaml` writes the canonical form
+(explicit terms, one rule per line), so load, write, load, write is byte-stable.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from lnhd_cli import yamlio
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
+from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number
+
+FORMAT_VERSION = 1
+AND_NORMS = ("min", "prod", "lukasiewicz")
+IMPLICATIONS = ("min", "prod")
+AGGREGATIONS = ("max", "probsum", "sum")
+DEFUZZIFIERS = ("centroid", "bisector", "mom", "som", "lom", "wavg")
+WEIGHTINGS = ("multiply", "ignore")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+def _lower(value):
+    return value.lower() if isinstance(value, str) else value
+
+
+# --------------------------------------------------------------------------- file layer
+class VariableFile(_Strict):
+    range: tuple[float, float]
+    unit: str | None = None
+    terms: list[str] | dict[str, str] = Field(
+        description="Either a list of names (evenly spaced triangles over the range, "
+                    "shoulders at the ends) or a mapping name -> fuzzy number, e.g. tri(a, b, c)")
+
+
+class InferenceFile(_Strict):
+    and_: Literal[AND_NORMS] = Field("min", alias="and")  # type: ignore[valid-type]
+    implication: Literal[IMPLICATIONS] = "min"  # type: ignore[valid-type]
+    aggregation: Literal[AGGREGATIONS] = "max"  # type: ignore[valid-type]
+    defuzzifier: Literal[DEFUZZIFIERS] = "centroid"  # type: ignore[valid-type]
+    resolution: int = Field(201, ge=3, le=100_000)
+    weights: Literal[WEIGHTINGS] = "multiply"  # type: ignore[valid-type]
+
+    _keywords = field_validator("and_", "implication", "aggregation", "defuzzifier", "weights",
+                                mode="before")(_lower)
+
+
+class RuleMappingFile(_Strict):
+    if_: dict[str, str] = Field(alias="if")
+    then: str | dict[str, str]
+    dob: float = 1.0
+    meta: dict[str, Any] | None = None
+
+
+class TableFile(_Strict):
+    rows: str
+    cols: str
+    cells: list[list[str | None]]
+    dob_table: list[list[float]] | None = None
+
+
+class RuleBaseFile(_Strict):
+    """A rule base as written in YAML (FORMAT.md section 2)."""
+
+    lnhd: Literal[1]
+    name: str
+    kind: Literal["DR", "IR"]
+    source: Literal["expert", "data", "fused", "learned"] = "expert"
+    description: str = ""
+    inputs: dict[str, VariableFile] = Field(min_length=1)
+    outputs: dict[str, VariableFile] = Field(min_length=1, max_length=1)
+    inference: InferenceFile = InferenceFile()
+    rules: list[str | RuleMappingFile] = []
+    table: TableFile | None = None
+    meta: dict[str, Any] | None = Field(None, description="Provenance written by lnhd commands")
+
+    _kind = field_validator("kind", "source", mode="before")(
+        lambda v: v.upper() if isinstance(v, str) and v.upper() in ("DR", "IR") else _lower(v))
+
+
+# --------------------------------------------------------------------------- model layer
+class Variable(_Strict):
+    """A linguistic variable: a range and named fuzzy-number terms, in order."""
+
+    model_config = ConfigDict(extra="forbid", arbitrary_types_allowed=True, frozen=True)
+
+    name: str
+    range: tuple[float, float]
+    unit: str | None = None
+    terms: dict[str, FuzzyNumber]
+
+    @property
+    def term_names(self) -> list[str]:
+        return list(self.terms)
+
+    def centres(self) -> list[float]:
+        lo, hi = self.range
+        return [t.centre(lo, hi) for t in self.terms.values()]
+
+    def with_terms(self, terms: dict[str, FuzzyNumber]) -> "Variable":
+        return Variable(name=self.name, range=self.range, unit=self.unit, terms=terms)
+
+
+class Inference(_Strict):
+    """How rules combine; the defaults are FORMAT.md's."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
+
+    and_: Literal[AND_NORMS] = Field("min", alias="and")  # type: ignore[valid-type]
+    implication: Literal[IMPLICATIONS] = "min"  # type: ignore[valid-type]
+    aggregation: Literal[AGGREGATIONS] = "max"  # type: ignore[valid-type]
+    defuzzifier: Literal[DEFUZZIFIERS] = "centroid"  # type: ignore[valid-type]
+    resolution: int = Field(201, ge=3, le=100_000)
+    weights: Literal[WEIGHTINGS] = "multiply"  # type: ignore[valid-type]
+
+
+class Rule(_Strict):
+    """IF antecedent (variable -> term, AND-ed) THEN output is consequent, with a DOB."""
+
+    antecedent: dict[str, str]
+    consequent: str
+    dob: float = 1.0
+    meta: dict[str, Any] | None = None
+
+    def key(self, inputs: list[str]) -> tuple:
+        """The antecedent as a tuple in input order (None where an input is left out)."""
+        return tuple(self.antecedent.get(name) for name in inputs)
+
+    def text(self, output: str) -> str:
+        clauses = " AND ".join(f"{var} is {term}" for var, term in self.antecedent.items())
+        head = f"IF {clauses} " if clauses else ""
+        return f"{head}THEN {output} is {self.consequent} WITH {format_number(self.dob)}"
+
+
+class RuleBase(_Strict):
+    """The normalized rule base every command reads, evaluates and writes."""
+
+    model_config = ConfigDict(extra="forbid", arbitrary_types_allowed=True)
+
+    name: str
+    kind: Literal["DR", "IR"]
+    source: Literal["expert", "data", "fused", "learned"] = "expert"
+    description: str = ""
+    inputs: dict[str, Variable]
+    output: Variable
+    inference: Inference = Inference()
+    rules: list[Rule] = []
+    meta: dict[str, Any] | None = None
+
+    @model_validator(mode="after")
+    def _check_semantics(self):
+        if not self.inputs:
+            raise RuleBaseError("a rule base needs at least one input", path=("inputs",))
+        if self.output.name in self.inputs:
+            raise RuleBaseError(f"'{self.output.name}' is both an input and the output",
+                                path=("outputs", self.output.name))
+        for var in [*self.inputs.values(), self.output]:
+            section = "outputs" if var is self.output else "inputs"
+            lo, hi = var.range
+            if not lo < hi:
+                raise RuleBaseError(
+                    f"range of {var.name} is [{format_number(lo)}, {format_number(hi)}]: "
+                    "need min < max", path=(section, var.name, "range"))
+            if not var.terms:
+                raise RuleBaseError(f"{var.name} has no terms", path=(section, var.name, "terms"))
+        for index, rule in enumerate(self.rules):
+            _check_rule(rule, self.inputs, self.output, ("rules", index))
+        return self
+
+    # ----- views ------------------------------------------------------------
+    @property
+    def input_names(self) -> list[str]:
+        return list(self.inputs)
+
+    @property
+    def variables(self) -> dict[str, Variable]:
+        return {**self.inputs, self.output.name: self.output}
+
+    def cells(self) -> list[tuple[str, ...]]:
+        """Every antecedent cell of the grid (one term per input), in term order."""
+        return list(itertools.product(*(v.term_names for v in self.inputs.values())))
+
+    def covers(self, cell: tuple[str, ...]) -> bool:
+        names = self.input_names
+        return any(all(term is None or term == c for term, c in zip(r.key(names), cell))
+                   for r in self.rules)
+
+    def replace(self, **changes) -> "RuleBase":
+        """A validated copy with some fields changed."""
+        data = {name: getattr(self, name) for name in type(self).model_fields}
+        data.update(changes)
+        return RuleBase(**data)
+
+    # ----- writing ----------------------------------------------------------
+    def to_file_dict(self) -> dict:
+        inference = self.inference.model_dump(by_alias=True)
+        doc: dict[str, Any] = {"lnhd": FORMAT_VERSION, "name": self.name, "kind": self.kind,
+                               "source": self.source}
+        if self.description:
+            doc["description"] = self.description
+        doc["inputs"] = {n: _variable_doc(v) for n, v in self.inputs.items()}
+        doc["outputs"] = {self.output.name: _variable_doc(self.output)}
+        doc["inference"] = inference
+        doc["rules"] = [_rule_doc(r, self.output.name) for r in self.rules]
+        if self.meta:
+            doc["meta"] = _plain(self.meta)
+        return doc
+
+    def to_yaml(self) -> str:
+        return yamlio.dump(self.to_file_dict())
+
+
+def _variable_doc(var: Variable) -> dict:
+    doc: dict[str, Any] = {"range": [float(var.range[0]), float(var.range[1])]}
+    if var.unit is not None:
+        doc["unit"] = var.unit
+    doc["terms"] = {name: str(term) for name, term in var.terms.items()}
+    return doc
+
+
+def _rule_doc(rule: Rule, output: str):
+    if rule.meta is None:
+        return rule.text(output)
+    return {"if": yamlio.FlowDict(rule.antecedent), "then": rule.consequent,
+            "dob": float(rule.dob), "meta": yamlio.FlowDict(_plain(rule.meta))}
+
+
+def _plain(value):
+    """Meta values as plain YAML-safe Python (numpy scalars become floats and ints)."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        return value.item()
+    return value
+
+
+def _check_rule(rule: Rule, inputs: dict[str, Variable], output: Variable, path: tuple) -> None:
+    for var, term in rule.antecedent.items():
+        if var not in inputs:
+            raise RuleBaseError(f"unknown variable '{var}' in a rule: inputs are "
+                                f"{', '.join(inputs)}", path=path)
+        if term not in inputs[var].terms:
+            raise RuleBaseError(f"unknown term '{term}' of {var}: terms are "
+                                f"{', '.join(inputs[var].terms)}", path=path)
+    if rule.consequent not in output.terms:
+        raise RuleBaseError(f"unknown term '{rule.consequent}' of {output.name}: terms are "
+                            f"{', '.join(output.terms)}", path=path)
+    if not 0.0 <= rule.dob <= 1.0:
+        raise RuleBaseError(f"degree of belief {format_number(rule.dob)} is outside [0, 1]",
+                            path=path)
+
+
+# --------------------------------------------------------------------------- file -> model
+def shorthand_terms(names: list[str], lo: float, hi: float) -> dict[str, FuzzyNumber]:
+    """Evenly spaced triangles over [lo, hi], open shoulders at both ends."""
+    if len(names) == 1:
+        return {names[0]: FuzzyNumber("trap", (lo, lo, hi, hi))}
+    step = (hi - lo) / (len(names) - 1)
+    # 12 significant digits keep the written file readable (0.03, not 0.030000000000000002)
+    peaks = [float(f"{lo + k * step:.12g}") for k in range(len(names))]
+    peaks[0], peaks[-1] = lo, hi
+    terms = {}
+    for k, name in enumerate(names):
+        left = peaks[max(k - 1, 0)]
+        right = peaks[min(k + 1, len(names) - 1)]
+        terms[name] = FuzzyNumber("tri", (left, peaks[k], right))
+    return terms
+
+
+_RULE = re.compile(r"^\s*(?:IF\s+(?P<if>.*?)\s+)?THEN\s+(?P<then>.*?)(?:\s+WITH\s+(?P<with>\S+))?\s*$",
+                   re.I | re.S)
+_CLAUSE = re.compile(r"^\s*(\S+)\s+IS\s+(\S+)\s*$", re.I)
+
+
+def parse_rule_text(text: str, output: str) -> Rule:
+    """``IF X is PM AND DX is NS THEN swing is PS WITH 0.8`` -> :class:`Rule`."""
+    match = _RULE.match(text)
+    if not match:
+        raise RuleBaseError(f"cannot read rule '{text}': expected IF ... THEN ... [WITH w]")
+    antecedent: dict[str, str] = {}
+    if match.group("if"):
+        for clause in re.split(r"\s+AND\s+", match.group("if"), flags=re.I):
+            part = _CLAUSE.match(clause)
+            if not part:
+                raise RuleBaseError(f"cannot read condition '{clause.strip()}' in rule '{text}': "
+                                    "expected 'VARIABLE is TERM'")
+            if part.group(1) in antecedent:
+                raise RuleBaseError(f"{part.group(1)} appears twice in rule '{text}'")
+            antecedent[part.group(1)] = part.group(2)
+    then = _CLAUSE.match(match.group("then"))
+    if not then:
+        raise RuleBaseError(f"cannot read conclusion '{match.group('then')}' in rule '{text}': "
+                            "expected 'OUTPUT is TERM'")
+    if then.group(1) != output:
+        raise RuleBaseError(f"unknown output '{then.group(1)}' in rule '{text}': "
+                            f"the output is {output}")
+    dob = 1.0
+    if match.group("with") is not None:
+        try:
+            dob = float(match.group("with"))
+        except ValueError:
+            raise RuleBaseError(f"degree of belief '{match.group('with')}' is not a number") from None
+    return Rule(antecedent=antecedent, consequent=then.group(2), dob=dob)
+
+
+def _variables(section: dict[str, VariableFile], where: str) -> dict[str, Variable]:
+    result = {}
+    for name, var in section.items():
+        lo, hi = var.range
+        if not lo < hi:
+            raise RuleBaseError(f"range of {name} is [{format_number(lo)}, {format_number(hi)}]: "
+                                "need min < max", path=(where, name, "range"))
+        if isinstance(var.terms, list):
+            if len(set(var.terms)) != len(var.terms):
+                raise RuleBaseError(f"{name} names a term twice", path=(where, name, "terms"))
+            if not var.terms:
+                raise RuleBaseError(f"{name} has no terms", path=(where, name, "terms"))
+            terms = shorthand_terms(var.terms, lo, hi)
+        else:
+            terms = {}
+            for term_name, text in var.terms.items():
+                try:
+                    terms[term_name] = parse_fuzzy_number(text)
+                except FuzzyNumberError as exc:
+                    raise RuleBaseError(f"term {term_name} of {name}: {exc.message}",
+                                        path=(where, name, "terms", term_name)) from None
+        result[name] = Variable(name=name, range=(lo, hi), unit=var.unit, terms=terms)
+    return result
+
+
+def from_file_model(doc: RuleBaseFile) -> RuleBase:
+    """Normalize a structurally valid document; errors carry their document path."""
+    inputs = _variables(doc.inputs, "inputs")
+    outputs = _variables(doc.outputs, "outputs")
+    (out_name, output), = outputs.items()
+    rules: list[Rule] = []
+    paths: list[tuple] = []
+    for index, item in enumerate(doc.rules):
+        path = ("rules", index)
+        try:
+            if isinstance(item, str):
+                rule = parse_rule_text(item, out_name)
+            else:
+                then = item.then
+                if isinstance(then, dict):
+                    if list(then) != [out_name]:
+                        raise RuleBaseError(f"unknown output '{', '.join(then)}': the output is "
+                                            f"{out_name}")
+                    then = then[out_name]
+                rule = Rule(antecedent=item.if_, consequent=then, dob=item.dob, meta=item.meta)
+            _check_rule(rule, inputs, output, path)
+        except RuleBaseError as exc:
+            exc.path = exc.path or path
+            raise
+        rules.append(rule)
+        paths.append(path)
+    if doc.table is not None:
+        rules += _table_rules(doc.table, inputs, output)
+    base = dict(name=doc.name, kind=doc.kind, source=doc.source, description=doc.description,
+                inputs=inputs, output=output,
+                inference=Inference(**doc.inference.model_dump(by_alias=True)),
+                rules=rules, meta=doc.meta)
+    return RuleBase(**base)
+
+
+def _table_rules(table: TableFile, inputs: dict[str, Variable], output: Variable) -> list[Rule]:
+    for axis in ("rows", "cols"):
+        name = getattr(table, axis)
+        if name not in inputs:
+            raise RuleBaseError(f"table {axis}: unknown variable '{name}': inputs are "
+                                f"{', '.join(inputs)}", path=("table", axis))
+    if table.rows == table.cols:
+        raise RuleBaseError("table rows and cols must be different inputs", path=("table", "cols"))
+    row_terms = inputs[table.rows].term_names
+    col_terms = inputs[table.cols].term_names
+    if len(table.cells) != len(row_terms):
+        raise RuleBaseError(f"table has {len(table.cells)} rows; {table.rows} has "
+                            f"{len(row_terms)} terms", path=("table", "cells"))
+    if table.dob_table is not None and (len(table.dob_table) != len(row_terms) or any(
+            len(r) != len(col_terms) for r in table.dob_table)):
+        raise RuleBaseError(f"dob_table must be {len(row_terms)} x {len(col_terms)} like the cells",
+                            path=("table", "dob_table"))
+    rules = []
+    for i, row in enumerate(table.cells):
+        if len(row) != len(col_terms):
+            raise RuleBaseError(f"table row {i + 1} has {len(row)} cells; {table.cols} has "
+                                f"{len(col_terms)} terms", path=("table", "cells", i))
+        for j, cell in enumerate(row):
+            if cell is None or cell in ("-", ""):
+                continue  # an empty cell: no rule there
+            dob = 1.0 if table.dob_table is None else table.dob_table[i][j]
+            rule = Rule(antecedent={table.rows: row_terms[i], table.cols: col_terms[j]},
+                        consequent=cell, dob=dob)
+            _check_rule(rule, inputs, output, ("table", "cells", i, j))
+            rules.append(rule)
+    return rules
+
+
+def load_rule_base(text: str, file: str = "<rules>") -> RuleBase:
+    """Text of a YAML rule base -> :class:`RuleBase`, or a located :class:`RuleBaseError`."""
+    data, marks = yamlio.load_with_marks(text, file=file, error=RuleBaseError)
+    if not isinstance(data, dict):
+        raise RuleBaseError("a rule base is a mapping (lnhd: 1, name: ..., inputs: ...)",
+                            file=file, line=1, column=1)
+    try:
+        doc = RuleBaseFile.model_validate(data)
+        return from_file_model(doc)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        loc = tuple(p for p in err["loc"] if not isinstance(p, str) or not _is_union_tag(p))
+        line, column = yamlio.locate(marks, loc)
+        where = ".".join(str(p) for p in loc) or "document"
+        raise RuleBaseError(f"{where}: {_message(err)}", file=file, line=line,
+                            column=column) from None
+    except RuleBaseError as exc:
+        exc.file = file
+        exc.line, exc.column = yamlio.locate(marks, exc.path)
+        raise
+
+
+def _is_union_tag(part: str) -> bool:
+    # pydantic names union members in error locations ("str", "RuleMappingFile", ...).
+    return part in ("str", "RuleMappingFile", "dict[str,str]", "list[str]", "function-after")
+
+
+def _message(err: dict) -> str:
+    msg = err["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
+    if err["type"] == "extra_forbidden":
+        return "unknown field"
+    if err["type"] == "missing":
+        return "required field is missing"
+    return msg
+
+
+def rule_base_json_schema() -> dict:
+    schema = RuleBaseFile.model_json_schema(by_alias=True)
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    schema["title"] = "lnhd rule base (format v1)"
+    return schema

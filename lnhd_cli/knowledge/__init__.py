@@ -1,0 +1,1 @@
+"""Knowledge: sensor logs, rule extraction (NFRB), inversion (IR -> DR) and fusion (UFRB)."""

@@ -1,0 +1,262 @@
+"""Sensor logs: CSV with ``#`` metadata and cells in any form of FORMAT.md section 1.
+
+A column is stored as closed intervals ``[low, high]`` for every crisp or
+interval cell (a crisp number has low == high), NaN where the cell is missing,
+and a side table of the few cells that are fuzzy numbers or words. Matching a
+column with a term is then one vectorized call for the crisp and interval rows
+plus a cached possibility per distinct fuzzy cell.
+
+A purely numeric body (numbers and empty cells) is read by numpy in C; any
+other body is read row by row, so that a bad cell is reported by line and column.
+Crisp values and intervals are clipped to their variable's range, as in inference.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lnhd_cli.errors import DataError, FuzzyNumberError
+from lnhd_cli.fuzzy.numbers import FuzzyNumber, interval_possibility, parse_fuzzy_number, possibility
+from lnhd_cli.fuzzy.rulebase import RuleBase, Variable
+
+_NUMERIC_BODY = re.compile(r"[^0-9eE+\-., \t\r\n]")
+_EMPTY_FIELD = re.compile(r"(?:(?<=,)|^)[ \t]*(?=,|\r?$)", re.M)
+_NAME = re.compile(r"^[A-Za-z_][\w.\-]*$")
+
+
+@dataclass
+class Column:
+    """One variable's cells: intervals for crisp data, a side table for fuzzy cells."""
+
+    name: str
+    low: np.ndarray
+    high: np.ndarray
+    fuzzy: dict[int, FuzzyNumber] = field(default_factory=dict)  # row -> datum (words resolved)
+
+    def present(self) -> np.ndarray:
+        mask = ~np.isnan(self.low)
+        if self.fuzzy:
+            mask[list(self.fuzzy)] = True
+        return mask
+
+    def match(self, var: Variable) -> np.ndarray:
+        """(rows, terms) possibility of every cell with every term of ``var``."""
+        lo, hi = var.range
+        low, high = np.clip(self.low, lo, hi), np.clip(self.high, lo, hi)
+        result = np.zeros((len(low), len(var.terms)))
+        crisp = ~np.isnan(low)
+        for k, term in enumerate(var.terms.values()):
+            result[crisp, k] = interval_possibility(low[crisp], high[crisp], term)
+        cache: dict[FuzzyNumber, np.ndarray] = {}
+        for row, datum in self.fuzzy.items():
+            if datum not in cache:
+                cache[datum] = np.array([possibility(datum, t) for t in var.terms.values()])
+            result[row] = cache[datum]
+        return result
+
+    def crisp_values(self) -> np.ndarray:
+        """A representative number per cell (interval midpoint, fuzzy centre; NaN if missing)."""
+        values = 0.5 * (self.low + self.high)
+        for row, datum in self.fuzzy.items():
+            values[row] = datum.centre()
+        return values
+
+
+@dataclass
+class Log:
+    """A sensor log read against a rule base's variables."""
+
+    file: str
+    meta: dict[str, str]
+    columns: dict[str, Column]
+    rows_read: int
+    rows_missing: int
+    ignored_columns: list[str]
+    usable: np.ndarray  # bool per row: every needed cell present
+
+    @property
+    def kind(self) -> str | None:
+        return self.meta.get("kind")
+
+    @property
+    def reliability(self) -> float:
+        return float(self.meta.get("reliability", 1.0))
+
+    @property
+    def source(self) -> str | None:
+        return self.meta.get("source")
+
+
+def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, int]:
+    """Metadata, column names, the body text and the line number the body starts on."""
+    meta: dict[str, str] = {}
+    lines = text.splitlines(keepends=True)
+    index = 0
+    while index < len(lines) and (lines[index].lstrip().startswith("#") or not lines[index].strip()):
+        line = lines[index].strip()
+        if line.startswith("#"):
+            key, sep, value = line[1:].partition(":")
+            if sep and key.strip():
+                meta[key.strip().lower()] = value.strip()
+        index += 1
+    if index >= len(lines):
+        raise DataError("no header line with column names", file=file, line=index or 1)
+    header = next(csv.reader([lines[index]]))
+    header = [h.strip() for h in header]
+    if any(not h for h in header):
+        raise DataError("the header has an empty column name", file=file, line=index + 1)
+    seen = set()
+    for position, name in enumerate(header):
+        if name in seen:
+            raise DataError(f"column '{name}' appears twice", file=file, line=index + 1,
+                            column=position + 1)
+        seen.add(name)
+    return meta, header, "".join(lines[index + 1:]), index + 2
+
+
+def _check_meta(meta: dict[str, str], file: str) -> None:
+    if "kind" in meta:
+        meta["kind"] = meta["kind"].upper()
+        if meta["kind"] not in ("DD", "ID"):
+            raise DataError(f"metadata kind: '{meta['kind']}' is not DD or ID", file=file)
+    if "reliability" in meta:
+        try:
+            value = float(meta["reliability"])
+        except ValueError:
+            value = float("nan")
+        if not 0.0 <= value <= 1.0:
+            raise DataError(f"metadata reliability: '{meta['reliability']}' is not a number "
+                            "in [0, 1]", file=file)
+
+
+def read_numeric_table(text: str, file: str) -> tuple[dict[str, str], list[str], np.ndarray, int]:
+    """A CSV of numbers only (empty cells -> NaN): metadata, header, (rows, columns) array."""
+    meta, header, body, first_line = split_header(text, file)
+    _check_meta(meta, file)
+    if not body.strip():
+        return meta, header, np.zeros((0, len(header))), first_line
+    if not _NUMERIC_BODY.search(body):
+        array = _fast_numeric(body, len(header))
+        if array is not None:
+            return meta, header, array, first_line
+    array = np.full((0, len(header)), np.nan)
+    rows = []
+    for line_no, row in _rows(body, first_line, len(header), file):
+        values = []
+        for col, cell in enumerate(row):
+            cell = cell.strip()
+            if not cell:
+                values.append(np.nan)
+                continue
+            try:
+                values.append(float(cell))
+            except ValueError:
+                raise DataError(f"column {header[col]}: '{cell}' is not a number", file=file,
+                                line=line_no, column=col + 1) from None
+        rows.append(values)
+    if rows:
+        array = np.array(rows, dtype=float)
+    return meta, header, array, first_line
+
+
+def _fast_numeric(body: str, width: int) -> np.ndarray | None:
+    filled = _EMPTY_FIELD.sub("nan", body) if ",," in body or re.search(
+        r"(^,|,[ \t]*\r?$)", body, re.M) else body
+    try:
+        array = np.loadtxt(io.StringIO(filled), delimiter=",", ndmin=2, dtype=float)
+    except ValueError:
+        return None  # ragged or odd: the slow path says where
+    if array.shape[1] != width:
+        return None
+    return array
+
+
+def _rows(body: str, first_line: int, width: int, file: str):
+    reader = csv.reader(io.StringIO(body))
+    for row in reader:
+        line_no = first_line + reader.line_num - 1
+        if not row or (len(row) == 1 and not row[0].strip()):
+            continue
+        if len(row) != width:
+            raise DataError(f"row has {len(row)} cells, the header has {width}", file=file,
+                            line=line_no)
+        yield line_no, row
+
+
+def read_log(text: str, file: str, rule_base: RuleBase, *, kind: str | None = None) -> Log:
+    """Read a sensor log whose columns name the rule base's inputs and output."""
+    meta, header, body, first_line = split_header(text, file)
+    _check_meta(meta, file)
+    if kind is not None:
+        meta["kind"] = kind.upper()
+    variables = rule_base.variables
+    missing = [name for name in variables if name not in header]
+    if missing:
+        raise DataError(f"missing column{'s' if len(missing) > 1 else ''} "
+                        f"{', '.join(missing)} (columns are {', '.join(header)})",
+                        file=file, line=first_line - 1)
+    ignored = [name for name in header if name not in variables]
+    wanted = {name: header.index(name) for name in variables}
+    if not _NUMERIC_BODY.search(body) and body.strip():
+        array = _fast_numeric(body, len(header))
+        if array is not None:
+            columns = {name: Column(name, array[:, i].copy(), array[:, i].copy())
+                       for name, i in wanted.items()}
+            return _finish(file, meta, columns, len(array), ignored)
+    cells = {name: [] for name in variables}
+    fuzzy: dict[str, dict[int, FuzzyNumber]] = {name: {} for name in variables}
+    cache: dict[tuple[str, str], tuple[float, float] | FuzzyNumber] = {}
+    count = 0
+    for line_no, row in _rows(body, first_line, len(header), file):
+        for name, position in wanted.items():
+            text_cell = row[position].strip()
+            if not text_cell:
+                cells[name].append((np.nan, np.nan))
+                continue
+            key = (name, text_cell)
+            if key not in cache:
+                cache[key] = _parse_cell(text_cell, variables[name], file, line_no, position)
+            value = cache[key]
+            if isinstance(value, FuzzyNumber):
+                fuzzy[name][count] = value
+                cells[name].append((np.nan, np.nan))
+            else:
+                cells[name].append(value)
+        count += 1
+    columns = {}
+    for name in variables:
+        pairs = np.array(cells[name], dtype=float).reshape(-1, 2)
+        columns[name] = Column(name, pairs[:, 0].copy(), pairs[:, 1].copy(), fuzzy[name])
+    return _finish(file, meta, columns, count, ignored)
+
+
+def _parse_cell(text: str, var: Variable, file: str, line: int, position: int):
+    try:
+        datum = parse_fuzzy_number(text, data=True)
+    except FuzzyNumberError as exc:
+        if _NAME.match(text):
+            if text in var.terms:
+                return var.terms[text]
+            raise DataError(f"column {var.name}: unknown term '{text}': terms are "
+                            f"{', '.join(var.terms)}", file=file, line=line,
+                            column=position + 1) from None
+        raise DataError(f"column {var.name}: {exc.message}", file=file, line=line,
+                        column=position + 1) from None
+    if datum.kind == "crisp":
+        return (datum.params[0], datum.params[0])
+    if datum.kind == "interval":
+        return (datum.params[0], datum.params[1])
+    return datum
+
+
+def _finish(file, meta, columns, rows, ignored) -> Log:
+    usable = np.ones(rows, dtype=bool)
+    for column in columns.values():
+        usable &= column.present()
+    return Log(file=file, meta=meta, columns=columns, rows_read=rows,
+               rows_missing=int(rows - usable.sum()), ignored_columns=ignored, usable=usable)
