@@ -172,6 +172,159 @@ def infer(
     write_output(output, "\n".join(lines) + "\n")
 
 
+# ----------------------------------------------------------------------------- extract
+@app.command()
+@_reports_errors
+def extract(
+    data: str = typer.Argument(..., help="Sensor log CSV ('-' for stdin)."),
+    schema: str = typer.Option(..., "--schema", help="Rule base giving the variables and terms."),
+    kind: Optional[str] = typer.Option(None, "--kind", help="DD or ID (default: the log's "
+                                       "'# kind:' line, else the schema's DR -> DD, IR -> ID)."),
+    method: str = typer.Option("direct", "--method", help="direct (Wang-Mendel) or heuristic."),
+    threshold: float = typer.Option(0.5, "--threshold",
+                                    help="heuristic: least possibility for a row to count."),
+    aggregate: str = typer.Option("sum", "--aggregate", help="heuristic: sum, mean or max."),
+    output: str = typer.Option("-", "-o", "--output", help="NFRB YAML ('-' for stdout)."),
+    report: Optional[str] = typer.Option(None, "--report", help="Write the extraction report JSON."),
+):
+    """Extract a rule base with degrees of belief (NFRB) from a DD or ID log.
+
+    Example: lnhd extract data/sagittal_dd.csv --schema rules/sagittal_expert.yaml -o nfrb.yaml
+    """
+    from lnhd_cli.artifacts import read_text, write_json, write_output
+    from lnhd_cli.knowledge.extract import RuleExtractor
+    from lnhd_cli.knowledge.logs import read_log, split_header
+
+    _single_stdin([data, schema])
+    schema_base, _ = _load_rules(schema)
+    if kind is not None and kind.upper() not in ("DD", "ID"):
+        raise InputError(f"--kind {kind}: use DD or ID")
+    text, name = read_text(data)
+    declared = split_header(text, name)[0].get("kind", "").upper() or None
+    wanted = "DD" if schema_base.kind == "DR" else "ID"
+    if kind is None and declared is not None and declared != wanted:
+        raise InputError(f"{name} has kind {declared}, but {schema} is a {schema_base.kind} rule "
+                         f"base: {wanted} logs go with {schema_base.kind} rules (an ID log reads "
+                         "as DD against an inverted rule base with --kind DD)")
+    if kind is not None and kind.upper() != wanted:
+        raise InputError(f"--kind {kind.upper()} does not go with the {schema_base.kind} rule base "
+                         f"{schema}: use --kind {wanted}")
+    if kind is not None and declared is not None and declared != kind.upper():
+        console.warn(f"{name} says kind {declared}; read as {kind.upper()} (columns by name)")
+    log = read_log(text, name, schema_base, kind=kind)
+    if log.ignored_columns:
+        console.warn(f"{name}: columns not in the schema are ignored: "
+                     f"{', '.join(log.ignored_columns)}")
+    extractor = RuleExtractor(method=method, threshold=threshold, aggregate=aggregate).fit(
+        log, schema_base)
+    done = extractor.report_
+    console.message(f"{name}: {done['rows_used']} rows used of {done['rows_read']} "
+                    f"({done['rows_missing']} with missing cells, {done['rows_unmatched']} "
+                    f"matching no term); {done['rules']} rules; {len(done['unreached'])} of "
+                    f"{done['cells']} cells never reached")
+    write_output(output, extractor.rule_base_.to_yaml())
+    if report:
+        write_json(report, done)
+
+
+# ----------------------------------------------------------------------------- invert
+@app.command()
+@_reports_errors
+def invert(
+    rules: str = typer.Argument(..., help="IR rule base ('-' for stdin)."),
+    control: str = typer.Option(..., "--for", help="The input of the IR that is the control."),
+    output: str = typer.Option("-", "-o", "--output", help="DR YAML ('-' for stdout)."),
+    report: Optional[str] = typer.Option(None, "--report", help="Write the inversion report JSON."),
+):
+    """Invert indirect rules (IF state AND control THEN next) into direct rules.
+
+    Cells where the model is not monotone in the control, and targets no control
+    reaches, are reported on stderr (and in --report), not guessed.
+
+    Example: lnhd invert rules/sagittal_model_ir.yaml --for swing -o dr.yaml
+    """
+    from lnhd_cli.artifacts import write_json, write_output
+    from lnhd_cli.knowledge.invert import invert as invert_rules
+
+    ir, _ = _load_rules(rules)
+    dr, done = invert_rules(ir, control)
+    for item in done["non_monotone"]:
+        state = " AND ".join(f"{k} is {v}" for k, v in item["state"].items())
+        path = ", ".join(f"{k}->{v}" for k, v in item["next_by_control"].items())
+        console.warn(f"not monotone in {control} where {state} ({path}): no rules there")
+    if done["unreachable"]:
+        console.warn(f"{len(done['unreachable'])} (state, target) cells no control reaches: "
+                     + "; ".join(" AND ".join(f"{k} is {v}" for k, v in c.items())
+                                 for c in done["unreachable"][:8])
+                     + (" ..." if len(done["unreachable"]) > 8 else ""))
+    console.message(f"{dr.name}: {len(dr.rules)} rules")
+    write_output(output, dr.to_yaml())
+    if report:
+        write_json(report, done)
+
+
+# ----------------------------------------------------------------------------- fuse
+@app.command()
+@_reports_errors
+def fuse(
+    rules: List[str] = typer.Argument(..., help="Two or more rule bases ('-' once for stdin); "
+                                      "the first is the expert's for wavg's alpha."),
+    op: str = typer.Option("max", "--op", help="Fusion operator: min, prod, lukasiewicz, max, "
+                           "probsum, boundedsum, mean, geometric, harmonic, quadratic, median, "
+                           "wavg, owa."),
+    alpha: Optional[float] = typer.Option(None, "--alpha", help="wavg: weight of the first rule "
+                                          "base (1 trusts it only, 0 the second only)."),
+    weights: Optional[str] = typer.Option(None, "--weights", help="owa / wavg: comma-separated "
+                                          "weights, one per rule base."),
+    median_a: float = typer.Option(0.5, "--median-a", help="median: the a of med(x, y, a)."),
+    reliability: Optional[List[float]] = typer.Option(None, "--reliability", help="One per rule "
+                                                      "base, in order; multiplies its DOBs."),
+    fill: Optional[str] = typer.Option(None, "--fill", help="'nearest' fills gaps from the "
+                                       "nearest covered cells."),
+    output: str = typer.Option("-", "-o", "--output", help="UFRB YAML ('-' for stdout)."),
+    report: Optional[str] = typer.Option(None, "--report", help="Write every decision as JSON."),
+):
+    """Fuse expert and data rule bases into one uniform rule base (UFRB).
+
+    Example: lnhd extract data/sagittal_dd.csv --schema rules/sagittal_expert.yaml
+    | lnhd fuse rules/sagittal_expert.yaml - --op wavg --alpha 0.5 > ufrb.yaml
+    """
+    from lnhd_cli.artifacts import write_json, write_output
+    from lnhd_cli.knowledge.fuse import fuse as fuse_rules
+
+    _single_stdin(rules)
+    if len(rules) < 2:
+        raise InputError("fuse needs at least two rule bases")
+    bases = [_load_rules(path)[0] for path in rules]
+    labels = _labels(rules)
+    parsed_weights = None
+    if weights is not None:
+        try:
+            parsed_weights = [float(w) for w in weights.split(",")]
+        except ValueError:
+            raise InputError(f"--weights {weights}: expected numbers separated by commas") from None
+    fused, done = fuse_rules(bases, labels, op=op, alpha=alpha, weights=parsed_weights,
+                             a=median_a, reliability=reliability, fill=fill)
+    for clash in done["conflicts"]:
+        cond = " AND ".join(f"{k} is {v}" for k, v in clash["if"].items())
+        others = ", ".join(f"{c['then']} ({c['dob']:.3g})" for c in clash["candidates"])
+        console.message(f"conflict where {cond}: {others}; kept {clash['chosen']}")
+    if done["gaps"]:
+        state = "filled" if fill else "left open (--fill nearest fills them)"
+        console.message(f"{len(done['gaps'])} uncovered cells {state}")
+    write_output(output, fused.to_yaml())
+    if report:
+        write_json(report, done)
+
+
+def _labels(paths: list[str]) -> list[str]:
+    """Short unique names for the sources: file stems, numbered where they clash."""
+    stems = ["stdin" if p == "-" else Path(p).stem for p in paths]
+    if len(set(stems)) == len(stems):
+        return stems
+    return [f"{i + 1}:{s}" for i, s in enumerate(stems)]
+
+
 def main():
     app()
 

@@ -37,6 +37,7 @@ from bisect import bisect_left
 import numpy as np
 
 from lnhd_cli.errors import InputError
+from lnhd_cli.fuzzy.numbers import TermBank
 from lnhd_cli.fuzzy.rulebase import RuleBase
 
 _MAX_OVERLAP = 10  # beyond this many terms overlapping at one point, use the grid
@@ -107,7 +108,8 @@ class Engine:
             self._term_offset[name] = len(self._columns)
             self._columns += [(self.input_names.index(name), term) for term in var.terms.values()]
         self._ones_column = len(self._columns)
-        self._pl_groups = self._group_piecewise_linear()
+        self._banks = [(TermBank(list(var.terms.values())), self._term_offset[name])
+                       for name, var in rb.inputs.items()]
 
         out = rb.output
         self.output_terms = out.term_names
@@ -137,41 +139,11 @@ class Engine:
         self._one = self._build_single_sample()
 
     # ------------------------------------------------------------------ memberships
-    def _group_piecewise_linear(self):
-        """Triangles and trapezoids evaluated together as one broadcast per input."""
-        groups = []
-        for i, name in enumerate(self.input_names):
-            cols, params, others = [], [], []
-            for col, (_, term) in enumerate(self._columns):
-                if self._columns[col][0] != i:
-                    continue
-                if term.kind in ("tri", "trap") and not term.is_point:
-                    p = term.params
-                    params.append((p[0], p[1], p[1], p[2]) if term.kind == "tri" else p)
-                    cols.append(col)
-                else:
-                    others.append((col, term))
-            p = np.array(params, dtype=float).reshape(-1, 4)
-            with np.errstate(divide="ignore"):
-                rise = np.where(p[:, 1] > p[:, 0], 1.0 / (p[:, 1] - p[:, 0] + 1e-300), 0.0)
-                fall = np.where(p[:, 3] > p[:, 2], 1.0 / (p[:, 3] - p[:, 2] + 1e-300), 0.0)
-            groups.append((np.array(cols, dtype=np.int64), p, rise, fall, others))
-        return groups
-
     def memberships(self, x: np.ndarray) -> np.ndarray:
         """(N, n_inputs) clipped inputs -> (N, n_columns + 1) term memberships (last: ones)."""
-        n = x.shape[0]
-        mu = np.ones((n, len(self._columns) + 1))
-        for i, (cols, p, rise, fall, others) in enumerate(self._pl_groups):
-            xi = x[:, i:i + 1]
-            if len(cols):
-                up = np.where(rise > 0, (xi - p[:, 0]) * rise, 1.0)
-                down = np.where(fall > 0, (p[:, 3] - xi) * fall, 1.0)
-                mu[:, cols] = np.clip(np.minimum(up, down), 0.0, 1.0)
-                if np.isnan(xi).any():
-                    mu[:, cols] = np.where(np.isnan(xi), np.nan, mu[:, cols])
-            for col, term in others:
-                mu[:, col] = term.membership(xi[:, 0])
+        mu = np.ones((x.shape[0], len(self._columns) + 1))
+        for i, (bank, start) in enumerate(self._banks):
+            mu[:, start:start + bank.n_terms] = bank(x[:, i])
         return mu
 
     def prepare(self, inputs) -> np.ndarray:
@@ -218,6 +190,7 @@ class Engine:
         for start in range(0, x.shape[0], chunk):
             part = x[start:start + chunk]
             out[start:start + chunk] = self._infer(self._strengths(self.memberships(part)))
+        out[np.isnan(x).any(axis=1)] = np.nan  # a missing input is no evidence for any rule
         return out
 
     def fired(self, inputs) -> np.ndarray:
@@ -322,7 +295,9 @@ class Engine:
             return None
         per_input = []
         for i, name in enumerate(self.input_names):
-            cols, p, rise, fall, _ = self._pl_groups[i]
+            bank, start = self._banks[i]
+            p, rise, fall = bank.params, bank.rise, bank.fall
+            cols = start + bank.linear
             entries = []
             for k, col in enumerate(cols):
                 masks = 0

@@ -258,6 +258,78 @@ def possibility(a: FuzzyNumber, b: FuzzyNumber) -> float:
     return float(max(values[best], np.max(np.minimum(a.membership(fine), b.membership(fine)))))
 
 
+class TermBank:
+    """Memberships of many terms at once: x (N,) -> (N, n_terms).
+
+    Triangles and trapezoids are evaluated together in one broadcast (the common
+    case, and the hot path of both inference and extraction); other shapes one by one.
+    """
+
+    def __init__(self, terms: list[FuzzyNumber]):
+        self.n_terms = len(terms)
+        linear, params, self.others = [], [], []
+        for k, term in enumerate(terms):
+            if term.kind in ("tri", "trap") and not term.is_point:
+                p = term.params
+                params.append((p[0], p[1], p[1], p[2]) if term.kind == "tri" else p)
+                linear.append(k)
+            else:
+                self.others.append((k, term))
+        self.linear = np.array(linear, dtype=np.int64)
+        p = np.array(params, dtype=float).reshape(-1, 4)
+        self.params = p
+        # membership = clip(min(x * rise + rise_offset, x * fall + fall_offset), 0, 1); an open
+        # shoulder has slope 0 and a large offset, so the other side decides
+        rising, falling = p[:, 1] > p[:, 0], p[:, 3] > p[:, 2]
+        self.rise = np.where(rising, 1.0 / np.where(rising, p[:, 1] - p[:, 0], 1.0), 0.0)
+        self.fall = np.where(falling, 1.0 / np.where(falling, p[:, 3] - p[:, 2], 1.0), 0.0)
+        self._rise_offset = np.where(rising, -p[:, 0] * self.rise, 2.0)
+        self._fall_slope = -self.fall
+        self._fall_offset = np.where(falling, p[:, 3] * self.fall, 2.0)
+
+    _CHUNK = 1 << 15  # rows per pass: keeps the temporaries in cache
+
+    def __call__(self, x: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        if out is None:
+            out = np.empty((x.shape[0], self.n_terms))
+        if len(self.linear):
+            whole = len(self.linear) == self.n_terms
+            for start in range(0, x.shape[0], self._CHUNK):
+                column = x[start:start + self._CHUNK, None]
+                up = column * self.rise
+                up += self._rise_offset
+                down = column * self._fall_slope
+                down += self._fall_offset
+                np.minimum(up, down, out=up)
+                np.clip(up, 0.0, 1.0, out=up)
+                if whole:
+                    out[start:start + self._CHUNK] = up
+                else:
+                    out[start:start + self._CHUNK, self.linear] = up
+        for k, term in self.others:
+            out[:, k] = term.membership(x)
+        return out
+
+
+    def best(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Index of the highest-membership term of each x (first on ties) and that membership."""
+        x = np.asarray(x, dtype=float)
+        if len(self.linear) != self.n_terms:
+            m = self(x)
+            index = m.argmax(axis=1)
+            return index, np.take_along_axis(m, index[:, None], axis=1)[:, 0]
+        # terms along axis 0: the reductions then run across rows, which numpy does fast
+        up = self.rise[:, None] * x
+        up += self._rise_offset[:, None]
+        down = self._fall_slope[:, None] * x
+        down += self._fall_offset[:, None]
+        np.minimum(up, down, out=up)
+        np.clip(up, 0.0, 1.0, out=up)
+        index = up.argmax(axis=0)
+        return index, up[index, np.arange(len(x))]
+
+
 def interval_possibility(low: np.ndarray, high: np.ndarray, term: FuzzyNumber) -> np.ndarray:
     """Vectorized possibility of closed intervals [low, high] with a unimodal term.
 

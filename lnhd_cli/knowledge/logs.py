@@ -21,10 +21,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lnhd_cli.errors import DataError, FuzzyNumberError
-from lnhd_cli.fuzzy.numbers import FuzzyNumber, interval_possibility, parse_fuzzy_number, possibility
+from lnhd_cli.fuzzy.numbers import (FuzzyNumber, TermBank, interval_possibility, parse_fuzzy_number,
+                                    possibility)
 from lnhd_cli.fuzzy.rulebase import RuleBase, Variable
 
-_NUMERIC_BODY = re.compile(r"[^0-9eE+\-., \t\r\n]")
+_NUMERIC_CHARS = {ord(c): None for c in "0123456789eE+-., \t\r\n"}
 _EMPTY_FIELD = re.compile(r"(?:(?<=,)|^)[ \t]*(?=,|\r?$)", re.M)
 _NAME = re.compile(r"^[A-Za-z_][\w.\-]*$")
 
@@ -48,16 +49,42 @@ class Column:
         """(rows, terms) possibility of every cell with every term of ``var``."""
         lo, hi = var.range
         low, high = np.clip(self.low, lo, hi), np.clip(self.high, lo, hi)
-        result = np.zeros((len(low), len(var.terms)))
-        crisp = ~np.isnan(low)
-        for k, term in enumerate(var.terms.values()):
-            result[crisp, k] = interval_possibility(low[crisp], high[crisp], term)
+        present = ~np.isnan(low)
+        if self.low is self.high or np.array_equal(low, high, equal_nan=True):  # crisp: fast path
+            result = TermBank(list(var.terms.values()))(np.where(present, low, lo))
+            result[~present] = 0.0
+        else:
+            result = np.zeros((len(low), len(var.terms)))
+            for k, term in enumerate(var.terms.values()):
+                result[present, k] = interval_possibility(low[present], high[present], term)
         cache: dict[FuzzyNumber, np.ndarray] = {}
         for row, datum in self.fuzzy.items():
             if datum not in cache:
                 cache[datum] = np.array([possibility(datum, t) for t in var.terms.values()])
             result[row] = cache[datum]
         return result
+
+    def best_match(self, var: Variable, chunk: int = 1 << 15) -> tuple[np.ndarray, np.ndarray]:
+        """Per row: the index of the best-matching term of ``var`` and that possibility.
+
+        Equal to ``argmax`` / ``max`` of :meth:`match`; for crisp columns it works in
+        chunks and never holds the whole (rows, terms) matrix.
+        """
+        if self.low is not self.high or self.fuzzy:
+            m = self.match(var)
+            index = m.argmax(axis=1)
+            return index, np.take_along_axis(m, index[:, None], axis=1)[:, 0]
+        lo, hi = var.range
+        bank = TermBank(list(var.terms.values()))
+        index = np.empty(len(self.low), dtype=np.int64)
+        degree = np.empty(len(self.low))
+        for start in range(0, len(self.low), chunk):
+            x = self.low[start:start + chunk]
+            present = ~np.isnan(x)
+            best, value = bank.best(np.clip(np.where(present, x, lo), lo, hi))
+            index[start:start + chunk] = best
+            degree[start:start + chunk] = np.where(present, value, 0.0)
+        return index, degree
 
     def crisp_values(self) -> np.ndarray:
         """A representative number per cell (interval midpoint, fuzzy centre; NaN if missing)."""
@@ -93,30 +120,37 @@ class Log:
 
 
 def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, int]:
-    """Metadata, column names, the body text and the line number the body starts on."""
+    """Metadata, column names, the body text and the line number the body starts on.
+
+    Scans only up to the header, so a million-row body is never split into lines here.
+    """
     meta: dict[str, str] = {}
-    lines = text.splitlines(keepends=True)
-    index = 0
-    while index < len(lines) and (lines[index].lstrip().startswith("#") or not lines[index].strip()):
-        line = lines[index].strip()
-        if line.startswith("#"):
-            key, sep, value = line[1:].partition(":")
+    offset, line_no = 0, 1
+    while True:
+        end = text.find("\n", offset)
+        line = text[offset:] if end < 0 else text[offset:end]
+        stripped = line.strip()
+        if stripped and not stripped.startswith("#"):
+            break
+        if stripped.startswith("#"):
+            key, sep, value = stripped[1:].partition(":")
             if sep and key.strip():
                 meta[key.strip().lower()] = value.strip()
-        index += 1
-    if index >= len(lines):
-        raise DataError("no header line with column names", file=file, line=index or 1)
-    header = next(csv.reader([lines[index]]))
-    header = [h.strip() for h in header]
+        if end < 0:
+            raise DataError("no header line with column names", file=file,
+                            line=max(1, line_no - (0 if line else 1)))
+        offset, line_no = end + 1, line_no + 1
+    header = [h.strip() for h in next(csv.reader([line]))]
     if any(not h for h in header):
-        raise DataError("the header has an empty column name", file=file, line=index + 1)
+        raise DataError("the header has an empty column name", file=file, line=line_no)
     seen = set()
     for position, name in enumerate(header):
         if name in seen:
-            raise DataError(f"column '{name}' appears twice", file=file, line=index + 1,
+            raise DataError(f"column '{name}' appears twice", file=file, line=line_no,
                             column=position + 1)
         seen.add(name)
-    return meta, header, "".join(lines[index + 1:]), index + 2
+    body = "" if end < 0 else text[end + 1:]
+    return meta, header, body, line_no + 1
 
 
 def _check_meta(meta: dict[str, str], file: str) -> None:
@@ -138,9 +172,9 @@ def read_numeric_table(text: str, file: str) -> tuple[dict[str, str], list[str],
     """A CSV of numbers only (empty cells -> NaN): metadata, header, (rows, columns) array."""
     meta, header, body, first_line = split_header(text, file)
     _check_meta(meta, file)
-    if not body.strip():
+    if _blank(body):
         return meta, header, np.zeros((0, len(header))), first_line
-    if not _NUMERIC_BODY.search(body):
+    if _is_numeric_body(body):
         array = _fast_numeric(body, len(header))
         if array is not None:
             return meta, header, array, first_line
@@ -164,13 +198,25 @@ def read_numeric_table(text: str, file: str) -> tuple[dict[str, str], list[str],
     return meta, header, array, first_line
 
 
+def _blank(body: str) -> bool:
+    return not body or body.isspace()
+
+
+def _is_numeric_body(body: str) -> bool:
+    """Only digits, signs, dots, exponents, commas and whitespace (str.translate is fast C)."""
+    return not body.translate(_NUMERIC_CHARS)
+
+
 def _fast_numeric(body: str, width: int) -> np.ndarray | None:
-    filled = _EMPTY_FIELD.sub("nan", body) if ",," in body or re.search(
-        r"(^,|,[ \t]*\r?$)", body, re.M) else body
+    """numpy's C reader; empty cells become NaN. None when it can't: the slow path says why."""
     try:
-        array = np.loadtxt(io.StringIO(filled), delimiter=",", ndmin=2, dtype=float)
+        array = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2, dtype=float)
     except ValueError:
-        return None  # ragged or odd: the slow path says where
+        try:  # empty cells: fill them in and try once more
+            array = np.loadtxt(io.StringIO(_EMPTY_FIELD.sub("nan", body)), delimiter=",",
+                               ndmin=2, dtype=float)
+        except ValueError:
+            return None
     if array.shape[1] != width:
         return None
     return array
@@ -202,11 +248,13 @@ def read_log(text: str, file: str, rule_base: RuleBase, *, kind: str | None = No
                         file=file, line=first_line - 1)
     ignored = [name for name in header if name not in variables]
     wanted = {name: header.index(name) for name in variables}
-    if not _NUMERIC_BODY.search(body) and body.strip():
+    if not _blank(body) and _is_numeric_body(body):
         array = _fast_numeric(body, len(header))
         if array is not None:
-            columns = {name: Column(name, array[:, i].copy(), array[:, i].copy())
-                       for name, i in wanted.items()}
+            columns = {}
+            for name, i in wanted.items():
+                values = np.ascontiguousarray(array[:, i])
+                columns[name] = Column(name, values, values)  # crisp: low is high
             return _finish(file, meta, columns, len(array), ignored)
     cells = {name: [] for name in variables}
     fuzzy: dict[str, dict[int, FuzzyNumber]] = {name: {} for name in variables}

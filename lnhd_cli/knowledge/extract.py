@@ -1,0 +1,198 @@
+"""Rule extraction from sensor logs: the numerical-data fuzzy rule base (NFRB).
+
+Against a schema rule base (its variables and terms; its rules are ignored):
+
+- ``direct`` (Wang and Mendel 1992): each usable row matches, for every
+  variable, the term of highest possibility; that gives one candidate rule whose
+  degree is the product of those possibilities times the log's reliability.
+  Rows with the same antecedent cell and different consequents are resolved by
+  keeping the consequent of highest degree. A rule's raw degree is the highest
+  degree among the rows behind it (its support).
+- ``heuristic``: a row counts toward every (cell, consequent) whose terms it
+  matches with possibility >= ``threshold`` for every variable, with the same
+  product degree; a candidate's degree aggregates its rows by ``sum`` (a
+  weighted vote, the default), ``mean`` or ``max``; each cell keeps its
+  candidate of highest aggregated degree.
+
+In both, DOBs are the raw degrees divided by the largest one, so the best-
+supported rule has DOB 1 and all lie in [0, 1]. Every rule's ``meta`` holds its
+support (rows), raw degree and how many rows in its cell disagreed; the rule
+base's ``meta`` lists the antecedent cells the data never reached.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from lnhd_cli.errors import InputError
+from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
+from lnhd_cli.knowledge.logs import Log
+
+METHODS = ("direct", "heuristic")
+AGGREGATES = ("sum", "mean", "max")
+
+
+class RuleExtractor:
+    """Extract a rule base from logs, in the scikit-learn manner.
+
+    Hyperparameters are stored by ``__init__`` and checked by :meth:`fit`;
+    the result is in ``rule_base_`` and the bookkeeping in ``report_``.
+    """
+
+    def __init__(self, method: str = "direct", threshold: float = 0.5, aggregate: str = "sum"):
+        self.method = method
+        self.threshold = threshold
+        self.aggregate = aggregate
+
+    def fit(self, log: Log, schema: RuleBase) -> "RuleExtractor":
+        if self.method not in METHODS:
+            raise InputError(f"unknown method '{self.method}': use direct or heuristic")
+        if self.aggregate not in AGGREGATES:
+            raise InputError(f"unknown aggregate '{self.aggregate}': use sum, mean or max")
+        if not 0.0 < self.threshold <= 1.0:
+            raise InputError(f"threshold {self.threshold} is outside (0, 1]")
+        names = schema.input_names
+        out = schema.output
+        rows = np.flatnonzero(log.usable)
+        every = len(rows) == log.rows_read  # skip the row selection (a copy) when all are usable
+        sizes = [len(schema.inputs[n].terms) for n in names]
+        if self.method == "direct":
+            best = [log.columns[n].best_match(schema.variables[n]) for n in [*names, out.name]]
+            if not every:
+                best = [(index[rows], degree[rows]) for index, degree in best]
+            candidates, unmatched = _direct(best[:-1], best[-1], sizes, len(out.terms))
+        else:
+            matches = [log.columns[n].match(schema.inputs[n])[rows] for n in names]
+            out_match = log.columns[out.name].match(out)[rows]
+            candidates, unmatched = _heuristic(matches, out_match, sizes, self.threshold,
+                                               self.aggregate)
+        cell_codes, consequents, raw, support, disagree = candidates
+        raw = raw * log.reliability
+        top = raw.max() if len(raw) else 0.0
+        rules = []
+        strides = _strides(sizes)
+        for code, cons, degree, count, against in zip(cell_codes, consequents, raw, support, disagree):
+            cell = _decode(int(code), strides, sizes)
+            antecedent = {n: schema.inputs[n].term_names[k] for n, k in zip(names, cell)}
+            rules.append(Rule(antecedent=antecedent, consequent=out.term_names[int(cons)],
+                              dob=float(degree / top) if top > 0 else 0.0,
+                              meta={"support": int(count), "raw": round(float(degree), 12),
+                                    "disagreeing": int(against)}))
+        reached = {int(c) for c in cell_codes}
+        unreached = [dict(zip(names, cell)) for code, cell in enumerate(
+            itertools.product(*(schema.inputs[n].term_names for n in names)))
+            if code not in reached]
+        kind = "DR" if (log.kind or ("DD" if schema.kind == "DR" else "ID")) == "DD" else "IR"
+        self.report_ = {
+            "file": log.file, "method": self.method, "rows_read": log.rows_read,
+            "rows_missing": log.rows_missing, "rows_unmatched": int(unmatched),
+            "rows_used": int(len(rows) - unmatched), "reliability": log.reliability,
+            "rules": len(rules), "cells": int(np.prod(sizes)), "unreached": unreached,
+            "ignored_columns": log.ignored_columns,
+        }
+        if self.method == "heuristic":
+            self.report_.update(threshold=self.threshold, aggregate=self.aggregate)
+        meta = {"extracted_from": log.file, "method": self.method,
+                "rows_used": self.report_["rows_used"], "rows_missing": log.rows_missing,
+                "reliability": log.reliability, "unreached": unreached}
+        if self.method == "heuristic":
+            meta.update(threshold=self.threshold, aggregate=self.aggregate)
+        self.rule_base_ = schema.replace(
+            name=f"{schema.name}-nfrb", kind=kind, source="data",
+            description=f"Rules extracted from {log.file} ({self.method} matching).",
+            rules=rules, meta=meta)
+        return self
+
+
+def _strides(sizes: list[int]) -> np.ndarray:
+    strides = np.ones(len(sizes), dtype=np.int64)
+    for i in range(len(sizes) - 2, -1, -1):
+        strides[i] = strides[i + 1] * sizes[i + 1]
+    return strides
+
+
+def _decode(code: int, strides, sizes) -> list[int]:
+    return [(code // int(s)) % n for s, n in zip(strides, sizes)]
+
+
+def _resolve(cells, consequents, degrees, n_out, aggregate="max"):
+    """Group rows by (cell, consequent), aggregate their degrees, keep each cell's best."""
+    if len(cells) == 0:
+        empty = np.zeros(0, dtype=np.int64)
+        return empty, empty, np.zeros(0), empty, empty
+    pair = cells * n_out + consequents
+    top = int(pair.max()) + 1
+    if top <= 4 * len(pair) + 1024:  # small code space: bincount instead of sorting
+        present = np.bincount(pair, minlength=top) > 0
+        keys = np.flatnonzero(present)
+        inverse = (np.cumsum(present) - 1)[pair]
+    else:
+        keys, inverse = np.unique(pair, return_inverse=True)
+    count = np.bincount(inverse, minlength=len(keys))
+    if aggregate == "max":
+        value = np.zeros(len(keys))
+        np.maximum.at(value, inverse, degrees)
+    else:
+        value = np.bincount(inverse, weights=degrees, minlength=len(keys))
+        if aggregate == "mean":
+            value = value / count
+    peak = np.zeros(len(keys))
+    np.maximum.at(peak, inverse, degrees)
+    key_cells, key_cons = keys // n_out, keys % n_out
+    # per cell: the candidate of highest value (ties: the lower consequent index)
+    order = np.lexsort((key_cons, -value, key_cells))
+    first = np.ones(len(order), dtype=bool)
+    first[1:] = key_cells[order][1:] != key_cells[order][:-1]
+    chosen = order[first]
+    cell_total = np.bincount(key_cells, weights=count, minlength=int(key_cells.max()) + 1)
+    disagree = cell_total[key_cells[chosen]] - count[chosen]
+    raw = value[chosen] if aggregate != "max" else peak[chosen]
+    return key_cells[chosen], key_cons[chosen], raw, count[chosen], disagree.astype(np.int64)
+
+
+def _direct(best_inputs, best_output, sizes, n_out):
+    """Wang-Mendel: one candidate per row from its best-matching terms."""
+    out_best, degree = best_output
+    degree = degree.copy()
+    strides = _strides(sizes)
+    cells = np.zeros(len(degree), dtype=np.int64)
+    for (index, value), stride in zip(best_inputs, strides):
+        degree *= value
+        cells += index * stride
+    matched = degree > 0
+    if matched.all():
+        result = _resolve(cells, out_best, degree, n_out, "max")
+    else:
+        result = _resolve(cells[matched], out_best[matched], degree[matched], n_out, "max")
+    return result, int((~matched).sum())
+
+
+def _heuristic(matches, out_match, sizes, threshold, aggregate):
+    strides = _strides(sizes)
+    n_out = out_match.shape[1]
+    cells, consequents, degrees = [], [], []
+    counted = np.zeros(out_match.shape[0], dtype=bool)
+    # a loop over cells and output terms, each vectorized over all rows
+    for combo in itertools.product(*(range(n) for n in sizes)):
+        degree = np.ones(out_match.shape[0])
+        for m, k in zip(matches, combo):
+            degree = degree * np.where(m[:, k] >= threshold, m[:, k], 0.0)
+        if not degree.any():
+            continue
+        code = int(sum(k * int(s) for k, s in zip(combo, strides)))
+        for t in range(n_out):
+            d = degree * np.where(out_match[:, t] >= threshold, out_match[:, t], 0.0)
+            hit = np.flatnonzero(d > 0)
+            if len(hit):
+                counted[hit] = True
+                cells.append(np.full(len(hit), code, dtype=np.int64))
+                consequents.append(np.full(len(hit), t, dtype=np.int64))
+                degrees.append(d[hit])
+    if not cells:
+        return _resolve(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), n_out), \
+            int((~counted).sum())
+    result = _resolve(np.concatenate(cells), np.concatenate(consequents), np.concatenate(degrees),
+                      n_out, aggregate)
+    return result, int((~counted).sum())

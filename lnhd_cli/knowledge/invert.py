@@ -1,0 +1,90 @@
+"""Inversion of indirect knowledge: IR (a model of the robot) into DR (a controller).
+
+An IR rule says IF state AND control THEN next state. For every state cell the
+rules map control terms (in term order) to next-state terms. Where that map is
+monotone, each reachable target term is produced by one control term, or by a
+run of neighbouring ones (a plateau: the one of highest DOB is taken, ties to
+the middle of the run). The DR rule is IF state AND target THEN control, with
+the DOB of the IR rule it came from. A state whose map is not monotone, and a
+target no control reaches, are reported and get no rule: they are not guessed.
+
+The DR's target variable is the IR's output variable under the same name, so
+an ID log (state, control; next state) reads as a DD log (state, target;
+control) against the inverted rule base without renaming a column.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+from lnhd_cli.errors import InputError
+from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
+
+
+def _expanded_table(ir: RuleBase) -> dict[tuple, tuple[str, float, int]]:
+    """Every full antecedent cell -> (consequent, dob, rule index); highest DOB wins."""
+    names = ir.input_names
+    table: dict[tuple, tuple[str, float, int]] = {}
+    for index, rule in enumerate(ir.rules):
+        choices = [[rule.antecedent[n]] if n in rule.antecedent else ir.inputs[n].term_names
+                   for n in names]
+        for cell in itertools.product(*choices):
+            if cell not in table or rule.dob > table[cell][1]:
+                table[cell] = (rule.consequent, rule.dob, index)
+    return table
+
+
+def invert(ir: RuleBase, control: str) -> tuple[RuleBase, dict]:
+    """Turn an IR rule base into a DR one for the input ``control``; returns (DR, report)."""
+    if ir.kind != "IR":
+        raise InputError(f"{ir.name} is a {ir.kind} rule base: invert takes IR (a model)")
+    if control not in ir.inputs:
+        raise InputError(f"--for {control}: not an input of {ir.name} "
+                         f"(inputs are {', '.join(ir.inputs)})")
+    if len(ir.inputs) < 2:
+        raise InputError(f"{ir.name} has only the control as input: there is no state")
+    names = ir.input_names
+    states = [n for n in names if n != control]
+    control_terms = ir.inputs[control].term_names
+    targets = ir.output.term_names
+    table = _expanded_table(ir)
+    rules, non_monotone, unreachable, plateaus = [], [], [], []
+    for state in itertools.product(*(ir.inputs[n].term_names for n in states)):
+        where = dict(zip(states, state))
+        path = []  # (control index, target index, dob) along the control terms
+        for k, term in enumerate(control_terms):
+            cell = tuple(where[n] if n != control else term for n in names)
+            if cell in table:
+                consequent, dob, _ = table[cell]
+                path.append((k, targets.index(consequent), dob))
+        steps = [b[1] - a[1] for a, b in zip(path, path[1:])]
+        if any(s > 0 for s in steps) and any(s < 0 for s in steps):
+            non_monotone.append({"state": where, "next_by_control": {
+                control_terms[k]: targets[t] for k, t, _ in path}})
+            continue
+        for t_index, target in enumerate(targets):
+            run = [(k, dob) for k, t, dob in path if t == t_index]
+            if not run:
+                unreachable.append({**where, ir.output.name: target})
+                continue
+            best = max(dob for _, dob in run)
+            tied = [k for k, dob in run if dob == best]
+            k = tied[(len(tied) - 1) // 2]
+            if len(run) > 1:
+                plateaus.append({**where, ir.output.name: target,
+                                 "controls": [control_terms[j] for j, _ in run],
+                                 "chosen": control_terms[k]})
+            rules.append(Rule(antecedent={**where, ir.output.name: target},
+                              consequent=control_terms[k], dob=best))
+    inputs = {n: ir.inputs[n] for n in states}
+    inputs[ir.output.name] = ir.output
+    report = {"source": ir.name, "control": control, "rules": len(rules),
+              "non_monotone": non_monotone, "unreachable": unreachable, "plateaus": plateaus}
+    dr = RuleBase(
+        name=f"{ir.name}-inverted", kind="DR", source=ir.source,
+        description=f"Controller for {control} obtained by inverting the IR rule base {ir.name}.",
+        inputs=inputs, output=ir.inputs[control], inference=ir.inference, rules=rules,
+        meta={"inverted_from": ir.name, "control": control,
+              "non_monotone_states": [s["state"] for s in non_monotone],
+              "unreachable": unreachable})
+    return dr, report

@@ -1,0 +1,199 @@
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+from lnhd_cli.errors import InputError, MismatchError
+from lnhd_cli.fuzzy.rulebase import Rule, load_rule_base
+from lnhd_cli.knowledge.fuse import fuse
+from lnhd_cli.knowledge.fusion import COMPROMISE, CONJUNCTIVE, DISJUNCTIVE, OPERATORS, get_operator
+from lnhd_cli.knowledge.invert import invert
+
+from conftest import ROOT, rule_base_text
+
+FIVE = ["NM", "NS", "ZE", "PS", "PM"]
+
+
+def model(table: list[list[str]]):
+    cells = [f"IF X is {FIVE[i]} AND u is {FIVE[j]} THEN Xn is {table[i][j]}"
+             for i in range(5) for j in range(5) if table[i][j] != "-"]
+    text = rule_base_text({"X": (-1, 1, FIVE), "u": (-1, 1, FIVE)}, ("Xn", (-1, 1, FIVE)), cells)
+    return load_rule_base(text.replace("kind: DR", "kind: IR"))
+
+
+def test_inverting_a_monotone_model_round_trips():
+    ir = load_rule_base((ROOT / "rules/sagittal_model_ir.yaml").read_text())
+    dr, report = invert(ir, "swing")
+    assert dr.kind == "DR" and dr.input_names == ["X", "X_next"] and dr.output.name == "swing"
+    assert report["non_monotone"] == []
+    table = {(r.antecedent["X"], r.antecedent["swing"]): r.consequent
+             for r in ir.rules}
+    for rule in dr.rules:  # the controller's control, applied through the model, hits the target
+        assert table[(rule.antecedent["X"], rule.consequent)] == rule.antecedent["X_next"]
+    # X is NM can't be pushed to PS or PM by any swing: reported, not guessed
+    assert {"X": "NM", "X_next": "PM"} in report["unreachable"]
+    assert {"X": "NM", "X_next": "PM"} not in [r.antecedent for r in dr.rules]
+    # X is NM reaches NM with swing ZE, PS or PM: the plateau is resolved by DOB (ZE has 1.0)
+    plateau = [p for p in report["plateaus"] if p["X"] == "NM" and p["X_next"] == "NM"][0]
+    assert plateau["controls"] == ["ZE", "PS", "PM"] and plateau["chosen"] == "ZE"
+
+
+def test_a_non_monotone_state_is_reported_and_gets_no_rules():
+    rows = [["PM", "PS", "ZE", "NS", "NM"] for _ in range(5)]
+    rows[2] = ["NS", "ZE", "PS", "ZE", "NS"]  # X is ZE: up then down along u
+    dr, report = invert(model(rows), "u")
+    assert report["non_monotone"] == [{"state": {"X": "ZE"}, "next_by_control": {
+        "NM": "NS", "NS": "ZE", "ZE": "PS", "PS": "ZE", "PM": "NS"}}]
+    assert not [r for r in dr.rules if r.antecedent["X"] == "ZE"]
+    assert len([r for r in dr.rules if r.antecedent["X"] == "NM"]) == 5
+
+
+def test_invert_refuses_a_dr_and_an_unknown_control():
+    dr = load_rule_base((ROOT / "rules/sagittal_expert.yaml").read_text())
+    with pytest.raises(InputError, match="is a DR rule base: invert takes IR"):
+        invert(dr, "DX")
+    with pytest.raises(InputError, match=r"--for v: not an input of sagittal-model \(inputs are X, swing\)"):
+        invert(load_rule_base((ROOT / "rules/sagittal_model_ir.yaml").read_text()), "v")
+
+
+TWO = {"L": "tri(0, 0, 1)", "H": "tri(0, 1, 1)"}
+
+
+def base(rules, **kw):
+    return load_rule_base(rule_base_text({"X": (0, 1, TWO), "Y": (0, 1, TWO)},
+                                         ("u", (0, 1, TWO)), rules, **kw))
+
+
+EXPERT = base(["IF X is L AND Y is L THEN u is L WITH 0.8",
+               "IF X is H AND Y is H THEN u is H WITH 0.6",
+               "IF X is L AND Y is H THEN u is L WITH 0.9"])
+DATA = base(["IF X is L AND Y is L THEN u is L WITH 0.4",
+             "IF X is H AND Y is H THEN u is H WITH 1.0",
+             "IF X is L AND Y is H THEN u is H WITH 0.5"])
+
+
+def dobs(rule_base):
+    return {(tuple(r.antecedent.values()), r.consequent): r.dob for r in rule_base.rules}
+
+
+def test_fuse_with_max():
+    fused, report = fuse([EXPERT, DATA], ["expert", "data"], op="max")
+    assert dobs(fused)[(("L", "L"), "L")] == 0.8 and dobs(fused)[(("H", "H"), "H")] == 1.0
+    assert fused.source == "fused"
+    assert report["rules"][0] == {"if": {"X": "L", "Y": "L"}, "then": "L", "op": "max", "dob": 0.8,
+                                  "sources": {"expert": 0.8, "data": 0.4}}
+
+
+@pytest.mark.parametrize("alpha, expected", [(0.0, [0.4, 1.0]), (0.5, [0.6, 0.8]), (1.0, [0.8, 0.6])])
+def test_weighted_mean_alpha(alpha, expected):
+    fused, _ = fuse([EXPERT, DATA], ["expert", "data"], op="wavg", alpha=alpha)
+    got = dobs(fused)
+    assert [got[(("L", "L"), "L")], got[(("H", "H"), "H")]] == pytest.approx(expected)
+
+
+def test_a_conflict_keeps_the_highest_fused_dob_and_is_reported():
+    fused, report = fuse([EXPERT, DATA], ["expert", "data"], op="max")
+    rule = [r for r in fused.rules if r.antecedent == {"X": "L", "Y": "H"}]
+    assert len(rule) == 1 and rule[0].consequent == "L" and rule[0].dob == 0.9
+    assert report["conflicts"] == [{"if": {"X": "L", "Y": "H"}, "chosen": "L", "candidates": [
+        {"then": "L", "dob": 0.9, "sources": {"expert": 0.9, "data": None}},
+        {"then": "H", "dob": 0.5, "sources": {"expert": None, "data": 0.5}}]}]
+    assert rule[0].meta["conflict"] == ["H"]
+
+
+def test_gaps_are_reported_and_filled_only_when_asked():
+    fused, report = fuse([EXPERT, DATA], ["expert", "data"], op="max")
+    assert report["gaps"] == [{"X": "H", "Y": "L"}] and len(fused.rules) == 3
+    filled, report = fuse([EXPERT, DATA], ["expert", "data"], op="max", fill="nearest")
+    new = [r for r in filled.rules if r.meta.get("filled")]
+    assert len(new) == 1 and new[0].antecedent == {"X": "H", "Y": "L"}
+    assert new[0].meta["from"] == [{"X": "L", "Y": "L"}, {"X": "L", "Y": "H"}, {"X": "H", "Y": "H"}]
+
+
+def test_reliability_scales_each_source():
+    fused, _ = fuse([EXPERT, DATA], ["e", "d"], op="max", reliability=[1.0, 0.5])
+    assert dobs(fused)[(("H", "H"), "H")] == pytest.approx(0.6)
+
+
+def test_mismatched_terms_are_an_error_that_says_which():
+    other = load_rule_base(rule_base_text({"X": (0, 1, {"L": "tri(0, 0, 0.8)", "H": "tri(0, 1, 1)"}),
+                                           "Y": (0, 1, TWO)}, ("u", (0, 1, TWO)),
+                                          ["IF X is L THEN u is L"]))
+    with pytest.raises(MismatchError) as info:
+        fuse([EXPERT, other], ["expert", "other"])
+    assert info.value.message == ("term L of X differs: expert has tri(0, 0, 1); "
+                                  "other has tri(0, 0, 0.8)")
+
+
+values = st.lists(st.floats(0, 1), min_size=2, max_size=5)
+
+
+@given(values, st.floats(0, 1))
+def test_every_operator_keeps_its_class(vs, param):
+    v = np.array(vs)
+    for op in OPERATORS.values():
+        kwargs = {}
+        if op.name == "wavg":
+            kwargs = {"weights": np.linspace(1, 2, len(v))} if len(v) != 2 else {"alpha": param}
+        elif op.name == "owa":
+            kwargs = {"weights": np.linspace(2, 1, len(v))}
+        elif op.name == "median":
+            kwargs = {"a": param}
+        result = float(op(v, **kwargs))
+        if op.cls == CONJUNCTIVE:
+            assert result <= v.min() + 1e-12, op.name
+        elif op.cls == DISJUNCTIVE:
+            assert result >= v.max() - 1e-12, op.name
+        else:
+            assert op.cls == COMPROMISE
+            if op.name == "median":  # med(x, y, a) lies between the smallest and largest of all three
+                assert min(v.min(), param) - 1e-12 <= result <= max(v.max(), param) + 1e-12
+            else:
+                assert v.min() - 1e-12 <= result <= v.max() + 1e-12, op.name
+
+
+def test_operators_by_hand():
+    assert get_operator("lukasiewicz")([0.7, 0.6]) == pytest.approx(0.3)
+    assert get_operator("probsum")([0.5, 0.5]) == pytest.approx(0.75)
+    assert get_operator("boundedsum")([0.7, 0.6]) == 1.0
+    assert get_operator("harmonic")([0.5, 1.0]) == pytest.approx(2 / 3)
+    assert get_operator("median")([0.2, 0.9], a=0.5) == 0.5
+    assert get_operator("owa")([0.2, 0.9], weights=[0.75, 0.25]) == pytest.approx(0.725)
+    with pytest.raises(InputError, match="unknown fusion operator 'avg'"):
+        get_operator("avg")
+
+
+def test_extract_pipes_into_fuse_and_back_into_check(run, tmp_path):
+    nfrb = run("extract", ROOT / "data/sagittal_dd_synthetic.csv", "--schema",
+               ROOT / "rules/sagittal_expert.yaml")
+    assert nfrb.exit_code == 0, nfrb.stderr
+    report = tmp_path / "r.json"
+    ufrb = run("fuse", ROOT / "rules/sagittal_expert.yaml", "-", "--op", "wavg", "--alpha", "0.5",
+               "--report", report, input=nfrb.stdout)
+    assert ufrb.exit_code == 0, ufrb.stderr
+    checked = run("check", "-", "--json", input=ufrb.stdout)
+    assert checked.exit_code == 0 and json.loads(checked.stdout)["rules"] == 25
+    decisions = json.loads(report.read_text())
+    assert decisions["op"] == "wavg" and len(decisions["rules"]) == 25
+    assert decisions["sources"][1]["label"] == "stdin"
+    again = run("check", "-", input=load_rule_base(ufrb.stdout).to_yaml())
+    assert load_rule_base(ufrb.stdout).to_yaml() == ufrb.stdout and again.exit_code == 0
+
+
+def test_cli_errors_for_fuse_and_extract(run):
+    result = run("fuse", ROOT / "rules/sagittal_expert.yaml", ROOT / "rules/frontal_expert.yaml")
+    assert result.exit_code == 2
+    assert result.stderr == ("error: inputs differ: sagittal_expert has X, DX; "
+                             "frontal_expert has Y, DY\n")
+    result = run("fuse", ROOT / "rules/sagittal_expert.yaml", ROOT / "rules/sagittal_expert.yaml",
+                 "--op", "wavg", "--alpha", "2")
+    assert result.exit_code == 2 and result.stderr == "error: alpha = 2.0 is outside [0, 1]\n"
+    result = run("extract", ROOT / "data/sagittal_id.csv", "--schema", ROOT / "rules/sagittal_expert.yaml")
+    assert result.exit_code == 2
+    assert result.stderr == (f"error: {ROOT / 'data/sagittal_id.csv'} has kind ID, but "
+                             f"{ROOT / 'rules/sagittal_expert.yaml'} is a DR rule base: DD logs go "
+                             "with DR rules (an ID log reads as DD against an inverted rule base "
+                             "with --kind DD)\n")
+    result = run("invert", ROOT / "rules/sagittal_model_ir.yaml", "--for", "swing", "-o", "-")
+    assert result.exit_code == 0 and "warning: 6 (state, target) cells no control reaches" in result.stderr
