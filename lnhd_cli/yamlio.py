@@ -84,6 +84,52 @@ def locate(marks: Marks, path: tuple) -> tuple[int | None, int | None]:
     return marks.get(path, (None, None))
 
 
+def validate(model, data, marks: Marks, *, file: str, error: type[InputError]):
+    """``model.model_validate(data)``, a pydantic error turned into one located ``error``."""
+    from pydantic import ValidationError
+
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        loc = _document_path(data, err["loc"])
+        line, column = locate(marks, loc)
+        where = ".".join(str(p) for p in loc) or "document"
+        raise error(f"{where}: {_message(err)}", file=file, line=line, column=column) from None
+
+
+_TYPE_TAGS = {"str", "int", "float", "bool", "list", "dict", "tuple", "RuleMappingFile"}
+
+
+def _document_path(data, loc) -> tuple:
+    """The parts of a pydantic location that are keys or indexes in the document.
+
+    pydantic also names union members in locations ("str", "RuleMappingFile"); those
+    are not in the data and are dropped. A missing field keeps its name at the end.
+    """
+    path, node = [], data
+    for part in loc:
+        if isinstance(node, dict) and part in node:
+            path.append(part)
+            node = node[part]
+        elif isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node):
+            path.append(part)
+            node = node[part]
+        elif (part == loc[-1] and isinstance(node, dict) and isinstance(part, str)
+              and part not in _TYPE_TAGS and "[" not in part):
+            path.append(part)  # a missing field: name it
+    return tuple(path)
+
+
+def _message(err: dict) -> str:
+    if err["type"] == "extra_forbidden":
+        return "unknown field"
+    if err["type"] == "missing":
+        return "required field is missing"
+    msg = err["msg"]
+    return msg[len("Value error, "):] if msg.startswith("Value error, ") else msg
+
+
 class _Dumper(yaml.SafeDumper):
     pass
 

@@ -18,7 +18,7 @@ import itertools
 import re
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
@@ -420,36 +420,13 @@ def load_rule_base(text: str, file: str = "<rules>") -> RuleBase:
     if not isinstance(data, dict):
         raise RuleBaseError("a rule base is a mapping (lnhd: 1, name: ..., inputs: ...)",
                             file=file, line=1, column=1)
+    doc = yamlio.validate(RuleBaseFile, data, marks, file=file, error=RuleBaseError)
     try:
-        doc = RuleBaseFile.model_validate(data)
         return from_file_model(doc)
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        loc = tuple(p for p in err["loc"] if not isinstance(p, str) or not _is_union_tag(p))
-        line, column = yamlio.locate(marks, loc)
-        where = ".".join(str(p) for p in loc) or "document"
-        raise RuleBaseError(f"{where}: {_message(err)}", file=file, line=line,
-                            column=column) from None
     except RuleBaseError as exc:
         exc.file = file
         exc.line, exc.column = yamlio.locate(marks, exc.path)
         raise
-
-
-def _is_union_tag(part: str) -> bool:
-    # pydantic names union members in error locations ("str", "RuleMappingFile", ...).
-    return part in ("str", "RuleMappingFile", "dict[str,str]", "list[str]", "function-after")
-
-
-def _message(err: dict) -> str:
-    msg = err["msg"]
-    if msg.startswith("Value error, "):
-        msg = msg[len("Value error, "):]
-    if err["type"] == "extra_forbidden":
-        return "unknown field"
-    if err["type"] == "missing":
-        return "required field is missing"
-    return msg
 
 
 def rule_base_json_schema() -> dict:
