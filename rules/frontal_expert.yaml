@@ -1,26 +1,33 @@
-# Expert balance rules, frontal plane (first draft: the expert's own words).
+# Expert balance rules, frontal plane: TUNED on the PyBullet biped.
 #
-# Y is the ZMP error y_zmp - y_zmp_desired, DY its change over one control
-# period; the output is the lateral trunk / hip swing. Same sign convention as
-# the sagittal rules (ZMP too far left -> swing left), for the same
-# non-minimum-phase reason. Written as a table with degrees of belief.
+# The expert's first words are in frontal_expert_draft.yaml. Tuning on the
+# robot (lnhd simulate, default and payload scenarios) changed three things:
+# - Y's range narrowed from +-4 cm to +-1.5 cm: the walking ZMP error is
+#   mostly within +-1.5 cm, and the wide terms gave too little gain near zero;
+# - DY's range narrowed to +-1 cm, and the consequent no longer depends on DY:
+#   every DY dependence tried (either sign) made the error larger, because the
+#   COP's change over one tick is dominated by touchdown spikes, not by a trend;
+# - the sign is kept: ZMP to the left (Y positive) -> hip to the left (sway positive).
+#   The plant is non-minimum-phase (DESIGN.md section 2); with the simulator's
+#   0.2 s actuator lag this static map acts as a leaky integral of Y.
+# Measured: see the README section "Balance on the biped" (lnhd simulate).
 lnhd: 1
 name: frontal-balance
 kind: DR
 source: expert
-description: Intuitive balancing knowledge, frontal plane (expert's first draft).
+description: Balancing knowledge, frontal plane (expert's rules tuned on the robot).
 inputs:
   Y:
-    range: [-0.04, 0.04]
+    range: [-0.015, 0.015]
     unit: m
     terms: [NM, NS, ZE, PS, PM]
   DY:
-    range: [-0.02, 0.02]
+    range: [-0.01, 0.01]
     unit: m
     terms: [NM, NS, ZE, PS, PM]
 outputs:
   sway:
-    range: [-0.008, 0.008]
+    range: [-0.01, 0.01]
     unit: m
     terms: [NM, NS, ZE, PS, PM]
 inference:
@@ -33,14 +40,8 @@ table:
   cols: DY
   cells:
     #  DY: NM  NS  ZE  PS  PM
-    - [NM, NM, NM, NS, ZE]   # Y is NM
-    - [NM, NS, NS, ZE, PS]   # Y is NS
-    - [NS, NS, ZE, PS, PS]   # Y is ZE
-    - [NS, ZE, PS, PS, PM]   # Y is PS
-    - [ZE, PS, PM, PM, PM]   # Y is PM
-  dob_table:
-    - [1.0, 1.0, 0.9, 0.8, 0.7]
-    - [1.0, 1.0, 0.9, 0.8, 0.7]
-    - [0.8, 0.8, 1.0, 0.8, 0.8]
-    - [0.7, 0.8, 0.9, 1.0, 1.0]
-    - [0.7, 0.8, 0.9, 1.0, 1.0]
+    - [NM, NM, NM, NM, NM]   # Y is NM
+    - [NS, NS, NS, NS, NS]   # Y is NS
+    - [ZE, ZE, ZE, ZE, ZE]   # Y is ZE
+    - [PS, PS, PS, PS, PS]   # Y is PS
+    - [PM, PM, PM, PM, PM]   # Y is PM

@@ -1,29 +1,30 @@
-# Expert balance rules, sagittal plane (first draft: the expert's own words).
+# Expert balance rules, sagittal plane: TUNED on the PyBullet biped.
 #
-# X is the ZMP error x_zmp - x_zmp_desired, DX its change over one control
-# period. The biped is non-minimum-phase: moving the hip forward first moves the
-# ZMP backward. So when the ZMP runs ahead (X positive) the rules swing the hip
-# FORWARD (positive), which pulls the ZMP back at once; the naive opposite sign
-# (ZMP ahead, hip back) makes the error grow and the robot fall (DESIGN.md 2).
+# The expert's first words are in sagittal_expert_draft.yaml. Tuning on the
+# robot (lnhd simulate, default and payload scenarios) changed three things:
+# - X's range narrowed from +-6 cm to +-2.5 cm: the walking ZMP error is
+#   mostly within +-2.5 cm, and the wide terms gave too little gain near zero;
+# - DX's range narrowed to +-1 cm, and the consequent no longer depends on DX:
+#   every DX dependence tried (either sign) made the error larger, because the
+#   COP's change over one tick is dominated by touchdown spikes, not by a trend;
+# - the sign is kept: ZMP ahead (X positive) -> hip forward (swing positive).
+#   The plant is non-minimum-phase (DESIGN.md section 2); with the simulator's
+#   0.2 s actuator lag this static map acts as a leaky integral of X.
+# Measured: see the README section "Balance on the biped" (lnhd simulate).
 lnhd: 1
 name: sagittal-balance
 kind: DR
 source: expert
-description: Intuitive balancing knowledge, sagittal plane (expert's first draft).
+description: Balancing knowledge, sagittal plane (expert's rules tuned on the robot).
 inputs:
   X:
-    range: [-0.06, 0.06]
+    range: [-0.025, 0.025]
     unit: m
     terms: [NM, NS, ZE, PS, PM]
   DX:
-    range: [-0.02, 0.02]
+    range: [-0.01, 0.01]
     unit: m
-    terms:
-      NM: trap(-0.02, -0.02, -0.015, -0.008)
-      NS: tri(-0.015, -0.008, 0)
-      ZE: tri(-0.008, 0, 0.008)
-      PS: tri(0, 0.008, 0.015)
-      PM: trap(0.008, 0.015, 0.02, 0.02)
+    terms: [NM, NS, ZE, PS, PM]
 outputs:
   swing:
     range: [-0.01, 0.01]
@@ -34,31 +35,13 @@ inference:
   implication: min
   aggregation: max
   defuzzifier: centroid
-  resolution: 201
-  weights: multiply
-rules:
-  - IF X is NM AND DX is NM THEN swing is NM
-  - IF X is NM AND DX is NS THEN swing is NM
-  - IF X is NM AND DX is ZE THEN swing is NM WITH 0.9
-  - IF X is NM AND DX is PS THEN swing is NS WITH 0.8
-  - IF X is NM AND DX is PM THEN swing is ZE WITH 0.7
-  - IF X is NS AND DX is NM THEN swing is NM
-  - IF X is NS AND DX is NS THEN swing is NS
-  - IF X is NS AND DX is ZE THEN swing is NS WITH 0.9
-  - IF X is NS AND DX is PS THEN swing is ZE WITH 0.8
-  - IF X is NS AND DX is PM THEN swing is PS WITH 0.7
-  - IF X is ZE AND DX is NM THEN swing is NS WITH 0.8
-  - IF X is ZE AND DX is NS THEN swing is NS WITH 0.8
-  - IF X is ZE AND DX is ZE THEN swing is ZE
-  - IF X is ZE AND DX is PS THEN swing is PS WITH 0.8
-  - IF X is ZE AND DX is PM THEN swing is PS WITH 0.8
-  - IF X is PS AND DX is NM THEN swing is NS WITH 0.7
-  - IF X is PS AND DX is NS THEN swing is ZE WITH 0.8
-  - IF X is PS AND DX is ZE THEN swing is PS WITH 0.9
-  - IF X is PS AND DX is PS THEN swing is PS
-  - IF X is PS AND DX is PM THEN swing is PM
-  - IF X is PM AND DX is NM THEN swing is ZE WITH 0.7
-  - IF X is PM AND DX is NS THEN swing is PS WITH 0.8
-  - IF X is PM AND DX is ZE THEN swing is PM WITH 0.9
-  - IF X is PM AND DX is PS THEN swing is PM
-  - IF X is PM AND DX is PM THEN swing is PM
+table:
+  rows: X
+  cols: DX
+  cells:
+    #  DX: NM  NS  ZE  PS  PM
+    - [NM, NM, NM, NM, NM]   # X is NM
+    - [NS, NS, NS, NS, NS]   # X is NS
+    - [ZE, ZE, ZE, ZE, ZE]   # X is ZE
+    - [PS, PS, PS, PS, PS]   # X is PS
+    - [PM, PM, PM, PM, PM]   # X is PM

@@ -62,7 +62,8 @@ def test_heuristic_counts_a_row_in_every_cell_above_the_threshold():
 
 
 def test_extraction_reproduces_a_known_function():
-    schema = load_rule_base((ROOT / "rules/sagittal_expert.yaml").read_text())
+    # the draft schema: wide ranges and uneven DX terms
+    schema = load_rule_base((ROOT / "rules/sagittal_expert_draft.yaml").read_text())
     rng = np.random.default_rng(3)
     x, dx = rng.uniform(-0.06, 0.06, 20000), rng.uniform(-0.02, 0.02, 20000)
 

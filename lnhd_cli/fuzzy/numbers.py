@@ -146,7 +146,7 @@ class FuzzyNumber:
 
 def _ramps(x, a, b, c, d):
     """Trapezoid with open shoulders where a == b or c == d."""
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         rise = np.ones_like(x) if a == b else (x - a) / (b - a)
         fall = np.ones_like(x) if c == d else (d - x) / (d - c)
     return np.clip(np.minimum(rise, fall), 0.0, 1.0)

@@ -1,0 +1,140 @@
+"""The walking pattern: footsteps, the desired ZMP over them, the COM by Kajita's
+preview control (2003), and swing-foot paths, all sampled at the physics rate.
+
+Timeline: the robot stands for ``SETTLE`` seconds, then takes ``steps`` steps
+(right foot first), each a double-support phase (ZMP moving to the new support
+foot) and a single-support phase (ZMP on the support foot's sole centre); the
+last step brings the feet side by side, then the ZMP returns to the middle and
+the robot stands until the end of the scenario.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from lnhd_cli.robot.model import BipedGeometry
+from lnhd_cli.robot.scenario import Scenario
+
+SETTLE = 0.6  # s standing before the first step
+GRAVITY = 9.81
+PREVIEW_TIME = 1.6  # s of the future ZMP the preview controller looks at
+
+
+@dataclass
+class GaitPlan:
+    dt: float
+    time: np.ndarray  # (K,)
+    zmp_ref: np.ndarray  # (K, 2)
+    com: np.ndarray  # (K, 2) planned COM (trunk) position
+    feet: dict[str, np.ndarray]  # side -> (K, 3) ankle position
+    support: np.ndarray  # (K,) 0 both feet, 1 left only, 2 right only
+    touchdowns: np.ndarray  # times at which a swing foot lands
+    com_height: float
+    slope: float  # rad
+
+    def ground_z(self, x):
+        return np.asarray(x) * math.tan(self.slope)
+
+
+def preview_gains(dt: float, zc: float, steps: int, q: float = 1.0, r: float = 1e-6):
+    """Gains of the ZMP preview controller (Katayama's augmented form, as in Kajita 2003)."""
+    from scipy.linalg import solve_discrete_are
+
+    A = np.array([[1, dt, dt * dt / 2], [0, 1, dt], [0, 0, 1]])
+    B = np.array([[dt ** 3 / 6], [dt * dt / 2], [dt]])
+    C = np.array([[1, 0, -zc / GRAVITY]])
+    At = np.block([[np.eye(1), C @ A], [np.zeros((3, 1)), A]])
+    Bt = np.vstack([C @ B, B])
+    Qt = np.zeros((4, 4))
+    Qt[0, 0] = q
+    P = solve_discrete_are(At, Bt, Qt, np.array([[r]]))
+    gain = np.linalg.inv(r + Bt.T @ P @ Bt)
+    K = gain @ Bt.T @ P @ At
+    Ac = At - Bt @ K
+    X = -Ac.T @ P @ np.array([[1.0], [0], [0], [0]])
+    preview = np.empty(steps)
+    for j in range(steps):
+        preview[j] = (gain @ Bt.T @ X)[0, 0]
+        X = Ac.T @ X
+    return A, B, C, K[0, 0], K[0, 1:], preview
+
+
+def com_from_zmp(zmp_ref: np.ndarray, dt: float, zc: float) -> np.ndarray:
+    """COM path whose cart-table ZMP follows ``zmp_ref`` (columns x and y)."""
+    steps = int(round(PREVIEW_TIME / dt))
+    A, B, C, ke, kx, preview = preview_gains(dt, zc, steps)
+    padded = np.vstack([zmp_ref, np.repeat(zmp_ref[-1:], steps, axis=0)])
+    out = np.empty_like(zmp_ref)
+    for axis in range(zmp_ref.shape[1]):
+        state = np.array([zmp_ref[0, axis], 0.0, 0.0])
+        error_sum = 0.0
+        ref = padded[:, axis]
+        # sum_j preview[j] * ref[k + 1 + j] for every k at once
+        future = np.convolve(ref[1:], preview[::-1], mode="valid")[:len(zmp_ref)]
+        for k in range(len(zmp_ref)):
+            error_sum += (C @ state)[0] - ref[k]
+            u = -ke * error_sum - kx @ state - future[k]
+            state = A @ state + B[:, 0] * u
+            out[k, axis] = state[0]
+    return out
+
+
+def _smooth(s):
+    return 0.5 - 0.5 * np.cos(np.pi * np.clip(s, 0.0, 1.0))
+
+
+def plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) -> GaitPlan:
+    gait, dt = scenario.gait, scenario.physics.timestep
+    slope = math.radians(scenario.physics.slope_deg)
+    k_total = int(round(scenario.duration / dt)) + 1
+    t = np.arange(k_total) * dt
+    half = {s: float(geometry.hip_offset[s][1]) for s in ("left", "right")}
+    sole_dx = geometry.foot_centre_x
+    foot_x = {"left": 0.0, "right": 0.0}  # footholds (ankle x) per side
+    events = []  # (start of DS, start of SS, end of SS, swing side, x from, x to)
+    start = SETTLE
+    for k in range(gait.steps):
+        swing = "right" if k % 2 == 0 else "left"
+        support = "left" if swing == "right" else "right"
+        target = foot_x[support] + (gait.step_length if k < gait.steps - 1 else 0.0)
+        events.append((start, start + gait.double_support, start + gait.step_time, swing,
+                       foot_x[swing], target))
+        foot_x[swing] = target
+        start += gait.step_time
+    # desired ZMP: piecewise linear through the support centres
+    knots_t, knots = [0.0, SETTLE], [(sole_dx, 0.0), (sole_dx, 0.0)]
+    position = {"left": 0.0, "right": 0.0}
+    for ds, ss, end, swing, x_from, x_to in events:
+        support = "left" if swing == "right" else "right"
+        centre = (position[support] + sole_dx, half[support])
+        knots_t += [ss, end]  # the ZMP moves over during double support, then stays
+        knots += [centre, centre]
+        position[swing] = x_to
+    final_t = start + gait.double_support
+    middle = (0.5 * (position["left"] + position["right"]) + sole_dx, 0.0)
+    knots_t += [final_t, max(final_t, t[-1]) + 1.0]
+    knots += [middle, middle]
+    knots = np.array(knots)
+    zmp_ref = np.column_stack([np.interp(t, knots_t, knots[:, 0]), np.interp(t, knots_t, knots[:, 1])])
+    com = com_from_zmp(zmp_ref, dt, com_height)
+    # feet: ankle paths, swing by a smooth step forward and a sine lift
+    feet = {s: np.zeros((k_total, 3)) for s in ("left", "right")}
+    for side in feet:
+        feet[side][:, 1] = half[side]
+    support = np.zeros(k_total, dtype=np.int8)
+    for ds, ss, end, swing, x_from, x_to in events:
+        in_swing = (t >= ss) & (t < end)
+        after = t >= end
+        s = (t[in_swing] - ss) / (end - ss)
+        feet[swing][in_swing, 0] = x_from + (x_to - x_from) * _smooth(s)
+        feet[swing][in_swing, 2] = gait.step_height * np.sin(np.pi * s)
+        feet[swing][after, 0] = x_to
+        support[in_swing] = 1 if swing == "right" else 2
+    for side in feet:
+        feet[side][:, 2] += geometry.sole + feet[side][:, 0] * math.tan(slope)
+    return GaitPlan(dt=dt, time=t, zmp_ref=zmp_ref, com=com, feet=feet, support=support,
+                    touchdowns=np.array([e[2] for e in events]), com_height=com_height,
+                    slope=slope)

@@ -1,0 +1,103 @@
+"""The biped's geometry, read from its URDF, and its closed-form leg inverse kinematics.
+
+Each leg is hip yaw (z), hip roll (x), hip pitch (y), knee (y), ankle pitch (y),
+ankle roll (x), with intersecting hip axes and intersecting ankle axes, so the
+six angles follow in closed form from the trunk and foot poses (Kajita et al.,
+Introduction to Humanoid Robotics, section 2.5).
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from lnhd_cli.errors import ScenarioError
+
+LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+SIDES = ("left", "right")
+
+
+@dataclass(frozen=True)
+class BipedGeometry:
+    hip_offset: dict[str, np.ndarray]  # hip joint centre in the trunk frame
+    thigh: float
+    shin: float
+    sole: float  # ankle axis above the sole
+    foot_size: tuple[float, float]  # length (x), width (y)
+    foot_centre_x: float  # sole centre ahead of the ankle
+    total_mass: float
+
+
+def _xyz(element) -> np.ndarray:
+    origin = element.find("origin")
+    return np.array([float(v) for v in origin.get("xyz", "0 0 0").split()]) if origin is not None \
+        else np.zeros(3)
+
+
+def read_geometry(urdf: str | Path) -> BipedGeometry:
+    """Leg lengths, hip offsets and foot size from the URDF (joint names as in biped.urdf)."""
+    try:
+        root = ET.parse(urdf).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise ScenarioError(f"cannot read robot {urdf}: {exc}") from None
+    joints = {j.get("name"): j for j in root.findall("joint")}
+    links = {l.get("name"): l for l in root.findall("link")}
+    needed = [f"{s}_{j}" for s in SIDES for j in LEG_JOINTS]
+    missing = [n for n in needed if n not in joints]
+    if missing:
+        raise ScenarioError(f"robot {urdf} lacks the joints {', '.join(missing)}")
+    hip = {s: _xyz(joints[f"{s}_hip_yaw"]) for s in SIDES}
+    thigh = -_xyz(joints["left_knee"])[2]
+    shin = -_xyz(joints["left_ankle_pitch"])[2]
+    foot = links[joints["left_ankle_roll"].find("child").get("link")]
+    collision = foot.find("collision")
+    size = [float(v) for v in collision.find("geometry/box").get("size").split()]
+    centre = _xyz(collision)
+    sole = -(centre[2] - size[2] / 2)
+    mass = sum(float(l.find("inertial/mass").get("value")) for l in links.values()
+               if l.find("inertial/mass") is not None)
+    return BipedGeometry(hip_offset=hip, thigh=thigh, shin=shin, sole=sole,
+                         foot_size=(size[0], size[1]), foot_centre_x=float(centre[0]),
+                         total_mass=mass)
+
+
+def rot_x(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def rot_y(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def leg_ik(geometry: BipedGeometry, side: str, trunk_pos, trunk_rot, ankle_pos, foot_rot) -> np.ndarray:
+    """Six joint angles putting the ankle of ``side`` at ``ankle_pos`` with ``foot_rot``.
+
+    Positions in the world frame; rotations as 3x3 matrices. Targets out of reach
+    are brought to 99.9 percent of the leg's length (the knee never locks straight).
+    """
+    a, b = geometry.thigh, geometry.shin
+    hip = np.asarray(trunk_pos) + trunk_rot @ geometry.hip_offset[side]
+    r = foot_rot.T @ (hip - np.asarray(ankle_pos))  # ankle -> hip, foot frame
+    c = float(np.linalg.norm(r))
+    reach = 0.999 * (a + b)
+    if c > reach:
+        r, c = r * (reach / c), reach
+    knee = math.acos(max(-1.0, min(1.0, (c * c - a * a - b * b) / (2 * a * b))))
+    alpha = math.asin(max(-1.0, min(1.0, a * math.sin(math.pi - knee) / c)))
+    ankle_roll = math.atan2(r[1], r[2])
+    if ankle_roll > math.pi / 2:
+        ankle_roll -= math.pi
+    elif ankle_roll < -math.pi / 2:
+        ankle_roll += math.pi
+    ankle_pitch = -math.atan2(r[0], math.copysign(math.hypot(r[1], r[2]), r[2])) - alpha
+    rot = trunk_rot.T @ foot_rot @ rot_x(-ankle_roll) @ rot_y(-ankle_pitch - knee)
+    hip_yaw = math.atan2(-rot[0, 1], rot[1, 1])
+    hip_roll = math.atan2(rot[2, 1], -rot[0, 1] * math.sin(hip_yaw) + rot[1, 1] * math.cos(hip_yaw))
+    hip_pitch = math.atan2(-rot[2, 0], rot[2, 2])
+    return np.array([hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll])

@@ -1,0 +1,96 @@
+"""Scenarios (FORMAT.md section 4): what the biped is asked to do and what goes wrong."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from lnhd_cli import yamlio
+from lnhd_cli.errors import ScenarioError
+
+DEFAULT_ROBOT = Path(__file__).resolve().parents[2] / "robots" / "urdf" / "biped.urdf"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Gait(_Strict):
+    steps: int = Field(8, ge=0, le=200)
+    step_length: float = Field(0.05, ge=-0.1, le=0.1)
+    step_time: float = Field(0.5, gt=0.2, le=3.0)
+    double_support: float = Field(0.1, ge=0.02, le=1.0)
+    step_height: float = Field(0.025, ge=0.0, le=0.08)
+
+    @model_validator(mode="after")
+    def _phases(self):
+        if self.double_support >= self.step_time:
+            raise ValueError("double_support must be shorter than step_time")
+        return self
+
+
+class Physics(_Strict):
+    timestep: float = Field(1.0 / 240.0, gt=0.0005, le=0.01)
+    friction: float = Field(1.0, gt=0.0, le=5.0)
+    slope_deg: float = Field(0.0, ge=-10.0, le=10.0)
+
+
+class Payload(_Strict):
+    mass: float = Field(0.0, ge=0.0, le=3.0)
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+class Push(_Strict):
+    at: float = Field(ge=0.0)
+    duration: float = Field(gt=0.0, le=5.0)
+    force: tuple[float, float, float]
+    link: str = "trunk"
+
+
+class SensorNoise(_Strict):
+    zmp_std: float = Field(0.0, ge=0.0, le=0.05)
+
+
+class Scenario(_Strict):
+    """Every field optional; the defaults are a short straight walk on flat ground."""
+
+    lnhd: int = 1
+    robot: str = str(DEFAULT_ROBOT)
+    gait: Gait = Gait()
+    duration: float = Field(7.0, gt=0.0, le=600.0)
+    physics: Physics = Physics()
+    payload: Payload = Payload()
+    pushes: list[Push] = []
+    sensor_noise: SensorNoise = SensorNoise()
+    seed: int = 0
+    control_rate: int = Field(60, ge=10, le=1000, description="balance controller ticks per second")
+
+    @model_validator(mode="after")
+    def _version(self):
+        if self.lnhd != 1:
+            raise ValueError("only format version 1 is known")
+        return self
+
+    def with_changes(self, **changes) -> "Scenario":
+        return Scenario.model_validate({**self.model_dump(), **changes})
+
+
+def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | None = None) -> Scenario:
+    """A scenario from YAML text (None: the defaults); relative robot paths resolve
+    against the scenario file's folder."""
+    if text is None or not text.strip():
+        return Scenario()
+    data, marks = yamlio.load_with_marks(text, file=file, error=ScenarioError)
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ScenarioError("a scenario is a mapping (lnhd: 1, gait: ...)", file=file, line=1, column=1)
+    scenario = yamlio.validate(Scenario, data, marks, file=file, error=ScenarioError)
+    robot = Path(scenario.robot)
+    if not robot.is_absolute() and "robot" in data:
+        robot = (base_dir or Path.cwd()) / robot
+    if not robot.exists():
+        line, column = yamlio.locate(marks, ("robot",))
+        raise ScenarioError(f"robot: no such file: {robot}", file=file, line=line, column=column)
+    return scenario.model_copy(update={"robot": str(robot)})

@@ -1,0 +1,359 @@
+"""The walking simulation: one PyBullet world, stepped one balance-control tick at a time.
+
+Physics runs at the scenario's timestep (1/240 s by default); the gait's IK
+targets are sent every physics step (position control); the balance controller
+runs every ``1 / control_rate`` s (60 Hz by default: 4 physics steps per tick).
+Its two outputs, a sagittal and a frontal hip shift in metres, are clipped to
+``±MAX_SHIFT``, followed through a first-order lag of ``SHIFT_LAG`` s and
+rate-limited to ``RATE_LIMIT`` m/s before they move the trunk target of the
+IK, in both legs' chains at once (never a roll offset). The lag matters: with
+it a static rule map shift = f(X, DX) acts as a leaky integral of the ZMP error,
+which the non-minimum-phase plant tolerates; a direct shift does not.
+
+An observation at each tick holds the ZMP error X = x_zmp - x_zmp_desired
+(and Y), measured as the mean contact centre of pressure over the tick, and
+DX = X(t) - X(t - T), T the tick. Where the ZMP is undefined (too little
+contact force) the error of the last tick is held and the trajectory says NaN.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import time as wallclock
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from lnhd_cli.errors import ScenarioError, SimulationError
+from lnhd_cli.robot import zmp as zmp_tools
+from lnhd_cli.robot.bullet import pybullet
+from lnhd_cli.robot.gait import SETTLE, GaitPlan, plan_gait
+from lnhd_cli.robot.model import LEG_JOINTS, SIDES, leg_ik, read_geometry, rot_y
+from lnhd_cli.robot.scenario import Scenario
+
+MAX_SHIFT = 0.02  # m, hard bound of a balance hip shift
+RATE_LIMIT = 0.15  # m/s, fastest change of a hip shift
+SHIFT_LAG = 0.2  # s, time constant with which the hip shift follows its command
+FALL_TILT = 0.6  # rad of trunk roll or pitch
+FALL_HEIGHT = 0.16  # m, trunk centre above the ground
+MOTOR_FORCE = 20.0  # N m
+FOOT_FRICTION = 1.0
+
+TRAJECTORY_COLUMNS = [
+    "time", "zmp_ref_x", "zmp_ref_y", "zmp_x", "zmp_y", "zmp_error_x", "zmp_error_y",
+    "com_x", "com_y", "com_z", "trunk_roll", "trunk_pitch", "left_fz", "right_fz",
+    "swing_x", "swing_y", "support", "in_support",
+]
+
+
+@dataclass
+class Observation:
+    time: float
+    zmp_error: np.ndarray  # (X, Y), held where undefined
+    zmp_error_change: np.ndarray  # (DX, DY)
+    zmp_defined: bool
+    com_acceleration: np.ndarray  # (x, y) of the trunk, m/s^2, filtered
+    support: int
+    fell: bool
+    done: bool
+
+
+@dataclass
+class RunRecord:
+    rows: list = field(default_factory=list)
+    fell: bool = False
+    fall_time: float | None = None
+    fall_reason: str | None = None
+    wall_time: float = 0.0
+
+
+def _with_payload(robot: str, mass: float, offset) -> str:
+    """URDF text of the robot with the payload as a link fixed to the trunk."""
+    text = Path(robot).read_text()
+    if mass <= 0:
+        return text
+    r = 0.02
+    inertia = 0.4 * mass * r * r
+    link = (f'  <link name="payload"><inertial><origin xyz="0 0 0"/><mass value="{mass}"/>'
+            f'<inertia ixx="{inertia}" ixy="0" ixz="0" iyy="{inertia}" iyz="0" izz="{inertia}"/>'
+            f'</inertial></link>\n  <joint name="payload_mount" type="fixed"><parent link="trunk"/>'
+            f'<child link="payload"/><origin xyz="{offset[0]} {offset[1]} {offset[2]}"/></joint>\n')
+    return text.replace("</robot>", link + "</robot>")
+
+
+class Walker:
+    """The biped walking a scenario; :meth:`reset`, then :meth:`step` once per control tick."""
+
+    def __init__(self, scenario: Scenario, *, seed: int | None = None, lag: float = SHIFT_LAG):
+        self.scenario = scenario
+        self.lag = lag
+        self.seed = scenario.seed if seed is None else seed
+        self.geometry = read_geometry(scenario.robot)
+        self.dt = scenario.physics.timestep
+        self.substeps = max(1, int(round(1.0 / (scenario.control_rate * self.dt))))
+        self.tick = self.substeps * self.dt
+        self._p = pybullet()
+        self._client = None
+        self._urdf_file = None
+        self.plan: GaitPlan | None = None
+
+    # ------------------------------------------------------------------ world
+    def close(self):
+        if self._client is not None:
+            self._p.disconnect(physicsClientId=self._client)
+            self._client = None
+        if self._urdf_file and os.path.exists(self._urdf_file):
+            os.unlink(self._urdf_file)
+            self._urdf_file = None
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    def _build_world(self):
+        p, sc = self._p, self.scenario
+        if self._client is None:
+            self._client = p.connect(p.DIRECT)
+        cid = self._client
+        p.resetSimulation(physicsClientId=cid)
+        p.setPhysicsEngineParameter(fixedTimeStep=self.dt, deterministicOverlappingPairs=1,
+                                    physicsClientId=cid)
+        p.setGravity(0, 0, -9.81, physicsClientId=cid)
+        slope = math.radians(sc.physics.slope_deg)
+        plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=cid)
+        self.ground = p.createMultiBody(0, plane, baseOrientation=p.getQuaternionFromEuler(
+            [0, -slope, 0]), physicsClientId=cid)
+        p.changeDynamics(self.ground, -1, lateralFriction=sc.physics.friction, physicsClientId=cid)
+        if self._urdf_file is None:
+            handle, self._urdf_file = tempfile.mkstemp(suffix=".urdf", prefix="lnhd-biped-")
+            os.close(handle)
+        Path(self._urdf_file).write_text(_with_payload(sc.robot, sc.payload.mass, sc.payload.offset))
+        try:
+            self.robot = p.loadURDF(self._urdf_file, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
+                                    physicsClientId=cid)
+        except p.error as exc:
+            raise ScenarioError(f"robot {sc.robot}: pybullet cannot load it ({exc})") from None
+        self.joints, self.links = {}, {"trunk": -1}
+        for j in range(p.getNumJoints(self.robot, physicsClientId=cid)):
+            info = p.getJointInfo(self.robot, j, physicsClientId=cid)
+            self.joints[info[1].decode()] = j
+            self.links[info[12].decode()] = j
+        self.leg_ids = {s: [self.joints[f"{s}_{n}"] for n in LEG_JOINTS] for s in SIDES}
+        self.all_ids = self.leg_ids["left"] + self.leg_ids["right"]
+        self.foot_links = {s: self.links[f"{s}_foot"] for s in SIDES}
+        for s in SIDES:
+            p.changeDynamics(self.robot, self.foot_links[s], lateralFriction=FOOT_FRICTION,
+                             physicsClientId=cid)
+        for name in {push.link for push in sc.pushes}:
+            if name not in self.links:
+                raise ScenarioError(f"pushes: unknown link '{name}': links are "
+                                    f"{', '.join(self.links)}")
+
+    def _targets(self, k: int, shift: np.ndarray) -> np.ndarray:
+        plan = self.plan
+        k = min(k, len(plan.time) - 1)
+        trunk_xy = plan.com[k] - self.com_offset[:2] + shift
+        trunk = np.array([trunk_xy[0], trunk_xy[1], self.trunk_height + plan.ground_z(trunk_xy[0])])
+        feet = {s: plan.feet[s][k] for s in SIDES}
+        return self._ik(trunk, feet, rot_y(-plan.slope))
+
+    def _ik(self, trunk, feet, foot_rot) -> np.ndarray:
+        return np.concatenate([leg_ik(self.geometry, s, trunk, np.eye(3), feet[s], foot_rot)
+                               for s in SIDES])
+
+    def _pose(self, trunk_xy, base) -> None:
+        """Put the robot at rest: trunk at ``base``, feet flat at their start."""
+        p, cid, g = self._p, self._client, self.geometry
+        feet = {s: np.array([0.0, g.hip_offset[s][1], g.sole]) for s in SIDES}
+        q = self._ik(base, feet, np.eye(3))
+        p.resetBasePositionAndOrientation(self.robot, base.tolist(), [0, 0, 0, 1],
+                                          physicsClientId=cid)
+        for j, angle in zip(self.all_ids, q):
+            p.resetJointState(self.robot, j, angle, physicsClientId=cid)
+
+    def _com(self) -> np.ndarray:
+        """The robot's centre of mass (world frame), without the payload it does not know of."""
+        p, cid = self._p, self._client
+        mass = p.getDynamicsInfo(self.robot, -1, physicsClientId=cid)[0]
+        moment = mass * np.array(p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)[0])
+        total = mass
+        for j in range(p.getNumJoints(self.robot, physicsClientId=cid)):
+            if j == self.links.get("payload"):
+                continue
+            m = p.getDynamicsInfo(self.robot, j, physicsClientId=cid)[0]
+            moment += m * np.array(p.getLinkState(self.robot, j, computeForwardKinematics=True,
+                                                  physicsClientId=cid)[0])
+            total += m
+        return moment / total
+
+    def reset(self) -> Observation:
+        p, sc = self._p, self.scenario
+        self._build_world()
+        cid = self._client
+        self.rng = np.random.default_rng(self.seed)
+        g = self.geometry
+        # trunk centre above the ankles with the knees bent: hip-ankle 0.875 of the leg
+        self.trunk_height = g.sole + 0.875 * (g.thigh + g.shin) - g.hip_offset["left"][2]
+        # the whole robot's COM in the standing pose, relative to the trunk: the planner
+        # moves the COM, the IK moves the trunk
+        self.com_offset = np.zeros(3)
+        self.plan = None
+        self._pose(np.zeros(2), np.array([0.0, 0.0, self.trunk_height]))
+        self.com_offset = self._com() - np.array([0.0, 0.0, self.trunk_height])
+        self.plan = plan_gait(sc, g, float(self.com_offset[2] + self.trunk_height))
+        self.shift = np.zeros(2)
+        self.command = np.zeros(2)
+        self._pose(self.plan.com[0] - self.com_offset[:2],
+                   np.array([*(self.plan.com[0] - self.com_offset[:2]), self.trunk_height + 0.002]))
+        self.k = 0
+        self.record = RunRecord()
+        self.error = np.zeros(2)
+        self.last_error = np.zeros(2)
+        self.last_velocity = np.zeros(2)
+        self.acceleration = np.zeros(2)
+        self._started = wallclock.perf_counter()
+        self.done = False
+        return Observation(0.0, np.zeros(2), np.zeros(2), False, np.zeros(2), 0, False, False)
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, swing_x: float = 0.0, swing_y: float = 0.0) -> Observation:
+        """Run one control tick with the given hip shifts (m); returns the new observation."""
+        if self.plan is None:
+            raise SimulationError("step() before reset()")
+        if self.done:
+            raise SimulationError("the run is over: reset() to start another")
+        p, cid, plan = self._p, self._client, self.plan
+        command = np.array([swing_x, swing_y], dtype=float)
+        command = np.where(np.isfinite(command), command, 0.0)
+        self.command = np.clip(command, -MAX_SHIFT, MAX_SHIFT)
+        step_limit = RATE_LIMIT * self.dt
+        cop_sum, cop_n = np.zeros(2), 0
+        forces = {s: 0.0 for s in SIDES}
+        pushes = self.scenario.pushes
+        last = len(plan.time) - 1
+        for _ in range(self.substeps):
+            self.shift += np.clip((self.command - self.shift) * (self.dt / self.lag),
+                                  -step_limit, step_limit)
+            q = self._targets(self.k, self.shift)
+            p.setJointMotorControlArray(self.robot, self.all_ids, p.POSITION_CONTROL,
+                                        targetPositions=q, forces=[MOTOR_FORCE] * 12,
+                                        physicsClientId=cid)
+            t = self.k * self.dt
+            for push in pushes:
+                if push.at <= t < push.at + push.duration:
+                    link = self.links[push.link]
+                    where = (p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)[0]
+                             if link == -1 else p.getLinkState(self.robot, link, physicsClientId=cid)[0])
+                    p.applyExternalForce(self.robot, link, push.force, where, p.WORLD_FRAME,
+                                         physicsClientId=cid)
+            p.stepSimulation(physicsClientId=cid)
+            self.k += 1
+            contacts = p.getContactPoints(self.robot, self.ground, physicsClientId=cid)
+            cop, _ = zmp_tools.contact_cop(contacts)
+            if cop is not None:
+                cop_sum += cop
+                cop_n += 1
+            for c in contacts:
+                link = c[3]
+                if link == self.foot_links["left"]:
+                    forces["left"] += c[9] / self.substeps
+                elif link == self.foot_links["right"]:
+                    forces["right"] += c[9] / self.substeps
+                elif not self.record.fell:
+                    self._fall(f"{self._link_name(link)} touched the ground")
+        k_ref = min(self.k, last)
+        t = self.k * self.dt
+        pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
+        roll, pitch, _ = p.getEulerFromQuaternion(orn)
+        velocity = np.array(p.getBaseVelocity(self.robot, physicsClientId=cid)[0][:2])
+        raw_acc = (velocity - self.last_velocity) / self.tick
+        self.acceleration = 0.7 * self.acceleration + 0.3 * raw_acc  # a light low-pass
+        self.last_velocity = velocity
+        defined = cop_n > 0
+        zmp = cop_sum / cop_n if defined else np.full(2, np.nan)
+        if defined and self.scenario.sensor_noise.zmp_std > 0:
+            zmp = zmp + self.rng.normal(0.0, self.scenario.sensor_noise.zmp_std, 2)
+        ref = plan.zmp_ref[k_ref]
+        self.last_error = self.error.copy()
+        if defined:
+            self.error = zmp - ref
+        polygon = self._support_polygon(forces)
+        in_support = bool(defined and zmp_tools.inside(polygon, zmp))
+        if not self.record.fell:
+            if abs(roll) > FALL_TILT or abs(pitch) > FALL_TILT:
+                self._fall(f"trunk tilted {math.degrees(max(abs(roll), abs(pitch))):.0f} degrees")
+            elif pos[2] - plan.ground_z(pos[0]) < FALL_HEIGHT:
+                self._fall("trunk fell below its height limit")
+        self.record.rows.append((t, ref[0], ref[1], zmp[0], zmp[1],
+                                 self.error[0] if defined else np.nan,
+                                 self.error[1] if defined else np.nan,
+                                 pos[0], pos[1], pos[2], roll, pitch, forces["left"],
+                                 forces["right"], self.shift[0], self.shift[1],
+                                 int(plan.support[k_ref]), int(in_support)))
+        self.done = self.record.fell or self.k >= last
+        if self.done:
+            self.record.wall_time = wallclock.perf_counter() - self._started
+        return Observation(t, self.error.copy(), self.error - self.last_error, defined,
+                           self.acceleration.copy(), int(plan.support[k_ref]), self.record.fell,
+                           self.done)
+
+    def _link_name(self, index: int) -> str:
+        for name, i in self.links.items():
+            if i == index:
+                return name
+        return f"link {index}"
+
+    def _fall(self, reason: str):
+        self.record.fell = True
+        self.record.fall_time = self.k * self.dt
+        self.record.fall_reason = reason
+
+    def _support_polygon(self, forces) -> np.ndarray:
+        p, cid, g = self._p, self._client, self.geometry
+        corners = []
+        for side in SIDES:
+            if forces[side] > 1.0:
+                state = p.getLinkState(self.robot, self.foot_links[side], physicsClientId=cid)
+                rot = np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+                corners.append(zmp_tools.sole_corners(state[4], rot, g.foot_size, g.foot_centre_x,
+                                                      g.sole))
+        if not corners:
+            return np.zeros((0, 2))
+        return zmp_tools.convex_hull(np.vstack(corners))
+
+    # ------------------------------------------------------------------ results
+    def trajectory(self) -> np.ndarray:
+        return np.array(self.record.rows, dtype=float).reshape(-1, len(TRAJECTORY_COLUMNS))
+
+    def metrics(self) -> dict:
+        rows = self.trajectory()
+        col = {name: i for i, name in enumerate(TRAJECTORY_COLUMNS)}
+        walking = rows[:, col["time"]] >= SETTLE
+        ex, ey = rows[walking, col["zmp_error_x"]], rows[walking, col["zmp_error_y"]]
+        ok = ~np.isnan(ex)
+        end_time = rows[-1, col["time"]] if len(rows) else 0.0
+        simulated = end_time
+        wall = self.record.wall_time or (wallclock.perf_counter() - self._started)
+        return {
+            "zmp_rms_x_m": float(np.sqrt(np.mean(ex[ok] ** 2))) if ok.any() else None,
+            "zmp_rms_y_m": float(np.sqrt(np.mean(ey[ok] ** 2))) if ok.any() else None,
+            "zmp_peak_x_m": float(np.max(np.abs(ex[ok]))) if ok.any() else None,
+            "zmp_peak_y_m": float(np.max(np.abs(ey[ok]))) if ok.any() else None,
+            "zmp_undefined_share": float(1.0 - ok.mean()) if len(ok) else 1.0,
+            "zmp_in_support_share": float(rows[walking, col["in_support"]].mean()) if walking.any() else 0.0,
+            "fell": self.record.fell,
+            "fall_time_s": self.record.fall_time,
+            "fall_reason": self.record.fall_reason,
+            "distance_walked_m": float(rows[-1, col["com_x"]] - rows[0, col["com_x"]]) if len(rows) else 0.0,
+            "steps_planned": int(len(self.plan.touchdowns)),
+            "steps_taken": int(np.sum(self.plan.touchdowns <= end_time)),
+            "simulated_time_s": float(simulated),
+            "control_rate_hz": float(1.0 / self.tick),
+            "wall_time_s": float(wall),
+            "real_time_factor": float(simulated / wall) if wall > 0 else None,
+        }

@@ -1,0 +1,70 @@
+"""The ZMP measured from contact forces, and the support polygon.
+
+On flat ground the ZMP is the centre of pressure of the robot-ground contacts,
+sum(fz p) / sum(fz) over pybullet's contact points. Below ``MIN_FORCE`` newtons
+of total normal force (the robot in the air, or nearly) it is undefined: the
+functions return None and callers record NaN, never a division by a small number.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+MIN_FORCE = 5.0  # N
+
+
+def contact_cop(points) -> tuple[np.ndarray | None, float]:
+    """(centre of pressure in world x, y or None, total normal force) of pybullet contacts."""
+    total = 0.0
+    mx = my = 0.0
+    for c in points:
+        fz = c[9]
+        if fz > 0.0:
+            position = c[6]  # on the ground body
+            total += fz
+            mx += fz * position[0]
+            my += fz * position[1]
+    if total < MIN_FORCE:
+        return None, total
+    return np.array([mx / total, my / total]), total
+
+
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """Andrew's monotone chain; counter-clockwise hull of (n, 2) points."""
+    pts = np.unique(np.round(points, 12), axis=0)
+    if len(pts) <= 2:
+        return pts
+    pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]
+
+    def half(seq):
+        out = []
+        for p in seq:
+            while len(out) >= 2 and _cross(out[-2], out[-1], p) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(pts[::-1])
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def _cross(o, a, b):
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+def inside(polygon: np.ndarray, point) -> bool:
+    """Is ``point`` inside (or on) the counter-clockwise convex ``polygon``?"""
+    if len(polygon) < 3:
+        return False
+    for i in range(len(polygon)):
+        if _cross(polygon[i], polygon[(i + 1) % len(polygon)], point) < -1e-12:
+            return False
+    return True
+
+
+def sole_corners(position, rotation: np.ndarray, size, centre_x: float, sole: float) -> np.ndarray:
+    """World (x, y) of the four sole corners of a foot whose ankle is at ``position``."""
+    length, width = size
+    local = np.array([[centre_x + sx * length / 2, sy * width / 2, -sole]
+                      for sx in (-1, 1) for sy in (-1, 1)])
+    return (np.asarray(position) + local @ rotation.T)[:, :2]
