@@ -18,7 +18,7 @@ from typing import List, Optional
 import typer
 
 from lnhd_cli import __version__, console
-from lnhd_cli.errors import InputError, LnhdError
+from lnhd_cli.errors import InputError, LnhdError, WorkError
 
 app = typer.Typer(
     add_completion=False, no_args_is_help=True, rich_markup_mode=None,
@@ -26,6 +26,7 @@ app = typer.Typer(
          "Example: lnhd check rules/sagittal_expert.yaml",
 )
 _state = {"debug": False}
+_ROOT = Path(__file__).resolve().parent.parent
 
 
 def _version(value: bool):
@@ -315,6 +316,79 @@ def fuse(
     write_output(output, fused.to_yaml())
     if report:
         write_json(report, done)
+
+
+# ----------------------------------------------------------------------------- simulate
+def _scenario(path: Optional[str]):
+    from lnhd_cli.artifacts import read_text
+    from lnhd_cli.robot.scenario import load_scenario
+
+    if path is None:
+        return load_scenario(None)
+    text, name = read_text(path)
+    base = Path.cwd() if path == "-" else Path(path).resolve().parent
+    return load_scenario(text, name, base)
+
+
+@app.command()
+@_reports_errors
+def simulate(
+    rules: Optional[List[str]] = typer.Option(None, "--rules", help="Balance rule bases: "
+                                              "sagittal first, then frontal (fuzzy controller)."),
+    scenario: Optional[str] = typer.Option(None, "--scenario", help="Scenario YAML (default: "
+                                           "a short straight walk on flat ground)."),
+    controller: str = typer.Option("fuzzy", "--controller", help="fuzzy, none or demo."),
+    seed: Optional[int] = typer.Option(None, "--seed", help="Overrides the scenario's seed."),
+    out: str = typer.Option(..., "--out", help="Folder for trajectory.csv, metrics.json, "
+                            "zmp.png, manifest.json."),
+    record_dd: Optional[str] = typer.Option(None, "--record-dd", help="Write the ticks as a DD "
+                                            "log (X, DX, swing, Y, DY, sway)."),
+    record_id: Optional[str] = typer.Option(None, "--record-id", help="Write the ticks as an ID "
+                                            "log (X, swing, X_next, Y, sway, Y_next)."),
+    fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 if the robot falls."),
+):
+    """Walk the URDF biped in PyBullet with a balance controller; write the artifacts.
+
+    The fuzzy controller evaluates its two rule bases at the scenario's control rate
+    (60 Hz by default) on the ZMP error and its change; a fall ends the run and is
+    recorded in metrics.json (exit 0 unless --fail-on-fall).
+
+    Example: lnhd simulate --rules rules/sagittal_expert.yaml --rules rules/frontal_expert.yaml
+    --scenario robots/scenarios/payload.yaml --out runs/payload
+    """
+    import sys as _sys
+
+    from lnhd_cli.artifacts import check_out_dir, write_manifest
+    from lnhd_cli.robot.controllers import make_controller
+    from lnhd_cli.robot.simulate import record_logs, summary, walk, write_run
+
+    rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
+    if rules:
+        _single_stdin(rules + ([scenario] if scenario else []))
+    if controller == "fuzzy" and not rule_bases:
+        rule_bases = [_load_rules(str(_ROOT / "rules" / name))[0]
+                      for name in ("sagittal_expert.yaml", "frontal_expert.yaml")]
+        rules = [str(_ROOT / "rules" / n) for n in ("sagittal_expert.yaml", "frontal_expert.yaml")]
+    control = make_controller(controller, rule_bases)
+    scene = _scenario(scenario)
+    out_dir = check_out_dir(out)
+    with console.progress("walking", scene.duration * scene.control_rate) as advance:
+        walker, ticks = walk(scene, control, seed=seed, advance=advance)
+    label = {"fuzzy": "fuzzy rules", "none": "no controller", "demo": "demonstrator"}[controller]
+    metrics = write_run(out_dir, walker, label, f"ZMP, controller {controller}")
+    source = f"lnhd simulate --controller {controller}, seed {walker.seed}"
+    record_logs(ticks, dd=record_dd, id_=record_id, source=source)
+    inputs = {"robot": scene.robot}
+    if scenario and scenario != "-":
+        inputs["scenario"] = scenario
+    for k, path in enumerate(rules or []):
+        if path != "-":
+            inputs[f"rules_{k + 1}"] = path
+    write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
+                   outputs=["trajectory.csv", "metrics.json", "zmp.png"], seed=walker.seed)
+    console.message(summary(metrics))
+    if fail_on_fall and metrics["fell"]:
+        raise WorkError(f"the robot fell at {metrics['fall_time_s']:.2f} s: {metrics['fall_reason']}")
 
 
 def _labels(paths: list[str]) -> list[str]:

@@ -124,6 +124,8 @@ def _document_path(data, loc) -> tuple:
 def _message(err: dict) -> str:
     if err["type"] == "extra_forbidden":
         return "unknown field"
+    if err["type"] == "missing" and err["loc"] and isinstance(err["loc"][-1], int):
+        return f"too few items: needs at least {err['loc'][-1] + 1}"
     if err["type"] == "missing":
         return "required field is missing"
     msg = err["msg"]

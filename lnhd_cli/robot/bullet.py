@@ -1,4 +1,4 @@
-"""Import pybullet without its banner on stdout (stdout carries data in pipelines)."""
+"""Import pybullet without its build-time banner (stdout carries data in pipelines)."""
 
 from __future__ import annotations
 
@@ -8,17 +8,32 @@ import sys
 _module = None
 
 
+def _flush_c_stdout() -> None:
+    try:
+        import ctypes
+
+        ctypes.CDLL(None).fflush(None)
+    except (OSError, AttributeError):
+        pass
+
+
 def pybullet():
-    """The pybullet module, imported once with file descriptor 1 pointed at stderr."""
+    """The pybullet module, imported once with file descriptors 1 and 2 on /dev/null."""
     global _module
     if _module is None:
         sys.stdout.flush()
-        saved = os.dup(1)
+        sys.stderr.flush()
+        saved = {fd: os.dup(fd) for fd in (1, 2)}
+        null = os.open(os.devnull, os.O_WRONLY)
         try:
-            os.dup2(2, 1)  # the build-time line is printed by C code, not through sys.stdout
+            for fd in saved:  # the build-time line is printed by C code, not through sys.std*
+                os.dup2(null, fd)
             import pybullet as module
+            _flush_c_stdout()  # C's stdout is buffered when not a terminal: empty it while redirected
         finally:
-            os.dup2(saved, 1)
-            os.close(saved)
+            for fd, copy in saved.items():
+                os.dup2(copy, fd)
+                os.close(copy)
+            os.close(null)
         _module = module
     return _module

@@ -93,4 +93,23 @@ def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | N
     if not robot.exists():
         line, column = yamlio.locate(marks, ("robot",))
         raise ScenarioError(f"robot: no such file: {robot}", file=file, line=line, column=column)
-    return scenario.model_copy(update={"robot": str(robot)})
+    links = urdf_links(robot)
+    for index, push in enumerate(scenario.pushes):
+        if push.link not in links:
+            line, column = yamlio.locate(marks, ("pushes", index, "link"))
+            raise ScenarioError(f"pushes: unknown link '{push.link}': links are {', '.join(links)}",
+                                file=file, line=line, column=column)
+    return scenario.model_copy(update={"robot": str(robot.resolve())})
+
+
+def urdf_links(robot: Path) -> list[str]:
+    """Link names of a URDF; its root link is called 'trunk' in pushes, whatever its name."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(robot).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise ScenarioError(f"robot: cannot read {robot}: {exc}") from None
+    children = {j.find("child").get("link") for j in root.findall("joint")}
+    return ["trunk"] + [l.get("name") for l in root.findall("link")
+                        if l.get("name") in children]

@@ -1,0 +1,109 @@
+"""``lnhd simulate``: walk a scenario with a balance controller and write the artifacts.
+
+trajectory.csv (one row per control tick), metrics.json, zmp.png and
+manifest.json in the output folder; optionally DD and ID sensor logs of the
+controller's ticks, in FORMAT.md's CSV, ready for ``lnhd extract``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from lnhd_cli.artifacts import atomic_write, write_json
+from lnhd_cli.fuzzy.numbers import format_number
+from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
+from lnhd_cli.robot.scenario import Scenario
+
+DD_COLUMNS = ["X", "DX", "swing", "Y", "DY", "sway"]
+ID_COLUMNS = ["X", "swing", "X_next", "Y", "sway", "Y_next"]
+
+
+def walk(scenario: Scenario, controller, *, seed: int | None = None, advance=None):
+    """Run one walk; returns (walker, ticks) where ticks are (observation, command) pairs."""
+    walker = Walker(scenario, seed=seed)
+    try:
+        obs = walker.reset()
+        controller.reset()
+        ticks = []
+        while not walker.done:
+            command = controller(obs)
+            ticks.append((obs, command))
+            obs = walker.step(*command)
+            if advance is not None:
+                advance(1)
+        ticks.append((obs, (0.0, 0.0)))
+        return walker, ticks
+    finally:
+        walker.close()
+
+
+def _cell(value) -> str:
+    return "" if value is None or value != value else format_number(float(value))
+
+
+def csv_text(columns: list[str], rows, meta: dict[str, str] | None = None) -> str:
+    lines = [f"# {k}: {v}" for k, v in (meta or {}).items()]
+    lines.append(",".join(columns))
+    lines += [",".join(_cell(v) for v in row) for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def dd_rows(ticks):
+    """(X, DX, swing, Y, DY, sway) for every tick whose ZMP was measured."""
+    for obs, command in ticks[:-1]:
+        if obs.zmp_defined:
+            yield (obs.zmp_error[0], obs.zmp_error_change[0], command[0],
+                   obs.zmp_error[1], obs.zmp_error_change[1], command[1])
+
+
+def id_rows(ticks):
+    """(X, swing, X_next, Y, sway, Y_next): state and control, then the next tick's state."""
+    for (obs, command), (after, _) in zip(ticks[:-1], ticks[1:]):
+        if obs.zmp_defined and after.zmp_defined:
+            yield (obs.zmp_error[0], command[0], after.zmp_error[0],
+                   obs.zmp_error[1], command[1], after.zmp_error[1])
+
+
+def write_run(out: Path, walker: Walker, label: str, title: str) -> dict:
+    """trajectory.csv, metrics.json and zmp.png of one walk; returns the metrics."""
+    from lnhd_cli.robot.plots import zmp_figure
+
+    rows = walker.trajectory()
+    atomic_write(out / "trajectory.csv", csv_text(TRAJECTORY_COLUMNS, rows))
+    metrics = walker.metrics()
+    write_json(out / "metrics.json", metrics)
+    zmp_figure(out / "zmp.png", [(label, rows)], TRAJECTORY_COLUMNS, title)
+    return metrics
+
+
+def record_logs(ticks, *, dd: str | None, id_: str | None, source: str) -> None:
+    if dd:
+        atomic_write(dd, csv_text(DD_COLUMNS, dd_rows(ticks),
+                                  {"kind": "DD", "source": source, "reliability": "1.0"}))
+    if id_:
+        atomic_write(id_, csv_text(ID_COLUMNS, id_rows(ticks),
+                                   {"kind": "ID", "source": source, "reliability": "1.0"}))
+
+
+def summary(metrics: dict) -> str:
+    fell = (f"FELL at {metrics['fall_time_s']:.2f} s ({metrics['fall_reason']})"
+            if metrics["fell"] else "no fall")
+    return (f"ZMP RMS error {1000 * (metrics['zmp_rms_x_m'] or float('nan')):.1f} mm sagittal, "
+            f"{1000 * (metrics['zmp_rms_y_m'] or float('nan')):.1f} mm frontal; "
+            f"{metrics['steps_taken']}/{metrics['steps_planned']} steps, "
+            f"{metrics['distance_walked_m']:.3f} m; {fell}; "
+            f"{metrics['real_time_factor']:.1f}x real time")
+
+
+def fmt_metrics_table(runs: dict[str, dict]) -> str:
+    head = "| run | ZMP RMS x (mm) | ZMP RMS y (mm) | peak x (mm) | peak y (mm) | fell |"
+    lines = [head, "| --- | --- | --- | --- | --- | --- |"]
+    for name, m in runs.items():
+        lines.append(f"| {name} | {1000 * m['zmp_rms_x_m']:.1f} | {1000 * m['zmp_rms_y_m']:.1f} | "
+                     f"{1000 * m['zmp_peak_x_m']:.1f} | {1000 * m['zmp_peak_y_m']:.1f} | "
+                     f"{'yes' if m['fell'] else 'no'} |")
+    return "\n".join(lines)
+
+

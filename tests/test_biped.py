@@ -1,0 +1,135 @@
+"""Short runs of the biped (a few simulated seconds each)."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from lnhd_cli.fuzzy.rulebase import load_rule_base
+from lnhd_cli.robot.controllers import FuzzyController, NoController
+from lnhd_cli.robot.scenario import Scenario
+from lnhd_cli.robot.simulate import walk
+from lnhd_cli.robot.sim import Walker
+
+from conftest import ROOT
+
+PAYLOAD = ROOT / "robots/scenarios/payload.yaml"
+
+
+def test_zmp_from_contacts_matches_the_com_projection_standing_still():
+    walker = Walker(Scenario(gait={"steps": 0}, duration=1.5))
+    obs = walker.reset()
+    while not walker.done:
+        obs = walker.step(0.0, 0.0)
+    rows = walker.trajectory()
+    com = walker._com()
+    cop = rows[-15:, 3:5].mean(axis=0)  # the last quarter second
+    assert obs.zmp_defined
+    assert np.abs(cop - com[:2]).max() < 0.003
+    walker.close()
+
+
+def test_a_fall_is_detected_and_reported_not_raised(run, tmp_path):
+    scenario = tmp_path / "shove.yaml"
+    scenario.write_text(f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 3.0\n"
+                        "pushes:\n  - {at: 0.8, duration: 0.3, force: [0, 60, 0]}\n")
+    result = run("--quiet", "simulate", "--controller", "none", "--scenario", scenario,
+                 "--out", tmp_path / "out")
+    assert result.exit_code == 0, result.stderr
+    metrics = json.loads((tmp_path / "out/metrics.json").read_text())
+    assert metrics["fell"] is True and 0.8 < metrics["fall_time_s"] < 3.0
+    assert metrics["fall_reason"]
+    result = run("--quiet", "simulate", "--controller", "none", "--scenario", scenario,
+                 "--out", tmp_path / "again", "--fail-on-fall")
+    assert result.exit_code == 1 and result.stderr.startswith("error: the robot fell at ")
+
+
+def test_same_scenario_and_seed_give_the_same_trajectory_bytes(run, tmp_path):
+    scenario = tmp_path / "noisy.yaml"
+    scenario.write_text(f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 2.0\n"
+                        "sensor_noise: {zmp_std: 0.002}\npayload: {mass: 0.3, offset: [0.03, 0, 0]}\n")
+    outputs = []
+    for name in ("a", "b"):
+        result = run("--quiet", "simulate", "--scenario", scenario, "--seed", "4", "--out", tmp_path / name)
+        assert result.exit_code == 0, result.stderr
+        outputs.append((tmp_path / name / "trajectory.csv").read_bytes())
+    assert outputs[0] == outputs[1]
+    other = run("--quiet", "simulate", "--scenario", scenario, "--seed", "5", "--out", tmp_path / "c")
+    assert other.exit_code == 0 and (tmp_path / "c/trajectory.csv").read_bytes() != outputs[0]
+
+
+def test_recorded_logs_load_through_extract(run, tmp_path):
+    scenario = tmp_path / "short.yaml"
+    scenario.write_text(f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 3.0\n")
+    result = run("--quiet", "simulate", "--controller", "demo", "--scenario", scenario,
+                 "--out", tmp_path / "out", "--record-dd", tmp_path / "dd.csv",
+                 "--record-id", tmp_path / "id.csv")
+    assert result.exit_code == 0, result.stderr
+    assert (tmp_path / "dd.csv").read_text().startswith("# kind: DD\n# source: lnhd simulate")
+    dd = run("extract", tmp_path / "dd.csv", "--schema", ROOT / "rules/sagittal_expert.yaml")
+    assert dd.exit_code == 0, dd.stderr
+    assert load_rule_base(dd.stdout).source == "data"
+    assert "columns not in the schema are ignored: Y, DY, sway" in dd.stderr
+    id_ = run("extract", tmp_path / "id.csv", "--schema", ROOT / "rules/sagittal_model_ir.yaml")
+    assert id_.exit_code == 0, id_.stderr
+    assert load_rule_base(id_.stdout).kind == "IR"
+
+
+def test_shipped_expert_rules_beat_no_controller_with_a_payload():
+    from lnhd_cli.robot.scenario import load_scenario
+
+    scenario = load_scenario(PAYLOAD.read_text(), str(PAYLOAD), PAYLOAD.parent)
+    rules = [load_rule_base((ROOT / "rules" / n).read_text())
+             for n in ("sagittal_expert.yaml", "frontal_expert.yaml")]
+    fuzzy = walk(scenario, FuzzyController(*rules))[0].metrics()
+    bare = walk(scenario, NoController())[0].metrics()
+    assert not fuzzy["fell"] and fuzzy["steps_taken"] == 8
+    assert fuzzy["zmp_rms_x_m"] < 0.9 * bare["zmp_rms_x_m"]
+    assert fuzzy["zmp_rms_y_m"] < 0.9 * bare["zmp_rms_y_m"]
+
+
+def test_the_environment_passes_gymnasiums_checker():
+    from gymnasium.utils.env_checker import check_env
+
+    from lnhd_cli.robot.env import BipedBalanceEnv
+
+    env = BipedBalanceEnv(Scenario(duration=1.0), feedback="fuzzy",
+                          evaluation=load_rule_base((ROOT / "rules/evaluation.yaml").read_text()))
+    check_env(env, skip_render_check=True)
+    obs, _ = env.reset(seed=1)
+    total, done = 0.0, False
+    while not done:
+        obs, reward, terminated, truncated, _ = env.step(env.action_space.sample() * 0)
+        assert -1.0 <= reward <= 1.0 and env.observation_space.contains(obs)
+        total += reward
+        done = terminated or truncated
+    assert truncated and total > 0
+    env.close()
+
+
+@pytest.mark.parametrize("text, message", [
+    ("gait: {steps: -1}\n", ":1:8: gait.steps: Input should be greater than or equal to 0"),
+    ("gait: {step_time: 0.5, double_support: 0.6}\n", ":1:1: gait: double_support must be shorter than step_time"),
+    ("payload: {mass: 0.3, offset: [0, 0]}\n", ":1:22: payload.offset: too few items: needs at least 3"),
+    ("wind: 3\n", ":1:1: wind: unknown field"),
+    ("robot: nowhere.urdf\n", ":1:1: robot: no such file: "),
+    ("pushes:\n  - {at: 1, duration: 0.1, force: [1, 0, 0], link: tail}\n", ":2:46: pushes: unknown link 'tail': links are trunk, left_hip_yaw_link, "),
+])
+def test_bad_scenarios_exit_2_with_a_located_message(run, tmp_path, text, message):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    result = run("simulate", "--controller", "none", "--scenario", path, "--out", tmp_path / "out")
+    assert result.exit_code == 2
+    assert result.stderr.startswith(f"error: {path}{message}")
+    assert "Traceback" not in result.stderr
+
+
+def test_simulate_keeps_stdout_clean_of_pybullets_banner(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "lnhd_cli", "simulate", "--controller", "none",
+                           "--scenario", "-", "--out", str(tmp_path / "o")],
+                          input=f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 0.3\n",
+                          capture_output=True, text=True, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == "" and "pybullet build time" not in done.stderr
