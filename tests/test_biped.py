@@ -133,3 +133,35 @@ def test_simulate_keeps_stdout_clean_of_pybullets_banner(tmp_path):
                           capture_output=True, text=True, cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     assert done.stdout == "" and "pybullet build time" not in done.stderr
+
+
+def test_leg_ik_matches_pybullets_forward_kinematics():
+    from lnhd_cli.robot.bullet import pybullet
+    from lnhd_cli.robot.model import LEG_JOINTS, SIDES, leg_ik, read_geometry, rot_x, rot_y
+
+    p = pybullet()
+    urdf = str(ROOT / "robots/urdf/biped.urdf")
+    geometry = read_geometry(urdf)
+    client = p.connect(p.DIRECT)
+    try:
+        robot = p.loadURDF(urdf, [0, 0, 1], useFixedBase=True, physicsClientId=client)
+        info = [p.getJointInfo(robot, j, physicsClientId=client) for j in range(p.getNumJoints(robot, physicsClientId=client))]
+        joints = {i[1].decode(): i[0] for i in info}
+        links = {i[12].decode(): i[0] for i in info}
+        trunk = np.array(p.getBasePositionAndOrientation(robot, physicsClientId=client)[0])
+        rng = np.random.default_rng(0)
+        for _ in range(20):
+            for side in SIDES:
+                foot_rot = rot_y(rng.uniform(-0.2, 0.2)) @ rot_x(rng.uniform(-0.1, 0.1))
+                ankle = trunk + geometry.hip_offset[side] + [rng.uniform(-0.05, 0.05),
+                                                             rng.uniform(-0.03, 0.03), -0.2]
+                q = leg_ik(geometry, side, trunk, np.eye(3).tolist(), ankle, foot_rot.tolist())
+                for name, angle in zip(LEG_JOINTS, q):
+                    p.resetJointState(robot, joints[f"{side}_{name}"], angle, physicsClientId=client)
+                state = p.getLinkState(robot, links[f"{side}_foot"], computeForwardKinematics=True,
+                                       physicsClientId=client)
+                rotation = np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+                assert np.allclose(state[4], ankle, atol=1e-6)
+                assert np.allclose(rotation, foot_rot, atol=1e-6)
+    finally:
+        p.disconnect(physicsClientId=client)

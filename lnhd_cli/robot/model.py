@@ -75,19 +75,26 @@ def rot_y(a):
     return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
 
-def leg_ik(geometry: BipedGeometry, side: str, trunk_pos, trunk_rot, ankle_pos, foot_rot) -> np.ndarray:
+def leg_ik(geometry: BipedGeometry, side: str, trunk_pos, trunk_rot, ankle_pos, foot_rot) -> list[float]:
     """Six joint angles putting the ankle of ``side`` at ``ankle_pos`` with ``foot_rot``.
 
     Positions in the world frame; rotations as 3x3 matrices. Targets out of reach
     are brought to 99.9 percent of the leg's length (the knee never locks straight).
+    Plain floats, not numpy: it runs twice per physics step, where numpy's per-call
+    cost would dominate.
     """
     a, b = geometry.thigh, geometry.shin
-    hip = np.asarray(trunk_pos) + trunk_rot @ geometry.hip_offset[side]
-    r = foot_rot.T @ (hip - np.asarray(ankle_pos))  # ankle -> hip, foot frame
-    c = float(np.linalg.norm(r))
+    tr, fr = trunk_rot, foot_rot
+    ho = geometry.hip_offset[side]
+    hip = [float(trunk_pos[i]) + tr[i][0] * ho[0] + tr[i][1] * ho[1] + tr[i][2] * ho[2]
+           for i in range(3)]
+    d = [hip[i] - float(ankle_pos[i]) for i in range(3)]
+    r = [fr[0][i] * d[0] + fr[1][i] * d[1] + fr[2][i] * d[2] for i in range(3)]  # foot frame
+    c = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
     reach = 0.999 * (a + b)
     if c > reach:
-        r, c = r * (reach / c), reach
+        r = [v * (reach / c) for v in r]
+        c = reach
     knee = math.acos(max(-1.0, min(1.0, (c * c - a * a - b * b) / (2 * a * b))))
     alpha = math.asin(max(-1.0, min(1.0, a * math.sin(math.pi - knee) / c)))
     ankle_roll = math.atan2(r[1], r[2])
@@ -96,8 +103,16 @@ def leg_ik(geometry: BipedGeometry, side: str, trunk_pos, trunk_rot, ankle_pos, 
     elif ankle_roll < -math.pi / 2:
         ankle_roll += math.pi
     ankle_pitch = -math.atan2(r[0], math.copysign(math.hypot(r[1], r[2]), r[2])) - alpha
-    rot = trunk_rot.T @ foot_rot @ rot_x(-ankle_roll) @ rot_y(-ankle_pitch - knee)
-    hip_yaw = math.atan2(-rot[0, 1], rot[1, 1])
-    hip_roll = math.atan2(rot[2, 1], -rot[0, 1] * math.sin(hip_yaw) + rot[1, 1] * math.cos(hip_yaw))
-    hip_pitch = math.atan2(-rot[2, 0], rot[2, 2])
-    return np.array([hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll])
+    # hip rotation = trunk^T foot Rx(-ankle_roll) Ry(-ankle_pitch - knee), only the entries used
+    m = [[tr[0][i] * fr[0][j] + tr[1][i] * fr[1][j] + tr[2][i] * fr[2][j] for j in range(3)]
+         for i in range(3)]
+    cr, sr = math.cos(-ankle_roll), math.sin(-ankle_roll)
+    n1 = [m[i][1] * cr + m[i][2] * sr for i in range(3)]  # column 1 after the roll
+    n2 = [-m[i][1] * sr + m[i][2] * cr for i in range(3)]  # column 2 after the roll
+    cp, sp = math.cos(-ankle_pitch - knee), math.sin(-ankle_pitch - knee)
+    rot20 = m[2][0] * cp - n2[2] * sp
+    rot22 = m[2][0] * sp + n2[2] * cp
+    hip_yaw = math.atan2(-n1[0], n1[1])
+    hip_roll = math.atan2(n1[2], -n1[0] * math.sin(hip_yaw) + n1[1] * math.cos(hip_yaw))
+    hip_pitch = math.atan2(-rot20, rot22)
+    return [hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll]

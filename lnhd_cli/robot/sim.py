@@ -40,6 +40,7 @@ SHIFT_LAG = 0.2  # s, time constant with which the hip shift follows its command
 FALL_TILT = 0.6  # rad of trunk roll or pitch
 FALL_HEIGHT = 0.16  # m, trunk centre above the ground
 MOTOR_FORCE = 20.0  # N m
+_UPRIGHT = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
 FOOT_FRICTION = 1.0
 
 TRAJECTORY_COLUMNS = [
@@ -157,20 +158,22 @@ class Walker:
     def _targets(self, k: int, shift: np.ndarray) -> np.ndarray:
         plan = self.plan
         k = min(k, len(plan.time) - 1)
-        trunk_xy = plan.com[k] - self.com_offset[:2] + shift
-        trunk = np.array([trunk_xy[0], trunk_xy[1], self.trunk_height + plan.ground_z(trunk_xy[0])])
-        feet = {s: plan.feet[s][k] for s in SIDES}
-        return self._ik(trunk, feet, rot_y(-plan.slope))
+        com = self._com_path[k]
+        x = com[0] - self._com_offset_x + shift[0]
+        y = com[1] - self._com_offset_y + shift[1]
+        trunk = (x, y, self.trunk_height + x * self._slope_tan)
+        feet = {"left": self._feet_path["left"][k], "right": self._feet_path["right"][k]}
+        return self._ik(trunk, feet, self._foot_rot)
 
-    def _ik(self, trunk, feet, foot_rot) -> np.ndarray:
-        return np.concatenate([leg_ik(self.geometry, s, trunk, np.eye(3), feet[s], foot_rot)
-                               for s in SIDES])
+    def _ik(self, trunk, feet, foot_rot) -> list[float]:
+        return (leg_ik(self.geometry, "left", trunk, _UPRIGHT, feet["left"], foot_rot)
+                + leg_ik(self.geometry, "right", trunk, _UPRIGHT, feet["right"], foot_rot))
 
     def _pose(self, trunk_xy, base) -> None:
         """Put the robot at rest: trunk at ``base``, feet flat at their start."""
         p, cid, g = self._p, self._client, self.geometry
         feet = {s: np.array([0.0, g.hip_offset[s][1], g.sole]) for s in SIDES}
-        q = self._ik(base, feet, np.eye(3))
+        q = self._ik(base, feet, self._foot_rot if self.plan is not None else _UPRIGHT)
         p.resetBasePositionAndOrientation(self.robot, base.tolist(), [0, 0, 0, 1],
                                           physicsClientId=cid)
         for j, angle in zip(self.all_ids, q):
@@ -206,8 +209,14 @@ class Walker:
         self._pose(np.zeros(2), np.array([0.0, 0.0, self.trunk_height]))
         self.com_offset = self._com() - np.array([0.0, 0.0, self.trunk_height])
         self.plan = plan_gait(sc, g, float(self.com_offset[2] + self.trunk_height))
-        self.shift = np.zeros(2)
-        self.command = np.zeros(2)
+        self._slope_tan = math.tan(self.plan.slope)
+        self._foot_rot = rot_y(-self.plan.slope).tolist()
+        # plain lists for the per-step hot path
+        self._com_path = self.plan.com.tolist()
+        self._feet_path = {s: self.plan.feet[s].tolist() for s in SIDES}
+        self._com_offset_x, self._com_offset_y = float(self.com_offset[0]), float(self.com_offset[1])
+        self.shift = [0.0, 0.0]
+        self.command = [0.0, 0.0]
         self._pose(self.plan.com[0] - self.com_offset[:2],
                    np.array([*(self.plan.com[0] - self.com_offset[:2]), self.trunk_height + 0.002]))
         self.k = 0
@@ -216,6 +225,7 @@ class Walker:
         self.last_error = np.zeros(2)
         self.last_velocity = np.zeros(2)
         self.acceleration = np.zeros(2)
+        self._measured = False
         self._started = wallclock.perf_counter()
         self.done = False
         return Observation(0.0, np.zeros(2), np.zeros(2), False, np.zeros(2), 0, False, False)
@@ -230,15 +240,17 @@ class Walker:
         p, cid, plan = self._p, self._client, self.plan
         command = np.array([swing_x, swing_y], dtype=float)
         command = np.where(np.isfinite(command), command, 0.0)
-        self.command = np.clip(command, -MAX_SHIFT, MAX_SHIFT)
+        self.command = [float(v) for v in np.clip(command, -MAX_SHIFT, MAX_SHIFT)]
         step_limit = RATE_LIMIT * self.dt
+        follow = self.dt / self.lag
         cop_sum, cop_n = np.zeros(2), 0
         forces = {s: 0.0 for s in SIDES}
         pushes = self.scenario.pushes
         last = len(plan.time) - 1
         for _ in range(self.substeps):
-            self.shift += np.clip((self.command - self.shift) * (self.dt / self.lag),
-                                  -step_limit, step_limit)
+            for i in (0, 1):
+                move = (self.command[i] - self.shift[i]) * follow
+                self.shift[i] += max(-step_limit, min(step_limit, move))
             q = self._targets(self.k, self.shift)
             p.setJointMotorControlArray(self.robot, self.all_ids, p.POSITION_CONTROL,
                                         targetPositions=q, forces=[MOTOR_FORCE] * 12,
@@ -282,8 +294,11 @@ class Walker:
         self.last_error = self.error.copy()
         if defined:
             self.error = zmp - ref
+            if not self._measured:  # no earlier measurement: no change to report
+                self.last_error = self.error.copy()
+                self._measured = True
         polygon = self._support_polygon(forces)
-        in_support = bool(defined and zmp_tools.inside(polygon, zmp))
+        in_support = bool(defined and zmp_tools.inside(polygon, (zmp[0], zmp[1])))
         if not self.record.fell:
             if abs(roll) > FALL_TILT or abs(pitch) > FALL_TILT:
                 self._fall(f"trunk tilted {math.degrees(max(abs(roll), abs(pitch))):.0f} degrees")
@@ -319,12 +334,11 @@ class Walker:
         for side in SIDES:
             if forces[side] > 1.0:
                 state = p.getLinkState(self.robot, self.foot_links[side], physicsClientId=cid)
-                rot = np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-                corners.append(zmp_tools.sole_corners(state[4], rot, g.foot_size, g.foot_centre_x,
-                                                      g.sole))
-        if not corners:
-            return np.zeros((0, 2))
-        return zmp_tools.convex_hull(np.vstack(corners))
+                m = p.getMatrixFromQuaternion(state[5])
+                rot = (m[0:3], m[3:6], m[6:9])
+                corners += zmp_tools.sole_corners(state[4], rot, g.foot_size, g.foot_centre_x,
+                                                  g.sole)
+        return zmp_tools.convex_hull(corners)
 
     # ------------------------------------------------------------------ results
     def trajectory(self) -> np.ndarray:

@@ -29,12 +29,12 @@ def contact_cop(points) -> tuple[np.ndarray | None, float]:
     return np.array([mx / total, my / total]), total
 
 
-def convex_hull(points: np.ndarray) -> np.ndarray:
-    """Andrew's monotone chain; counter-clockwise hull of (n, 2) points."""
-    pts = np.unique(np.round(points, 12), axis=0)
+def convex_hull(points) -> list[tuple[float, float]]:
+    """Andrew's monotone chain: the counter-clockwise hull of (x, y) points (plain floats:
+    eight corners per tick do not pay numpy's call cost)."""
+    pts = sorted({(float(x), float(y)) for x, y in points})
     if len(pts) <= 2:
         return pts
-    pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]
 
     def half(seq):
         out = []
@@ -45,26 +45,29 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
         return out
 
     lower, upper = half(pts), half(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1])
+    return lower[:-1] + upper[:-1]
 
 
 def _cross(o, a, b):
     return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
 
-def inside(polygon: np.ndarray, point) -> bool:
+def inside(polygon, point) -> bool:
     """Is ``point`` inside (or on) the counter-clockwise convex ``polygon``?"""
     if len(polygon) < 3:
         return False
-    for i in range(len(polygon)):
-        if _cross(polygon[i], polygon[(i + 1) % len(polygon)], point) < -1e-12:
-            return False
-    return True
+    n = len(polygon)
+    return all(_cross(polygon[i], polygon[(i + 1) % n], point) >= -1e-12 for i in range(n))
 
 
-def sole_corners(position, rotation: np.ndarray, size, centre_x: float, sole: float) -> np.ndarray:
-    """World (x, y) of the four sole corners of a foot whose ankle is at ``position``."""
+def sole_corners(position, rotation, size, centre_x: float, sole: float) -> list[tuple[float, float]]:
+    """World (x, y) of the four sole corners of a foot whose ankle is at ``position``;
+    ``rotation`` is the foot's 3x3 rotation as nested sequences."""
     length, width = size
-    local = np.array([[centre_x + sx * length / 2, sy * width / 2, -sole]
-                      for sx in (-1, 1) for sy in (-1, 1)])
-    return (np.asarray(position) + local @ rotation.T)[:, :2]
+    corners = []
+    for sx in (-1, 1):
+        for sy in (-1, 1):
+            local = (centre_x + sx * length / 2, sy * width / 2, -sole)
+            corners.append(tuple(position[i] + sum(rotation[i][j] * local[j] for j in range(3))
+                                 for i in range(2)))
+    return corners
