@@ -391,6 +391,133 @@ def simulate(
         raise WorkError(f"the robot fell at {metrics['fall_time_s']:.2f} s: {metrics['fall_reason']}")
 
 
+# ----------------------------------------------------------------------------- train
+@app.command()
+@_reports_errors
+def train(
+    rules: List[str] = typer.Option(..., "--rules", help="Start rule bases: sagittal, then frontal."),
+    feedback: str = typer.Option("fuzzy", "--feedback", help="fuzzy (evaluation rules) or numeric."),
+    evaluation: str = typer.Option(str(_ROOT / "rules" / "evaluation.yaml"), "--evaluation",
+                                   help="Evaluation rule base for fuzzy feedback."),
+    init: str = typer.Option("rules", "--init", help="rules (start from them) or random "
+                             "(same structure, random consequents)."),
+    trials: int = typer.Option(20, "--trials", help="Most trials (walks) to train."),
+    seed: int = typer.Option(0, "--seed", help="Seed of every random draw."),
+    scenario: Optional[str] = typer.Option(None, "--scenario", help="Training scenario YAML."),
+    eval_scenario: Optional[List[str]] = typer.Option(None, "--eval-scenario", help="Scenarios to "
+                                                      "walk the initial and trained controllers on "
+                                                      "(several allowed; default: the training one)."),
+    target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop when a "
+                                                   "trial's ZMP RMS error (worse plane) is at most "
+                                                   "this (m)."),
+    out: str = typer.Option(..., "--out", help="Folder for the learning curve, rules, critic, "
+                            "metrics, plot, manifest and checkpoint."),
+    resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
+):
+    """Improve balance rules by fuzzy reinforcement learning (GARIC-style actor-critic).
+
+    Example: lnhd train --rules rules/sagittal_expert.yaml --rules rules/frontal_expert.yaml
+    --feedback fuzzy --trials 20 --seed 0 --out runs/train
+    """
+    import sys as _sys
+
+    from lnhd_cli.artifacts import atomic_write, check_out_dir, write_json, write_manifest
+    from lnhd_cli.learning.train import Trainer, curve_csv, evaluate, learning_curve_figure
+
+    rule_bases = [_load_rules(path)[0] for path in rules]
+    if len(rule_bases) != 2:
+        raise InputError("train needs two --rules: sagittal first, then frontal")
+    evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
+    scene = _scenario(scenario)
+    evaluations = {"training": scene}
+    for path in eval_scenario or []:
+        evaluations[Path(path).stem if path != "-" else "stdin"] = _scenario(path)
+    out_dir = check_out_dir(out)
+    trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
+                      seed=seed, trials=trials, target_zmp_rms=target_zmp_rms)
+    with console.progress(f"training ({feedback} feedback)", trials) as advance:
+        trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
+    names = []
+    for plane, base in zip(("sagittal", "frontal"), trainer.learned_rule_bases_):
+        name = f"{plane}_learned.yaml"
+        atomic_write(out_dir / name, base.to_yaml())
+        names.append(name)
+    atomic_write(out_dir / "learning_curve.csv", curve_csv(trainer.curve_))
+    write_json(out_dir / "critic.json", trainer.agent_.critic.state())
+    before = evaluate(trainer.initial_rule_bases_, evaluations)
+    after = evaluate(trainer.learned_rule_bases_, evaluations)
+    metrics = {"trials": len(trainer.curve_), "trials_to_criterion": trainer.trials_to_criterion_,
+               "target_zmp_rms_m": target_zmp_rms, "feedback": feedback, "init": init, "seed": seed,
+               "evaluation": {name: {"initial": before[name], "trained": after[name]}
+                              for name in evaluations}}
+    write_json(out_dir / "metrics.json", metrics)
+    learning_curve_figure(out_dir / "learning_curve.png", {f"{feedback}, init {init}": trainer.curve_},
+                          f"Learning curve ({feedback} feedback, seed {seed})")
+    inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
+    if evaluation_base is not None and evaluation != "-":
+        inputs["evaluation"] = evaluation
+    if scenario and scenario != "-":
+        inputs["scenario"] = scenario
+    write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
+                   outputs=names + ["learning_curve.csv", "critic.json", "metrics.json",
+                                    "learning_curve.png"], seed=seed)
+    for name in evaluations:
+        b, a = before[name], after[name]
+        console.message(f"{name}: ZMP RMS {1000 * b['zmp_rms_x_m']:.1f}/{1000 * b['zmp_rms_y_m']:.1f} mm "
+                        f"before, {1000 * a['zmp_rms_x_m']:.1f}/{1000 * a['zmp_rms_y_m']:.1f} mm after "
+                        f"(sagittal/frontal)")
+
+
+# ----------------------------------------------------------------------------- pipeline
+@app.command()
+@_reports_errors
+def pipeline(
+    out: str = typer.Option("runs/pipeline", "--out", help="Folder for report.md and the rest."),
+    quick: bool = typer.Option(False, "--quick", help="Seconds, not minutes: short walks, "
+                               "2 seeds, 3 trials."),
+    seeds: Optional[int] = typer.Option(None, "--seeds", help="Seeds per configuration "
+                                        "(default 5, quick 2)."),
+    trials: Optional[int] = typer.Option(None, "--trials", help="Trials per training run "
+                                         "(default 30, quick 3)."),
+    workers: int = typer.Option(2, "--workers", help="Training processes at a time."),
+):
+    """The whole chain on the shipped rules and data, ending in report.md.
+
+    Extract the NFRB from the demonstrator's log, fuse it with the expert rules,
+    walk the UFRB, train with numeric and fuzzy feedback from the UFRB and from a
+    random start over several seeds, and compare on an evaluation scenario.
+
+    Example: lnhd pipeline --out runs/pipeline
+    """
+    import sys as _sys
+
+    from lnhd_cli.artifacts import check_out_dir, write_manifest
+    from lnhd_cli.learning.pipeline import ROOT, run_pipeline
+
+    n_seeds = seeds if seeds is not None else (2 if quick else 5)
+    n_trials = trials if trials is not None else (3 if quick else 30)
+    if n_seeds < 1 or n_trials < 1:
+        raise InputError("--seeds and --trials must be at least 1")
+    out_dir = check_out_dir(out)
+    with console.progress("training runs", 4 * n_seeds) as advance:
+        metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, quick=quick,
+                               workers=workers, advance=advance, message=console.message)
+    outputs = sorted(p.name for p in out_dir.iterdir() if p.is_file() and p.name != "manifest.json")
+    inputs = {"sagittal_expert": str(ROOT / "rules/sagittal_expert.yaml"),
+              "frontal_expert": str(ROOT / "rules/frontal_expert.yaml"),
+              "evaluation": str(ROOT / "rules/evaluation.yaml"),
+              "demonstration": str(ROOT / "data/biped_demo_dd.csv"),
+              "training_scenario": str(ROOT / "robots/scenarios/payload.yaml"),
+              "evaluation_scenario": str(ROOT / "robots/scenarios/push.yaml")}
+    write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs, outputs=outputs,
+                   seed=None)
+    base = metrics["zmp_rms_on_evaluation"]["UFRB, before RL"]
+    fuzzy = metrics["zmp_rms_on_evaluation"]["after RL, fuzzy feedback"]
+    console.message(f"report: {out_dir / 'report.md'}; evaluation ZMP RMS {base['zmp_rms_x_mm_mean']:.1f}/"
+                    f"{base['zmp_rms_y_mm_mean']:.1f} mm untrained, {fuzzy['zmp_rms_x_mm_mean']:.1f}/"
+                    f"{fuzzy['zmp_rms_y_mm_mean']:.1f} mm after fuzzy RL")
+
+
 def _labels(paths: list[str]) -> list[str]:
     """Short unique names for the sources: file stems, numbered where they clash."""
     stems = ["stdin" if p == "-" else Path(p).stem for p in paths]

@@ -1,0 +1,1 @@
+"""Fuzzy reinforcement learning: the GARIC-style actor (ASN), critic (AEN) and trainer."""
