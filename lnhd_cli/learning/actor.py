@@ -187,20 +187,24 @@ class FuzzyActor:
         t = self.template
         inputs = {}
         for i, (name, var) in enumerate(t.inputs.items()):
-            lo, hi = var.range
             terms = {}
             for k, term_name in enumerate(var.term_names):
-                b = float(self.centres[i][k])
-                terms[term_name] = FuzzyNumber("tri", (max(lo, b - self.left[i][k]) if self.left[i][k] > 0 else b,
-                                                       b, min(hi, b + self.right[i][k]) if self.right[i][k] > 0 else b))
+                b, sl, sr = float(self.centres[i][k]), float(self.left[i][k]), float(self.right[i][k])
+                # an open shoulder (spread 0) is written as a == b or b == c, as it is read
+                terms[term_name] = FuzzyNumber("tri", (b - sl, b, b + sr))
             inputs[name] = var.with_terms(terms)
         lo, hi = t.output.range
         out_terms = {}
         for k, term_name in enumerate(t.output.term_names):
             b = float(self.out_centres[k])
-            left = b - self.out_left[k] if self.out_left[k] > 0 else b
-            right = b + self.out_right[k] if self.out_right[k] > 0 else b
-            out_terms[term_name] = FuzzyNumber("tri", (max(lo, min(left, b)), b, min(hi, max(right, b))))
+            sl, sr = float(self.out_left[k]), float(self.out_right[k])
+            # wavg uses a term's mean of maximum: a shoulder moved off the range's end would
+            # move its centre too, so it is closed with the other side's spread
+            if sl == 0 and b > lo:
+                sl = sr
+            if sr == 0 and b < hi:
+                sr = sl
+            out_terms[term_name] = FuzzyNumber("tri", (b - sl, b, b + sr))
         output = t.output.with_terms(out_terms)
         rules = [Rule(antecedent={n: t.inputs[n].term_names[k] for n, k in zip(self.input_names, row) if k >= 0},
                       consequent=t.output.term_names[int(c)], dob=float(np.clip(d, 0.0, 1.0)))

@@ -95,15 +95,18 @@ class AgentSettings:
     beta: float = 0.2
     beta_h: float = 0.05
     hidden: int = 5
-    sigma0: float = 0.001  # m, exploration at r_hat = 0
-    sigma_min: float = 0.0001
-    eta_out: float = 5e-5  # m per unit of r_hat s, output term centres
+    sigma0: float = 0.002  # m, exploration at r_hat = 0
+    sigma_min: float = 0.0002
+    eta_out: float = 1e-4  # m per unit of r_hat s, output term centres
     eta_in: float = 2e-5  # input term centres and spreads
-    eta_dob: float = 0.005
-    value_gradient: str = "sign"  # "sign": GARIC's sgn(dv/dF); "none": plain SAM (REINFORCE-like)
-    actor_trace: float = 0.0  # lambda of the actor's eligibility trace; 0 is DESIGN.md's update
-    critic_trace: float = 0.0
-    noise_correlation: float = 0.0  # rho of SAM's noise from tick to tick; 0 is white noise
+    eta_dob: float = 0.02
+    # The variants below measured better on the biped than the DESIGN.md reconstruction
+    # (value_gradient "sign", no traces, white noise), whose updates drowned in the noise of
+    # a 0.2 s actuator lag: see the README's learning section.
+    value_gradient: str = "none"  # "sign": GARIC's sgn(dv/dF); "none": plain SAM (REINFORCE-like)
+    actor_trace: float = 0.9  # lambda of the actor's eligibility trace; 0: DESIGN.md's update
+    critic_trace: float = 0.8  # lambda of the critic's TD(lambda); 0: DESIGN.md's update
+    noise_correlation: float = 0.95  # rho of SAM's noise from tick to tick; 0: white noise
 
 
 class GaricAgent:
