@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import functools
 import json
-import sys
 import traceback
 from pathlib import Path
 from typing import List, Optional

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, strategies as st
 
 from lnhd_cli.errors import InputError, MismatchError
-from lnhd_cli.fuzzy.rulebase import Rule, load_rule_base
+from lnhd_cli.fuzzy.rulebase import load_rule_base
 from lnhd_cli.knowledge.fuse import fuse
 from lnhd_cli.knowledge.fusion import COMPROMISE, CONJUNCTIVE, DISJUNCTIVE, OPERATORS, get_operator
 from lnhd_cli.knowledge.invert import invert

@@ -97,9 +97,10 @@ class AgentSettings:
     hidden: int = 5
     sigma0: float = 0.002  # m, exploration at r_hat = 0
     sigma_min: float = 0.0002
-    eta_out: float = 1e-4  # m per unit of r_hat s, output term centres
-    eta_in: float = 2e-5  # input term centres and spreads
-    eta_dob: float = 0.02
+    # learning rates: three times these drifted the rules off within 30 trials (measured)
+    eta_out: float = 3e-5  # m per unit of r_hat s, output term centres
+    eta_in: float = 6e-6  # input term centres and spreads
+    eta_dob: float = 0.006
     # The variants below measured better on the biped than the DESIGN.md reconstruction
     # (value_gradient "sign", no traces, white noise), whose updates drowned in the noise of
     # a 0.2 s actuator lag: see the README's learning section.

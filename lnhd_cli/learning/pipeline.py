@@ -18,7 +18,6 @@ well as the LNHD rule base does before any learning.
 
 from __future__ import annotations
 
-import json
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -69,7 +68,7 @@ def first_reaching(curve: list[dict], target: float) -> int | None:
 
 def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 30, quick: bool = False,
                  workers: int = 2, advance=None, message=print) -> dict:
-    from lnhd_cli.learning.train import evaluate, learning_curve_figure
+    from lnhd_cli.learning.train import learning_curve_figure
     from lnhd_cli.robot.controllers import FuzzyController
     from lnhd_cli.robot.plots import zmp_figure
     from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS

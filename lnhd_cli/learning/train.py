@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lnhd_cli.artifacts import atomic_write, write_json
+from lnhd_cli.artifacts import write_json
 from lnhd_cli.errors import InputError, WorkError
 from lnhd_cli.fuzzy.rulebase import RuleBase
 from lnhd_cli.learning.actor import FuzzyActor
@@ -172,7 +172,7 @@ def _num(value) -> str:
 
 
 def learning_curve_figure(path: Path, curves: dict[str, list[dict]], title: str) -> None:
-    from lnhd_cli.robot.plots import _pyplot
+    from lnhd_cli.robot.plots import _pyplot, save_figure
 
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
@@ -188,9 +188,4 @@ def learning_curve_figure(path: Path, curves: dict[str, list[dict]], title: str)
     axes[0].legend(fontsize=8)
     fig.suptitle(title)
     fig.tight_layout()
-    import io
-
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
-    plt.close(fig)
-    atomic_write(path, buffer.getvalue())
+    save_figure(fig, path)

@@ -18,6 +18,17 @@ def _pyplot():
     return plt
 
 
+def save_figure(fig, path: str | Path) -> None:
+    """PNG without a timestamp (same figure, same bytes), written atomically; closes ``fig``."""
+    import io
+
+    plt = _pyplot()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
+    plt.close(fig)
+    atomic_write(path, buffer.getvalue())
+
+
 def shade_support(ax, time, support):
     """Light bands: left-foot support, right-foot support; white: double support."""
     colours = {1: ("#d8e6f5", "left foot only"), 2: ("#f5e2d8", "right foot only")}
@@ -58,9 +69,4 @@ def zmp_figure(path: str | Path, runs: list[tuple[str, np.ndarray]], columns: li
     axes[0].legend(handles=handles, loc="upper left", fontsize=8, ncol=2)
     axes[0].set_title(title)
     fig.tight_layout()
-    import io
-
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
-    plt.close(fig)
-    atomic_write(path, buffer.getvalue())
+    save_figure(fig, path)

@@ -195,9 +195,8 @@ class Walker:
         return moment / total
 
     def reset(self) -> Observation:
-        p, sc = self._p, self.scenario
+        sc = self.scenario
         self._build_world()
-        cid = self._client
         self.rng = np.random.default_rng(self.seed)
         g = self.geometry
         # trunk centre above the ankles with the knees bent: hip-ankle 0.875 of the leg

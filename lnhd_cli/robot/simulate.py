@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.fuzzy.numbers import format_number
@@ -95,15 +94,3 @@ def summary(metrics: dict) -> str:
             f"{metrics['steps_taken']}/{metrics['steps_planned']} steps, "
             f"{metrics['distance_walked_m']:.3f} m; {fell}; "
             f"{metrics['real_time_factor']:.1f}x real time")
-
-
-def fmt_metrics_table(runs: dict[str, dict]) -> str:
-    head = "| run | ZMP RMS x (mm) | ZMP RMS y (mm) | peak x (mm) | peak y (mm) | fell |"
-    lines = [head, "| --- | --- | --- | --- | --- | --- |"]
-    for name, m in runs.items():
-        lines.append(f"| {name} | {1000 * m['zmp_rms_x_m']:.1f} | {1000 * m['zmp_rms_y_m']:.1f} | "
-                     f"{1000 * m['zmp_peak_x_m']:.1f} | {1000 * m['zmp_peak_y_m']:.1f} | "
-                     f"{'yes' if m['fell'] else 'no'} |")
-    return "\n".join(lines)
-
-
