@@ -70,7 +70,7 @@ def test_extraction_reproduces_a_known_function():
     def f(a, b):
         return np.clip(0.1 * a + 0.3 * b, -0.01, 0.01)
 
-    lines = ["X,DX,swing"] + [f"{a!r},{b!r},{c!r}" for a, b, c in zip(x, dx, f(x, dx))]
+    lines = ["X,DX,swing"] + [f"{float(a)!r},{float(b)!r},{float(c)!r}" for a, b, c in zip(x, dx, f(x, dx))]
     nfrb = extract("\n".join(lines) + "\n", schema).rule_base_
     out = schema.output
     checked = 0
@@ -115,7 +115,7 @@ def test_bad_logs_name_file_row_and_column(text, message):
 def test_numeric_fast_path_equals_the_row_by_row_path():
     rng = np.random.default_rng(0)
     rows = rng.uniform(0, 1, (200, 2))
-    text = "X,u\n" + "\n".join(f"{a!r},{b!r}" for a, b in rows) + "\n0.5,\n"
+    text = "X,u\n" + "\n".join(f"{float(a)!r},{float(b)!r}" for a, b in rows) + "\n0.5,\n"
     fast = read_log(text, "a", SCHEMA)
     slow = read_log(text.replace("0.5,\n", "0.5,\n,L\n"), "b", SCHEMA)  # a word forces the slow path
     assert np.array_equal(fast.columns["X"].low, slow.columns["X"].low[:201], equal_nan=True)
@@ -127,7 +127,7 @@ def test_chunked_best_match_equals_the_full_match_matrix():
     rng = np.random.default_rng(5)
     values = rng.uniform(-0.08, 0.08, 100_003)
     values[::97] = np.nan
-    text = "X,DX,swing\n" + "\n".join(f"{v!r},0,0" if v == v else ",0,0" for v in values) + "\n"
+    text = "X,DX,swing\n" + "\n".join(f"{float(v)!r},0,0" if v == v else ",0,0" for v in values) + "\n"
     column = read_log(text, "a", schema).columns["X"]
     index, degree = column.best_match(schema.inputs["X"], chunk=4096)
     full = column.match(schema.inputs["X"])

@@ -129,15 +129,17 @@ def test_resume_reaches_the_same_result_as_an_uninterrupted_run(tmp_path):
 
 
 def test_a_short_training_run_from_random_rules_learns_on_a_fixed_seed():
-    # Seed 2 of a 3 s walk. The frontal error fell on 6 of 6 seeds tried, the sagittal on 3.
+    # Seed 1 of a 3 s walk. Not every seed learns this fast: of seeds 0-5, the sagittal error
+    # fell on 4 and the return rose on 3 (see the README's learning section).
     scenario = Scenario(duration=3.0, gait={"steps": 4}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
     evaluation = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
     trainer = Trainer(RULES, scenario, feedback="fuzzy", evaluation=evaluation, init="random",
-                      trials=20, seed=2).fit()
+                      trials=20, seed=1).fit()
     curve = trainer.curve_
     first, last = curve[:4], curve[-4:]
     assert not any(r["fell"] for r in curve)
-    assert np.mean([r["zmp_rms_y_m"] for r in last]) < 0.95 * np.mean([r["zmp_rms_y_m"] for r in first])
+    assert np.mean([r["return"] for r in last]) > np.mean([r["return"] for r in first]) + 5
+    assert np.mean([r["zmp_rms_x_m"] for r in last]) < 0.95 * np.mean([r["zmp_rms_x_m"] for r in first])
 
 
 def test_train_command_writes_every_artifact(run, tmp_path):

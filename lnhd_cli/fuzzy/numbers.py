@@ -75,7 +75,7 @@ class FuzzyNumber:
         x = np.asarray(x, dtype=float)
         k, p = self.kind, self.params
         if self.is_point:
-            return (np.abs(x - p[0]) <= 1e-12 * max(1.0, abs(p[0]))).astype(float)
+            return (x == p[0]).astype(float)  # exact: a tolerance would disagree with possibility()
         if k == "tri":
             a, b, c = p
             return _ramps(x, a, b, b, c)

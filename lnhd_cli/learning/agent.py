@@ -97,6 +97,7 @@ class AgentSettings:
     hidden: int = 5
     sigma0: float = 0.002  # m, exploration at r_hat = 0
     sigma_min: float = 0.0002
+    sigma_max_factor: float = 1.0  # sigma never above this times sigma0 (e: DESIGN.md's clamp)
     # learning rates: three times these drifted the rules off within 30 trials (measured)
     eta_out: float = 3e-5  # m per unit of r_hat s, output term centres
     eta_in: float = 6e-6  # input term centres and spreads
@@ -132,7 +133,7 @@ class GaricAgent:
 
     def sigma(self, r_hat: float) -> float:
         s = self.settings
-        return float(min(max(s.sigma0 * math.exp(-r_hat), s.sigma_min), s.sigma0 * math.e))
+        return float(min(max(s.sigma0 * math.exp(-r_hat), s.sigma_min), s.sigma_max_factor * s.sigma0))
 
     def act(self, error, change, support: int = 0, explore: bool = True) -> tuple[float, float]:
         """The action for this tick from the ZMP error (X, Y), its change (DX, DY) and the
