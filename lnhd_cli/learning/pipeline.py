@@ -138,7 +138,10 @@ def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 30, quick: bool = F
     for name, runs in table.items():
         xs = np.array([m["zmp_rms_x_m"] for m in runs]) * 1000
         ys = np.array([m["zmp_rms_y_m"] for m in runs]) * 1000
-        summary[name] = {"zmp_rms_x_mm_mean": float(xs.mean()), "zmp_rms_x_mm_std": float(xs.std()),
+        summary[name] = {"zmp_rms_x_mm_per_seed": xs.round(2).tolist(),
+                         "zmp_rms_y_mm_per_seed": ys.round(2).tolist(),
+                         "fell_per_seed": [bool(m["fell"]) for m in runs],
+                         "zmp_rms_x_mm_mean": float(xs.mean()), "zmp_rms_x_mm_std": float(xs.std()),
                          "zmp_rms_y_mm_mean": float(ys.mean()), "zmp_rms_y_mm_std": float(ys.std()),
                          "falls": int(sum(m["fell"] for m in runs)), "runs": len(runs)}
     reach = {}
@@ -215,6 +218,11 @@ def _report(m: dict, quick: bool) -> str:
         lines.append(f"| {name} | {s['zmp_rms_x_mm_mean']:.1f} +- {s['zmp_rms_x_mm_std']:.1f} | "
                      f"{s['zmp_rms_y_mm_mean']:.1f} +- {s['zmp_rms_y_mm_std']:.1f} | "
                      f"{s['falls']}/{s['runs']} |")
+    lines += ["", "Per seed (sagittal / frontal, mm; F: fell):", ""]
+    for name, s in m["zmp_rms_on_evaluation"].items():
+        cells = [f"{x:.1f} / {y:.1f}{' F' if f else ''}" for x, y, f in
+                 zip(s["zmp_rms_x_mm_per_seed"], s["zmp_rms_y_mm_per_seed"], s["fell_per_seed"])]
+        lines.append(f"- {name}: {'; '.join(cells)}")
     base = m["zmp_rms_on_evaluation"]["UFRB, before RL"]
     for name in ("after RL, numeric feedback", "after RL, fuzzy feedback"):
         s = m["zmp_rms_on_evaluation"][name]
