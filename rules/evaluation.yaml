@@ -1,6 +1,8 @@
 # Evaluation rules for fuzzy reinforcement feedback: how good was the last step?
 # E is the magnitude of the ZMP error (m); r is the evaluative signal in [-1, 1],
 # defuzzified as the weighted average of term centres (Bad -1 <= Good <= Excellent 1).
+# Big starts at 1.5 cm and is full from 4 cm: a first draft full at 2.5 cm was flat
+# over the errors the walking biped commonly makes, and taught the learner nothing there.
 lnhd: 1
 name: zmp-evaluation
 kind: DR
@@ -8,12 +10,12 @@ source: expert
 description: The ZMP error is Small, so the step was Excellent.
 inputs:
   E:
-    range: [0.0, 0.05]
+    range: [0.0, 0.08]
     unit: m
     terms:
-      Small: tri(0, 0, 0.01)
-      Medium: tri(0, 0.01, 0.025)
-      Big: trap(0.01, 0.025, 0.05, 0.05)
+      Small: tri(0, 0, 0.015)
+      Medium: tri(0, 0.015, 0.04)
+      Big: trap(0.015, 0.04, 0.08, 0.08)
 outputs:
   r:
     range: [-1.0, 1.0]
