@@ -361,9 +361,8 @@ def simulate(
     from lnhd_cli.robot.controllers import make_controller
     from lnhd_cli.robot.simulate import record_logs, summary, walk, write_run
 
+    _single_stdin((rules or []) + ([scenario] if scenario else []))
     rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
-    if rules:
-        _single_stdin(rules + ([scenario] if scenario else []))
     if controller == "fuzzy" and not rule_bases:
         rule_bases = [_load_rules(str(_ROOT / "rules" / name))[0]
                       for name in ("sagittal_expert.yaml", "frontal_expert.yaml")]
@@ -423,9 +422,10 @@ def train(
     from lnhd_cli.artifacts import atomic_write, check_out_dir, write_json, write_manifest
     from lnhd_cli.learning.train import Trainer, curve_csv, evaluate, learning_curve_figure
 
-    rule_bases = [_load_rules(path)[0] for path in rules]
-    if len(rule_bases) != 2:
+    _single_stdin(rules + [p for p in (scenario, *(eval_scenario or [])) if p])
+    if len(rules) != 2:
         raise InputError("train needs two --rules: sagittal first, then frontal")
+    rule_bases = [_load_rules(path)[0] for path in rules]
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
     evaluations = {"training": scene}

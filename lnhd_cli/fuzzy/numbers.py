@@ -76,11 +76,8 @@ class FuzzyNumber:
         k, p = self.kind, self.params
         if self.is_point:
             return (x == p[0]).astype(float)  # exact: a tolerance would disagree with possibility()
-        if k == "tri":
-            a, b, c = p
-            return _ramps(x, a, b, b, c)
-        if k == "trap":
-            return _ramps(x, *p)
+        if k in ("tri", "trap"):  # the one piecewise-linear formula, shared with the engine
+            return TermBank([self])(x.ravel())[:, 0].reshape(x.shape)
         if k == "interval":
             return ((x >= p[0]) & (x <= p[1])).astype(float)
         if k == "gauss":
@@ -142,14 +139,6 @@ class FuzzyNumber:
         if k == "gbell":
             return [p[2]]
         return [p[0]] if k == "gauss" else [p[1]]
-
-
-def _ramps(x, a, b, c, d):
-    """Trapezoid with open shoulders where a == b or c == d."""
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        rise = np.ones_like(x) if a == b else (x - a) / (b - a)
-        fall = np.ones_like(x) if c == d else (d - x) / (d - c)
-    return np.clip(np.minimum(rise, fall), 0.0, 1.0)
 
 
 def _validate(kind: str, params: tuple[float, ...]) -> None:
@@ -281,8 +270,10 @@ class TermBank:
         # membership = clip(min(x * rise + rise_offset, x * fall + fall_offset), 0, 1); an open
         # shoulder has slope 0 and a large offset, so the other side decides
         rising, falling = p[:, 1] > p[:, 0], p[:, 3] > p[:, 2]
-        self.rise = np.where(rising, 1.0 / np.where(rising, p[:, 1] - p[:, 0], 1.0), 0.0)
-        self.fall = np.where(falling, 1.0 / np.where(falling, p[:, 3] - p[:, 2], 1.0), 0.0)
+        # slopes capped: a subnormal spread would give an infinite slope and inf - inf = NaN
+        with np.errstate(divide="ignore", over="ignore"):
+            self.rise = np.where(rising, np.minimum(1e300, 1.0 / np.where(rising, p[:, 1] - p[:, 0], 1.0)), 0.0)
+            self.fall = np.where(falling, np.minimum(1e300, 1.0 / np.where(falling, p[:, 3] - p[:, 2], 1.0)), 0.0)
         self._rise_offset = np.where(rising, -p[:, 0] * self.rise, 2.0)
         self._fall_slope = -self.fall
         self._fall_offset = np.where(falling, p[:, 3] * self.fall, 2.0)
