@@ -76,18 +76,24 @@ class _ClipTables:
             self.cum_m[s, :n], self.cum_ym[s, :n], self.cum_y[s, :n] = cum_m[s], cum_ym[s], tot_y[s]
         self.rows = np.arange(len(functions))
 
-    def __call__(self, levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """levels (N, S) -> (area (N, S), moment (N, S))."""
-        j = np.searchsorted(self.keys, levels + self.band, side="left") - self.starts
-        j = np.clip(j, 0, self.sizes)
-        rows = self.rows
-        cm = self.cum_m[rows, j]
-        cym = self.cum_ym[rows, j]
-        cy = self.cum_y[rows, j]
-        count_above = self.sizes - j
-        area = cm + levels * count_above
-        moment = cym + levels * (self.cum_y[rows, self.sizes] - cy)
+    def __call__(self, levels: np.ndarray, rows: np.ndarray | None = None):
+        """levels (N, K) in [0, 1] -> (area (N, K), moment (N, K)); column k reads table
+        ``rows[k]`` (default: table k)."""
+        rows = self.rows if rows is None else rows
+        sizes = self.sizes[rows]
+        j = np.searchsorted(self.keys, levels + self.band[rows], side="left") - self.starts[rows]
+        j = np.clip(j, 0, sizes)
+        area = self.cum_m[rows, j] + levels * (sizes - j)
+        moment = self.cum_ym[rows, j] + levels * (self.cum_y[rows, sizes] - self.cum_y[rows, j])
         return area, moment
+
+    def table(self, k: int) -> tuple[list, list, list, list]:
+        """Table k as plain lists (sorted m, cumulated m, y m and y), for the one-sample path."""
+        n = int(self.sizes[k])
+        start = int(self.starts[k])
+        m = (self.keys[start:start + n] - self.band[k]).tolist()
+        return m, self.cum_m[k, :n + 1].tolist(), self.cum_ym[k, :n + 1].tolist(), \
+            self.cum_y[k, :n + 1].tolist()
 
 
 class Engine:
@@ -255,8 +261,8 @@ class Engine:
             rule_term = self.rule_output
 
             def summed(s):
-                area, moment = _per_rule(tables, s, rule_term)
-                return _ratio(moment, area)
+                area, moment = tables(np.minimum(s, 1.0), rule_term)  # one table per rule's term
+                return _ratio(moment.sum(axis=1), area.sum(axis=1))
             return summed
         if self.aggregation != "max":
             return None
@@ -276,7 +282,7 @@ class Engine:
         signs = np.array([1.0 if len(c) % 2 else -1.0 for c in subsets])
         functions = [self.term_grid[list(c)].min(axis=0) for c in subsets]
         tables = _ClipTables(functions, self.grid)
-        self._subsets = subsets
+        self._subsets, self._subset_tables = subsets, tables
 
         def clipped_max(s):
             levels = self._levels(s, np.maximum)
@@ -311,16 +317,8 @@ class Engine:
                 if self.rule_inputs[r, i] == self._ones_column:
                     free |= 1 << r
             per_input.append((entries, free))
-        tables = []
-        for c, function in zip(self._subsets, [self.term_grid[list(c)].min(axis=0) for c in self._subsets]):
-            keep = function > 0
-            m, y = function[keep], self.grid[keep]
-            order = np.argsort(m, kind="stable")
-            m, y = m[order], y[order]
-            tables.append((list(c), 1.0 if len(c) % 2 else -1.0, m.tolist(),
-                           np.concatenate([[0.0], np.cumsum(m)]).tolist(),
-                           np.concatenate([[0.0], np.cumsum(y * m)]).tolist(),
-                           np.concatenate([[0.0], np.cumsum(y)]).tolist()))
+        tables = [(list(c), 1.0 if len(c) % 2 else -1.0, *self._subset_tables.table(k))
+                  for k, c in enumerate(self._subsets)]
         rule_cols = self.rule_inputs.tolist()
         return per_input, tables, rule_cols, self.rule_weight.tolist(), self.rule_output.tolist()
 
@@ -374,19 +372,6 @@ class Engine:
             area += sign * (cum_m[j] + h * (n - j))
             moment += sign * (cum_ym[j] + h * (cum_y[n] - cum_y[j]))
         return moment / area if area > 1e-300 else math.nan
-
-
-def _per_rule(tables: _ClipTables, s: np.ndarray, rule_term: np.ndarray):
-    """Sum over rules of the clip tables of each rule's consequent term at its strength."""
-    band = tables.band[rule_term]
-    j = np.searchsorted(tables.keys, np.minimum(s, 1.0) + band, side="left") - tables.starts[rule_term]
-    j = np.clip(j, 0, tables.sizes[rule_term])
-    h = np.minimum(s, 1.0)
-    rows = rule_term
-    size = tables.sizes[rule_term]
-    area = tables.cum_m[rows, j] + h * (size - j)
-    moment = tables.cum_ym[rows, j] + h * (tables.cum_y[rows, size] - tables.cum_y[rows, j])
-    return area.sum(axis=1), moment.sum(axis=1)
 
 
 def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:
