@@ -408,6 +408,9 @@ def train(
     target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop when a "
                                                    "trial's ZMP RMS error (worse plane) is at most "
                                                    "this (m)."),
+    keep: str = typer.Option("best", "--keep", help="best: the rules of the best walk without "
+                             "exploration on the training scenario, after each trial (the start "
+                             "included); last: the rules as the last trial left them."),
     out: str = typer.Option(..., "--out", help="Folder for the learning curve, rules, critic, "
                             "metrics, plot, manifest and checkpoint."),
     resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
@@ -433,7 +436,7 @@ def train(
         evaluations[Path(path).stem if path != "-" else "stdin"] = _scenario(path)
     out_dir = check_out_dir(out)
     trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
-                      seed=seed, trials=trials, target_zmp_rms=target_zmp_rms)
+                      seed=seed, trials=trials, target_zmp_rms=target_zmp_rms, keep=keep)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
         trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
     names = []
@@ -446,6 +449,7 @@ def train(
     before = evaluate(trainer.initial_rule_bases_, evaluations)
     after = evaluate(trainer.learned_rule_bases_, evaluations)
     metrics = {"trials": len(trainer.curve_), "trials_to_criterion": trainer.trials_to_criterion_,
+               "kept": keep, "kept_trial": trainer.best_trial_ if keep == "best" else len(trainer.curve_),
                "target_zmp_rms_m": target_zmp_rms, "feedback": feedback, "init": init, "seed": seed,
                "evaluation": {name: {"initial": before[name], "trained": after[name]}
                               for name in evaluations}}

@@ -120,7 +120,7 @@ def test_resume_reaches_the_same_result_as_an_uninterrupted_run(tmp_path):
     first.fit(checkpoint=tmp_path / "checkpoint.json")  # as if killed after two trials
     resumed = Trainer(RULES, SHORT, feedback="numeric", trials=4, seed=3).fit(
         checkpoint=tmp_path / "checkpoint.json", resume=True)
-    assert resumed.curve_ == straight.curve_
+    assert resumed.curve_ == straight.curve_ and resumed.best_trial_ == straight.best_trial_
     assert [r.to_yaml() for r in resumed.learned_rule_bases_] == \
         [r.to_yaml() for r in straight.learned_rule_bases_]
     other = Trainer(RULES, SHORT, feedback="numeric", trials=4, seed=4)
@@ -142,6 +142,22 @@ def test_a_short_training_run_from_random_rules_learns_on_a_fixed_seed():
     assert np.mean([r["zmp_rms_x_m"] for r in last]) < 0.95 * np.mean([r["zmp_rms_x_m"] for r in first])
 
 
+def test_keep_best_returns_the_best_greedy_walk_and_never_worse_than_the_start():
+    from lnhd_cli.learning.train import greedy_score
+    from lnhd_cli.robot.simulate import walk
+    from lnhd_cli.robot.controllers import FuzzyController
+
+    trainer = Trainer(RULES, SHORT, feedback="numeric", trials=3, seed=0).fit()
+    scores = [greedy_score({"fell": r["greedy_fell"], "zmp_rms_x_m": r["greedy_zmp_rms_x_m"],
+                            "zmp_rms_y_m": r["greedy_zmp_rms_y_m"]}) for r in trainer.curve_]
+    if trainer.best_trial_ > 0:
+        assert scores[trainer.best_trial_ - 1] == min(scores)
+    as_actors = [FuzzyActor(rb).to_rule_base() for rb in RULES]  # the start as the actor sees it
+    start = greedy_score(walk(SHORT, FuzzyController(*as_actors))[0].metrics())
+    kept = greedy_score(walk(SHORT, FuzzyController(*trainer.learned_rule_bases_))[0].metrics())
+    assert np.isfinite(start) and kept <= start * (1 + 1e-6)
+
+
 def test_train_command_writes_every_artifact(run, tmp_path):
     scenario = tmp_path / "short.yaml"
     scenario.write_text(f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 2.0\ngait: {{steps: 2}}\n")
@@ -154,9 +170,10 @@ def test_train_command_writes_every_artifact(run, tmp_path):
                  "metrics.json", "learning_curve.png", "manifest.json", "checkpoint.json"):
         assert (out / name).exists(), name
     assert (out / "learning_curve.csv").read_text().splitlines()[0] == \
-        "trial,zmp_rms_x_m,zmp_rms_y_m,return,fell,steps"
+        "trial,zmp_rms_x_m,zmp_rms_y_m,return,fell,steps,greedy_zmp_rms_x_m,greedy_zmp_rms_y_m,greedy_fell"
     metrics = json.loads((out / "metrics.json").read_text())
     assert set(metrics["evaluation"]) == {"training", "short"}
+    assert metrics["kept"] == "best" and 0 <= metrics["kept_trial"] <= 2
     assert {"initial", "trained"} <= set(metrics["evaluation"]["short"])
     learned = out / "sagittal_learned.yaml"
     assert run("check", learned).exit_code == 0

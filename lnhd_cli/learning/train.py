@@ -24,7 +24,8 @@ from lnhd_cli.robot.controllers import FuzzyController
 from lnhd_cli.robot.env import BipedBalanceEnv
 from lnhd_cli.robot.scenario import Scenario
 
-CURVE_COLUMNS = ["trial", "zmp_rms_x_m", "zmp_rms_y_m", "return", "fell", "steps"]
+CURVE_COLUMNS = ["trial", "zmp_rms_x_m", "zmp_rms_y_m", "return", "fell", "steps",
+                 "greedy_zmp_rms_x_m", "greedy_zmp_rms_y_m", "greedy_fell"]
 
 
 def run_trial(env: BipedBalanceEnv, agent: GaricAgent, seed: int) -> dict:
@@ -44,6 +45,24 @@ def run_trial(env: BipedBalanceEnv, agent: GaricAgent, seed: int) -> dict:
             "fell": int(m["fell"]), "steps": m["steps_taken"]}
 
 
+def greedy_walk(env: BipedBalanceEnv, agent: GaricAgent, seed: int) -> dict:
+    """The actors as they are, without exploration or learning; returns the walk's metrics."""
+    obs, _ = env.reset(seed=seed)
+    done = False
+    while not done:
+        action = agent.act((obs[0], obs[2]), (obs[1], obs[3]), explore=False)
+        obs, _, terminated, truncated, _ = env.step(np.array(action))
+        done = terminated or truncated
+    return env.walker.metrics()
+
+
+def greedy_score(metrics: dict) -> float:
+    """Lower is better: the mean of the two planes' ZMP RMS error; a fall is worst."""
+    if metrics["fell"] or metrics["zmp_rms_x_m"] is None:
+        return math.inf
+    return 0.5 * (metrics["zmp_rms_x_m"] + metrics["zmp_rms_y_m"])
+
+
 def criterion_met(row: dict, target: float | None) -> bool:
     return (target is not None and not row["fell"] and row["zmp_rms_x_m"] is not None
             and max(row["zmp_rms_x_m"], row["zmp_rms_y_m"]) <= target)
@@ -55,7 +74,7 @@ class Trainer:
     def __init__(self, rule_bases: list[RuleBase], scenario: Scenario, *, feedback: str = "fuzzy",
                  evaluation: RuleBase | None = None, init: str = "rules", seed: int = 0,
                  trials: int = 20, target_zmp_rms: float | None = None,
-                 settings: AgentSettings | None = None):
+                 keep: str = "best", settings: AgentSettings | None = None):
         self.rule_bases = rule_bases
         self.scenario = scenario
         self.feedback = feedback
@@ -64,12 +83,14 @@ class Trainer:
         self.seed = seed
         self.trials = trials
         self.target_zmp_rms = target_zmp_rms
+        self.keep = keep  # "best": the rules of the best greedy walk (start included); "last"
         self.settings = settings or AgentSettings()
 
     def _fingerprint(self) -> str:
         parts = [rb.to_yaml() for rb in self.rule_bases]
         parts += [self.scenario.model_dump_json(), self.feedback, self.init, str(self.seed),
-                  str(self.target_zmp_rms), json.dumps(self.settings.__dict__, sort_keys=True),
+                  str(self.target_zmp_rms), self.keep,
+                  json.dumps(self.settings.__dict__, sort_keys=True),
                   self.evaluation.to_yaml() if self.evaluation else ""]
         return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
@@ -80,6 +101,8 @@ class Trainer:
             raise InputError("train takes one or two rule bases (sagittal, then frontal)")
         if self.trials < 1:
             raise InputError("--trials must be at least 1")
+        if self.keep not in ("best", "last"):
+            raise InputError(f"unknown --keep '{self.keep}': use best or last")
         rng = np.random.default_rng(self.seed)
         actors = [FuzzyActor(rb) for rb in self.rule_bases]
         if self.init == "random":
@@ -96,6 +119,8 @@ class Trainer:
         curve: list[dict] = []
         start = 0
         fingerprint = self._fingerprint()
+        greedy_seed = self.seed * 100_003 + 99_991  # the same noise for every greedy walk
+        best = None  # (score, trial, actor parameters)
         if resume:
             if checkpoint is None or not checkpoint.exists():
                 raise InputError(f"--resume: no checkpoint at {checkpoint}")
@@ -108,34 +133,52 @@ class Trainer:
             agent.critic.load(state["critic"])
             rng.bit_generator.state = state["rng"]
             curve = state["curve"]
+            best = (state["best"]["score"], state["best"]["trial"], state["best"]["actors"])
             start = len(curve)
             if advance:
                 advance(start)
         self.trials_to_criterion_ = next((row["trial"] for row in curve if row["criterion"]), None)
         try:
+            if best is None:
+                initial = greedy_walk(env, agent, greedy_seed)
+                best = (greedy_score(initial), 0, [a.parameters() for a in agent.actors])
             for trial in range(start, self.trials):
                 if self.trials_to_criterion_ is not None:
                     break
                 row = run_trial(env, agent, seed=self.seed * 100_003 + trial)
-                row = {"trial": trial + 1, **row, "criterion": criterion_met(row, self.target_zmp_rms)}
+                greedy = greedy_walk(env, agent, greedy_seed)
+                row = {"trial": trial + 1, **row, "criterion": criterion_met(row, self.target_zmp_rms),
+                       "greedy_zmp_rms_x_m": greedy["zmp_rms_x_m"],
+                       "greedy_zmp_rms_y_m": greedy["zmp_rms_y_m"], "greedy_fell": int(greedy["fell"])}
                 curve.append(row)
+                if greedy_score(greedy) < best[0]:
+                    best = (greedy_score(greedy), trial + 1, [a.parameters() for a in agent.actors])
                 if row["criterion"] and self.trials_to_criterion_ is None:
                     self.trials_to_criterion_ = trial + 1
                 if checkpoint is not None:
                     write_json(checkpoint, {
                         "fingerprint": fingerprint, "curve": curve,
                         "actors": [a.parameters() for a in agent.actors],
-                        "critic": agent.critic.state(), "rng": rng.bit_generator.state})
+                        "critic": agent.critic.state(), "rng": rng.bit_generator.state,
+                        "best": {"score": best[0], "trial": best[1], "actors": best[2]}})
                 if advance:
                     advance(1)
         finally:
             env.close()
         self.agent_ = agent
         self.curve_ = curve
+        self.best_trial_ = best[1]
+        kept = []
+        for actor, params in zip(agent.actors, best[2] if self.keep == "best" else
+                                 [a.parameters() for a in agent.actors]):
+            copy = FuzzyActor(actor.template)
+            copy.load_parameters(params)
+            kept.append(copy)
         self.learned_rule_bases_ = [
-            a.to_rule_base(meta={"trained_from": rb.name, "init": self.init,
-                                 "feedback": self.feedback, "trials": len(curve), "seed": self.seed})
-            for a, rb in zip(agent.actors, self.rule_bases)]
+            a.to_rule_base(meta={"trained_from": rb.name, "init": self.init, "feedback": self.feedback,
+                                 "trials": len(curve), "seed": self.seed, "kept": self.keep,
+                                 "kept_trial": best[1] if self.keep == "best" else len(curve)})
+            for a, rb in zip(kept, self.rule_bases)]
         return self
 
 
@@ -160,7 +203,9 @@ def curve_csv(curve: list[dict]) -> str:
     lines = [",".join(CURVE_COLUMNS)]
     for row in curve:
         cells = [str(row["trial"]), _num(row["zmp_rms_x_m"]), _num(row["zmp_rms_y_m"]),
-                 _num(row["return"]), str(row["fell"]), str(row["steps"])]
+                 _num(row["return"]), str(row["fell"]), str(row["steps"]),
+                 _num(row["greedy_zmp_rms_x_m"]), _num(row["greedy_zmp_rms_y_m"]),
+                 str(row["greedy_fell"])]
         lines.append(",".join(cells))
     return "\n".join(lines) + "\n"
 
