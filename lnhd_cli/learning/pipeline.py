@@ -50,6 +50,7 @@ def _job(args: dict) -> dict:
                       trials=args["trials"]).fit()
     result = {key: args[key] for key in ("feedback", "init", "seed")}
     result["curve"] = trainer.curve_
+    result["kept_trial"] = trainer.best_trial_
     result["learned"] = [rb.to_yaml() for rb in trainer.learned_rule_bases_]
     result["initial"] = [rb.to_yaml() for rb in trainer.initial_rule_bases_]
     if args["evaluate"]:
@@ -172,11 +173,12 @@ def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 30, quick: bool = F
             length = min(len(r["curve"]) for r in runs)
             mean_curves[f"{feedback}, {'UFRB' if init == 'rules' else 'random'} start"] = [
                 {"trial": t + 1,
-                 "zmp_rms_x_m": float(np.mean([_v(r["curve"][t]["zmp_rms_x_m"]) for r in runs])),
-                 "zmp_rms_y_m": float(np.mean([_v(r["curve"][t]["zmp_rms_y_m"]) for r in runs]))}
+                 "zmp_rms_x_m": float(np.mean([_v(r["curve"][t]["greedy_zmp_rms_x_m"]) for r in runs])),
+                 "zmp_rms_y_m": float(np.mean([_v(r["curve"][t]["greedy_zmp_rms_y_m"]) for r in runs]))}
                 for t in range(length)]
     learning_curve_figure(out / "learning_curves.png", mean_curves,
-                          f"Training scenario, mean over {seeds} seeds (exploration on)")
+                          f"Training scenario, walks without exploration after each trial, "
+                          f"mean over {seeds} seeds")
     for r in results:
         if r["init"] == "rules" and r["seed"] == 0:
             for plane, text in zip(PLANES, r["learned"]):
@@ -218,7 +220,9 @@ def _report(m: dict, quick: bool) -> str:
         lines.append(f"| {name} | {s['zmp_rms_x_mm_mean']:.1f} +- {s['zmp_rms_x_mm_std']:.1f} | "
                      f"{s['zmp_rms_y_mm_mean']:.1f} +- {s['zmp_rms_y_mm_std']:.1f} | "
                      f"{s['falls']}/{s['runs']} |")
-    lines += ["", "Per seed (sagittal / frontal, mm; F: fell):", ""]
+    lines += ["", "The trained rules are those of the best walk without exploration on the "
+              "training scenario after any trial (the start included: `lnhd train --keep best`).",
+              "", "Per seed (sagittal / frontal, mm; F: fell):", ""]
     for name, s in m["zmp_rms_on_evaluation"].items():
         cells = [f"{x:.1f} / {y:.1f}{' F' if f else ''}" for x, y, f in
                  zip(s["zmp_rms_x_mm_per_seed"], s["zmp_rms_y_mm_per_seed"], s["fell_per_seed"])]
