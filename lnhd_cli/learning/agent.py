@@ -9,7 +9,8 @@ Per control tick t, with state x(t) and the actors' actions F(t):
 - critic update: b += beta r_hat x; c += beta r_hat y;
   a_ij += beta_h r_hat y_i (1 - y_i) sgn(c_i) x_j (x, y of the state being valued);
 - SAM: the applied action is F' ~ Normal(F, sigma), sigma = sigma0 exp(-r_hat)
-  clamped to [sigma_min, sigma0 e]; the perturbation is s = (F' - F) / sigma;
+  clamped; the perturbation is s = (F' - F) / sigma (with correlated noise, the
+  tick's innovation of the noise, which is s when the correlation is 0);
 - actor update: every parameter p moves by eta r_hat s sgn(dv/dF) dF/dp, with
   dv/dF the sign of the finite difference of v over F between ticks.
 
@@ -148,7 +149,9 @@ class GaricAgent:
         unit = self.rng.normal(0.0, 1.0, size=len(actions))
         self._noise = rho * self._noise + math.sqrt(1.0 - rho * rho) * unit  # unit variance
         applied = actions + sigma * self._noise
-        self._pending = (scale_state(error, change, support), actions, applied, sigma,
+        # the step uses this tick's innovation of the noise: for rho = 0 it is (F' - F) / sigma,
+        # DESIGN.md's s; for correlated noise it is the right score (the noise level is not)
+        self._pending = (scale_state(error, change, support), actions, unit, sigma,
                          [cache for _, cache in outputs])
         return tuple(float(a) for a in applied) + (0.0,) * (2 - len(applied))
 
@@ -156,7 +159,7 @@ class GaricAgent:
               failure: bool = False) -> float:
         """After the tick: r_hat from the reward and the next state; update critic and actors."""
         s = self.settings
-        x, actions, applied, sigma, caches = self._pending
+        x, actions, innovation, sigma, caches = self._pending
         x_next = scale_state(error_next, change_next, support_next)
         v_now = self.critic.value(x)
         v_next = self.critic.value(x_next)
@@ -172,7 +175,7 @@ class GaricAgent:
                 previous_v, previous_actions = self._previous
                 df = actions[k] - previous_actions[k]
                 direction = float(np.sign(v_now - previous_v) * np.sign(df)) if df != 0 else 0.0
-            perturbation = (applied[k] - actions[k]) / sigma
+            perturbation = innovation[k]
             step = direction * perturbation * actor.pack(actor.gradient(caches[k]), self.steps)
             trace = self._traces[k]
             self._traces[k] = step if trace is None else s.actor_trace * trace + step
