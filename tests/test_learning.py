@@ -130,7 +130,7 @@ def test_resume_reaches_the_same_result_as_an_uninterrupted_run(tmp_path):
 
 def test_a_short_training_run_from_random_rules_learns_on_a_fixed_seed():
     # Seed 1 of a 3 s walk. Not every seed learns this fast: of seeds 0-5 the sagittal error
-    # fell on 3, the frontal on 5 and the return rose on 4 (see the README's learning section).
+    # fell on 4, the frontal on 5 and the return rose on 4 (see the README's learning section).
     scenario = Scenario(duration=3.0, gait={"steps": 4}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
     evaluation = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
     trainer = Trainer(RULES, scenario, feedback="fuzzy", evaluation=evaluation, init="random",
