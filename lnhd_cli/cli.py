@@ -9,6 +9,7 @@ inside the commands that need them.
 from __future__ import annotations
 
 import functools
+import sys
 import json
 import traceback
 from pathlib import Path
@@ -62,6 +63,11 @@ def _reports_errors(fn):
         except KeyboardInterrupt:
             typer.echo("error: interrupted", err=True)
             raise typer.Exit(130) from None
+        except BrokenPipeError:  # the reader of stdout went away (| head): stop quietly
+            import os
+
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            raise typer.Exit(141) from None
         except Exception as exc:  # a bug: say so plainly, details with --debug
             if _state["debug"]:
                 traceback.print_exc()
