@@ -49,7 +49,11 @@ class VariableFile(_Strict):
                     "shoulders at the ends) or a mapping name -> fuzzy number, e.g. tri(a, b, c)")
 
 
-class InferenceFile(_Strict):
+class Inference(_Strict):
+    """How rules combine; the defaults are FORMAT.md's."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
+
     and_: Literal[AND_NORMS] = Field("min", alias="and")  # type: ignore[valid-type]
     implication: Literal[IMPLICATIONS] = "min"  # type: ignore[valid-type]
     aggregation: Literal[AGGREGATIONS] = "max"  # type: ignore[valid-type]
@@ -85,7 +89,7 @@ class RuleBaseFile(_Strict):
     description: str = ""
     inputs: dict[str, VariableFile] = Field(min_length=1)
     outputs: dict[str, VariableFile] = Field(min_length=1, max_length=1)
-    inference: InferenceFile = InferenceFile()
+    inference: Inference = Inference()
     rules: list[str | RuleMappingFile] = []
     table: TableFile | None = None
     meta: dict[str, Any] | None = Field(None, description="Provenance written by lnhd commands")
@@ -115,19 +119,6 @@ class Variable(_Strict):
 
     def with_terms(self, terms: dict[str, FuzzyNumber]) -> "Variable":
         return Variable(name=self.name, range=self.range, unit=self.unit, terms=terms)
-
-
-class Inference(_Strict):
-    """How rules combine; the defaults are FORMAT.md's."""
-
-    model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
-
-    and_: Literal[AND_NORMS] = Field("min", alias="and")  # type: ignore[valid-type]
-    implication: Literal[IMPLICATIONS] = "min"  # type: ignore[valid-type]
-    aggregation: Literal[AGGREGATIONS] = "max"  # type: ignore[valid-type]
-    defuzzifier: Literal[DEFUZZIFIERS] = "centroid"  # type: ignore[valid-type]
-    resolution: int = Field(201, ge=3, le=100_000)
-    weights: Literal[WEIGHTINGS] = "multiply"  # type: ignore[valid-type]
 
 
 class Rule(_Strict):
@@ -172,11 +163,7 @@ class RuleBase(_Strict):
                                 path=("outputs", self.output.name))
         for var in [*self.inputs.values(), self.output]:
             section = "outputs" if var is self.output else "inputs"
-            lo, hi = var.range
-            if not lo < hi:
-                raise RuleBaseError(
-                    f"range of {var.name} is [{format_number(lo)}, {format_number(hi)}]: "
-                    "need min < max", path=(section, var.name, "range"))
+            check_range(var.name, *var.range, path=(section, var.name, "range"))
             if not var.terms:
                 raise RuleBaseError(f"{var.name} has no terms", path=(section, var.name, "terms"))
         for index, rule in enumerate(self.rules):
@@ -321,13 +308,17 @@ def parse_rule_text(text: str, output: str) -> Rule:
     return Rule(antecedent=antecedent, consequent=then.group(2), dob=dob)
 
 
+def check_range(name: str, lo: float, hi: float, path: tuple) -> None:
+    if not lo < hi:
+        raise RuleBaseError(f"range of {name} is [{format_number(lo)}, {format_number(hi)}]: "
+                            "need min < max", path=path)
+
+
 def _variables(section: dict[str, VariableFile], where: str) -> dict[str, Variable]:
     result = {}
     for name, var in section.items():
         lo, hi = var.range
-        if not lo < hi:
-            raise RuleBaseError(f"range of {name} is [{format_number(lo)}, {format_number(hi)}]: "
-                                "need min < max", path=(where, name, "range"))
+        check_range(name, lo, hi, path=(where, name, "range"))  # shorthand terms need it now
         if isinstance(var.terms, list):
             if len(set(var.terms)) != len(var.terms):
                 raise RuleBaseError(f"{name} names a term twice", path=(where, name, "terms"))
@@ -376,7 +367,7 @@ def from_file_model(doc: RuleBaseFile) -> RuleBase:
         rules += _table_rules(doc.table, inputs, output)
     base = dict(name=doc.name, kind=doc.kind, source=doc.source, description=doc.description,
                 inputs=inputs, output=output,
-                inference=Inference(**doc.inference.model_dump(by_alias=True)),
+                inference=doc.inference,
                 rules=rules, meta=doc.meta)
     return RuleBase(**base)
 

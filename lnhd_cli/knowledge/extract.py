@@ -138,8 +138,6 @@ def _resolve(cells, consequents, degrees, n_out, aggregate="max"):
         value = np.bincount(inverse, weights=degrees, minlength=len(keys))
         if aggregate == "mean":
             value = value / count
-    peak = np.zeros(len(keys))
-    np.maximum.at(peak, inverse, degrees)
     key_cells, key_cons = keys // n_out, keys % n_out
     # per cell: the candidate of highest value (ties: the lower consequent index)
     order = np.lexsort((key_cons, -value, key_cells))
@@ -148,8 +146,7 @@ def _resolve(cells, consequents, degrees, n_out, aggregate="max"):
     chosen = order[first]
     cell_total = np.bincount(key_cells, weights=count, minlength=int(key_cells.max()) + 1)
     disagree = cell_total[key_cells[chosen]] - count[chosen]
-    raw = value[chosen] if aggregate != "max" else peak[chosen]
-    return key_cells[chosen], key_cons[chosen], raw, count[chosen], disagree.astype(np.int64)
+    return key_cells[chosen], key_cons[chosen], value[chosen], count[chosen], disagree.astype(np.int64)
 
 
 def _direct(best_inputs, best_output, sizes, n_out):
