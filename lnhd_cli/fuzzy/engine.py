@@ -199,6 +199,17 @@ class Engine:
         out[np.isnan(x).any(axis=1)] = np.nan  # a missing input is no evidence for any rule
         return out
 
+    def rule_shares(self, inputs) -> np.ndarray:
+        """(N, n_rules): each rule's share of the firing, s_r / sum_r s_r (0 where none fires).
+
+        With ``wavg`` (F = sum_r s_r c_r / sum_r s_r) this is dF/dc_r, how the output
+        moves with rule r's consequent centre: the gradient the learner follows.
+        """
+        s = self.strengths(inputs)
+        total = s.sum(axis=1, keepdims=True)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(total > 0, s / np.where(total > 0, total, 1.0), 0.0)
+
     def fired(self, inputs) -> np.ndarray:
         """Boolean per row: did any rule fire?"""
         return (self.strengths(inputs) > 0).any(axis=1)

@@ -114,6 +114,47 @@ class FuzzyNumber:
         left, right = self.core(lo, hi)
         return 0.5 * (left + right)
 
+    def negated(self) -> "FuzzyNumber":
+        """The mirror image x -> -x (a reflected datum or term)."""
+        p = self.params
+        if self.kind in ("tri", "trap", "interval"):
+            return FuzzyNumber(self.kind, tuple(-v for v in reversed(p)))
+        if self.kind in ("crisp", "singleton"):
+            return FuzzyNumber(self.kind, (-p[0],))
+        if self.kind == "gauss":
+            return FuzzyNumber("gauss", (-p[0], p[1]))
+        if self.kind == "gbell":
+            return FuzzyNumber("gbell", (p[0], p[1], -p[2]))
+        if self.kind == "sigmoid":
+            return FuzzyNumber("sigmoid", (-p[0], -p[1]))
+        raise FuzzyNumberError(f"a {self.kind} number cannot be mirrored")
+
+    def moved_to(self, centre: float, lo: float = -math.inf, hi: float = math.inf) -> "FuzzyNumber":
+        """The same shape moved so that its :meth:`centre` inside [lo, hi] is ``centre``.
+
+        A shoulder open towards a range end would not keep its mean of maximum when
+        moved, so it is closed with the spread of its other side first.
+        """
+        left, right = self.core(lo, hi)
+        if self.kind in ("tri", "trap"):
+            p = list(self.params)
+            a, d = p[0], p[-1]
+            b, c = (p[1], p[1]) if self.kind == "tri" else (p[1], p[2])
+            if a == b and b <= lo:  # open to the left
+                a = b - (d - c)
+            if c == d and c >= hi:  # open to the right
+                d = c + (b - a)
+            shift = centre - 0.5 * (b + c)
+            shape = (a, b, d) if self.kind == "tri" else (a, b, c, d)
+            return FuzzyNumber(self.kind, tuple(v + shift for v in shape))
+        shift = centre - 0.5 * (left + right)
+        if self.kind in ("gauss", "singleton"):
+            return FuzzyNumber(self.kind, (self.params[0] + shift, *self.params[1:]))
+        if self.kind == "gbell":
+            a, b, c = self.params
+            return FuzzyNumber("gbell", (a, b, c + shift))
+        raise FuzzyNumberError(f"a {self.kind} term cannot be moved to a new centre")
+
     def support(self) -> tuple[float, float]:
         """Where membership is not (practically) zero; infinite for open shapes."""
         k, p = self.kind, self.params

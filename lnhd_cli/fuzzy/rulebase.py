@@ -18,7 +18,7 @@ import itertools
 import re
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
@@ -30,6 +30,8 @@ IMPLICATIONS = ("min", "prod")
 AGGREGATIONS = ("max", "probsum", "sum")
 DEFUZZIFIERS = ("centroid", "bisector", "mom", "som", "lom", "wavg")
 WEIGHTINGS = ("multiply", "ignore")
+MIRRORS = ("foot",)
+MIRRORED_INPUTS = ("Y", "DY")  # the frontal inputs a `mirror: foot` output reflects
 
 
 class _Strict(BaseModel):
@@ -47,6 +49,10 @@ class VariableFile(_Strict):
     terms: list[str] | dict[str, str] = Field(
         description="Either a list of names (evenly spaced triangles over the range, "
                     "shoulders at the ends) or a mapping name -> fuzzy number, e.g. tri(a, b, c)")
+    mirror: Literal[MIRRORS] | None = Field(  # type: ignore[valid-type]
+        None, description="Outputs only. 'foot': the rules are written for a step on the left "
+                          "foot; on the right foot the frontal inputs (Y, DY) and this output "
+                          "change sign")
 
 
 class Inference(_Strict):
@@ -108,6 +114,7 @@ class Variable(_Strict):
     range: tuple[float, float]
     unit: str | None = None
     terms: dict[str, FuzzyNumber]
+    mirror: str | None = None  # outputs only: see VariableFile.mirror
 
     @property
     def term_names(self) -> list[str]:
@@ -118,7 +125,8 @@ class Variable(_Strict):
         return [t.centre(lo, hi) for t in self.terms.values()]
 
     def with_terms(self, terms: dict[str, FuzzyNumber]) -> "Variable":
-        return Variable(name=self.name, range=self.range, unit=self.unit, terms=terms)
+        return Variable(name=self.name, range=self.range, unit=self.unit, terms=terms,
+                        mirror=self.mirror)
 
 
 class Rule(_Strict):
@@ -153,6 +161,8 @@ class RuleBase(_Strict):
     inference: Inference = Inference()
     rules: list[Rule] = []
     meta: dict[str, Any] | None = None
+    # where the rule base was read from: (file, marks), so later checks can name a line
+    _source: tuple | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
     def _check_semantics(self):
@@ -169,6 +179,14 @@ class RuleBase(_Strict):
         for index, rule in enumerate(self.rules):
             _check_rule(rule, self.inputs, self.output, ("rules", index))
         return self
+
+    def error(self, message: str, path: tuple = ()) -> RuleBaseError:
+        """A :class:`RuleBaseError` located at ``path`` in the file the rule base came from."""
+        exc = RuleBaseError(message, path=path)
+        if self._source is not None:
+            exc.file, marks = self._source
+            exc.line, exc.column = yamlio.locate(marks, path)
+        return exc
 
     # ----- views ------------------------------------------------------------
     @property
@@ -217,6 +235,8 @@ def _variable_doc(var: Variable) -> dict:
     doc: dict[str, Any] = {"range": [float(var.range[0]), float(var.range[1])]}
     if var.unit is not None:
         doc["unit"] = var.unit
+    if var.mirror is not None:
+        doc["mirror"] = var.mirror
     doc["terms"] = {name: str(term) for name, term in var.terms.items()}
     return doc
 
@@ -333,7 +353,11 @@ def _variables(section: dict[str, VariableFile], where: str) -> dict[str, Variab
                 except FuzzyNumberError as exc:
                     raise RuleBaseError(f"term {term_name} of {name}: {exc.message}",
                                         path=(where, name, "terms", term_name)) from None
-        result[name] = Variable(name=name, range=(lo, hi), unit=var.unit, terms=terms)
+        if var.mirror is not None and where == "inputs":
+            raise RuleBaseError(f"mirror applies to an output, not to the input {name}",
+                                path=(where, name, "mirror"))
+        result[name] = Variable(name=name, range=(lo, hi), unit=var.unit, terms=terms,
+                                mirror=var.mirror)
     return result
 
 
@@ -413,11 +437,13 @@ def load_rule_base(text: str, file: str = "<rules>") -> RuleBase:
                             file=file, line=1, column=1)
     doc = yamlio.validate(RuleBaseFile, data, marks, file=file, error=RuleBaseError)
     try:
-        return from_file_model(doc)
+        base = from_file_model(doc)
     except RuleBaseError as exc:
         exc.file = file
         exc.line, exc.column = yamlio.locate(marks, exc.path)
         raise
+    base._source = (file, marks)
+    return base
 
 
 def rule_base_json_schema() -> dict:
