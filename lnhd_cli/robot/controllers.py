@@ -1,9 +1,11 @@
 """Balance controllers: the hip shifts (sagittal, frontal) from an observation.
 
 - ``none``: no correction;
-- ``fuzzy``: the sagittal and frontal rule bases, evaluated by the project's
-  engine (single-sample path) on (X, DX) and (Y, DY) every control tick; where
-  no rule fires the shift is 0;
+- ``fuzzy``: any number of balance rule bases (see :mod:`lnhd_cli.robot.channels`),
+  each evaluated by the project's engine (single-sample path) on the channels it
+  names, every control tick; each drives the plane its output names, and the
+  outputs of rule bases driving one plane add; where no rule fires a rule base
+  gives 0;
 - ``demo``: the analytic controller standing for the human demonstrator (see
   :class:`DemoController`).
 """
@@ -15,6 +17,9 @@ import numpy as np
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import RuleBase
+from lnhd_cli.robot.channels import PLANES, Wiring, channel_vector
+
+CONTROLLERS = ("fuzzy", "none", "demo")
 
 
 class NoController:
@@ -28,33 +33,40 @@ class NoController:
 
 
 class FuzzyController:
-    """Two rule bases, one per plane: inputs (X, DX) and (Y, DY), output a hip shift in m."""
+    """Balance rule bases wired to the observation channels; outputs per plane add."""
 
     name = "fuzzy"
 
-    def __init__(self, sagittal: RuleBase, frontal: RuleBase):
-        for base, plane in ((sagittal, "sagittal"), (frontal, "frontal")):
-            if base.kind != "DR" or len(base.inputs) != 2:
-                raise InputError(f"the {plane} rule base {base.name} must be a DR rule base with "
-                                 f"two inputs (error, change of error); it has "
-                                 f"{', '.join(base.inputs)}")
-        self.sagittal, self.frontal = Engine(sagittal), Engine(frontal)
+    def __init__(self, rule_bases: list[RuleBase]):
+        if not rule_bases:
+            raise InputError("the fuzzy controller needs at least one balance rule base")
+        self.rule_bases = list(rule_bases)
+        self.parts = [(Engine(base), Wiring.of(base)) for base in self.rule_bases]
 
     def reset(self):
         pass
 
     def __call__(self, obs) -> tuple[float, float]:
-        x = self.sagittal.evaluate_one(obs.zmp_error[0], obs.zmp_error_change[0])
-        y = self.frontal.evaluate_one(obs.zmp_error[1], obs.zmp_error_change[1])
-        return (0.0 if x != x else x), (0.0 if y != y else y)
+        channels = channel_vector(obs)
+        shift = [0.0, 0.0]
+        for engine, wiring in self.parts:
+            inputs, sign = wiring.inputs(channels)
+            value = engine.evaluate_one(*inputs)
+            if value == value:  # NaN: no rule fired, no correction from this rule base
+                shift[wiring.plane] += sign * value
+        return shift[0], shift[1]
+
+    def planes(self) -> list[str]:
+        """The plane each rule base drives, in order."""
+        return [PLANES[wiring.plane] for _, wiring in self.parts]
 
 
 class DemoController:
     """The demonstrator: a hand-tuned analytic balance law.
 
     shift = gain_e * error + gain_d * change of error, per plane, bounded: a PD law
-    on the ZMP error with the non-minimum-phase sign (DESIGN.md section 2): moving
-    the hip towards the side the ZMP ran to pulls the ZMP back at once.
+    on the ZMP error with the non-minimum-phase sign: moving the hip towards the
+    side the ZMP ran to pulls the ZMP back at once (docs/biped.md).
     """
 
     name = "demo"
@@ -74,12 +86,13 @@ class DemoController:
 
 
 def make_controller(kind: str, rules: list[RuleBase] | None = None):
+    """The controller ``kind`` (fuzzy, none, demo); only ``fuzzy`` takes rule bases."""
+    if kind not in CONTROLLERS:
+        raise InputError(f"unknown controller '{kind}': use fuzzy, none or demo")
+    if kind != "fuzzy" and rules:
+        raise InputError(f"--rules: the {kind} controller takes no rule bases")
     if kind == "none":
         return NoController()
     if kind == "demo":
         return DemoController()
-    if kind == "fuzzy":
-        if not rules or len(rules) != 2:
-            raise InputError("--controller fuzzy needs two --rules: sagittal first, then frontal")
-        return FuzzyController(*rules)
-    raise InputError(f"unknown controller '{kind}': use fuzzy, none or demo")
+    return FuzzyController(rules or [])

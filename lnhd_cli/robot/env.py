@@ -1,14 +1,15 @@
 """The biped as a ``gymnasium.Env``: one episode is one walk of the scenario.
 
 - action: the two hip shifts (sagittal, frontal) in metres, within ``±MAX_SHIFT``;
-- observation (float32): X, DX, Y, DY (m) and the support phase
-  (0 double, 0.5 left foot only, 1 right foot only), X and Y clipped to ±0.2 m;
+- observation (float32): the balance channels in ``CHANNEL_NAMES`` order (X, DX,
+  Y, DY in m, clipped to ±``OBS_LIMIT``; phase; foot), see
+  :mod:`lnhd_cli.robot.channels`; ``OBSERVATION_INDEX`` maps a name to its place;
 - reward: ``numeric``: +1 while the ZMP is inside the support polygon, 0 when it
   is outside, -1 at a fall; ``fuzzy``: the evaluation rule base on the ZMP
   error's magnitude (m), defuzzified into [-1, 1], and -1 at a fall;
 - terminated at a fall; truncated when the walk's time is over.
 
-The learning agent and any outside RL agent use this one environment.
+The same :class:`FeedbackSignal` scores the walks of ``lnhd train``.
 """
 
 from __future__ import annotations
@@ -24,41 +25,65 @@ except ImportError as exc:  # pragma: no cover - gymnasium is a dependency
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import RuleBase
+from lnhd_cli.robot.channels import CHANNEL_NAMES, STANDING_PHASE, channel_vector
 from lnhd_cli.robot.scenario import Scenario
 from lnhd_cli.robot.sim import MAX_SHIFT, Walker
 
-OBS_LIMIT = 0.2
+OBS_LIMIT = 0.2  # m, bound of the observed ZMP errors and their changes
+OBSERVATION_INDEX = {name: i for i, name in enumerate(CHANNEL_NAMES)}
+FEEDBACKS = ("numeric", "fuzzy")
+SLOPE_STEP = 1e-6  # m, central difference of the evaluation (exact between its kinks)
 
 
 class FeedbackSignal:
-    """The reinforcement r at each tick, numeric or from an evaluation rule base."""
+    """The reinforcement r per tick, numeric or from an evaluation rule base."""
 
     def __init__(self, kind: str = "numeric", evaluation: RuleBase | None = None):
-        if kind not in ("numeric", "fuzzy"):
+        if kind not in FEEDBACKS:
             raise InputError(f"unknown feedback '{kind}': use numeric or fuzzy")
         if kind == "fuzzy":
             if evaluation is None:
                 raise InputError("fuzzy feedback needs an evaluation rule base")
             if len(evaluation.inputs) != 1:
-                raise InputError(f"the evaluation rule base {evaluation.name} must have one input "
-                                 f"(the ZMP error's magnitude); it has {', '.join(evaluation.inputs)}")
+                raise evaluation.error(
+                    f"the evaluation rule base {evaluation.name} must have one input (the ZMP "
+                    f"error's magnitude); it has {', '.join(evaluation.inputs)}", ("inputs",))
             lo, hi = evaluation.output.range
             if lo < -1 or hi > 1:
-                raise InputError(f"the evaluation output {evaluation.output.name} must lie in "
-                                 f"[-1, 1]; its range is [{lo}, {hi}]")
+                raise evaluation.error(
+                    f"the evaluation output {evaluation.output.name} must lie in [-1, 1]; its "
+                    f"range is [{lo:g}, {hi:g}]", ("outputs", evaluation.output.name, "range"))
         self.kind = kind
         self.engine = Engine(evaluation) if kind == "fuzzy" else None
 
-    def __call__(self, obs, in_support: bool) -> float:
+    def __call__(self, obs) -> float:
+        """The reward of one tick."""
         if obs.fell:
             return -1.0
         if self.kind == "numeric":
-            return 1.0 if in_support else 0.0
+            return 1.0 if obs.in_support else 0.0
         value = self.engine.evaluate_one(float(np.hypot(*obs.zmp_error)))
         return 0.0 if value != value else float(value)
 
+    def walk(self, errors: np.ndarray, in_support: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Rewards of a walk's ticks (errors (T, 2) in m) and their slope d r / d|error|.
+
+        The numeric signal is a step at the support polygon's edge: its slope is 0
+        everywhere else, so it tells a learner nothing about which way to move.
+        """
+        if self.kind == "numeric":
+            return in_support.astype(float), np.zeros(len(errors))
+        magnitude = np.hypot(errors[:, 0], errors[:, 1])
+        rewards = np.nan_to_num(self.engine(magnitude[:, None]))
+        up = np.nan_to_num(self.engine((magnitude + SLOPE_STEP)[:, None]))
+        down = np.nan_to_num(self.engine(np.maximum(magnitude - SLOPE_STEP, 0.0)[:, None]))
+        slope = (up - down) / (magnitude + SLOPE_STEP - np.maximum(magnitude - SLOPE_STEP, 0.0))
+        return rewards, slope
+
 
 class BipedBalanceEnv(gym.Env):
+    """The walk of a scenario as an episode; see the module doc for spaces and rewards."""
+
     metadata = {"render_modes": []}
 
     def __init__(self, scenario: Scenario | None = None, feedback: str = "numeric",
@@ -67,24 +92,23 @@ class BipedBalanceEnv(gym.Env):
         self.scenario = scenario or Scenario()
         self.feedback = FeedbackSignal(feedback, evaluation)
         self.action_space = spaces.Box(-MAX_SHIFT, MAX_SHIFT, shape=(2,), dtype=np.float32)
-        self.observation_space = spaces.Box(
-            low=np.array([-OBS_LIMIT] * 4 + [0.0], dtype=np.float32),
-            high=np.array([OBS_LIMIT] * 4 + [1.0], dtype=np.float32), dtype=np.float32)
+        low = np.array([-OBS_LIMIT] * 4 + [STANDING_PHASE, -1.0], dtype=np.float32)
+        high = np.array([OBS_LIMIT] * 4 + [1.0, 1.0], dtype=np.float32)
+        self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
         self.walker: Walker | None = None
-        self._seed = self.scenario.seed
 
     def _observe(self, obs) -> np.ndarray:
-        vector = np.array([obs.zmp_error[0], obs.zmp_error_change[0], obs.zmp_error[1],
-                           obs.zmp_error_change[1], obs.support / 2.0])
+        vector = channel_vector(obs)
         return np.clip(vector, self.observation_space.low, self.observation_space.high).astype(np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start a walk. The walk's noise comes from ``self.np_random`` (seeded by ``seed``),
+        so a reset without a seed draws new noise and a seeded one replays it."""
         super().reset(seed=seed)
-        if seed is not None:
-            self._seed = seed
         if self.walker is not None:
             self.walker.close()
-        self.walker = Walker(self.scenario, seed=self._seed)
+        walk_seed = int(self.np_random.integers(0, 2**31 - 1))
+        self.walker = Walker(self.scenario, seed=walk_seed)
         self.last = self.walker.reset()
         return self._observe(self.last), {"time": 0.0}
 
@@ -92,11 +116,10 @@ class BipedBalanceEnv(gym.Env):
         action = np.clip(np.asarray(action, dtype=float), -MAX_SHIFT, MAX_SHIFT)
         obs = self.walker.step(float(action[0]), float(action[1]))
         self.last = obs
-        in_support = bool(self.walker.record.rows[-1][-1])
-        reward = self.feedback(obs, in_support)
+        reward = self.feedback(obs)
         terminated = bool(obs.fell)
         truncated = bool(obs.done and not obs.fell)
-        info = {"time": obs.time, "zmp_defined": obs.zmp_defined}
+        info = {"time": obs.time, "zmp_defined": obs.zmp_defined, "in_support": obs.in_support}
         return self._observe(obs), float(reward), terminated, truncated, info
 
     def close(self):

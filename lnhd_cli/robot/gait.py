@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lnhd_cli.robot.channels import STANDING_PHASE
 from lnhd_cli.robot.model import BipedGeometry
 from lnhd_cli.robot.scenario import Scenario
 
@@ -31,6 +32,8 @@ class GaitPlan:
     com: np.ndarray  # (K, 2) planned COM (trunk) position
     feet: dict[str, np.ndarray]  # side -> (K, 3) ankle position
     support: np.ndarray  # (K,) 0 both feet, 1 left only, 2 right only
+    phase: np.ndarray  # (K,) fraction of the current step in [0, 1); STANDING_PHASE between walks
+    foot: np.ndarray  # (K,) the current step's support foot: 1 left, -1 right, 0 standing
     touchdowns: np.ndarray  # times at which a swing foot lands
     com_height: float
     slope: float  # rad
@@ -125,7 +128,12 @@ def plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) ->
     for side in feet:
         feet[side][:, 1] = half[side]
     support = np.zeros(k_total, dtype=np.int8)
+    phase = np.full(k_total, STANDING_PHASE)
+    foot = np.zeros(k_total, dtype=np.int8)
     for ds, ss, end, swing, x_from, x_to in events:
+        in_step = (t >= ds) & (t < end)
+        phase[in_step] = (t[in_step] - ds) / (end - ds)
+        foot[in_step] = 1 if swing == "right" else -1
         in_swing = (t >= ss) & (t < end)
         after = t >= end
         s = (t[in_swing] - ss) / (end - ss)
@@ -136,5 +144,5 @@ def plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) ->
     for side in feet:
         feet[side][:, 2] += geometry.sole + feet[side][:, 0] * math.tan(slope)
     return GaitPlan(dt=dt, time=t, zmp_ref=zmp_ref, com=com, feet=feet, support=support,
-                    touchdowns=np.array([e[2] for e in events]), com_height=com_height,
+                    phase=phase, foot=foot, touchdowns=np.array([e[2] for e in events]), com_height=com_height,
                     slope=slope)

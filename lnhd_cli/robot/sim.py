@@ -52,12 +52,16 @@ TRAJECTORY_COLUMNS = [
 
 @dataclass
 class Observation:
+    """What the balance controller sees after a tick (see ``lnhd_cli.robot.channels``)."""
+
     time: float
     zmp_error: np.ndarray  # (X, Y), held where undefined
     zmp_error_change: np.ndarray  # (DX, DY)
     zmp_defined: bool
-    com_acceleration: np.ndarray  # (x, y) of the trunk, m/s^2, filtered
-    support: int
+    support: int  # feet on the ground by the plan: 0 both, 1 left only, 2 right only
+    phase: float  # fraction of the current step, STANDING_PHASE while standing
+    foot: int  # the current step's support foot: 1 left, -1 right, 0 standing
+    in_support: bool  # the measured ZMP lies inside the support polygon
     fell: bool
     done: bool
 
@@ -222,12 +226,11 @@ class Walker:
         self.record = RunRecord()
         self.error = np.zeros(2)
         self.last_error = np.zeros(2)
-        self.last_velocity = np.zeros(2)
-        self.acceleration = np.zeros(2)
         self._measured = False
         self._started = wallclock.perf_counter()
         self.done = False
-        return Observation(0.0, np.zeros(2), np.zeros(2), False, np.zeros(2), 0, False, False)
+        return Observation(0.0, np.zeros(2), np.zeros(2), False, 0, float(self.plan.phase[0]),
+                           int(self.plan.foot[0]), False, False, False)
 
     # ------------------------------------------------------------------ stepping
     def step(self, swing_x: float = 0.0, swing_y: float = 0.0) -> Observation:
@@ -281,10 +284,6 @@ class Walker:
         t = self.k * self.dt
         pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
         roll, pitch, _ = p.getEulerFromQuaternion(orn)
-        velocity = np.array(p.getBaseVelocity(self.robot, physicsClientId=cid)[0][:2])
-        raw_acc = (velocity - self.last_velocity) / self.tick
-        self.acceleration = 0.7 * self.acceleration + 0.3 * raw_acc  # a light low-pass
-        self.last_velocity = velocity
         defined = cop_n > 0
         zmp = cop_sum / cop_n if defined else np.full(2, np.nan)
         if defined and self.scenario.sensor_noise.zmp_std > 0:
@@ -313,8 +312,8 @@ class Walker:
         if self.done:
             self.record.wall_time = wallclock.perf_counter() - self._started
         return Observation(t, self.error.copy(), self.error - self.last_error, defined,
-                           self.acceleration.copy(), int(plan.support[k_ref]), self.record.fell,
-                           self.done)
+                           int(plan.support[k_ref]), float(plan.phase[k_ref]), int(plan.foot[k_ref]),
+                           in_support, self.record.fell, self.done)
 
     def _link_name(self, index: int) -> str:
         for name, i in self.links.items():

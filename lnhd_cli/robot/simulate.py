@@ -15,8 +15,9 @@ from lnhd_cli.fuzzy.numbers import format_number
 from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
 from lnhd_cli.robot.scenario import Scenario
 
-DD_COLUMNS = ["X", "DX", "swing", "Y", "DY", "sway"]
-ID_COLUMNS = ["X", "swing", "X_next", "Y", "sway", "Y_next"]
+# the balance channels and the hip shifts; phase and foot let logs feed gait-phase rules
+DD_COLUMNS = ["X", "DX", "swing", "Y", "DY", "sway", "phase", "foot"]
+ID_COLUMNS = ["X", "swing", "X_next", "Y", "sway", "Y_next", "phase", "foot"]
 
 
 def walk(scenario: Scenario, controller, *, seed: int | None = None, advance=None):
@@ -50,19 +51,19 @@ def csv_text(columns: list[str], rows, meta: dict[str, str] | None = None) -> st
 
 
 def dd_rows(ticks):
-    """(X, DX, swing, Y, DY, sway) for every tick whose ZMP was measured."""
+    """DD_COLUMNS for every tick whose ZMP was measured."""
     for obs, command in ticks[:-1]:
         if obs.zmp_defined:
             yield (obs.zmp_error[0], obs.zmp_error_change[0], command[0],
-                   obs.zmp_error[1], obs.zmp_error_change[1], command[1])
+                   obs.zmp_error[1], obs.zmp_error_change[1], command[1], obs.phase, obs.foot)
 
 
 def id_rows(ticks):
-    """(X, swing, X_next, Y, sway, Y_next): state and control, then the next tick's state."""
+    """ID_COLUMNS: state and control, then the next tick's state."""
     for (obs, command), (after, _) in zip(ticks[:-1], ticks[1:]):
         if obs.zmp_defined and after.zmp_defined:
             yield (obs.zmp_error[0], command[0], after.zmp_error[0],
-                   obs.zmp_error[1], command[1], after.zmp_error[1])
+                   obs.zmp_error[1], command[1], after.zmp_error[1], obs.phase, obs.foot)
 
 
 def write_run(out: Path, walker: Walker, label: str, title: str) -> dict:
