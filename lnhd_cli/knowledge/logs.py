@@ -23,7 +23,7 @@ import numpy as np
 from lnhd_cli.errors import DataError, FuzzyNumberError
 from lnhd_cli.fuzzy.numbers import (FuzzyNumber, TermBank, interval_possibility, parse_fuzzy_number,
                                     possibility)
-from lnhd_cli.fuzzy.rulebase import RuleBase, Variable
+from lnhd_cli.fuzzy.rulebase import MIRRORED_INPUTS, RuleBase, Variable
 
 _NUMERIC_CHARS = {ord(c): None for c in "0123456789eE+-., \t\r\n"}
 _EMPTY_FIELD = re.compile(r"(?:(?<=,)|^)[ \t]*(?=,|\r?$)", re.M)
@@ -308,3 +308,35 @@ def _finish(file, meta, columns, rows, ignored) -> Log:
         usable &= column.present()
     return Log(file=file, meta=meta, columns=columns, rows_read=rows,
                rows_missing=int(rows - usable.sum()), ignored_columns=ignored, usable=usable)
+
+
+FOOT_COLUMN = "foot"  # the support-foot column a mirrored rule base's log must carry
+
+
+def read_log_in_frame(text: str, file: str, rule_base: RuleBase, *, kind: str | None = None) -> Log:
+    """:func:`read_log`, then, for a rule base whose output says ``mirror: foot``, rows of
+    steps on the right foot (``foot`` < 0) reflected into the left-foot frame the rules
+    are written in: the frontal inputs (Y, DY) and the output change sign."""
+    out = rule_base.output
+    if out.mirror is None:
+        return read_log(text, file, rule_base, kind=kind)
+    foot = Variable(name=FOOT_COLUMN, range=(-1.0, 1.0),
+                    terms={"R": FuzzyNumber("tri", (-1, -1, 0)), "L": FuzzyNumber("tri", (0, 1, 1))})
+    if FOOT_COLUMN in rule_base.inputs:
+        raise DataError(f"a mirrored rule base reads the support foot itself; it cannot also "
+                        f"take {FOOT_COLUMN} as an input", file=file)
+    with_foot = rule_base.replace(inputs={**rule_base.inputs, FOOT_COLUMN: foot}, rules=[])
+    log = read_log(text, file, with_foot, kind=kind)
+    side = log.columns.pop(FOOT_COLUMN)
+    if side.fuzzy:
+        row = min(side.fuzzy)
+        raise DataError(f"column {FOOT_COLUMN}: the support foot must be a number (1 left, "
+                        f"-1 right), not {side.fuzzy[row]}", file=file)
+    right = side.low < 0
+    for name in [n for n in MIRRORED_INPUTS if n in rule_base.inputs] + [out.name]:
+        column = log.columns[name]
+        low, high = column.low.copy(), column.high.copy()
+        low[right], high[right] = -column.high[right], -column.low[right]
+        fuzzy = {r: (d.negated() if right[r] else d) for r, d in column.fuzzy.items()}
+        log.columns[name] = Column(name, low, high, fuzzy)
+    return log

@@ -1,0 +1,62 @@
+"""The default LNHD start: the shipped expert rules fused with rules from the shipped logs.
+
+Per rule base of the controller (the error map and the gait-phase rules, per
+plane): the NFRB extracted (Wang-Mendel) from the demonstrator's DD log against
+the expert's rule base, fused with it by the weighted mean (alpha 0.5). The
+results are shipped in ``rules/start/`` (remade by ``bash rules/make_start.sh``,
+the same steps as shell commands) and are what ``lnhd simulate`` and
+``lnhd train`` use when no ``--rules`` is given.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from lnhd_cli.fuzzy.rulebase import RuleBase, load_rule_base
+from lnhd_cli.knowledge.extract import RuleExtractor
+from lnhd_cli.knowledge.fuse import fuse
+from lnhd_cli.knowledge.logs import read_log_in_frame
+from lnhd_cli.shipped import shipped_path
+
+DEMONSTRATION = "data/biped_demo_dd.csv"
+# name in rules/start/ -> the expert's rule base it grows from
+EXPERT_SOURCES = {
+    "sagittal": "rules/sagittal_expert.yaml",
+    "frontal": "rules/frontal_expert.yaml",
+    "sagittal_phase": "rules/sagittal_phase_expert.yaml",
+    "frontal_phase": "rules/frontal_phase_expert.yaml",
+}
+FUSION = {"op": "wavg", "alpha": 0.5}
+
+
+def start_paths() -> list[str]:
+    """The shipped default start, one file per rule base."""
+    return [str(shipped_path(f"rules/start/{name}.yaml")) for name in EXPERT_SOURCES]
+
+
+@dataclass
+class StartPart:
+    name: str
+    expert: RuleBase
+    nfrb: RuleBase
+    ufrb: RuleBase
+    extraction: dict
+    fusion: dict
+
+
+def build_start(expert_paths: dict[str, str] | None = None, demonstration: str | None = None
+                ) -> list[StartPart]:
+    """Extract and fuse every part of the start from the shipped (or given) files."""
+    expert_paths = expert_paths or {k: str(shipped_path(v)) for k, v in EXPERT_SOURCES.items()}
+    log_path = demonstration or str(shipped_path(DEMONSTRATION))
+    with open(log_path, encoding="utf-8") as handle:
+        log_text = handle.read()
+    parts = []
+    for name, path in expert_paths.items():
+        with open(path, encoding="utf-8") as handle:
+            expert = load_rule_base(handle.read(), path)
+        log = read_log_in_frame(log_text, log_path, expert)
+        extractor = RuleExtractor().fit(log, expert)
+        fused, report = fuse([expert, extractor.rule_base_], ["expert", "data"], **FUSION)
+        parts.append(StartPart(name, expert, extractor.rule_base_, fused, extractor.report_, report))
+    return parts

@@ -1,0 +1,47 @@
+# Expert gait-phase rules, sagittal plane: a FIRST DRAFT, written from intuition
+# about walking before any tuning on the robot (and left untuned: the learner
+# starts from it, fused with the demonstrator's data).
+#
+# phase is the fraction of the current step: 0 when its double support begins,
+# towards 1 when the next one begins; -1 while the robot stands.
+# - Both feet down at the start of a step: the weight is still moving onto the
+#   new foot; leave it alone.
+# - Just after the swing foot lifts, the body lags behind the new support
+#   foot: lean the hip a little forward.
+# - Mid single support: the ZMP sits on the support foot; leave it alone.
+# - Late in single support the body is about to fall onto the swing foot:
+#   hold the hip back a little.
+# - Standing: no phase correction (the error map does the work).
+# These rules add to the error map's hip shift (rules/sagittal_expert.yaml).
+lnhd: 1
+name: sagittal-phase
+kind: DR
+source: expert
+description: Gait-phase rules, sagittal plane (expert's draft, untuned).
+inputs:
+  phase:
+    range: [-1, 1]
+    terms:
+      Standing: tri(-1.5, -1, -0.5)
+      Double: tri(-0.25, 0, 0.25)
+      Early: tri(0, 0.25, 0.5)
+      Mid: tri(0.25, 0.5, 0.75)
+      Late: tri(0.5, 0.75, 1)
+      End: tri(0.75, 1, 1.25)
+outputs:
+  swing:
+    range: [-0.015, 0.015]
+    unit: m
+    terms:
+      NS: tri(-0.008, -0.004, 0)
+      ZE: tri(-0.004, 0, 0.004)
+      PS: tri(0, 0.004, 0.008)
+inference:
+  defuzzifier: wavg
+rules:
+  - IF phase is Standing THEN swing is ZE
+  - IF phase is Double THEN swing is ZE
+  - IF phase is Early THEN swing is PS
+  - IF phase is Mid THEN swing is ZE
+  - IF phase is Late THEN swing is NS
+  - IF phase is End THEN swing is ZE
