@@ -83,7 +83,7 @@ def test_shipped_expert_rules_beat_no_controller_with_a_payload():
     scenario = load_scenario(PAYLOAD.read_text(), str(PAYLOAD), PAYLOAD.parent)
     rules = [load_rule_base((ROOT / "rules" / n).read_text())
              for n in ("sagittal_expert.yaml", "frontal_expert.yaml")]
-    fuzzy = walk(scenario, FuzzyController(*rules))[0].metrics()
+    fuzzy = walk(scenario, FuzzyController(rules))[0].metrics()
     bare = walk(scenario, NoController())[0].metrics()
     assert not fuzzy["fell"] and fuzzy["steps_taken"] == 8
     assert fuzzy["zmp_rms_x_m"] < 0.9 * bare["zmp_rms_x_m"]
@@ -165,3 +165,74 @@ def test_leg_ik_matches_pybullets_forward_kinematics():
                 assert np.allclose(rotation, foot_rot, atol=1e-6)
     finally:
         p.disconnect(physicsClientId=client)
+
+
+def test_the_plan_gives_the_phase_and_the_support_foot():
+    from lnhd_cli.robot.channels import STANDING_PHASE
+
+    walker = Walker(Scenario(duration=2.0, gait={"steps": 2}))
+    try:
+        walker.reset()
+        plan = walker.plan
+    finally:
+        walker.close()
+    t = plan.time
+    first = (t >= 0.6) & (t < 1.1)  # the first step: the right foot swings, the left supports
+    assert np.all(plan.phase[t < 0.6] == STANDING_PHASE) and np.all(plan.foot[t < 0.6] == 0)
+    assert np.all(plan.foot[first] == 1) and np.all(plan.foot[(t >= 1.1) & (t < 1.6)] == -1)
+    assert plan.phase[first].min() == 0.0 and plan.phase[first].max() < 1.0
+    assert np.all(np.diff(plan.phase[first]) > 0)
+
+
+class _Obs:
+    def __init__(self, y=0.0, phase=0.5, foot=1):
+        self.zmp_error, self.zmp_error_change = np.array([0.0, y]), np.zeros(2)
+        self.phase, self.foot = phase, foot
+
+
+def test_rule_bases_on_one_plane_add_and_a_mirror_reflects_right_foot_steps(tmp_path):
+    phase = load_rule_base((ROOT / "rules/frontal_phase_expert.yaml").read_text())
+    error_map = load_rule_base((ROOT / "rules/frontal_expert.yaml").read_text())
+    alone = FuzzyController([phase])
+    assert alone(_Obs(phase=0.5, foot=1)) == pytest.approx((0.0, 0.008))  # Mid: PM, left foot
+    assert alone(_Obs(phase=0.5, foot=-1)) == pytest.approx((0.0, -0.008))  # reflected
+    both = FuzzyController([error_map, phase])
+    map_only = FuzzyController([error_map])(_Obs(y=0.004, phase=0.5, foot=1))[1]
+    assert both(_Obs(y=0.004, phase=0.5, foot=1))[1] == pytest.approx(map_only + 0.008)
+    assert both.planes() == ["frontal", "frontal"]
+
+
+@pytest.mark.parametrize("old, new, key, message", [
+    ("phase", "stride", "  stride:", "input stride is not an observation channel: channels are "
+                                     "X, DX, Y, DY, phase, foot"),
+    ("sway", "lean", "  lean:", "output lean drives no plane: balance outputs are swing "
+                               "(sagittal) and sway (frontal)"),
+    ("kind: DR", "kind: IR", "kind: IR", "frontal-phase is an IR rule base: a balance controller "
+                                         "needs DR rules"),
+])
+def test_a_rule_base_that_cannot_drive_the_biped_is_exit_2_with_its_line(run, tmp_path, old, new,
+                                                                          key, message):
+    text = (ROOT / "rules/frontal_phase_expert.yaml").read_text().replace(old, new)
+    if old == "sway":
+        text = text.replace("    mirror: foot\n", "")  # a mirror on a non-plane output is moot
+    lines = text.splitlines()
+    line = next(i for i, l in enumerate(lines) if l.startswith(key)) + 1
+    column = len(key) - len(key.lstrip()) + 1
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    for command in (["check", "--controller", path],
+                    ["simulate", "--rules", path, "--out", tmp_path / "out"]):
+        result = run(*command)
+        assert result.exit_code == 2
+        assert result.stderr == f"error: {path}:{line}:{column}: {message}\n"
+    assert not (tmp_path / "out").exists()
+    assert run("check", path).exit_code == 0  # a valid rule base all the same
+
+
+def test_extraction_reads_a_mirrored_rule_base_in_the_left_foot_frame(run, tmp_path):
+    log = tmp_path / "log.csv"
+    log.write_text("# kind: DD\nphase,foot,sway\n0.5,1,0.008\n0.5,-1,-0.008\n0.25,-1,-0.004\n")
+    result = run("extract", log, "--schema", ROOT / "rules/frontal_phase_expert.yaml")
+    assert result.exit_code == 0, result.stderr
+    rules = {r.antecedent["phase"]: r.consequent for r in load_rule_base(result.stdout).rules}
+    assert rules == {"Mid": "PM", "Early": "PS"}  # the right-foot rows reflected onto the left

@@ -1,200 +1,204 @@
-"""The GARIC-style agent's pieces against hand-worked numbers, and short training runs."""
+"""The learning agent's pieces against hand-worked numbers and a linear plant, and short
+training runs on the biped."""
 
 import json
 
 import numpy as np
 import pytest
 
+from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import load_rule_base
-from lnhd_cli.learning.actor import FuzzyActor
-from lnhd_cli.learning.agent import Critic, internal_reinforcement
-from lnhd_cli.learning.train import Trainer
+from lnhd_cli.learning.actor import RuleBaseActor
+from lnhd_cli.learning.agent import Agent, LearnerSettings, ResponseModel, WalkRecord
+from lnhd_cli.learning.train import Trainer, score
+from lnhd_cli.robot.channels import Wiring
 from lnhd_cli.robot.env import FeedbackSignal
 from lnhd_cli.robot.scenario import Scenario
 
-from conftest import ROOT, rule_base_text
+from conftest import ROOT
 
-TWO = {"L": "tri(0, 0, 1)", "H": "tri(0, 1, 1)"}
-OUT = {"Lo": "tri(0, 0, 1)", "Hi": "tri(0, 1, 1)"}
-
-
-def test_internal_reinforcement_in_its_three_cases():
-    assert internal_reinforcement(0.5, 2.0, 3.0, start=True, failure=False, gamma=0.9) == 0.0
-    assert internal_reinforcement(-1.0, 2.0, 3.0, start=False, failure=True, gamma=0.9) == -3.0
-    assert internal_reinforcement(0.5, 2.0, 3.0, start=False, failure=False, gamma=0.9) == \
-        pytest.approx(0.5 + 0.9 * 3.0 - 2.0)
-
-
-def test_one_critic_update_by_hand():
-    critic = Critic(2, 1, np.random.default_rng(0), beta=0.2, beta_h=0.05)
-    critic.a, critic.b, critic.c = np.array([[0.5, -0.5]]), np.array([0.1, 0.2]), np.array([0.3])
-    x = np.array([1.0, 0.5])
-    y = 1 / (1 + np.exp(-0.25))  # sigmoid(0.5 * 1 - 0.5 * 0.5)
-    assert critic.value(x) == pytest.approx(0.1 + 0.1 + 0.3 * y)
-    critic.update(x, 0.5)
-    assert critic.b == pytest.approx([0.1 + 0.2 * 0.5 * 1.0, 0.2 + 0.2 * 0.5 * 0.5])
-    assert critic.c == pytest.approx([0.3 + 0.2 * 0.5 * y])
-    step = 0.05 * 0.5 * y * (1 - y) * 1.0  # sgn(c) = +1
-    assert critic.a == pytest.approx(np.array([[0.5 + step * 1.0, -0.5 + step * 0.5]]))
-
-
-def two_rule_actor():
-    return FuzzyActor(load_rule_base(rule_base_text(
-        {"X": (0, 1, TWO)}, ("u", (0, 1, OUT)), ["IF X is L THEN u is Lo", "IF X is H THEN u is Hi"])))
-
-
-def test_one_actor_gradient_step_on_a_two_rule_base():
-    actor = two_rule_actor()
-    f, cache = actor.forward((0.25,))
-    assert f == pytest.approx(0.25)  # (0.75 * 0 + 0.25 * 1) / 1
-    g = actor.gradient(cache)
-    assert g["out_centres"] == pytest.approx([0.75, 0.25])
-    assert g["dob"] == pytest.approx([0.75 * (0 - 0.25), 0.25 * (1 - 0.25)])
-    # L: falling side, d = .25, sR = 1: dmu/db = 1, dmu/dsR = .25; dF/dmu_L = (0 - .25) / 1
-    # H: rising side, d = -.75, sL = 1: dmu/db = -1, dmu/dsL = .75; dF/dmu_H = (1 - .25) / 1
-    assert g["centres"][0] == pytest.approx([-0.25, -0.75])
-    assert g["right"][0] == pytest.approx([-0.0625, 0.0])
-    assert g["left"][0] == pytest.approx([0.0, 0.5625])
-    actor.apply(actor.pack(g, {"out": 0.1, "in": 0.1, "dob": 0.1}))
-    assert actor.out_centres == pytest.approx([0.075, 1.0])  # Hi clipped to the range
-    assert actor.dob == pytest.approx([1 - 0.01875, 1.0])
-    assert actor.centres[0] == pytest.approx([0.0, 0.925])
-    assert actor.right[0][0] == pytest.approx(0.99375) and actor.left[0][1] == pytest.approx(1.05625)
-    assert actor.left[0][0] == 0.0 and actor.right[0][1] == 0.0  # open shoulders stay open
-
-
-def test_actor_gradient_matches_finite_differences():
-    actor = FuzzyActor(load_rule_base((ROOT / "rules/sagittal_expert.yaml").read_text()))
-    rng = np.random.default_rng(2)
-    actor.dob = rng.uniform(0.3, 1.0, len(actor.dob))
-    x = (0.0061, -0.0023)
-    _, cache = actor.forward(x)
-    analytic = actor.pack(actor.gradient(cache), {"out": 1.0, "in": 1.0, "dob": 1.0})
-    numeric = np.zeros_like(analytic)
-    for k in range(len(analytic)):
-        for sign in (1, -1):
-            probe = FuzzyActor(actor.template)
-            probe.load_parameters(actor.parameters())
-            delta = np.zeros_like(analytic)
-            delta[k] = sign * 1e-7
-            probe.apply(delta)
-            numeric[k] += sign * probe(x) / 2e-7
-    assert np.allclose(analytic, numeric, atol=1e-5)
-
-
-def test_exported_actor_evaluates_like_the_engine():
-    rb = load_rule_base((ROOT / "rules/frontal_expert.yaml").read_text())
-    actor = FuzzyActor(rb)
-    rng = np.random.default_rng(0)
-    actor.apply(rng.normal(0, 1e-3, len(actor.pack(actor.gradient(actor.forward((0, 0))[1]),
-                                                   {"out": 1, "in": 1, "dob": 1}))))
-    engine = Engine(actor.to_rule_base())
-    x = rng.uniform(-0.02, 0.02, size=(200, 2))
-    assert np.allclose([actor(row) for row in x], engine(x), atol=1e-12)
-
-
-def test_fuzzy_evaluation_signal():
-    signal = FeedbackSignal("fuzzy", load_rule_base((ROOT / "rules/evaluation.yaml").read_text()))
-
-    class Obs:
-        def __init__(self, error, fell=False):
-            self.zmp_error, self.fell = np.array(error), fell
-
-    # |e| = 5 mm: Small 2/3, Medium 1/3 -> (2/3 * 1 + 1/3 * .25) / 1
-    assert signal(Obs([0.003, 0.004]), True) == pytest.approx(0.75)
-    assert signal(Obs([0.0, 0.0]), True) == pytest.approx(1.0)
-    assert signal(Obs([0.03, 0.04]), True) == pytest.approx(-1.0)
-    assert signal(Obs([0.0, 0.0], fell=True), True) == -1.0
-    numeric = FeedbackSignal("numeric")
-    assert numeric(Obs([0.0, 0.0]), True) == 1.0 and numeric(Obs([0.0, 0.0]), False) == 0.0
-
-
-RULES = [load_rule_base((ROOT / "rules" / n).read_text()) for n in ("sagittal_expert.yaml", "frontal_expert.yaml")]
+EVALUATION = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
+START = [load_rule_base((ROOT / "rules/start" / f"{n}.yaml").read_text())
+         for n in ("sagittal", "frontal", "sagittal_phase", "frontal_phase")]
 SHORT = Scenario(duration=2.5, gait={"steps": 3}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
 
 
+def test_rule_shares_are_the_derivative_of_wavg_in_each_centre():
+    actor = RuleBaseActor(START[0])  # the centroid map, as the learner sees it (wavg)
+    rng = np.random.default_rng(0)
+    x = rng.uniform(-0.03, 0.03, size=(50, 2))
+    shares = actor.engine.rule_shares(x)
+    base = actor.engine(x)
+    assert np.allclose(shares @ actor.centres_, base)
+    for r in (0, 7, 12, 24):
+        step = -1e-4 if actor.centres_[r] > 0 else 1e-4  # inwards: centres stay in the range
+        moved = actor.centres_.copy()
+        moved[r] += step
+        after = Engine(actor.rule_base(moved))(x)
+        assert np.allclose((after - base) / step, shares[:, r], atol=1e-6)
+
+
+def test_a_learned_rule_base_moves_or_splits_terms_and_loads_back_unchanged(run, tmp_path):
+    actor = RuleBaseActor(START[2])  # ZE is shared by four rules, PS and NS by one each
+    centres = actor.centres_.copy()
+    centres[[1, 2]] += [0.0011, -0.0007]  # Double (ZE, shared) and Early (PS, alone)
+    base = actor.rule_base(centres, meta={"note": "test"}, source="learned")
+    consequents = [r.consequent for r in base.rules]
+    assert consequents == ["ZE", "ZE_2", "PS", "ZE", "NS", "ZE"]
+    assert Engine(base).term_centres.tolist() == pytest.approx([-0.004, 0.0, 0.0033, 0.0011])
+    path = tmp_path / "learned.yaml"
+    path.write_text(base.to_yaml())
+    assert load_rule_base(path.read_text()).to_yaml() == base.to_yaml()
+    assert run("check", "--controller", path).exit_code == 0
+    phase = np.append(-1.0, np.linspace(0, 1, 101))[:, None]  # the values the channel takes
+    assert np.allclose(Engine(base)(phase), actor.engine.rule_shares(phase) @ centres, atol=1e-12)
+
+
+def test_the_evaluation_signal_and_its_slope_by_hand():
+    signal = FeedbackSignal("fuzzy", EVALUATION)
+    errors = np.array([[0.003, 0.004], [0.0, 0.0], [0.03, 0.04], [0.012, 0.016]])
+    rewards, slope = signal.walk(errors, np.ones(4, dtype=bool))
+    # |e| = 5 mm: Small 2/3, Medium 1/3 -> (2/3 * 1 + 1/3 * 0.25) / 1 = 0.75; slope -0.75 / 15 mm
+    assert rewards == pytest.approx([0.75, 1.0, -1.0, 0.0])
+    assert slope == pytest.approx([-50.0, -50.0, 0.0, -50.0])
+    numeric = FeedbackSignal("numeric")
+    rewards, slope = numeric.walk(errors, np.array([True, True, False, True]))
+    assert rewards.tolist() == [1.0, 1.0, 0.0, 1.0] and not slope.any()
+
+
+def test_the_response_model_identifies_a_smooth_lagged_plant():
+    rng = np.random.default_rng(1)
+    taps = 30
+    true = -0.4 * np.exp(-np.arange(taps) / 3.0) + 0.08 * (1 - np.exp(-np.arange(taps) / 6.0))
+    model = ResponseModel(taps, ridge=1e-4, smoothness=1e-3)
+    for _ in range(3):
+        command = np.repeat(rng.normal(0, 0.002, 40), 10)
+        error = np.convolve(command, true)[:len(command)] + rng.normal(0, 1e-5, len(command))
+        model.add(command, error, np.ones(len(command), dtype=bool))
+    assert np.max(np.abs(model.impulse() - true)) < 0.02
+
+
+def _linear_walks(feedback: FeedbackSignal, settings: LearnerSettings, walks: int):
+    """The agent on a plant whose ZMP error is e0 + h * (phase offsets): its own closed loop."""
+    base = START[2]
+    actor = RuleBaseActor(base)
+    wiring = Wiring.of(base)
+    ticks = 300
+    phase = np.where(np.arange(ticks) < 30, -1.0, ((np.arange(ticks) - 30) % 30) / 30)
+    channels = np.zeros((ticks, 6))
+    channels[:, 4] = phase
+    shares = actor.engine.rule_shares(phase[:, None])
+    h = -0.3 * np.exp(-np.arange(30) / 2.0) + 0.12 * (1 - np.exp(-np.arange(30) / 5.0))
+    e0 = np.where(phase < 0, -0.006, -0.012 * np.sin(np.pi * np.maximum(phase, 0)))
+    agent = Agent([actor], [wiring], np.random.default_rng(0), settings, 1 / 60)
+    history = []
+    for k in range(walks):
+        delta = agent.explore() if k % 2 else None
+        walked = agent.centres + (0 if delta is None else delta)
+        command = shares @ walked
+        error = np.column_stack([e0 + np.convolve(command, h)[:ticks], np.zeros(ticks)])
+        reward, slope = feedback.walk(error, np.ones(ticks, dtype=bool))
+        record = WalkRecord(error, np.arange(ticks) >= 30, reward, slope,
+                            np.column_stack([command, np.zeros(ticks)]), [shares], False)
+        history.append(float(np.sqrt(np.mean(error[30:, 0] ** 2))))
+        agent.update(record, walked, delta)
+    return history
+
+
+def test_on_a_linear_plant_fuzzy_feedback_drives_the_error_down_and_numeric_cannot():
+    settings = LearnerSettings()
+    fuzzy = _linear_walks(FeedbackSignal("fuzzy", EVALUATION), settings, 13)[::2]  # unexplored
+    assert fuzzy[-1] < 0.4 * fuzzy[0]
+    assert all(later <= earlier * 1.05 for earlier, later in zip(fuzzy[1:], fuzzy[2:]))
+    numeric = _linear_walks(FeedbackSignal("numeric"), settings, 13)[::2]
+    assert numeric == [numeric[0]] * len(numeric)  # always inside the polygon: no signal at all
+
+
 def test_resume_reaches_the_same_result_as_an_uninterrupted_run(tmp_path):
-    straight = Trainer(RULES, SHORT, feedback="numeric", trials=4, seed=3).fit()
-    first = Trainer(RULES, SHORT, feedback="numeric", trials=2, seed=3)
-    first.fit(checkpoint=tmp_path / "checkpoint.json")  # as if killed after two trials
-    resumed = Trainer(RULES, SHORT, feedback="numeric", trials=4, seed=3).fit(
+    straight = Trainer(START, SHORT, evaluation=EVALUATION, trials=4, seed=3).fit()
+    done = []
+
+    def killed_after_two(n):
+        done.append(n)
+        if len(done) == 2:
+            raise KeyboardInterrupt  # as if killed once the second walk's checkpoint is written
+
+    with pytest.raises(KeyboardInterrupt):
+        Trainer(START, SHORT, evaluation=EVALUATION, trials=4, seed=3).fit(
+            checkpoint=tmp_path / "checkpoint.json", advance=killed_after_two)
+    resumed = Trainer(START, SHORT, evaluation=EVALUATION, trials=4, seed=3).fit(
         checkpoint=tmp_path / "checkpoint.json", resume=True)
-    assert resumed.curve_ == straight.curve_ and resumed.best_trial_ == straight.best_trial_
+    assert resumed.curve_ == straight.curve_ and resumed.kept_trial_ == straight.kept_trial_
     assert [r.to_yaml() for r in resumed.learned_rule_bases_] == \
         [r.to_yaml() for r in straight.learned_rule_bases_]
-    other = Trainer(RULES, SHORT, feedback="numeric", trials=4, seed=4)
-    with pytest.raises(Exception, match="made by another configuration"):
+    other = Trainer(START, SHORT, evaluation=EVALUATION, trials=4, seed=4)
+    with pytest.raises(InputError, match="made by another configuration"):
+        other.fit(checkpoint=tmp_path / "checkpoint.json", resume=True)
+    (tmp_path / "checkpoint.json").write_text('{"fingerprint": ')
+    with pytest.raises(InputError, match="damaged or foreign"):
         other.fit(checkpoint=tmp_path / "checkpoint.json", resume=True)
 
 
-def test_a_short_training_run_from_random_rules_learns_on_a_fixed_seed():
-    # Seed 1 of a 3 s walk. Not every seed learns this fast: of seeds 0-5 the sagittal error
-    # fell on 4, the frontal on 5 and the return rose on 4 (see the README's learning section).
-    scenario = Scenario(duration=3.0, gait={"steps": 4}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
-    evaluation = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
-    trainer = Trainer(RULES, scenario, feedback="fuzzy", evaluation=evaluation, init="random",
-                      trials=20, seed=1).fit()
-    curve = trainer.curve_
-    first, last = curve[:4], curve[-4:]
-    assert not any(r["fell"] for r in curve)
-    assert np.mean([r["return"] for r in last]) > np.mean([r["return"] for r in first]) + 2
-    assert np.mean([r["zmp_rms_x_m"] for r in last]) < 0.95 * np.mean([r["zmp_rms_x_m"] for r in first])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_short_training_run_beats_its_start_on_the_biped(seed):
+    scenario = Scenario(duration=3.5, gait={"steps": 5}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
+    trainer = Trainer(START, scenario, evaluation=EVALUATION, trials=7, seed=seed).fit()
+    start = score(trainer.curve_[0])
+    greedy = [score(r) for r in trainer.curve_ if not r["explored"]]
+    assert trainer.curve_[trainer.kept_trial_ - 1]["explored"] == 0
+    assert score(trainer.curve_[trainer.kept_trial_ - 1]) == min(greedy)
+    assert min(greedy) < 0.95 * start  # learning, not only keeping the start
 
 
-def test_keep_best_returns_the_best_greedy_walk_and_never_worse_than_the_start():
-    from lnhd_cli.learning.train import greedy_score
-    from lnhd_cli.robot.simulate import walk
-    from lnhd_cli.robot.controllers import FuzzyController
-
-    trainer = Trainer(RULES, SHORT, feedback="numeric", trials=3, seed=0).fit()
-    scores = [greedy_score({"fell": r["greedy_fell"], "zmp_rms_x_m": r["greedy_zmp_rms_x_m"],
-                            "zmp_rms_y_m": r["greedy_zmp_rms_y_m"]}) for r in trainer.curve_]
-    if trainer.best_trial_ > 0:
-        assert scores[trainer.best_trial_ - 1] == min(scores)
-    as_actors = [FuzzyActor(rb).to_rule_base() for rb in RULES]  # the start as the actor sees it
-    start = greedy_score(walk(SHORT, FuzzyController(*as_actors))[0].metrics())
-    kept = greedy_score(walk(SHORT, FuzzyController(*trainer.learned_rule_bases_))[0].metrics())
-    assert np.isfinite(start) and kept <= start * (1 + 1e-6)
+def test_learn_phase_needs_a_rule_base_that_reads_the_phase(run, tmp_path):
+    result = run("train", "--rules", ROOT / "rules/start/sagittal.yaml", "--out", tmp_path / "t")
+    assert result.exit_code == 2
+    assert result.stderr == ("error: --learn phase: no rule base reads the phase channel; give one "
+                             "(for example rules/sagittal_phase_expert.yaml) or use --learn all\n")
+    assert not (tmp_path / "t").exists()
 
 
-def test_train_command_writes_every_artifact(run, tmp_path):
+def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did(run, tmp_path):
     scenario = tmp_path / "short.yaml"
-    scenario.write_text(f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 2.0\ngait: {{steps: 2}}\n")
+    scenario.write_text(f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 2.0\ngait: {{steps: 2}}\n"
+                        "payload: {mass: 0.3, offset: [0.03, 0, 0]}\n")
     out = tmp_path / "train"
-    result = run("--quiet", "train", "--rules", ROOT / "rules/sagittal_expert.yaml", "--rules",
-                 ROOT / "rules/frontal_expert.yaml", "--feedback", "fuzzy", "--trials", "2",
-                 "--seed", "1", "--scenario", scenario, "--eval-scenario", scenario, "--out", out)
+    result = run("--quiet", "train", "--trials", "3", "--seed", "1", "--scenario", scenario,
+                 "--eval-scenario", scenario, "--keep", "last", "--out", out)
     assert result.exit_code == 0, result.stderr
-    for name in ("learning_curve.csv", "sagittal_learned.yaml", "frontal_learned.yaml", "critic.json",
-                 "metrics.json", "learning_curve.png", "manifest.json", "checkpoint.json"):
+    names = ["sagittal", "frontal", "sagittal_phase", "frontal_phase"]
+    for name in [f"rules/{n}.yaml" for n in names] + [
+            "learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png",
+            "manifest.json", "checkpoint.json"]:
         assert (out / name).exists(), name
     assert (out / "learning_curve.csv").read_text().splitlines()[0] == \
-        "trial,zmp_rms_x_m,zmp_rms_y_m,return,fell,steps,greedy_zmp_rms_x_m,greedy_zmp_rms_y_m,greedy_fell"
+        "trial,explored,zmp_rms_x_m,zmp_rms_y_m,mean_reward,fell,steps,sigma_m"
     metrics = json.loads((out / "metrics.json").read_text())
-    assert set(metrics["evaluation"]) == {"training", "short"}
-    assert metrics["kept"] == "best" and 0 <= metrics["kept_trial"] <= 2
-    assert {"initial", "trained"} <= set(metrics["evaluation"]["short"])
-    learned = out / "sagittal_learned.yaml"
-    assert run("check", learned).exit_code == 0
-    assert run("fuse", learned, learned, "--op", "max").exit_code == 0
-    walked = run("--quiet", "simulate", "--rules", learned, "--rules", out / "frontal_learned.yaml",
+    assert metrics["learned_rule_bases"] == ["rules/sagittal_phase.yaml", "rules/frontal_phase.yaml"]
+    assert (out / "rules/sagittal.yaml").read_text() == (ROOT / "rules/start/sagittal.yaml").read_text()
+    curve = (out / "learning_curve.csv").read_text().splitlines()
+    assert curve[-1].split(",")[1] == "0"  # the last walk explores nothing: --keep last walks it
+    walked = run("--quiet", "simulate", "--rules", *sorted((out / "rules").glob("*.yaml")),
                  "--scenario", scenario, "--out", tmp_path / "walk")
     assert walked.exit_code == 0, walked.stderr
-    again = run("--quiet", "train", "--rules", ROOT / "rules/sagittal_expert.yaml", "--rules",
-                ROOT / "rules/frontal_expert.yaml", "--feedback", "fuzzy", "--trials", "3",
-                "--seed", "1", "--scenario", scenario, "--out", out, "--resume")
-    assert again.exit_code == 0, again.stderr
-    assert len((out / "learning_curve.csv").read_text().splitlines()) == 4
+    again = json.loads((tmp_path / "walk/metrics.json").read_text())
+    last = curve[-1].split(",")
+    assert (again["zmp_rms_x_m"], again["zmp_rms_y_m"]) == (float(last[2]), float(last[3]))
+    assert metrics["evaluation"]["short"]["trained"]["zmp_rms_x_m"] == again["zmp_rms_x_m"]
 
 
 def test_pipeline_quick_writes_the_report(run, tmp_path):
     result = run("--quiet", "pipeline", "--quick", "--out", tmp_path / "p")
     assert result.exit_code == 0, result.stderr
     report = (tmp_path / "p/report.md").read_text()
-    for needle in ("## ZMP RMS error on the evaluation scenario", "| UFRB, before RL |",
-                   "| after RL, fuzzy feedback |", "## Trials to the criterion", "zmp_fuzzy_rl.png"):
+    for needle in ("## Goals", "## ZMP RMS error on scenarios never used in training or tuning",
+                   "| error map UFRB |", "| after RL, fuzzy feedback |", "## Walks to a fixed target",
+                   "## The learned gait-phase rules", "zmp_fuzzy_rl.png"):
         assert needle in report
-    for name in ("zmp_ufrb.png", "zmp_numeric_rl.png", "zmp_fuzzy_rl.png", "learning_curves.png",
-                 "metrics.json", "manifest.json", "ufrb_sagittal.yaml", "nfrb_frontal.yaml"):
+    for name in ("zmp_before.png", "zmp_numeric_rl.png", "zmp_fuzzy_rl.png", "learning_curves.png",
+                 "phase_rules.png", "metrics.json", "manifest.json", "ufrb_sagittal_phase.yaml",
+                 "nfrb_frontal.yaml", "learned_fuzzy/frontal_phase.yaml"):
         assert (tmp_path / "p" / name).exists(), name
+    metrics = json.loads((tmp_path / "p/metrics.json").read_text())
+    assert all(part["same_as_shipped"] for part in metrics["integration"].values())

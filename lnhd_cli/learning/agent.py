@@ -1,187 +1,280 @@
-"""The GARIC-style agent: AEN critic, internal reinforcement, SAM exploration, updates.
+"""The learning agent: SAM held over a walk, a critic that knows the plant, the actor update.
 
-Per control tick t, with state x(t) and the actors' actions F(t):
+GARIC's three parts, fitted to a plant whose hip shift acts through a 0.2 s
+lag and a non-minimum-phase response (docs/learning.md says why and what was
+measured):
 
-- the critic (AEN, Anderson 1987) values states: y_i = sigmoid(sum_j a_ij x_j),
-  v = sum_i b_i x_i + sum_i c_i y_i, the inputs scaled to about [0, 1] plus a bias;
-- internal reinforcement (the paper's eq. 8): r_hat = 0 at a start state,
-  r - v(t, t) at a failure, r + gamma v(t, t+1) - v(t, t) otherwise;
-- critic update: b += beta r_hat x; c += beta r_hat y;
-  a_ij += beta_h r_hat y_i (1 - y_i) sgn(c_i) x_j (x, y of the state being valued);
-- SAM: the applied action is F' ~ Normal(F, sigma), sigma = sigma0 exp(-r_hat)
-  clamped; the perturbation is s = (F' - F) / sigma (with correlated noise, the
-  tick's innovation of the noise, which is s when the correlation is 0);
-- actor update: every parameter p moves by eta r_hat s sgn(dv/dF) dF/dp, with
-  dv/dF the sign of the finite difference of v over F between ticks.
+- SAM (stochastic action modification): on exploring walks every rule's
+  consequent centre is perturbed by delta_r ~ Normal(0, sigma), held for the
+  whole walk, sigma = sigma0 exp(-r_hat) clamped to [sigma_min, sigma0], r_hat
+  the walk's mean reinforcement against the critic's baseline;
+- the critic (evaluation network) has two parts: a baseline b_r per rule (the
+  reinforcement that rule's ticks usually get, a running mean), and the
+  *response model*: per plane, the impulse response h from the learned rules'
+  hip-shift command to the ZMP error, identified by ridge least squares from
+  the differences between consecutive walks (the walks are deterministic, so
+  the difference is the effect of the changed commands);
+- the actor update turns the evaluation into a direction: with G = h * phi
+  (phi_r(t) = dF/dc_r, the rule's share of the firing at tick t), the
+  error's sensitivity to each centre, and the evaluation's weights
+  w_t = -r'(|e_t|) / |e_t| (how much reinforcement a unit of error costs
+  there), the critic predicts the best centres
+  c* = c_walked - (G'WG + lambda I)^-1 G'W e, and the actor moves a fraction
+  ``step`` of the way; on exploring walks, SAM's step
+  ``sam_rate`` (R_r - b_r) delta_r / sigma adds the per-rule score against the
+  baseline (R_r the reinforcement of the ticks rule r influences).
 
+The numeric signal (+1 inside the support polygon) has no slope, so only SAM's
+step moves it; the fuzzy evaluation has one wherever its terms change.
 Everything random comes from the numpy Generator handed to the agent.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from lnhd_cli.learning.actor import FuzzyActor
-
-STATE_SCALE = np.array([0.05, 0.02, 0.05, 0.02])  # X, DX, Y, DY: +-scale maps to [0, 1]
-N_FEATURES = 8
-
-
-def scale_state(error, change, support: int = 0) -> np.ndarray:
-    """Critic inputs: (X, DX, Y, DY) scaled to about [0, 1], the support phase one-hot
-    (double, left, right: the error depends on the phase), and the bias input 1."""
-    raw = np.array([error[0], change[0], error[1], change[1]])
-    phase = np.zeros(3)
-    phase[int(support)] = 1.0
-    return np.concatenate([np.clip(0.5 + 0.5 * raw / STATE_SCALE, 0.0, 1.0), phase, [1.0]])
-
-
-def internal_reinforcement(r: float, v_now: float, v_next: float, *, start: bool, failure: bool,
-                           gamma: float) -> float:
-    """The paper's eq. 8."""
-    if start:
-        return 0.0
-    if failure:
-        return r - v_now
-    return r + gamma * v_next - v_now
-
-
-class Critic:
-    """The AEN: a two-layer network valuing states."""
-
-    def __init__(self, n_inputs: int, n_hidden: int, rng: np.random.Generator, beta=0.2, beta_h=0.05,
-                 trace: float = 0.0):
-        self.a = rng.uniform(-0.1, 0.1, size=(n_hidden, n_inputs))
-        self.b = np.zeros(n_inputs)
-        self.c = np.zeros(n_hidden)
-        self.beta, self.beta_h = beta, beta_h
-        self.trace = trace  # lambda of TD(lambda); 0 is the update of DESIGN.md
-        self.reset_traces()
-
-    def reset_traces(self):
-        self._eb, self._ec, self._ea = np.zeros_like(self.b), np.zeros_like(self.c), np.zeros_like(self.a)
-
-    def hidden(self, x: np.ndarray) -> np.ndarray:
-        return 1.0 / (1.0 + np.exp(-(self.a @ x)))
-
-    def value(self, x: np.ndarray) -> float:
-        return float(self.b @ x + self.c @ self.hidden(x))
-
-    def update(self, x: np.ndarray, r_hat: float) -> None:
-        """b += beta r_hat x; c += beta r_hat y; a_ij += beta_h r_hat y_i (1 - y_i) sgn(c_i) x_j
-        (with traces when ``trace`` > 0: the same terms, decayed sums over past states)."""
-        y = self.hidden(x)
-        sign = np.sign(self.c)
-        lam = self.trace
-        self._eb = lam * self._eb + x
-        self._ec = lam * self._ec + y
-        self._ea = lam * self._ea + np.outer(y * (1.0 - y) * sign, x)
-        self.b += self.beta * r_hat * self._eb
-        self.c += self.beta * r_hat * self._ec
-        self.a += self.beta_h * r_hat * self._ea
-
-    def state(self) -> dict:
-        return {"a": self.a.tolist(), "b": self.b.tolist(), "c": self.c.tolist()}
-
-    def load(self, state: dict) -> None:
-        self.a, self.b, self.c = (np.array(state[k]) for k in ("a", "b", "c"))
+from lnhd_cli.learning.actor import RuleBaseActor
+from lnhd_cli.robot.channels import Wiring
+from lnhd_cli.robot.gait import SETTLE
 
 
 @dataclass
-class AgentSettings:
-    gamma: float = 0.9
-    beta: float = 0.2
-    beta_h: float = 0.05
-    hidden: int = 5
-    sigma0: float = 0.002  # m, exploration at r_hat = 0
-    sigma_min: float = 0.0002
-    sigma_max_factor: float = 1.0  # sigma never above this times sigma0 (e: DESIGN.md's clamp)
-    # learning rates: three times these drifted the rules off within 30 trials (measured)
-    eta_out: float = 3e-5  # m per unit of r_hat s, output term centres
-    eta_in: float = 6e-6  # input term centres and spreads
-    eta_dob: float = 0.006
-    # The variants below measured better on the biped than the DESIGN.md reconstruction
-    # (value_gradient "sign", no traces, white noise), whose updates drowned in the noise of
-    # a 0.2 s actuator lag: see the README's learning section.
-    value_gradient: str = "none"  # "sign": GARIC's sgn(dv/dF); "none": plain SAM (REINFORCE-like)
-    actor_trace: float = 0.9  # lambda of the actor's eligibility trace; 0: DESIGN.md's update
-    critic_trace: float = 0.8  # lambda of the critic's TD(lambda); 0: DESIGN.md's update
-    noise_correlation: float = 0.95  # rho of SAM's noise from tick to tick; 0: white noise
+class LearnerSettings:
+    """The agent's hyperparameters (``lnhd train`` uses these defaults)."""
+
+    sigma0: float = 0.002  # m, SAM's exploration of a rule centre at r_hat = 0
+    sigma_min: float = 0.0005  # m
+    explore_every: int = 2  # every second walk explores; the others walk the rules as they are
+    step: float = 0.5  # fraction of the way to the critic's predicted best centres
+    max_step: float = 0.004  # m, most a centre moves in one update
+    response_time: float = 0.5  # s, length of the identified impulse response
+    ridge: float = 1e-2  # lambda, relative to the mean diagonal
+    smoothness: float = 1.0  # weight of the response's second difference, relative likewise
+    error_floor: float = 0.002  # m: smaller errors weigh as this much (the weights ~ 1/|e|)
+    sam_rate: float = 0.002  # m per unit of reinforcement score, SAM's step
+    baseline_rate: float = 0.3  # how fast the critic's baselines follow the scores
+    anchor_best: bool = True  # after a walk worse than the best, step from the best rules
+
+    def state(self) -> dict:
+        return asdict(self)
 
 
-class GaricAgent:
-    """Actors (one per plane) and one critic, learning every control tick."""
+@dataclass
+class WalkRecord:
+    """What a walk tells the agent, one row per control tick after the first."""
 
-    def __init__(self, actors: list[FuzzyActor], rng: np.random.Generator,
-                 settings: AgentSettings | None = None):
-        self.actors = actors
-        self.rng = rng
-        self.settings = settings or AgentSettings()
+    error: np.ndarray  # (T, 2) ZMP error measured after the tick's command, m
+    counted: np.ndarray  # (T,) measured and after the settle: the ticks that are scored
+    reward: np.ndarray  # (T,) reinforcement per tick
+    slope: np.ndarray  # (T,) d reward / d |error|
+    command: np.ndarray  # (T, 2) the learned rule bases' summed output per plane, m
+    shares: list  # per actor: (T, n_rules) dF/dc_r in the plane's world sign
+    fell: bool
+
+    def to_state(self) -> dict:
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else
+                    [s.tolist() for s in v] if k == "shares" else v)
+                for k, v in self.__dict__.items()}
+
+    @classmethod
+    def from_state(cls, state: dict) -> "WalkRecord":
+        return cls(**{k: (bool(v) if k == "fell" else [np.array(s) for s in v] if k == "shares"
+                          else np.array(v)) for k, v in state.items()})
+
+
+def record_walk(ticks, actors: list[RuleBaseActor], wirings: list[Wiring], centres: list,
+                feedback, metrics: dict) -> WalkRecord:
+    """A :class:`WalkRecord` from the (observation, command) ticks of ``walk``."""
+    from lnhd_cli.robot.channels import channel_vector
+
+    observations = [obs for obs, _ in ticks]
+    channels = np.array([channel_vector(o) for o in observations[:-1]])
+    after = observations[1:]
+    error = np.array([o.zmp_error for o in after])
+    counted = np.array([o.zmp_defined and o.time >= SETTLE for o in after])
+    in_support = np.array([o.in_support for o in after])
+    reward, slope = feedback.walk(error, in_support)
+    if metrics["fell"]:
+        reward[-1] = -1.0
+    command = np.zeros((len(after), 2))
+    shares = []
+    for actor, wiring, c in zip(actors, wirings, centres):
+        inputs, signs = [], []
+        for row in channels:
+            values, sign = wiring.inputs(row)
+            inputs.append(values)
+            signs.append(sign)
+        share = actor.engine.rule_shares(np.array(inputs)) * np.array(signs)[:, None]
+        command[:, wiring.plane] += share @ c
+        shares.append(share)
+    return WalkRecord(error, counted, reward, slope, command, shares, bool(metrics["fell"]))
+
+
+class ResponseModel:
+    """The impulse response from a plane's learned command to its ZMP error (ridge LS)."""
+
+    def __init__(self, taps: int, ridge: float, smoothness: float):
+        self.taps, self.ridge, self.smoothness = taps, ridge, smoothness
+        self.gram = np.zeros((taps, taps))
+        self.moment = np.zeros(taps)
+        self.pairs = 0
+
+    def lagged(self, signal: np.ndarray) -> np.ndarray:
+        """(T, taps): column j is the signal delayed by j ticks."""
+        out = np.zeros((len(signal), self.taps))
+        for j in range(self.taps):
+            out[j:, j] = signal[:len(signal) - j]
+        return out
+
+    def add(self, command_change: np.ndarray, error_change: np.ndarray, mask: np.ndarray) -> None:
+        rows = self.lagged(command_change)[mask]
+        self.gram += rows.T @ rows
+        self.moment += rows.T @ error_change[mask]
+        self.pairs += 1
+
+    @property
+    def identified(self) -> bool:
+        return self.pairs > 0 and np.trace(self.gram) > 0
+
+    def impulse(self) -> np.ndarray:
+        """h, smooth: a periodic gait excites few frequencies, so the fit penalises the
+        second difference of h (a lagged plant responds smoothly) besides its size."""
+        scale = max(np.trace(self.gram) / self.taps, 1e-30)
+        bend = np.diff(np.eye(self.taps), 2, axis=0)
+        penalty = self.ridge * np.eye(self.taps) + self.smoothness * bend.T @ bend
+        return np.linalg.solve(self.gram + scale * penalty, self.moment)
+
+    def sensitivity(self, shares: np.ndarray) -> np.ndarray:
+        """(T, n): how the error at each tick moves with each centre (h convolved with phi)."""
+        h = self.impulse()
+        return np.stack([np.convolve(shares[:, r], h)[:len(shares)] for r in range(shares.shape[1])],
+                        axis=1) if shares.shape[1] else np.zeros((len(shares), 0))
+
+    def state(self) -> dict:
+        return {"gram": self.gram.tolist(), "moment": self.moment.tolist(), "pairs": self.pairs}
+
+    def load(self, state: dict) -> None:
+        self.gram, self.moment = np.array(state["gram"]), np.array(state["moment"])
+        self.pairs = int(state["pairs"])
+
+
+class Critic:
+    """Per-rule reinforcement baselines and the per-plane response models."""
+
+    def __init__(self, n_rules: int, taps: int, settings: LearnerSettings):
+        self.settings = settings
+        self.responses = [ResponseModel(taps, settings.ridge, settings.smoothness) for _ in range(2)]
+        self.rule_baseline = np.full(n_rules, np.nan)
+        self.walk_baseline = math.nan
+
+    def scores(self, record: WalkRecord, influence: np.ndarray) -> np.ndarray:
+        """R_r: the mean reinforcement of the counted ticks, weighted by rule r's influence
+        (NaN for a rule without known influence: before the response is identified)."""
+        weights = np.abs(influence) * record.counted[:, None]
+        total = weights.sum(axis=0)
+        return np.where(total > 0, record.reward @ weights / np.where(total > 0, total, 1.0), np.nan)
+
+    def advantage(self, scores: np.ndarray) -> np.ndarray:
+        """R_r - b_r (0 the first time and where unscored), then the baselines follow."""
+        fresh = np.isnan(self.rule_baseline) & ~np.isnan(scores)
+        self.rule_baseline[fresh] = scores[fresh]
+        advantage = np.nan_to_num(scores - self.rule_baseline)
+        self.rule_baseline += self.settings.baseline_rate * advantage
+        return advantage
+
+    def walk_advantage(self, record: WalkRecord) -> float:
+        mean = float(record.reward[record.counted].mean()) if record.counted.any() else -1.0
+        if math.isnan(self.walk_baseline):
+            self.walk_baseline = mean
+        advantage = mean - self.walk_baseline
+        self.walk_baseline += self.settings.baseline_rate * advantage
+        return advantage
+
+    def state(self) -> dict:
+        return {"responses": [r.state() for r in self.responses],
+                "rule_baseline": [None if math.isnan(v) else v for v in self.rule_baseline],
+                "walk_baseline": None if math.isnan(self.walk_baseline) else self.walk_baseline}
+
+    def load(self, state: dict) -> None:
+        for model, s in zip(self.responses, state["responses"]):
+            model.load(s)
+        self.rule_baseline = np.array([np.nan if v is None else v for v in state["rule_baseline"]])
+        self.walk_baseline = math.nan if state["walk_baseline"] is None else state["walk_baseline"]
+
+
+class Agent:
+    """Actors (the learned rule bases) and the critic; one update per walk."""
+
+    def __init__(self, actors: list[RuleBaseActor], wirings: list[Wiring], rng: np.random.Generator,
+                 settings: LearnerSettings, control_tick: float):
+        self.actors, self.wirings, self.rng, self.settings = actors, wirings, rng, settings
+        self.sizes = [a.n_rules for a in actors]
+        taps = max(1, int(round(settings.response_time / control_tick)))
+        self.critic = Critic(sum(self.sizes), taps, settings)
+        self.centres = np.concatenate([a.centres_ for a in actors]) if actors else np.zeros(0)
+        self.sigma = settings.sigma0
+        self.previous: WalkRecord | None = None
+
+    def split(self, flat: np.ndarray) -> list[np.ndarray]:
+        return np.split(flat, np.cumsum(self.sizes)[:-1]) if self.sizes else []
+
+    def quantize(self, flat: np.ndarray) -> np.ndarray:
+        return np.concatenate([a.quantize(part) for a, part in zip(self.actors, self.split(flat))])
+
+    def explore(self) -> np.ndarray:
+        """SAM: this walk's perturbation of every centre, held over the walk."""
+        return self.quantize(self.centres + self.rng.normal(0.0, self.sigma, self.centres.shape)) \
+            - self.centres
+
+    def update(self, record: WalkRecord, walked: np.ndarray, delta: np.ndarray | None) -> None:
+        """Learn from a walk of the centres ``walked`` (= centres + delta when exploring)."""
         s = self.settings
-        self.critic = Critic(N_FEATURES, s.hidden, rng, s.beta, s.beta_h, s.critic_trace)
-        self.steps = {"out": s.eta_out, "in": s.eta_in, "dob": s.eta_dob}
-        self.begin_trial()
+        if record.fell:  # nothing to linearise about: go back to the centres before the walk
+            self.previous = None
+            return
+        if self.previous is not None:
+            mask = record.counted & self.previous.counted
+            for plane, model in enumerate(self.critic.responses):
+                model.add(record.command[:, plane] - self.previous.command[:, plane],
+                          record.error[:, plane] - self.previous.error[:, plane], mask)
+        self.previous = record
+        planes = np.concatenate([np.full(n, w.plane) for n, w in zip(self.sizes, self.wirings)])
+        shares = np.concatenate(record.shares, axis=1)
+        influence = np.zeros_like(shares)
+        target = self.centres.copy()
+        weights = -record.slope / np.maximum(np.hypot(*record.error.T), s.error_floor)
+        weights = np.where(record.counted, np.maximum(weights, 0.0), 0.0)
+        for plane, model in enumerate(self.critic.responses):
+            rules = planes == plane
+            if not rules.any() or not model.identified:
+                continue
+            sensitivity = model.sensitivity(shares[:, rules])
+            influence[:, rules] = sensitivity
+            if not weights.any():
+                continue
+            weighted = sensitivity * weights[:, None]
+            normal = sensitivity.T @ weighted
+            scale = s.ridge * max(np.trace(normal) / len(normal), 1e-30)
+            change = -np.linalg.solve(normal + scale * np.eye(len(normal)),
+                                      weighted.T @ record.error[:, plane])
+            target[rules] = walked[rules] + change
+        move = s.step * (target - self.centres)
+        advantage = self.critic.advantage(self.critic.scores(record, influence))
+        if delta is not None:
+            move += s.sam_rate * advantage * delta / self.sigma
+        walk_advantage = self.critic.walk_advantage(record)
+        self.sigma = float(min(max(s.sigma0 * math.exp(-walk_advantage), s.sigma_min), s.sigma0))
+        self.centres = self.quantize(self.centres + np.clip(move, -s.max_step, s.max_step))
 
-    def begin_trial(self):
-        self._previous = None  # (v, F) of the last tick
-        self.last_r_hat = 0.0
-        self._noise = np.zeros(len(self.actors))
-        self._traces = [None] * len(self.actors)
-        self.critic.reset_traces()
+    def state(self) -> dict:
+        return {"centres": self.centres.tolist(), "sigma": self.sigma, "critic": self.critic.state(),
+                "previous": None if self.previous is None else self.previous.to_state()}
 
-    def sigma(self, r_hat: float) -> float:
-        s = self.settings
-        return float(min(max(s.sigma0 * math.exp(-r_hat), s.sigma_min), s.sigma_max_factor * s.sigma0))
-
-    def act(self, error, change, support: int = 0, explore: bool = True) -> tuple[float, float]:
-        """The action for this tick from the ZMP error (X, Y), its change (DX, DY) and the
-        support phase, with SAM's exploration when ``explore``."""
-        x_inputs = [(error[i], change[i]) for i in range(len(self.actors))]
-        outputs = [actor.forward(xi) for actor, xi in zip(self.actors, x_inputs)]
-        actions = np.array([f for f, _ in outputs])
-        if not explore:
-            return tuple(float(a) for a in actions) + (0.0,) * (2 - len(actions))
-        sigma = self.sigma(self.last_r_hat)
-        rho = self.settings.noise_correlation
-        unit = self.rng.normal(0.0, 1.0, size=len(actions))
-        self._noise = rho * self._noise + math.sqrt(1.0 - rho * rho) * unit  # unit variance
-        applied = actions + sigma * self._noise
-        # the step uses this tick's innovation of the noise: for rho = 0 it is (F' - F) / sigma,
-        # DESIGN.md's s; for correlated noise it is the right score (the noise level is not)
-        self._pending = (scale_state(error, change, support), actions, unit, sigma,
-                         [cache for _, cache in outputs])
-        return tuple(float(a) for a in applied) + (0.0,) * (2 - len(applied))
-
-    def learn(self, reward: float, error_next, change_next, support_next: int = 0,
-              failure: bool = False) -> float:
-        """After the tick: r_hat from the reward and the next state; update critic and actors."""
-        s = self.settings
-        x, actions, innovation, sigma, caches = self._pending
-        x_next = scale_state(error_next, change_next, support_next)
-        v_now = self.critic.value(x)
-        v_next = self.critic.value(x_next)
-        start = self._previous is None
-        r_hat = internal_reinforcement(reward, v_now, v_next, start=start, failure=failure,
-                                       gamma=s.gamma)
-        for k, actor in enumerate(self.actors):
-            if start:
-                direction = 0.0
-            elif s.value_gradient == "none":
-                direction = 1.0
-            else:
-                previous_v, previous_actions = self._previous
-                df = actions[k] - previous_actions[k]
-                direction = float(np.sign(v_now - previous_v) * np.sign(df)) if df != 0 else 0.0
-            perturbation = innovation[k]
-            step = direction * perturbation * actor.pack(actor.gradient(caches[k]), self.steps)
-            trace = self._traces[k]
-            self._traces[k] = step if trace is None else s.actor_trace * trace + step
-            if r_hat != 0.0:
-                actor.apply(r_hat * self._traces[k])
-        self.critic.update(x, r_hat)
-        self._previous = (v_now, actions)
-        self.last_r_hat = r_hat
-        return r_hat
+    def load(self, state: dict) -> None:
+        self.centres = np.array(state["centres"])
+        self.sigma = float(state["sigma"])
+        self.critic.load(state["critic"])
+        self.previous = None if state["previous"] is None else WalkRecord.from_state(state["previous"])

@@ -1,19 +1,19 @@
 """``lnhd pipeline``: the whole method on the shipped files, ending in report.md.
 
-1. NFRB: rules with DOBs extracted from the demonstrator's DD log, per plane;
-2. UFRB: the NFRB fused with the expert rules (weighted mean, alpha 0.5);
-3. the UFRB walks the training and the evaluation scenario (the LNHD gait);
-4. fuzzy RL with numeric and with fuzzy feedback, from the UFRB and from a
-   random start (same structure, random consequents), over several seeds,
-   two processes at a time;
-5. the trained controllers walk the evaluation scenario without exploration;
-6. report.md: the three ZMP plots (UFRB, after numeric RL, after fuzzy RL),
-   a table of ZMP RMS error per plane with the spread over seeds, and the
-   trials each start needs to reach the criterion.
-
-The criterion is the UFRB's own ZMP RMS error on the training scenario (worse
-plane) times ``CRITERION_FACTOR``: how long a start takes to walk about as
-well as the LNHD rule base does before any learning.
+1. integrate: per rule base of the controller (error map and gait-phase rules,
+   per plane) the NFRB from the demonstrator's log, fused with the expert's
+   rules into the UFRB (:mod:`lnhd_cli.knowledge.start`);
+2. baselines: the error-map UFRB alone (the controller before gait-phase
+   rules existed: the comparison row) and the untrained LNHD start walk every
+   scenario;
+3. train: fuzzy RL with numeric and with fuzzy feedback from the LNHD start
+   on the training scenario over several seeds, and, for the walks-to-target
+   comparison, from the expert's drafts and from random starts, a few
+   processes at a time;
+4. evaluate: the trained rules walk scenarios never used in training or
+   tuning (``robots/scenarios/heldout_*.yaml``), without exploration;
+5. report: tables per scenario and seed, the goals, ZMP plots, the learned
+   phase rules, the learning curves.
 """
 
 from __future__ import annotations
@@ -25,226 +25,403 @@ import numpy as np
 
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.fuzzy.rulebase import load_rule_base
-from lnhd_cli.knowledge.extract import RuleExtractor
-from lnhd_cli.knowledge.fuse import fuse
-from lnhd_cli.knowledge.logs import read_log
 from lnhd_cli.robot.scenario import Scenario, load_scenario
+from lnhd_cli.shipped import shipped_path
 
-ROOT = Path(__file__).resolve().parents[2]
-CRITERION_FACTOR = 1.1
-PLANES = ("sagittal", "frontal")
+TRAINING = "payload"
+UNSEEN = ("heldout_gait", "heldout_payload", "heldout_push", "heldout_slope")
+SEEN = ("default", "push")  # walked while the learner was designed: reported apart
+PUSH_TYPE = ("heldout_push",)
+TARGET_FACTOR = 0.85  # the walks-to-target target: this times the error-map UFRB's error
+RANDOM_BUDGET = 5  # the random start gets this many times the training budget
+DRAFTS = ("rules/sagittal_expert_draft.yaml", "rules/frontal_expert_draft.yaml",
+          "rules/sagittal_phase_expert.yaml", "rules/frontal_phase_expert.yaml")
+GOAL_UNSEEN, GOAL_PUSH = 0.25, 0.40  # fractions below the error-map UFRB
+QUICK = {"duration": 2.5, "gait": {"steps": 3}}
 
 
-def _scenario(path: Path) -> Scenario:
-    return load_scenario(path.read_text(), str(path), path.parent)
+def scenario_path(name: str) -> Path:
+    return shipped_path(f"robots/scenarios/{name}.yaml")
 
 
+def load_scenarios(names, quick: bool) -> dict[str, Scenario]:
+    scenarios = {}
+    for name in names:
+        path = scenario_path(name)
+        scene = load_scenario(path.read_text(), str(path), path.parent)
+        if quick:
+            scene = scene.with_changes(duration=QUICK["duration"], gait=QUICK["gait"],
+                                       pushes=[p.model_copy(update={"at": min(p.at, 1.5)})
+                                               for p in scene.pushes])
+        scenarios[name] = scene
+    return scenarios
+
+
+# ----------------------------------------------------------------------------- 1. integrate
+def integrate(out: Path) -> tuple[list, dict]:
+    """The LNHD start; writes its NFRBs, UFRBs and fusion reports; returns (UFRBs, table)."""
+    from lnhd_cli.knowledge.start import build_start, start_paths
+
+    parts = build_start()
+    table = {}
+    for part, shipped in zip(parts, start_paths()):
+        atomic_write(out / f"nfrb_{part.name}.yaml", part.nfrb.to_yaml())
+        atomic_write(out / f"ufrb_{part.name}.yaml", part.ufrb.to_yaml())
+        write_json(out / f"fuse_{part.name}.json", part.fusion)
+        table[part.name] = {"nfrb_rules": len(part.nfrb.rules),
+                            "unreached": len(part.extraction["unreached"]),
+                            "ufrb_rules": len(part.ufrb.rules),
+                            "conflicts": len(part.fusion["conflicts"]),
+                            "gaps": len(part.fusion["gaps"]),
+                            "same_as_shipped": Path(shipped).read_text() == part.ufrb.to_yaml()}
+    return [p.ufrb for p in parts], table
+
+
+# ----------------------------------------------------------------------------- 3-4. jobs
 def _job(args: dict) -> dict:
-    """One training run (a process of its own); returns plain data."""
+    """One training run in a process of its own, then its evaluation walks; plain data."""
     from lnhd_cli.learning.train import Trainer, evaluate
 
     rules = [load_rule_base(text) for text in args["rules"]]
     evaluation = load_rule_base(args["evaluation"])
-    trainer = Trainer(rules, Scenario.model_validate(args["scenario"]), feedback=args["feedback"],
-                      evaluation=evaluation, init=args["init"], seed=args["seed"],
-                      trials=args["trials"]).fit()
-    result = {key: args[key] for key in ("feedback", "init", "seed")}
-    result["curve"] = trainer.curve_
-    result["kept_trial"] = trainer.best_trial_
-    result["learned"] = [rb.to_yaml() for rb in trainer.learned_rule_bases_]
-    result["initial"] = [rb.to_yaml() for rb in trainer.initial_rule_bases_]
+    scenario = Scenario.model_validate(args["scenario"])
+    trainer = Trainer(rules, scenario, feedback=args["feedback"], evaluation=evaluation,
+                      init=args["init"], learn=args["learn"], seed=args["seed"],
+                      trials=args["trials"], target=args["target"]).fit()
+    result = {key: args[key] for key in ("start", "feedback", "seed")}
+    result.update(curve=trainer.curve_, kept_trial=trainer.kept_trial_,
+                  learned=[rb.to_yaml() for rb in trainer.learned_rule_bases_])
     if args["evaluate"]:
-        eval_scenario = Scenario.model_validate(args["eval_scenario"])
-        result["eval_trained"] = evaluate(trainer.learned_rule_bases_, {"eval": eval_scenario})["eval"]
+        scenes = {name: Scenario.model_validate(s) for name, s in args["evaluate"].items()}
+        result["evaluation"] = evaluate(trainer.learned_rule_bases_, scenes)
     return result
 
 
-def first_reaching(curve: list[dict], target: float) -> int | None:
-    for row in curve:
-        if not row["fell"] and row["zmp_rms_x_m"] is not None and \
-                max(row["zmp_rms_x_m"], row["zmp_rms_y_m"]) <= target:
-            return row["trial"]
-    return None
-
-
-def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 30, quick: bool = False,
-                 workers: int = 2, advance=None, message=print) -> dict:
-    from lnhd_cli.learning.train import learning_curve_figure
-    from lnhd_cli.robot.controllers import FuzzyController
-    from lnhd_cli.robot.plots import zmp_figure
-    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS
-    from lnhd_cli.robot.simulate import walk
-
-    rules_dir, data_dir, scen_dir = ROOT / "rules", ROOT / "data", ROOT / "robots" / "scenarios"
-    train_scenario = _scenario(scen_dir / "payload.yaml")
-    eval_scenario = _scenario(scen_dir / "push.yaml")
-    if quick:
-        train_scenario = train_scenario.with_changes(duration=2.5, gait={"steps": 3})
-        eval_scenario = eval_scenario.with_changes(duration=2.5, gait={"steps": 3},
-                                                   pushes=[{"at": 1.2, "duration": 0.2,
-                                                            "force": [3.0, 4.0, 0.0]}])
-    evaluation_text = (rules_dir / "evaluation.yaml").read_text()
-    dd_path = data_dir / "biped_demo_dd.csv"
-
-    # 1-2: NFRB and UFRB per plane
-    ufrb, steps = [], {}
-    for plane in PLANES:
-        expert_path = rules_dir / f"{plane}_expert.yaml"
-        expert = load_rule_base(expert_path.read_text(), str(expert_path))
-        log = read_log(dd_path.read_text(), str(dd_path), expert)
-        extractor = RuleExtractor().fit(log, expert)
-        nfrb = extractor.rule_base_
-        fused, report = fuse([expert, nfrb], ["expert", "data"], op="wavg", alpha=0.5)
-        atomic_write(out / f"nfrb_{plane}.yaml", nfrb.to_yaml())
-        atomic_write(out / f"ufrb_{plane}.yaml", fused.to_yaml())
-        write_json(out / f"fuse_{plane}.json", report)
-        steps[plane] = {"nfrb_rules": len(nfrb.rules), "unreached": len(extractor.report_["unreached"]),
-                        "ufrb_rules": len(fused.rules), "conflicts": len(report["conflicts"]),
-                        "gaps": len(report["gaps"])}
-        ufrb.append(fused)
-    message(f"NFRB and UFRB: {steps}")
-
-    # 3: the LNHD gait before learning
-    ufrb_train = walk(train_scenario, FuzzyController(*ufrb))[0]
-    ufrb_eval_walker = walk(eval_scenario, FuzzyController(*ufrb))[0]
-    ufrb_eval = ufrb_eval_walker.metrics()
-    target = CRITERION_FACTOR * max(ufrb_train.metrics()["zmp_rms_x_m"],
-                                    ufrb_train.metrics()["zmp_rms_y_m"])
-
-    # 4-5: training runs
+def training_jobs(starts: dict[str, dict], scenario: Scenario, evaluation_text: str, seeds: int,
+                  target: tuple[float, float], eval_scenarios: dict[str, Scenario]) -> list[dict]:
     jobs = []
-    for feedback in ("numeric", "fuzzy"):
-        for init in ("rules", "random"):
-            for seed in range(seeds):
-                jobs.append({"rules": [rb.to_yaml() for rb in ufrb], "evaluation": evaluation_text,
-                             "scenario": train_scenario.model_dump(), "feedback": feedback,
-                             "init": init, "seed": seed, "trials": trials,
-                             "evaluate": init == "rules",
-                             "eval_scenario": eval_scenario.model_dump()})
+    for start, spec in starts.items():
+        for seed in range(seeds):
+            jobs.append({"start": start, "rules": [rb.to_yaml() for rb in spec["rules"]],
+                         "evaluation": evaluation_text, "scenario": scenario.model_dump(),
+                         "feedback": spec["feedback"], "init": spec["init"], "learn": spec["learn"],
+                         "seed": seed, "trials": spec["trials"],
+                         "target": None if spec["full"] else target,
+                         "evaluate": {n: s.model_dump() for n, s in eval_scenarios.items()}
+                         if spec["evaluate"] else None})
+    return jobs
+
+
+def run_jobs(jobs: list[dict], workers: int, advance=None) -> list[dict]:
     results = []
     with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
         for result in pool.map(_job, jobs):
             results.append(result)
             if advance:
                 advance(1)
+    return results
 
-    # 6: figures, tables, report
-    def pick(feedback, init):
-        return [r for r in results if r["feedback"] == feedback and r["init"] == init]
 
-    table = {"UFRB, before RL": [ufrb_eval]}
-    for feedback in ("numeric", "fuzzy"):
-        table[f"after RL, {feedback} feedback"] = [r["eval_trained"] for r in pick(feedback, "rules")]
-    summary = {}
-    for name, runs in table.items():
-        xs = np.array([m["zmp_rms_x_m"] for m in runs]) * 1000
-        ys = np.array([m["zmp_rms_y_m"] for m in runs]) * 1000
-        summary[name] = {"zmp_rms_x_mm_per_seed": xs.round(2).tolist(),
-                         "zmp_rms_y_mm_per_seed": ys.round(2).tolist(),
-                         "fell_per_seed": [bool(m["fell"]) for m in runs],
-                         "zmp_rms_x_mm_mean": float(xs.mean()), "zmp_rms_x_mm_std": float(xs.std()),
-                         "zmp_rms_y_mm_mean": float(ys.mean()), "zmp_rms_y_mm_std": float(ys.std()),
-                         "falls": int(sum(m["fell"] for m in runs)), "runs": len(runs)}
-    reach = {}
-    for feedback in ("numeric", "fuzzy"):
-        for init in ("rules", "random"):
-            firsts = [first_reaching(r["curve"], target) for r in pick(feedback, init)]
-            reached = [f for f in firsts if f is not None]
-            reach[f"{feedback}, from {'UFRB' if init == 'rules' else 'random'}"] = {
-                "per_seed": firsts, "reached": len(reached), "runs": len(firsts),
-                "mean_trials_where_reached": float(np.mean(reached)) if reached else None}
+# ----------------------------------------------------------------------------- 5. summaries
+def _mm(metrics: list[dict], key: str) -> np.ndarray:
+    return np.array([np.nan if m[key] is None else 1000 * m[key] for m in metrics])
 
-    # the three ZMP paths (seed 0) on the evaluation scenario
-    trajectories = {"initial": ufrb_eval_walker.trajectory()}
-    for feedback in ("numeric", "fuzzy"):
-        run0 = pick(feedback, "rules")[0]
-        learned = [load_rule_base(text) for text in run0["learned"]]
-        trajectories[feedback] = walk(eval_scenario, FuzzyController(*learned))[0].trajectory()
-    zmp_figure(out / "zmp_ufrb.png", [("UFRB (LNHD), before RL", trajectories["initial"])],
-               TRAJECTORY_COLUMNS, "LNHD gait before learning (evaluation scenario)")
-    zmp_figure(out / "zmp_numeric_rl.png", [("after RL, numeric feedback", trajectories["numeric"])],
-               TRAJECTORY_COLUMNS, "After RL with numeric feedback (seed 0, evaluation scenario)")
-    zmp_figure(out / "zmp_fuzzy_rl.png", [("after RL, fuzzy feedback", trajectories["fuzzy"])],
-               TRAJECTORY_COLUMNS, "After RL with fuzzy feedback (seed 0, evaluation scenario)")
-    mean_curves = {}
-    for feedback in ("numeric", "fuzzy"):
-        for init in ("rules", "random"):
-            runs = pick(feedback, init)
-            length = min(len(r["curve"]) for r in runs)
-            mean_curves[f"{feedback}, {'UFRB' if init == 'rules' else 'random'} start"] = [
-                {"trial": t + 1,
-                 "zmp_rms_x_m": float(np.mean([_v(r["curve"][t]["greedy_zmp_rms_x_m"]) for r in runs])),
-                 "zmp_rms_y_m": float(np.mean([_v(r["curve"][t]["greedy_zmp_rms_y_m"]) for r in runs]))}
-                for t in range(length)]
-    learning_curve_figure(out / "learning_curves.png", mean_curves,
-                          f"Training scenario, walks without exploration after each trial, "
-                          f"mean over {seeds} seeds")
+
+def row(name: str, runs: list[dict], reference: dict) -> dict:
+    """Mean, spread, per-seed figures and change against ``reference`` of some walks."""
+    xs, ys = _mm(runs, "zmp_rms_x_m"), _mm(runs, "zmp_rms_y_m")
+    rx, ry = 1000 * reference["zmp_rms_x_m"], 1000 * reference["zmp_rms_y_m"]
+    return {"controller": name, "x_mm": xs.round(2).tolist(), "y_mm": ys.round(2).tolist(),
+            "fell": [bool(m["fell"]) for m in runs], "x_mean": float(np.mean(xs)),
+            "x_std": float(np.std(xs)), "y_mean": float(np.mean(ys)), "y_std": float(np.std(ys)),
+            "x_change": float(np.mean(xs) / rx - 1), "y_change": float(np.mean(ys) / ry - 1)}
+
+
+def summarize_scenarios(names, baselines: dict, results: list[dict]) -> dict:
+    tables = {}
+    for name in names:
+        reference = baselines["error map UFRB"][name]
+        rows = [row(label, [walks[name]], reference) for label, walks in baselines.items()]
+        for feedback in ("numeric", "fuzzy"):
+            runs = [r["evaluation"][name] for r in results
+                    if r["start"] == f"lnhd-{feedback}" and r.get("evaluation")]
+            rows.append(row(f"after RL, {feedback} feedback", runs, reference))
+        tables[name] = rows
+    return tables
+
+
+def walks_to_target(results: list[dict], starts: dict[str, dict], target) -> dict:
+    """Per start: the first walk without exploration that reached the target, per seed."""
+    from lnhd_cli.learning.train import reached as within
+
+    table = {}
+    for start, spec in starts.items():
+        runs = [r for r in results if r["start"] == start]
+        firsts = [next((row["trial"] for row in r["curve"] if not row["explored"]
+                        and within(row, target)), None) for r in runs]
+        reached = [f for f in firsts if f is not None]
+        table[start] = {"label": spec["label"], "budget": spec["trials"], "per_seed": firsts,
+                        "reached": len(reached), "runs": len(runs),
+                        "mean": float(np.mean(reached)) if reached else None}
+    return table
+
+
+def goals(unseen: dict, seen: dict, reach: dict) -> list[dict]:
+    """Each goal of the learning issue, with the figure that decides it."""
+    out = []
+    fuzzy = {name: next(r for r in rows if r["controller"] == "after RL, fuzzy feedback")
+             for name, rows in unseen.items()}
+    numeric = {name: next(r for r in rows if r["controller"] == "after RL, numeric feedback")
+               for name, rows in unseen.items()}
+    for name, r in fuzzy.items():
+        bound = GOAL_PUSH if name in PUSH_TYPE else GOAL_UNSEEN
+        out.append({"goal": f"{name}: fuzzy RL at least {100 * bound:.0f} % below the error-map "
+                            "UFRB in each plane, no falls",
+                    "figure": f"{100 * r['x_change']:+.0f} % / {100 * r['y_change']:+.0f} %, "
+                              f"{sum(r['fell'])} falls",
+                    "met": r["x_change"] <= -bound and r["y_change"] <= -bound and not any(r["fell"])})
+    for plane, key in (("sagittal", "x_mean"), ("frontal", "y_mean")):
+        f = np.mean([fuzzy[n][key] for n in fuzzy])
+        n = np.mean([numeric[n][key] for n in numeric])
+        out.append({"goal": f"fuzzy feedback at least as good as numeric, {plane}, mean over "
+                            "seeds and unseen scenarios",
+                    "figure": f"fuzzy {f:.1f} mm, numeric {n:.1f} mm", "met": bool(f <= n)})
+    lnhd, random_all = reach["lnhd-fuzzy"], reach["random-all"]
+    if lnhd["mean"] is None:
+        met, figure = False, "the LNHD start did not reach the target"
+    elif random_all["reached"] == 0:
+        met = lnhd["reached"] == lnhd["runs"]
+        figure = (f"LNHD start {lnhd['mean']:.1f} walks ({lnhd['reached']}/{lnhd['runs']} seeds); "
+                  f"random start never within {random_all['budget']} walks")
+    else:
+        met = lnhd["reached"] == lnhd["runs"] and lnhd["mean"] * 5 <= random_all["mean"]
+        figure = f"LNHD start {lnhd['mean']:.1f} walks, random start {random_all['mean']:.1f}"
+    out.append({"goal": "the LNHD start reaches the target in at most a fifth of the random "
+                        "start's walks", "figure": figure, "met": bool(met)})
+    return out
+
+
+# ----------------------------------------------------------------------------- 5. figures
+def phase_rule_figure(path: Path, start: list, learned: dict[str, list[list]], title: str) -> None:
+    """The phase rule bases' hip shift over the step (left-foot frame), start and learned."""
+    from lnhd_cli.fuzzy.engine import Engine
+    from lnhd_cli.robot.plots import _pyplot, save_figure
+
+    plt = _pyplot()
+    phase = np.linspace(0.0, 0.999, 200)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    planes = [(i, b) for i, b in enumerate(start) if "phase" in b.inputs]
+    colours = {"numeric": "#2471a3", "fuzzy": "#c0392b"}
+    for ax, (index, base) in zip(axes, planes):
+        ax.plot(phase, 1000 * Engine(base)(phase[:, None]), color="black", lw=1.6, label="start")
+        for feedback, runs in learned.items():
+            curves = np.array([1000 * Engine(r[index])(phase[:, None]) for r in runs])
+            for c in curves:
+                ax.plot(phase, c, color=colours[feedback], lw=0.5, alpha=0.4)
+            ax.plot(phase, curves.mean(axis=0), color=colours[feedback], lw=1.6,
+                    label=f"after RL, {feedback} (mean; thin: seeds)")
+        ax.axhline(0, color="grey", lw=0.6)
+        ax.set_xlabel("phase (fraction of the step; 0 = double support begins)")
+        ax.set_ylabel(f"{base.output.name} offset (mm)" + (", left-foot frame" if base.output.mirror else ""))
+        ax.set_title(base.name.split("+")[0])
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def phase_rule_table(start: list, learned: list[list]) -> list[dict]:
+    """Per phase rule: the start's consequent centre and the learned ones (mm), per seed."""
+    from lnhd_cli.fuzzy.engine import Engine
+
+    rows = []
+    for index, base in enumerate(start):
+        if "phase" not in base.inputs:
+            continue
+        start_centres = Engine(base).rule_centre
+        seeds = [Engine(run[index]).rule_centre for run in learned]
+        for r, rule in enumerate(base.rules):
+            rows.append({"rule_base": base.name.split("+")[0], "when": rule.antecedent["phase"],
+                         "start_mm": round(1000 * float(start_centres[r]), 1),
+                         "learned_mm": [round(1000 * float(s[r]), 1) for s in seeds]})
+    return rows
+
+
+# ----------------------------------------------------------------------------- the run
+def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = False,
+                 workers: int = 2, advance=None, message=print) -> dict:
+    """Every step above; writes report.md and metrics.json into ``out``; returns the metrics."""
+    from lnhd_cli.learning.train import evaluate, learning_curve_figure
+    from lnhd_cli.robot.controllers import FuzzyController
+    from lnhd_cli.robot.plots import zmp_figure
+    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS
+    from lnhd_cli.robot.simulate import walk
+
+    train_scene = load_scenarios([TRAINING], quick)[TRAINING]
+    unseen = load_scenarios(UNSEEN[:2] if quick else UNSEEN, quick)
+    seen = load_scenarios(SEEN, quick)
+    evaluation_text = shipped_path("rules/evaluation.yaml").read_text()
+
+    start, integration = integrate(out)
+    error_map = [b for b in start if "phase" not in b.inputs]
+    parts = ", ".join(f"{name} {table['ufrb_rules']} rules" for name, table in integration.items())
+    message(f"LNHD start: {parts}")
+    everywhere = {TRAINING: train_scene, **unseen, **seen}
+    baselines = {"error map UFRB": evaluate(error_map, everywhere),
+                 "LNHD start, before RL": evaluate(start, everywhere)}
+    reference = baselines["error map UFRB"][TRAINING]
+    target = (TARGET_FACTOR * reference["zmp_rms_x_m"], TARGET_FACTOR * reference["zmp_rms_y_m"])
+
+    drafts = [load_rule_base(shipped_path(p).read_text(), p) for p in DRAFTS]
+    random_trials = trials * (1 if quick else RANDOM_BUDGET)
+    starts = {
+        "lnhd-fuzzy": dict(label="LNHD start, fuzzy feedback", rules=start, feedback="fuzzy",
+                           init="rules", learn="phase", trials=trials, evaluate=True, full=True),
+        "lnhd-numeric": dict(label="LNHD start, numeric feedback", rules=start, feedback="numeric",
+                             init="rules", learn="phase", trials=trials, evaluate=True, full=True),
+        "draft": dict(label="expert's drafts (no data), fuzzy", rules=drafts, feedback="fuzzy",
+                      init="rules", learn="phase", trials=trials, evaluate=False, full=False),
+        "random-phase": dict(label="error-map UFRB + random phase rules, fuzzy", rules=start,
+                             feedback="fuzzy", init="random", learn="phase", trials=trials,
+                             evaluate=False, full=False),
+        "random-all": dict(label="random (every rule random, all learned), fuzzy", rules=start,
+                           feedback="fuzzy", init="random", learn="all", trials=random_trials,
+                           evaluate=False, full=False),
+    }
+    jobs = training_jobs(starts, train_scene, evaluation_text, seeds, target, {**unseen, **seen})
+    results = run_jobs(jobs, workers, advance)
     for r in results:
-        if r["init"] == "rules" and r["seed"] == 0:
-            for plane, text in zip(PLANES, r["learned"]):
-                atomic_write(out / f"{plane}_learned_{r['feedback']}.yaml", text)
-    metrics = {"nfrb_ufrb": steps, "criterion_zmp_rms_m": target,
-               "evaluation_scenario": "robots/scenarios/push.yaml" + (" (quick: shortened)" if quick else ""),
-               "training_scenario": "robots/scenarios/payload.yaml" + (" (quick: shortened)" if quick else ""),
-               "seeds": seeds, "trials": trials, "zmp_rms_on_evaluation": summary,
-               "trials_to_criterion": reach,
-               "ufrb_on_training": ufrb_train.metrics()}
+        r["learned_bases"] = [load_rule_base(text) for text in r["learned"]]
+
+    unseen_tables = summarize_scenarios(unseen, baselines, results)
+    seen_tables = summarize_scenarios(seen, baselines, results)
+    reach = walks_to_target(results, starts, target)
+    by_feedback = {fb: [r for r in results if r["start"] == f"lnhd-{fb}"] for fb in ("numeric", "fuzzy")}
+    phase_table = phase_rule_table(start, [r["learned_bases"] for r in by_feedback["fuzzy"]])
+
+    # figures: one unseen push-type scenario before and after, the phase rules, the curves
+    shown = "heldout_push" if "heldout_push" in unseen else next(iter(unseen))
+    scene = unseen[shown]
+    zmp_figure(out / "zmp_before.png",
+               [("error-map UFRB", walk(scene, FuzzyController(error_map))[0].trajectory()),
+                ("LNHD start", walk(scene, FuzzyController(start))[0].trajectory())],
+               TRAJECTORY_COLUMNS, f"Before learning ({shown}, never trained on)")
+    for feedback, runs in by_feedback.items():
+        zmp_figure(out / f"zmp_{feedback}_rl.png",
+                   [(f"after RL, {feedback} feedback",
+                     walk(scene, FuzzyController(runs[0]["learned_bases"]))[0].trajectory())],
+                   TRAJECTORY_COLUMNS, f"After RL with {feedback} feedback (seed 0, {shown})")
+    phase_rule_figure(out / "phase_rules.png", start,
+                      {fb: [r["learned_bases"] for r in runs] for fb, runs in by_feedback.items()},
+                      f"Gait-phase rules before and after {trials} training walks")
+    curves = {}
+    for key, spec in starts.items():
+        runs = [r for r in results if r["start"] == key]
+        length = min(len(r["curve"]) for r in runs)
+        curves[spec["label"]] = [
+            {"trial": t + 1, "explored": runs[0]["curve"][t]["explored"],
+             "zmp_rms_x_m": float(np.mean([_v(r["curve"][t]["zmp_rms_x_m"]) for r in runs])),
+             "zmp_rms_y_m": float(np.mean([_v(r["curve"][t]["zmp_rms_y_m"]) for r in runs]))}
+            for t in range(length)]
+    learning_curve_figure(out / "learning_curves.png", curves,
+                          f"{TRAINING} (training), walks without exploration, mean over {seeds} seeds",
+                          reference=reference)
+    for feedback, runs in by_feedback.items():
+        for base, text in zip(start, runs[0]["learned"]):
+            atomic_write(out / f"learned_{feedback}" / f"{_file_name(base.name)}.yaml", text)
+
+    metrics = {"integration": integration, "training_scenario": TRAINING, "quick": quick,
+               "seeds": seeds, "trials": trials, "target_zmp_rms_m": list(target),
+               "target_factor": TARGET_FACTOR, "baselines_on_training": {
+                   k: v[TRAINING] for k, v in baselines.items()},
+               "unseen": unseen_tables, "seen_in_tuning": seen_tables, "walks_to_target": reach,
+               "phase_rules": phase_table, "shown_scenario": shown}
+    metrics["goals"] = goals(unseen_tables, seen_tables, reach)
     write_json(out / "metrics.json", metrics)
-    atomic_write(out / "report.md", _report(metrics, quick))
+    atomic_write(out / "report.md", report(metrics))
     return metrics
+
+
+def _file_name(name: str) -> str:
+    return name.split("+")[0].replace("-", "_")
 
 
 def _v(value):
     return np.nan if value is None else value
 
 
-def _report(m: dict, quick: bool) -> str:
+def _table(rows: list[dict]) -> list[str]:
+    lines = ["| controller | sagittal (mm) | frontal (mm) | change vs error-map UFRB | falls |",
+             "| --- | --- | --- | --- | --- |"]
+    for r in rows:
+        spread = len(r["x_mm"]) > 1
+        x = f"{r['x_mean']:.1f}" + (f" +- {r['x_std']:.1f}" if spread else "")
+        y = f"{r['y_mean']:.1f}" + (f" +- {r['y_std']:.1f}" if spread else "")
+        lines.append(f"| {r['controller']} | {x} | {y} | {100 * r['x_change']:+.0f} % / "
+                     f"{100 * r['y_change']:+.0f} % | {sum(r['fell'])}/{len(r['fell'])} |")
+    return lines
+
+
+def report(m: dict) -> str:
     lines = ["# lnhd pipeline report", ""]
-    if quick:
-        lines += ["*Quick run (`--quick`): short walks, few seeds and trials; the figures only "
-                  "show that the chain works.*", ""]
-    lines += ["## Knowledge integration", "",
-              "| plane | NFRB rules | cells the data never reached | UFRB rules | conflicts | gaps |",
-              "| --- | --- | --- | --- | --- | --- |"]
-    for plane, s in m["nfrb_ufrb"].items():
-        lines.append(f"| {plane} | {s['nfrb_rules']} | {s['unreached']} | {s['ufrb_rules']} | "
-                     f"{s['conflicts']} | {s['gaps']} |")
+    if m["quick"]:
+        lines += ["*Quick run (`--quick`): short walks, few seeds and walks; the figures only show "
+                  "that the chain works.*", ""]
+    lines += ["## Goals", "", "| goal | measured | met |", "| --- | --- | --- |"]
+    lines += [f"| {g['goal']} | {g['figure']} | {'yes' if g['met'] else '**no**'} |" for g in m["goals"]]
+    lines += ["", "## Knowledge integration (the LNHD start)", "",
+              "| rule base | NFRB rules | cells the data never reached | UFRB rules | conflicts | "
+              "gaps | equals rules/start/ |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for name, s in m["integration"].items():
+        lines.append(f"| {name} | {s['nfrb_rules']} | {s['unreached']} | {s['ufrb_rules']} | "
+                     f"{s['conflicts']} | {s['gaps']} | {'yes' if s['same_as_shipped'] else 'no'} |")
     lines += ["", "NFRB: Wang-Mendel extraction from `data/biped_demo_dd.csv` (the demonstrator "
-              "walking the payload scenario). UFRB: expert rules fused with the NFRB by the weighted "
-              "mean, alpha 0.5.", "",
-              f"## ZMP RMS error on the evaluation scenario ({m['evaluation_scenario']})", "",
-              f"Trained on {m['training_scenario']} for {m['trials']} trials; "
-              f"{m['seeds']} seeds; mean +- standard deviation over seeds.", "",
-              "| controller | sagittal (mm) | frontal (mm) | falls |", "| --- | --- | --- | --- |"]
-    for name, s in m["zmp_rms_on_evaluation"].items():
-        lines.append(f"| {name} | {s['zmp_rms_x_mm_mean']:.1f} +- {s['zmp_rms_x_mm_std']:.1f} | "
-                     f"{s['zmp_rms_y_mm_mean']:.1f} +- {s['zmp_rms_y_mm_std']:.1f} | "
-                     f"{s['falls']}/{s['runs']} |")
-    lines += ["", "The trained rules are those of the best walk without exploration on the "
-              "training scenario after any trial (the start included: `lnhd train --keep best`).",
-              "", "Per seed (sagittal / frontal, mm; F: fell):", ""]
-    for name, s in m["zmp_rms_on_evaluation"].items():
-        cells = [f"{x:.1f} / {y:.1f}{' F' if f else ''}" for x, y, f in
-                 zip(s["zmp_rms_x_mm_per_seed"], s["zmp_rms_y_mm_per_seed"], s["fell_per_seed"])]
-        lines.append(f"- {name}: {'; '.join(cells)}")
-    base = m["zmp_rms_on_evaluation"]["UFRB, before RL"]
-    for name in ("after RL, numeric feedback", "after RL, fuzzy feedback"):
-        s = m["zmp_rms_on_evaluation"][name]
-        dx = 100 * (s["zmp_rms_x_mm_mean"] / base["zmp_rms_x_mm_mean"] - 1)
-        dy = 100 * (s["zmp_rms_y_mm_mean"] / base["zmp_rms_y_mm_mean"] - 1)
-        lines.append(f"\n{name}: {dx:+.0f} % sagittal, {dy:+.0f} % frontal against the untrained UFRB.")
-    lines += ["", "## Trials to the criterion", "",
-              f"Criterion: a training trial with ZMP RMS error at most "
-              f"{1000 * m['criterion_zmp_rms_m']:.1f} mm in the worse plane (the untrained UFRB's own "
-              f"error on the training scenario times {CRITERION_FACTOR}).", "",
-              "| start | reached | mean trials (where reached) | per seed |", "| --- | --- | --- | --- |"]
-    for name, r in m["trials_to_criterion"].items():
-        mean = "-" if r["mean_trials_where_reached"] is None else f"{r['mean_trials_where_reached']:.1f}"
-        per = ", ".join("not reached" if v is None else str(v) for v in r["per_seed"])
-        lines.append(f"| {name} | {r['reached']}/{r['runs']} | {mean} | {per} |")
-    lines += ["", "## ZMP paths (evaluation scenario)", "",
-              "![LNHD gait before learning](zmp_ufrb.png)", "",
+              "walking the payload scenario; frontal phase rules read in the left-foot frame). "
+              "UFRB: each expert rule base fused with its NFRB by the weighted mean, alpha 0.5. "
+              "The *error-map UFRB* is the controller without gait-phase rules: the comparison row.",
+              "", f"## ZMP RMS error on scenarios never used in training or tuning", "",
+              f"Trained on `{m['training_scenario']}.yaml` for {m['trials']} walks per run; "
+              f"{m['seeds']} seeds; mean +- standard deviation over seeds; walks without "
+              "exploration.", ""]
+    for name, rows in m["unseen"].items():
+        lines += [f"### {name}", ""] + _table(rows) + [""]
+        for r in rows:
+            if len(r["x_mm"]) > 1:
+                cells = [f"{x:.1f} / {y:.1f}{' F' if f else ''}"
+                         for x, y, f in zip(r["x_mm"], r["y_mm"], r["fell"])]
+                lines.append(f"- {r['controller']}, per seed (sagittal / frontal mm): "
+                             f"{'; '.join(cells)}")
+        lines.append("")
+    lines += ["## Scenarios walked while the learner was designed", "",
+              "Not held out (the design looked at these), so they are no evidence of transfer.", ""]
+    for name, rows in m["seen_in_tuning"].items():
+        lines += [f"### {name}", ""] + _table(rows) + [""]
+    tx, ty = (1000 * v for v in m["target_zmp_rms_m"])
+    lines += ["## Walks to a fixed target", "",
+              f"Target: a walk without exploration on the training scenario with ZMP RMS error at "
+              f"most {tx:.1f} mm sagittal and {ty:.1f} mm frontal ({m['target_factor']} x the "
+              "error-map UFRB's own error there). Every walk counts, exploring or not.", "",
+              "| start | budget (walks) | reached | mean walks (where reached) | per seed |",
+              "| --- | --- | --- | --- | --- |"]
+    for r in m["walks_to_target"].values():
+        mean = "-" if r["mean"] is None else f"{r['mean']:.1f}"
+        per = ", ".join("-" if v is None else str(v) for v in r["per_seed"])
+        lines.append(f"| {r['label']} | {r['budget']} | {r['reached']}/{r['runs']} | {mean} | {per} |")
+    lines += ["", "PPO from scratch on the same environment: `python benchmarks/ppo.py` "
+              "(`pip install -e '.[baselines]'`); its figures are in the README.", "",
+              f"## ZMP paths ({m['shown_scenario']}, never trained on)", "",
+              "![before learning](zmp_before.png)", "",
               "![after RL with numeric feedback](zmp_numeric_rl.png)", "",
               "![after RL with fuzzy feedback](zmp_fuzzy_rl.png)", "",
+              "## The learned gait-phase rules", "",
+              "Consequent centre (hip-shift offset, mm) of each phase rule, at the start and after "
+              "fuzzy RL, per seed. Frontal offsets are in the left-foot frame (positive: towards "
+              "the support foot).", "", "| rule base | IF phase is | start | learned, per seed |",
+              "| --- | --- | --- | --- |"]
+    for r in m["phase_rules"]:
+        lines.append(f"| {r['rule_base']} | {r['when']} | {r['start_mm']:+.1f} | "
+                     f"{', '.join(f'{v:+.1f}' for v in r['learned_mm'])} |")
+    lines += ["", "![phase rules](phase_rules.png)", "",
               "## Learning curves (training scenario)", "", "![learning curves](learning_curves.png)", ""]
     return "\n".join(lines)

@@ -1,9 +1,11 @@
-"""``lnhd train``: trials of fuzzy reinforcement learning on the biped environment.
+"""``lnhd train``: walks of fuzzy reinforcement learning on the biped.
 
-A trial is one walk of the scenario in :class:`BipedBalanceEnv`. After every
-trial the whole learning state (actors, critic, the Generator's state, the
-learning curve) is written atomically to ``checkpoint.json``; ``resume``
-continues from it to the same result as an uninterrupted run.
+A trial is one walk of the training scenario with the current rules (with
+SAM's held exploration on every ``explore_every``-th walk), followed by one
+update of the critic and the actors (:mod:`lnhd_cli.learning.agent`). After
+every trial the whole learning state is written atomically to
+``checkpoint.json``; ``resume`` continues from it to the same result as an
+uninterrupted run.
 """
 
 from __future__ import annotations
@@ -16,218 +18,243 @@ from pathlib import Path
 import numpy as np
 
 from lnhd_cli.artifacts import write_json
-from lnhd_cli.errors import InputError, WorkError
+from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase
-from lnhd_cli.learning.actor import FuzzyActor
-from lnhd_cli.learning.agent import AgentSettings, GaricAgent
+from lnhd_cli.learning.actor import RuleBaseActor
+from lnhd_cli.learning.agent import Agent, LearnerSettings, record_walk
+from lnhd_cli.robot.channels import Wiring
 from lnhd_cli.robot.controllers import FuzzyController
-from lnhd_cli.robot.env import BipedBalanceEnv
+from lnhd_cli.robot.env import FeedbackSignal
 from lnhd_cli.robot.scenario import Scenario
 
-CURVE_COLUMNS = ["trial", "zmp_rms_x_m", "zmp_rms_y_m", "return", "fell", "steps",
-                 "greedy_zmp_rms_x_m", "greedy_zmp_rms_y_m", "greedy_fell"]
+CURVE_COLUMNS = ["trial", "explored", "zmp_rms_x_m", "zmp_rms_y_m", "mean_reward", "fell", "steps",
+                 "sigma_m"]
+INITS = ("rules", "random")
+LEARNS = ("phase", "all")
+KEEPS = ("best", "last")
 
 
-def run_trial(env: BipedBalanceEnv, agent: GaricAgent, seed: int) -> dict:
-    """One learning walk; returns its learning-curve row."""
-    obs, _ = env.reset(seed=seed)
-    agent.begin_trial()
-    total, done = 0.0, False
-    while not done:
-        action = agent.act((obs[0], obs[2]), (obs[1], obs[3]), int(round(obs[4] * 2)))
-        obs, reward, terminated, truncated, _ = env.step(np.array(action))
-        agent.learn(reward, (obs[0], obs[2]), (obs[1], obs[3]), int(round(obs[4] * 2)),
-                    failure=terminated)
-        total += reward
-        done = terminated or truncated
-    m = env.walker.metrics()
-    return {"zmp_rms_x_m": m["zmp_rms_x_m"], "zmp_rms_y_m": m["zmp_rms_y_m"], "return": total,
-            "fell": int(m["fell"]), "steps": m["steps_taken"]}
-
-
-def greedy_walk(env: BipedBalanceEnv, agent: GaricAgent, seed: int) -> dict:
-    """The actors as they are, without exploration or learning; returns the walk's metrics."""
-    obs, _ = env.reset(seed=seed)
-    done = False
-    while not done:
-        action = agent.act((obs[0], obs[2]), (obs[1], obs[3]), explore=False)
-        obs, _, terminated, truncated, _ = env.step(np.array(action))
-        done = terminated or truncated
-    return env.walker.metrics()
-
-
-def greedy_score(metrics: dict) -> float:
+def score(metrics: dict) -> float:
     """Lower is better: the mean of the two planes' ZMP RMS error; a fall is worst."""
     if metrics["fell"] or metrics["zmp_rms_x_m"] is None:
         return math.inf
     return 0.5 * (metrics["zmp_rms_x_m"] + metrics["zmp_rms_y_m"])
 
 
-def criterion_met(row: dict, target: float | None) -> bool:
-    return (target is not None and not row["fell"] and row["zmp_rms_x_m"] is not None
-            and max(row["zmp_rms_x_m"], row["zmp_rms_y_m"]) <= target)
+def relative_error(metrics: dict, reference: dict) -> float:
+    """The worse plane's ZMP RMS error as a fraction of ``reference``'s (a fall is inf)."""
+    if metrics["fell"] or metrics["zmp_rms_x_m"] is None:
+        return math.inf
+    return max(metrics["zmp_rms_x_m"] / reference["zmp_rms_x_m"],
+               metrics["zmp_rms_y_m"] / reference["zmp_rms_y_m"])
+
+
+def reached(metrics: dict, target: tuple[float, float] | None) -> bool:
+    """A walk without a fall at or below the target ZMP RMS error in both planes."""
+    return (target is not None and not metrics["fell"] and metrics["zmp_rms_x_m"] is not None
+            and metrics["zmp_rms_x_m"] <= target[0] and metrics["zmp_rms_y_m"] <= target[1])
+
+
+def reads_phase(base: RuleBase) -> bool:
+    return "phase" in base.inputs
 
 
 class Trainer:
-    """Hyperparameters in ``__init__``; :meth:`fit` trains; results in attributes ending in ``_``."""
+    """Hyperparameters in ``__init__``; :meth:`fit` trains; results in attributes ending in ``_``.
+
+    ``learn``: ``phase`` adjusts the rule bases that read the gait phase and keeps
+    the others as they are; ``all`` adjusts every rule base. ``init="random"``
+    draws the adjusted rules' consequent centres uniformly (the baseline start).
+    """
 
     def __init__(self, rule_bases: list[RuleBase], scenario: Scenario, *, feedback: str = "fuzzy",
-                 evaluation: RuleBase | None = None, init: str = "rules", seed: int = 0,
-                 trials: int = 20, target_zmp_rms: float | None = None,
-                 keep: str = "best", settings: AgentSettings | None = None):
+                 evaluation: RuleBase | None = None, init: str = "rules", learn: str = "phase",
+                 seed: int = 0, trials: int = 25, keep: str = "best",
+                 target: tuple[float, float] | None = None,
+                 settings: LearnerSettings | None = None):
         self.rule_bases = rule_bases
         self.scenario = scenario
         self.feedback = feedback
         self.evaluation = evaluation
         self.init = init
+        self.learn = learn
         self.seed = seed
         self.trials = trials
-        self.target_zmp_rms = target_zmp_rms
-        self.keep = keep  # "best": the rules of the best greedy walk (start included); "last"
-        self.settings = settings or AgentSettings()
+        self.keep = keep
+        self.target = target  # (sagittal, frontal) ZMP RMS in m: stop once a walk is within both
+        self.settings = settings or LearnerSettings()
+
+    # ------------------------------------------------------------------ set-up
+    def validate(self) -> None:
+        """Every check that needs no walk: run before anything is written."""
+        for name, value, allowed in (("--init", self.init, INITS), ("--learn", self.learn, LEARNS),
+                                     ("--keep", self.keep, KEEPS)):
+            if value not in allowed:
+                raise InputError(f"{name}: unknown value '{value}': use {' or '.join(allowed)}")
+        if not isinstance(self.trials, int) or self.trials < 1:
+            raise InputError("--trials must be at least 1")
+        if self.seed < 0:
+            raise InputError("--seed must be 0 or more")
+        if self.target is not None and not all(math.isfinite(t) and t > 0 for t in self.target):
+            raise InputError("--target-zmp-rms must be a positive number of metres")
+        if not self.rule_bases:
+            raise InputError("train needs at least one balance rule base (--rules)")
+        for base in self.rule_bases:
+            Wiring.of(base)
+        FeedbackSignal(self.feedback, self.evaluation)
+        learned = [b for b in self.rule_bases if self.learn == "all" or reads_phase(b)]
+        if not learned:
+            raise InputError("--learn phase: no rule base reads the phase channel; give one "
+                             "(for example rules/sagittal_phase_expert.yaml) or use --learn all")
 
     def _fingerprint(self) -> str:
         parts = [rb.to_yaml() for rb in self.rule_bases]
-        parts += [self.scenario.model_dump_json(), self.feedback, self.init, str(self.seed),
-                  str(self.target_zmp_rms), self.keep,
-                  json.dumps(self.settings.__dict__, sort_keys=True),
+        parts += [self.scenario.model_dump_json(), self.feedback, self.init, self.learn,
+                  str(self.seed), self.keep, str(self.target), json.dumps(self.settings.state(), sort_keys=True),
                   self.evaluation.to_yaml() if self.evaluation else ""]
         return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
     def _build(self):
-        if self.init not in ("rules", "random"):
-            raise InputError(f"unknown --init '{self.init}': use rules or random")
-        if len(self.rule_bases) not in (1, 2):
-            raise InputError("train takes one or two rule bases (sagittal, then frontal)")
-        if self.trials < 1:
-            raise InputError("--trials must be at least 1")
-        if self.keep not in ("best", "last"):
-            raise InputError(f"unknown --keep '{self.keep}': use best or last")
-        rng = np.random.default_rng(self.seed)
-        actors = [FuzzyActor(rb) for rb in self.rule_bases]
+        self.validate()
+        rng = np.random.default_rng(np.random.SeedSequence(self.seed))
+        walk_seed = int(rng.integers(0, 2**31 - 1))
+        learned = [i for i, b in enumerate(self.rule_bases) if self.learn == "all" or reads_phase(b)]
+        actors = [RuleBaseActor(self.rule_bases[i]) for i in learned]
         if self.init == "random":
             for actor in actors:
-                actor.randomize_consequents(rng)
-        self.initial_rule_bases_ = [a.to_rule_base(source=rb.source) if self.init == "random" else rb
-                                    for a, rb in zip(actors, self.rule_bases)]
-        agent = GaricAgent(actors, rng, self.settings)
-        env = BipedBalanceEnv(self.scenario, self.feedback, self.evaluation)
-        return rng, agent, env
+                actor.centres_ = actor.randomized(rng)
+        agent = Agent(actors, [Wiring.of(a.template) for a in actors], rng, self.settings,
+                      1.0 / self.scenario.control_rate)
+        return rng, walk_seed, learned, agent
 
+    def rule_bases_for(self, learned: list[int], actors, centres: np.ndarray, meta=None) -> list[RuleBase]:
+        """All rule bases, the learned ones with the given centres (flat, in actor order)."""
+        bases = list(self.rule_bases)
+        parts = np.split(centres, np.cumsum([a.n_rules for a in actors])[:-1]) if actors else []
+        for index, actor, part in zip(learned, actors, parts):
+            bases[index] = actor.rule_base(part, meta=meta, source="learned" if meta else None)
+        return bases
+
+    # ------------------------------------------------------------------ training
     def fit(self, checkpoint: Path | None = None, resume: bool = False, advance=None) -> "Trainer":
-        rng, agent, env = self._build()
-        curve: list[dict] = []
-        start = 0
+        """Walk and learn for ``trials`` walks (fewer when ``target`` is reached); sets
+        ``curve_``, ``learned_rule_bases_``, ``initial_rule_bases_``, ``kept_trial_``,
+        ``walks_to_target_`` and ``agent_``."""
+        from lnhd_cli.robot.simulate import walk
+
+        rng, walk_seed, learned, agent = self._build()
+        feedback = FeedbackSignal(self.feedback, self.evaluation)
+        self.initial_rule_bases_ = self.rule_bases_for(learned, agent.actors, agent.centres)
         fingerprint = self._fingerprint()
-        greedy_seed = self.seed * 100_003 + 99_991  # the same noise for every greedy walk
-        best = None  # (score, trial, actor parameters)
+        curve: list[dict] = []
+        best = None  # (score, trial, centres) of the best walk without exploration
         if resume:
-            if checkpoint is None or not checkpoint.exists():
-                raise InputError(f"--resume: no checkpoint at {checkpoint}")
-            state = json.loads(checkpoint.read_text())
-            if state["fingerprint"] != fingerprint:
-                raise InputError(f"--resume: {checkpoint} was made by another configuration "
-                                 "(rules, scenario, feedback, init, seed or settings differ)")
-            for actor, params in zip(agent.actors, state["actors"]):
-                actor.load_parameters(params)
-            agent.critic.load(state["critic"])
+            state = self._read_checkpoint(checkpoint, fingerprint)
+            agent.load(state["agent"])
             rng.bit_generator.state = state["rng"]
             curve = state["curve"]
-            best = (state["best"]["score"], state["best"]["trial"], state["best"]["actors"])
-            start = len(curve)
+            best = (state["best"]["score"], state["best"]["trial"], np.array(state["best"]["centres"]))
+            last_walked = np.array(state["last_walked"])
             if advance:
-                advance(start)
-        self.trials_to_criterion_ = next((row["trial"] for row in curve if row["criterion"]), None)
-        try:
-            if best is None:
-                initial = greedy_walk(env, agent, greedy_seed)
-                best = (greedy_score(initial), 0, [a.parameters() for a in agent.actors])
-            for trial in range(start, self.trials):
-                if self.trials_to_criterion_ is not None:
-                    break
-                row = run_trial(env, agent, seed=self.seed * 100_003 + trial)
-                greedy = greedy_walk(env, agent, greedy_seed)
-                row = {"trial": trial + 1, **row, "criterion": criterion_met(row, self.target_zmp_rms),
-                       "greedy_zmp_rms_x_m": greedy["zmp_rms_x_m"],
-                       "greedy_zmp_rms_y_m": greedy["zmp_rms_y_m"], "greedy_fell": int(greedy["fell"])}
-                curve.append(row)
-                if greedy_score(greedy) < best[0]:
-                    best = (greedy_score(greedy), trial + 1, [a.parameters() for a in agent.actors])
-                if row["criterion"] and self.trials_to_criterion_ is None:
-                    self.trials_to_criterion_ = trial + 1
-                if checkpoint is not None:
-                    write_json(checkpoint, {
-                        "fingerprint": fingerprint, "curve": curve,
-                        "actors": [a.parameters() for a in agent.actors],
-                        "critic": agent.critic.state(), "rng": rng.bit_generator.state,
-                        "best": {"score": best[0], "trial": best[1], "actors": best[2]}})
-                if advance:
-                    advance(1)
-        finally:
-            env.close()
+                advance(len(curve))
+        self.walks_to_target_ = next((r["trial"] for r in curve if not r["explored"]
+                                      and reached(r, self.target)), None)
+        for trial in range(len(curve), self.trials):
+            if self.walks_to_target_ is not None:
+                break
+            explored = (trial + 1) % self.settings.explore_every == 0 and trial < self.trials - 1
+            delta = agent.explore() if explored else None
+            walked = agent.centres + delta if explored else agent.centres.copy()
+            bases = self.rule_bases_for(learned, agent.actors, walked)
+            walker, ticks = walk(self.scenario, FuzzyController(bases), seed=walk_seed)
+            metrics = walker.metrics()
+            record = record_walk(ticks, agent.actors, agent.wirings, agent.split(walked), feedback,
+                                 metrics)
+            row = {"trial": trial + 1, "explored": int(explored), "zmp_rms_x_m": metrics["zmp_rms_x_m"],
+                   "zmp_rms_y_m": metrics["zmp_rms_y_m"],
+                   "mean_reward": float(record.reward[record.counted].mean()) if record.counted.any() else None,
+                   "fell": int(metrics["fell"]), "steps": metrics["steps_taken"],
+                   "sigma_m": agent.sigma if explored else 0.0}
+            curve.append(row)
+            if not explored and reached(metrics, self.target):
+                self.walks_to_target_ = self.walks_to_target_ or trial + 1
+            if not explored:
+                if best is None or score(metrics) < best[0]:
+                    best = (score(metrics), trial + 1, walked.copy())
+                elif self.settings.anchor_best:
+                    # worse than the best rules so far: learn on from those, not from here
+                    agent.centres = best[2].copy()
+            last_walked = walked
+            agent.update(record, walked, delta)
+            if checkpoint is not None:
+                write_json(checkpoint, {
+                    "fingerprint": fingerprint, "curve": curve, "agent": agent.state(),
+                    "rng": rng.bit_generator.state, "last_walked": last_walked.tolist(),
+                    "best": {"score": best[0], "trial": best[1], "centres": best[2].tolist()}})
+            if advance:
+                advance(1)
         self.agent_ = agent
         self.curve_ = curve
-        self.best_trial_ = best[1]
-        kept = []
-        for actor, params in zip(agent.actors, best[2] if self.keep == "best" else
-                                 [a.parameters() for a in agent.actors]):
-            copy = FuzzyActor(actor.template)
-            copy.load_parameters(params)
-            kept.append(copy)
-        self.learned_rule_bases_ = [
-            a.to_rule_base(meta={"trained_from": rb.name, "init": self.init, "feedback": self.feedback,
-                                 "trials": len(curve), "seed": self.seed, "kept": self.keep,
-                                 "kept_trial": best[1] if self.keep == "best" else len(curve)})
-            for a, rb in zip(kept, self.rule_bases)]
+        last = curve[-1]
+        kept = best if self.keep == "best" else (None, last["trial"], last_walked)
+        self.kept_trial_ = kept[1]
+        meta = {"trained_from": [b.name for b in self.rule_bases], "init": self.init,
+                "learn": self.learn, "feedback": self.feedback, "trials": len(curve),
+                "seed": self.seed, "kept": self.keep, "kept_trial": kept[1]}
+        self.learned_rule_bases_ = self.rule_bases_for(learned, agent.actors, kept[2], meta=meta)
+        self.learned_indices_ = learned
         return self
+
+    def _read_checkpoint(self, checkpoint: Path | None, fingerprint: str) -> dict:
+        if checkpoint is None or not checkpoint.exists():
+            raise InputError(f"--resume: no checkpoint at {checkpoint}")
+        try:
+            state = json.loads(checkpoint.read_text())
+            ok = isinstance(state, dict) and {"fingerprint", "curve", "agent", "rng", "best",
+                                           "last_walked"} <= set(state)
+        except (ValueError, UnicodeDecodeError):
+            ok = False
+        if not ok:
+            raise InputError("--resume: not a checkpoint of lnhd train (damaged or foreign)",
+                             file=str(checkpoint))
+        if state["fingerprint"] != fingerprint:
+            raise InputError("--resume: the checkpoint was made by another configuration "
+                             "(rules, scenario, feedback, init, learn, seed or settings differ)",
+                             file=str(checkpoint))
+        return state
 
 
 def evaluate(rule_bases: list[RuleBase], scenarios: dict[str, Scenario]) -> dict[str, dict]:
     """Walk each scenario with the rule bases as they are, no exploration."""
     from lnhd_cli.robot.simulate import walk
 
-    results = {}
-    for name, scenario in scenarios.items():
-        walker, _ = walk(scenario, FuzzyController(*_two(rule_bases)))
-        results[name] = walker.metrics()
-    return results
-
-
-def _two(rule_bases):
-    if len(rule_bases) == 2:
-        return rule_bases
-    raise WorkError("evaluation walks need a sagittal and a frontal rule base")
+    return {name: walk(scenario, FuzzyController(rule_bases))[0].metrics()
+            for name, scenario in scenarios.items()}
 
 
 def curve_csv(curve: list[dict]) -> str:
-    lines = [",".join(CURVE_COLUMNS)]
-    for row in curve:
-        cells = [str(row["trial"]), _num(row["zmp_rms_x_m"]), _num(row["zmp_rms_y_m"]),
-                 _num(row["return"]), str(row["fell"]), str(row["steps"]),
-                 _num(row["greedy_zmp_rms_x_m"]), _num(row["greedy_zmp_rms_y_m"]),
-                 str(row["greedy_fell"])]
-        lines.append(",".join(cells))
-    return "\n".join(lines) + "\n"
+    from lnhd_cli.robot.simulate import csv_text
+
+    return csv_text(CURVE_COLUMNS, ([row[c] for c in CURVE_COLUMNS] for row in curve))
 
 
-def _num(value) -> str:
-    from lnhd_cli.fuzzy.numbers import format_number
-
-    return "" if value is None or (isinstance(value, float) and math.isnan(value)) else format_number(value)
-
-
-def learning_curve_figure(path: Path, curves: dict[str, list[dict]], title: str) -> None:
+def learning_curve_figure(path: Path, curves: dict[str, list[dict]], title: str,
+                          reference: dict | None = None) -> None:
+    """ZMP RMS error per plane over the trials' walks without exploration."""
     from lnhd_cli.robot.plots import _pyplot, save_figure
 
     plt = _pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     for label, curve in curves.items():
-        trials = [r["trial"] for r in curve]
+        rows = [r for r in curve if not r.get("explored")]
+        trials = [r["trial"] for r in rows]
         for ax, key in ((axes[0], "zmp_rms_x_m"), (axes[1], "zmp_rms_y_m")):
-            ax.plot(trials, [1000 * (r[key] if r[key] is not None else np.nan) for r in curve],
+            ax.plot(trials, [1000 * (r[key] if r[key] is not None else np.nan) for r in rows],
                     marker=".", label=label)
-    for ax, name in ((axes[0], "sagittal"), (axes[1], "frontal")):
-        ax.set_xlabel("trial")
+    for ax, name, key in ((axes[0], "sagittal", "zmp_rms_x_m"), (axes[1], "frontal", "zmp_rms_y_m")):
+        if reference is not None:
+            ax.axhline(1000 * reference[key], color="grey", linestyle=":", linewidth=1)
+        ax.set_xlabel("walk")
         ax.set_ylabel(f"{name} ZMP RMS error (mm)")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
