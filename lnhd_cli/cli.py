@@ -94,14 +94,18 @@ def _single_stdin(paths: list[str]) -> None:
 # ----------------------------------------------------------------------------- schema
 @app.command()
 @_reports_errors
-def schema():
+def schema(
+    controller: bool = typer.Option(False, "--controller", help="The schema of a balance rule "
+                                    "base: inputs are observation channels, the output swing or sway."),
+):
     """Print the JSON Schema of the rule-base YAML format.
 
-    Example: lnhd schema > lnhd-rules.schema.json
+    Example: lnhd schema --controller > lnhd-balance.schema.json
     """
     from lnhd_cli.fuzzy.rulebase import rule_base_json_schema
+    from lnhd_cli.robot.channels import balance_json_schema
 
-    typer.echo(json.dumps(rule_base_json_schema(), indent=2))
+    typer.echo(json.dumps(balance_json_schema() if controller else rule_base_json_schema(), indent=2))
 
 
 # ----------------------------------------------------------------------------- check
@@ -110,19 +114,25 @@ def schema():
 def check(
     rules: List[str] = typer.Argument(..., help="Rule-base YAML files ('-' for stdin)."),
     as_json: bool = typer.Option(False, "--json", help="Print the reports as JSON on stdout."),
+    controller: bool = typer.Option(False, "--controller", help="Also check each file as a "
+                                    "balance rule base: inputs are observation channels (X, DX, "
+                                    "Y, DY, phase, foot), the output swing or sway."),
 ):
     """Validate rule bases; report completeness (uncovered cells) and consistency.
 
     Exit 0 when every file is valid (gaps and conflicts are reported, not errors).
 
-    Example: lnhd check rules/sagittal_expert.yaml rules/frontal_expert.yaml --json
+    Example: lnhd check --controller rules/start/sagittal.yaml rules/start/sagittal_phase.yaml
     """
     from lnhd_cli.fuzzy.check import check_report, format_report
+    from lnhd_cli.robot.channels import check_balance_rule_base
 
     _single_stdin(rules)
     reports = []
     for path in rules:
         rule_base, _ = _load_rules(path)
+        if controller:
+            check_balance_rule_base(rule_base)
         reports.append(check_report(rule_base, "<stdin>" if path == "-" else path))
     if as_json:
         typer.echo(json.dumps(reports if len(reports) > 1 else reports[0], indent=2))
@@ -199,7 +209,7 @@ def extract(
     """
     from lnhd_cli.artifacts import read_text, write_json, write_output
     from lnhd_cli.knowledge.extract import RuleExtractor
-    from lnhd_cli.knowledge.logs import read_log, split_header
+    from lnhd_cli.knowledge.logs import read_log_in_frame, split_header
 
     _single_stdin([data, schema])
     schema_base, _ = _load_rules(schema)
@@ -217,7 +227,7 @@ def extract(
                          f"{schema}: use --kind {wanted}")
     if kind is not None and declared is not None and declared != kind.upper():
         console.warn(f"{name} says kind {declared}; read as {kind.upper()} (columns by name)")
-    log = read_log(text, name, schema_base, kind=kind)
+    log = read_log_in_frame(text, name, schema_base, kind=kind)
     if log.ignored_columns:
         console.warn(f"{name}: columns not in the schema are ignored: "
                      f"{', '.join(log.ignored_columns)}")
@@ -338,8 +348,12 @@ def _scenario(path: Optional[str]):
 @app.command()
 @_reports_errors
 def simulate(
-    rules: Optional[List[str]] = typer.Option(None, "--rules", help="Balance rule bases: "
-                                              "sagittal first, then frontal (fuzzy controller)."),
+    more_rules: Optional[List[str]] = typer.Argument(None, metavar="[RULES]...", help="More rule "
+                                                     "bases, so that --rules DIR/*.yaml works."),
+    rules: Optional[List[str]] = typer.Option(None, "--rules", help="Balance rule bases, any "
+                                              "number, in any order: each drives the plane its "
+                                              "output names (swing, sway). Default: the LNHD start "
+                                              "in rules/start/."),
     scenario: Optional[str] = typer.Option(None, "--scenario", help="Scenario YAML (default: "
                                            "a short straight walk on flat ground)."),
     controller: str = typer.Option("fuzzy", "--controller", help="fuzzy, none or demo."),
@@ -347,18 +361,19 @@ def simulate(
     out: str = typer.Option(..., "--out", help="Folder for trajectory.csv, metrics.json, "
                             "zmp.png, manifest.json."),
     record_dd: Optional[str] = typer.Option(None, "--record-dd", help="Write the ticks as a DD "
-                                            "log (X, DX, swing, Y, DY, sway)."),
+                                            "log (X, DX, swing, Y, DY, sway, phase, foot)."),
     record_id: Optional[str] = typer.Option(None, "--record-id", help="Write the ticks as an ID "
-                                            "log (X, swing, X_next, Y, sway, Y_next)."),
+                                            "log (X, swing, X_next, Y, sway, Y_next, phase, foot)."),
     fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 if the robot falls."),
 ):
     """Walk the URDF biped in PyBullet with a balance controller; write the artifacts.
 
-    The fuzzy controller evaluates its two rule bases at the scenario's control rate
-    (60 Hz by default) on the ZMP error and its change; a fall ends the run and is
-    recorded in metrics.json (exit 0 unless --fail-on-fall).
+    The fuzzy controller evaluates its rule bases at the scenario's control rate
+    (60 Hz by default) on the observation channels they name (ZMP error, its
+    change, gait phase, support foot); outputs driving one plane add. A fall ends
+    the run and is recorded in metrics.json (exit 0 unless --fail-on-fall).
 
-    Example: lnhd simulate --rules rules/sagittal_expert.yaml --rules rules/frontal_expert.yaml
+    Example: lnhd simulate --rules rules/start/sagittal.yaml --rules rules/start/frontal.yaml
     --scenario robots/scenarios/payload.yaml --out runs/payload
     """
     import sys as _sys
@@ -367,12 +382,10 @@ def simulate(
     from lnhd_cli.robot.controllers import make_controller
     from lnhd_cli.robot.simulate import record_logs, summary, walk, write_run
 
-    _single_stdin((rules or []) + ([scenario] if scenario else []))
+    rules = (rules or []) + (more_rules or [])
+    _single_stdin(rules + ([scenario] if scenario else []))
+    rules = _default_rules(rules) if controller == "fuzzy" else rules
     rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
-    if controller == "fuzzy" and not rule_bases:
-        rule_bases = [_load_rules(str(_ROOT / "rules" / name))[0]
-                      for name in ("sagittal_expert.yaml", "frontal_expert.yaml")]
-        rules = [str(_ROOT / "rules" / n) for n in ("sagittal_expert.yaml", "frontal_expert.yaml")]
     control = make_controller(controller, rule_bases)
     scene = _scenario(scenario)
     out_dir = check_out_dir(out)
@@ -395,73 +408,95 @@ def simulate(
         raise WorkError(f"the robot fell at {metrics['fall_time_s']:.2f} s: {metrics['fall_reason']}")
 
 
+def _default_rules(rules: Optional[List[str]]) -> List[str]:
+    """The given --rules, or the shipped LNHD start."""
+    if rules:
+        return list(rules)
+    from lnhd_cli.knowledge.start import start_paths
+
+    return start_paths()
+
+
 # ----------------------------------------------------------------------------- train
 @app.command()
 @_reports_errors
 def train(
-    rules: List[str] = typer.Option(..., "--rules", help="Start rule bases: sagittal, then frontal."),
+    more_rules: Optional[List[str]] = typer.Argument(None, metavar="[RULES]...", help="More rule "
+                                                     "bases, so that --rules DIR/*.yaml works."),
+    rules: Optional[List[str]] = typer.Option(None, "--rules", help="Start rule bases, any number "
+                                              "(default: the LNHD start in rules/start/)."),
     feedback: str = typer.Option("fuzzy", "--feedback", help="fuzzy (evaluation rules) or numeric."),
-    evaluation: str = typer.Option(str(_ROOT / "rules" / "evaluation.yaml"), "--evaluation",
-                                   help="Evaluation rule base for fuzzy feedback."),
+    evaluation: Optional[str] = typer.Option(None, "--evaluation", help="Evaluation rule base for "
+                                             "fuzzy feedback (default: rules/evaluation.yaml)."),
     init: str = typer.Option("rules", "--init", help="rules (start from them) or random "
-                             "(same structure, random consequents)."),
-    trials: int = typer.Option(20, "--trials", help="Most trials (walks) to train."),
+                             "(same structure, the learned rules' consequents random)."),
+    learn: str = typer.Option("phase", "--learn", help="phase: learn the rule bases that read "
+                              "the gait phase, keep the others; all: learn every rule base."),
+    trials: int = typer.Option(25, "--trials", help="Walks to train (every second one explores)."),
     seed: int = typer.Option(0, "--seed", help="Seed of every random draw."),
     scenario: Optional[str] = typer.Option(None, "--scenario", help="Training scenario YAML."),
     eval_scenario: Optional[List[str]] = typer.Option(None, "--eval-scenario", help="Scenarios to "
                                                       "walk the initial and trained controllers on "
-                                                      "(several allowed; default: the training one)."),
-    target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop when a "
-                                                   "trial's ZMP RMS error (worse plane) is at most "
-                                                   "this (m)."),
+                                                      "(several allowed; the training one always)."),
     keep: str = typer.Option("best", "--keep", help="best: the rules of the best walk without "
-                             "exploration on the training scenario, after each trial (the start "
-                             "included); last: the rules as the last trial left them."),
-    out: str = typer.Option(..., "--out", help="Folder for the learning curve, rules, critic, "
+                             "exploration (the start included); last: the rules of the last walk."),
+    target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
+                                                   "walk without exploration has at most this ZMP "
+                                                   "RMS error (m) in both planes."),
+    out: str = typer.Option(..., "--out", help="Folder for rules/, the learning curve, critic, "
                             "metrics, plot, manifest and checkpoint."),
     resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
 ):
     """Improve balance rules by fuzzy reinforcement learning (GARIC-style actor-critic).
 
-    Example: lnhd train --rules rules/sagittal_expert.yaml --rules rules/frontal_expert.yaml
-    --feedback fuzzy --trials 20 --seed 0 --out runs/train
+    Writes OUT/rules/*.yaml (every rule base, trained or kept), which
+    `lnhd simulate --rules OUT/rules/*.yaml` walks exactly as the learner walked them.
+
+    Example: lnhd train --scenario robots/scenarios/payload.yaml --feedback fuzzy --trials 25
+    --seed 0 --out runs/train
     """
     import sys as _sys
 
     from lnhd_cli.artifacts import atomic_write, check_out_dir, write_json, write_manifest
     from lnhd_cli.learning.train import Trainer, curve_csv, evaluate, learning_curve_figure
+    from lnhd_cli.shipped import shipped_path
 
-    _single_stdin(rules + [p for p in (scenario, *(eval_scenario or [])) if p])
-    if len(rules) != 2:
-        raise InputError("train needs two --rules: sagittal first, then frontal")
+    rules = _default_rules((rules or []) + (more_rules or []))
+    _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
+    if evaluation is not None and feedback != "fuzzy":
+        raise InputError("--evaluation goes with --feedback fuzzy")
+    evaluation = evaluation or str(shipped_path("rules/evaluation.yaml"))
     rule_bases = [_load_rules(path)[0] for path in rules]
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
     evaluations = {"training": scene}
     for path in eval_scenario or []:
         evaluations[Path(path).stem if path != "-" else "stdin"] = _scenario(path)
-    out_dir = check_out_dir(out)
     trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
-                      seed=seed, trials=trials, target_zmp_rms=target_zmp_rms, keep=keep)
+                      learn=learn, seed=seed, trials=trials, keep=keep,
+                      target=None if target_zmp_rms is None else (target_zmp_rms, target_zmp_rms))
+    trainer.validate()
+    out_dir = check_out_dir(out)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
         trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
     names = []
-    for plane, base in zip(("sagittal", "frontal"), trainer.learned_rule_bases_):
-        name = f"{plane}_learned.yaml"
+    for label, base in zip(_labels(rules), trainer.learned_rule_bases_):
+        name = f"rules/{label.replace(':', '_')}.yaml"
         atomic_write(out_dir / name, base.to_yaml())
         names.append(name)
     atomic_write(out_dir / "learning_curve.csv", curve_csv(trainer.curve_))
     write_json(out_dir / "critic.json", trainer.agent_.critic.state())
     before = evaluate(trainer.initial_rule_bases_, evaluations)
     after = evaluate(trainer.learned_rule_bases_, evaluations)
-    metrics = {"trials": len(trainer.curve_), "trials_to_criterion": trainer.trials_to_criterion_,
-               "kept": keep, "kept_trial": trainer.best_trial_ if keep == "best" else len(trainer.curve_),
-               "target_zmp_rms_m": target_zmp_rms, "feedback": feedback, "init": init, "seed": seed,
+    metrics = {"trials": len(trainer.curve_), "kept": keep, "kept_trial": trainer.kept_trial_,
+               "target_zmp_rms_m": target_zmp_rms, "walks_to_target": trainer.walks_to_target_,
+               "feedback": feedback, "init": init, "learn": learn, "seed": seed,
+               "learned_rule_bases": [names[i] for i in trainer.learned_indices_],
                "evaluation": {name: {"initial": before[name], "trained": after[name]}
                               for name in evaluations}}
     write_json(out_dir / "metrics.json", metrics)
     learning_curve_figure(out_dir / "learning_curve.png", {f"{feedback}, init {init}": trainer.curve_},
-                          f"Learning curve ({feedback} feedback, seed {seed})")
+                          f"Learning curve ({feedback} feedback, seed {seed}), walks without exploration")
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation
@@ -471,10 +506,15 @@ def train(
                    outputs=names + ["learning_curve.csv", "critic.json", "metrics.json",
                                     "learning_curve.png"], seed=seed)
     for name in evaluations:
-        b, a = before[name], after[name]
-        console.message(f"{name}: ZMP RMS {1000 * b['zmp_rms_x_m']:.1f}/{1000 * b['zmp_rms_y_m']:.1f} mm "
-                        f"before, {1000 * a['zmp_rms_x_m']:.1f}/{1000 * a['zmp_rms_y_m']:.1f} mm after "
-                        f"(sagittal/frontal)")
+        console.message(f"{name}: ZMP RMS {_mm(before[name])} before, {_mm(after[name])} after "
+                        "(sagittal/frontal)")
+
+
+def _mm(metrics: dict) -> str:
+    if metrics["zmp_rms_x_m"] is None:
+        return "undefined"
+    fell = " (fell)" if metrics["fell"] else ""
+    return f"{1000 * metrics['zmp_rms_x_m']:.1f}/{1000 * metrics['zmp_rms_y_m']:.1f} mm{fell}"
 
 
 # ----------------------------------------------------------------------------- pipeline
@@ -483,48 +523,52 @@ def train(
 def pipeline(
     out: str = typer.Option("runs/pipeline", "--out", help="Folder for report.md and the rest."),
     quick: bool = typer.Option(False, "--quick", help="Seconds, not minutes: short walks, "
-                               "2 seeds, 3 trials."),
+                               "2 seeds, 3 walks per run."),
     seeds: Optional[int] = typer.Option(None, "--seeds", help="Seeds per configuration "
                                         "(default 5, quick 2)."),
-    trials: Optional[int] = typer.Option(None, "--trials", help="Trials per training run "
-                                         "(default 30, quick 3)."),
+    trials: Optional[int] = typer.Option(None, "--trials", help="Walks per training run "
+                                         "(default 25, quick 3)."),
     workers: int = typer.Option(2, "--workers", help="Training processes at a time."),
 ):
     """The whole chain on the shipped rules and data, ending in report.md.
 
-    Extract the NFRB from the demonstrator's log, fuse it with the expert rules,
-    walk the UFRB, train with numeric and fuzzy feedback from the UFRB and from a
-    random start over several seeds, and compare on an evaluation scenario.
+    Build the LNHD start (NFRBs from the demonstrator's log fused with the expert
+    rules), walk it, train it with numeric and fuzzy feedback over several seeds,
+    compare walks to a target from the drafts and from random starts, and measure
+    everything on scenarios never used in training or tuning.
 
-    Example: lnhd pipeline --out runs/pipeline
+    Example: lnhd pipeline --quick --out runs/quick
     """
     import sys as _sys
 
     from lnhd_cli.artifacts import check_out_dir, write_manifest
-    from lnhd_cli.learning.pipeline import ROOT, run_pipeline
+    from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES
+    from lnhd_cli.learning.pipeline import (DRAFTS, SEEN, TRAINING, UNSEEN, run_pipeline,
+                                            scenario_path)
+    from lnhd_cli.shipped import shipped_path
 
     n_seeds = seeds if seeds is not None else (2 if quick else 5)
-    n_trials = trials if trials is not None else (3 if quick else 30)
+    n_trials = trials if trials is not None else (3 if quick else 25)
     if n_seeds < 1 or n_trials < 1:
         raise InputError("--seeds and --trials must be at least 1")
+    if workers < 1:
+        raise InputError("--workers must be at least 1")
     out_dir = check_out_dir(out)
-    with console.progress("training runs", 4 * n_seeds) as advance:
+    with console.progress("training runs", 5 * n_seeds) as advance:
         metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, quick=quick,
                                workers=workers, advance=advance, message=console.message)
-    outputs = sorted(p.name for p in out_dir.iterdir() if p.is_file() and p.name != "manifest.json")
-    inputs = {"sagittal_expert": str(ROOT / "rules/sagittal_expert.yaml"),
-              "frontal_expert": str(ROOT / "rules/frontal_expert.yaml"),
-              "evaluation": str(ROOT / "rules/evaluation.yaml"),
-              "demonstration": str(ROOT / "data/biped_demo_dd.csv"),
-              "training_scenario": str(ROOT / "robots/scenarios/payload.yaml"),
-              "evaluation_scenario": str(ROOT / "robots/scenarios/push.yaml")}
+    outputs = sorted(str(p.relative_to(out_dir)) for p in out_dir.rglob("*")
+                     if p.is_file() and p.name != "manifest.json")
+    inputs = {name: str(shipped_path(path)) for name, path in EXPERT_SOURCES.items()}
+    inputs.update({Path(path).stem: str(shipped_path(path)) for path in DRAFTS})
+    inputs["evaluation"] = str(shipped_path("rules/evaluation.yaml"))
+    inputs["demonstration"] = str(shipped_path(DEMONSTRATION))
+    for name in (TRAINING, *UNSEEN, *SEEN):
+        inputs[f"scenario_{name}"] = str(scenario_path(name))
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs, outputs=outputs,
                    seed=None)
-    base = metrics["zmp_rms_on_evaluation"]["UFRB, before RL"]
-    fuzzy = metrics["zmp_rms_on_evaluation"]["after RL, fuzzy feedback"]
-    console.message(f"report: {out_dir / 'report.md'}; evaluation ZMP RMS {base['zmp_rms_x_mm_mean']:.1f}/"
-                    f"{base['zmp_rms_y_mm_mean']:.1f} mm untrained, {fuzzy['zmp_rms_x_mm_mean']:.1f}/"
-                    f"{fuzzy['zmp_rms_y_mm_mean']:.1f} mm after fuzzy RL")
+    met = sum(g["met"] for g in metrics["goals"])
+    console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met")
 
 
 def _labels(paths: list[str]) -> list[str]:
