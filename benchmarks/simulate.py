@@ -39,11 +39,11 @@ def controlled(seconds: float, kind: str) -> float:
     from lnhd_cli.robot.scenario import Scenario
     from lnhd_cli.robot.simulate import walk
 
-    rules = [load_rule_base((ROOT / "rules" / n).read_text())
-             for n in ("sagittal_expert.yaml", "frontal_expert.yaml")]
+    rules = [load_rule_base((ROOT / "rules/start" / f"{n}.yaml").read_text())  # the default start
+             for n in ("sagittal", "frontal", "sagittal_phase", "frontal_phase")]
     scenario = Scenario(duration=seconds, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
     start = time.perf_counter()
-    walker, _ = walk(scenario, make_controller(kind, rules))
+    walker, _ = walk(scenario, make_controller(kind, rules if kind == "fuzzy" else None))
     elapsed = time.perf_counter() - start
     return walker.k / elapsed
 

@@ -2,7 +2,8 @@
 # Remake the sensor logs recorded from the PyBullet biped (deterministic):
 #   bash data/record.sh
 # The demonstrator (--controller demo) walks the payload scenario; its ticks are
-# written as DD (X, DX, swing, Y, DY, sway) and ID (X, swing, X_next, ...) logs.
+# written as DD (X, DX, swing, Y, DY, sway, phase, foot) and ID (X, swing, X_next, ...,
+# phase, foot) logs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=$(mktemp -d)
