@@ -38,6 +38,13 @@ DRAFTS = ("rules/sagittal_expert_draft.yaml", "rules/frontal_expert_draft.yaml",
           "rules/sagittal_phase_expert.yaml", "rules/frontal_phase_expert.yaml")
 GOAL_UNSEEN, GOAL_PUSH = 0.25, 0.40  # fractions below the error-map UFRB
 QUICK = {"duration": 2.5, "gait": {"steps": 3}}
+OTHER_ROWS = {  # training runs whose trained rules the scenario tables show, and their rows
+    "lnhd-numeric": "after RL, numeric feedback",
+    "lnhd-fuzzy": "after RL, fuzzy feedback",
+    "draft": "after fuzzy RL from the expert's drafts",
+    "random-phase": "after fuzzy RL from random phase rules",
+    "random-all": "after fuzzy RL from random rules (until the target)",
+}
 
 
 def scenario_path(name: str) -> Path:
@@ -142,10 +149,10 @@ def summarize_scenarios(names, baselines: dict, results: list[dict]) -> dict:
     for name in names:
         reference = baselines["error map UFRB"][name]
         rows = [row(label, [walks[name]], reference) for label, walks in baselines.items()]
-        for feedback in ("numeric", "fuzzy"):
-            runs = [r["evaluation"][name] for r in results
-                    if r["start"] == f"lnhd-{feedback}" and r.get("evaluation")]
-            rows.append(row(f"after RL, {feedback} feedback", runs, reference))
+        for start, label in OTHER_ROWS.items():
+            runs = [r["evaluation"][name] for r in results if r["start"] == start]
+            if runs:
+                rows.append(row(label, runs, reference))
         tables[name] = rows
     return tables
 
@@ -281,14 +288,17 @@ def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = F
         "lnhd-numeric": dict(label="LNHD start, numeric feedback", rules=start, feedback="numeric",
                              init="rules", learn="phase", trials=trials, evaluate=True, full=True),
         "draft": dict(label="expert's drafts (no data), fuzzy", rules=drafts, feedback="fuzzy",
-                      init="rules", learn="phase", trials=trials, evaluate=False, full=False),
+                      init="rules", learn="phase", trials=trials, evaluate=True, full=True),
         "random-phase": dict(label="error-map UFRB + random phase rules, fuzzy", rules=start,
                              feedback="fuzzy", init="random", learn="phase", trials=trials,
-                             evaluate=False, full=False),
+                             evaluate=True, full=True),
         "random-all": dict(label="random (every rule random, all learned), fuzzy", rules=start,
                            feedback="fuzzy", init="random", learn="all", trials=random_trials,
-                           evaluate=False, full=False),
+                           evaluate=True, full=False),
     }
+    if quick:  # seconds, not minutes: only the LNHD runs walk the other scenarios
+        for key in ("draft", "random-phase", "random-all"):
+            starts[key]["evaluate"] = False
     jobs = training_jobs(starts, train_scene, evaluation_text, seeds, target, {**unseen, **seen})
     results = run_jobs(jobs, workers, advance)
     for r in results:
