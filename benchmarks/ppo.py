@@ -18,7 +18,7 @@ deterministic policy walks each ``--eval`` scenario once (seed 0, the same
 noise every time), with the observation statistics frozen. The table gives
 the sagittal / frontal ZMP RMS error per scenario; a fall is marked ``F``.
 A target (x_mm, y_mm) per scenario, from ``--target-x-mm/--target-y-mm`` or a
-``--targets`` JSON file ``{"heldout_push": [x_mm, y_mm], ...}``, gives the first
+``--targets`` JSON file ``{"heldout_shove": [x_mm, y_mm], ...}``, gives the first
 evaluated walk count at which PPO walked that scenario without a fall within
 both figures, and within each on its own (0: the untrained policy already did).
 ``--replay`` prints an earlier run's figures against new targets, without
@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-DEFAULT_EVAL = [f"robots/scenarios/heldout_{name}.yaml" for name in ("gait", "payload", "push", "slope")]
+DEFAULT_EVAL = [f"robots/scenarios/heldout_{name}.yaml" for name in ("stride", "load", "shove", "downhill")]
 
 
 def load_scenario_file(path: Path):

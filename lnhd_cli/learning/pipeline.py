@@ -29,9 +29,12 @@ from lnhd_cli.robot.scenario import Scenario, load_scenario
 from lnhd_cli.shipped import shipped_path
 
 TRAINING = "payload"
-UNSEEN = ("heldout_gait", "heldout_payload", "heldout_push", "heldout_slope")
-SEEN = ("default", "push")  # walked while the learner was designed: reported apart
-PUSH_TYPE = ("heldout_push",)
+UNSEEN = ("heldout_stride", "heldout_load", "heldout_shove", "heldout_downhill")
+# walked while the learner was designed (validation_*: held out until its first version
+# was measured on them): reported apart, no evidence of transfer
+SEEN = ("default", "push", "validation_gait", "validation_payload", "validation_push",
+        "validation_slope")
+PUSH_TYPE = ("heldout_shove",)
 TARGET_FACTOR = 0.85  # the walks-to-target target: this times the error-map UFRB's error
 RANDOM_BUDGET = 5  # the random start gets this many times the training budget
 DRAFTS = ("rules/sagittal_expert_draft.yaml", "rules/frontal_expert_draft.yaml",
@@ -311,7 +314,7 @@ def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = F
     phase_table = phase_rule_table(start, [r["learned_bases"] for r in by_feedback["fuzzy"]])
 
     # figures: one unseen push-type scenario before and after, the phase rules, the curves
-    shown = "heldout_push" if "heldout_push" in unseen else next(iter(unseen))
+    shown = "heldout_shove" if "heldout_shove" in unseen else next(iter(unseen))
     scene = unseen[shown]
     zmp_figure(out / "zmp_before.png",
                [("error-map UFRB", walk(scene, FuzzyController(error_map))[0].trajectory()),
