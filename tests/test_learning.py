@@ -86,8 +86,6 @@ def _linear_walks(feedback: FeedbackSignal, settings: LearnerSettings, walks: in
     wiring = Wiring.of(base)
     ticks = 300
     phase = np.where(np.arange(ticks) < 30, -1.0, ((np.arange(ticks) - 30) % 30) / 30)
-    channels = np.zeros((ticks, 6))
-    channels[:, 4] = phase
     shares = actor.engine.rule_shares(phase[:, None])
     h = -0.3 * np.exp(-np.arange(30) / 2.0) + 0.12 * (1 - np.exp(-np.arange(30) / 5.0))
     e0 = np.where(phase < 0, -0.006, -0.012 * np.sin(np.pi * np.maximum(phase, 0)))

@@ -153,7 +153,7 @@ def summarize_scenarios(names, baselines: dict, results: list[dict]) -> dict:
         reference = baselines["error map UFRB"][name]
         rows = [row(label, [walks[name]], reference) for label, walks in baselines.items()]
         for start, label in OTHER_ROWS.items():
-            runs = [r["evaluation"][name] for r in results if r["start"] == start]
+            runs = [r["evaluation"][name] for r in results if r["start"] == start and r.get("evaluation")]
             if runs:
                 rows.append(row(label, runs, reference))
         tables[name] = rows
