@@ -26,7 +26,6 @@ app = typer.Typer(
          "Example: lnhd check rules/sagittal_expert.yaml",
 )
 _state = {"debug": False}
-_ROOT = Path(__file__).resolve().parent.parent
 
 
 def _version(value: bool):

@@ -8,8 +8,9 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import ScenarioError
+from lnhd_cli.shipped import shipped_root
 
-DEFAULT_ROBOT = Path(__file__).resolve().parents[2] / "robots" / "urdf" / "biped.urdf"
+DEFAULT_ROBOT = shipped_root() / "robots" / "urdf" / "biped.urdf"
 
 
 class _Strict(BaseModel):
