@@ -332,6 +332,44 @@ def fuse(
         write_json(report, done)
 
 
+# ----------------------------------------------------------------------------- convert
+@app.command()
+@_reports_errors
+def convert(
+    source: str = typer.Argument(..., help="Rule base: .yaml, .fll (fuzzylite) or .fis (MATLAB); "
+                                 "'-' for stdin (format from the content)."),
+    output: str = typer.Option("-", "-o", "--output", help="Where to write ('-' for stdout)."),
+    to: Optional[str] = typer.Option(None, "--to", help="yaml, fll or fis (default: from the "
+                                     "output's extension; YAML on stdout)."),
+    output_variable: Optional[str] = typer.Option(None, "--output-variable", help="Of an FLL "
+                                                  "or .fis file with several outputs, the one "
+                                                  "to convert."),
+):
+    """Convert a rule base between lnhd YAML, fuzzylite FLL and MATLAB .fis.
+
+    What the target cannot state is refused (exit 2, the line in the source);
+    what it states only approximately is a warning on stderr.
+
+    Example: lnhd convert rules/sagittal_expert.yaml -o sagittal.fis
+    """
+    from lnhd_cli.artifacts import read_text, write_output
+    from lnhd_cli.fuzzy.interchange import (FORMATS, detect_format, format_of_path,
+                                            read_rule_base, write_rule_base)
+
+    target = to.lower() if to else (format_of_path(output) if output != "-" else "yaml")
+    if target is None:
+        raise InputError(f"-o {output}: cannot tell the format from the extension: give --to "
+                         f"{'|'.join(FORMATS)}")
+    if target not in FORMATS:
+        raise InputError(f"--to {to}: use {', '.join(FORMATS)}")
+    text, name = read_text(source)
+    loaded = read_rule_base(text, name, detect_format(source, text), output=output_variable)
+    converted, warnings = write_rule_base(loaded, target)
+    for line in loaded.warnings + warnings:
+        console.warn(line)
+    write_output(output, converted)
+
+
 # ----------------------------------------------------------------------------- simulate
 def _scenario(path: Optional[str]):
     from lnhd_cli.artifacts import read_text

@@ -1,0 +1,92 @@
+"""Cross-check `lnhd convert` against pyfuzzylite and Octave's fuzzy-logic-toolkit.
+
+Random rule bases (every shape and inference option FLL and .fis share) are
+written as FLL and .fis; pyfuzzylite and Octave evaluate them on inputs inside
+the ranges, and their outputs are compared with lnhd's engine. Also checks that
+reading each written file back gives identical lnhd outputs.
+
+    pip install --no-deps pyfuzzylite        # pyfuzzylite 8 declares numpy<2; it runs on numpy 2
+    apt-get install -y octave octave-fuzzy-logic-toolkit
+    python benchmarks/interchange.py [--cases 40] [--rows 100] [--seed 1]
+
+Octave's evalfis is slow (about 70 ms a row on 2 cores): 40 cases of 100 rows take
+about 5 minutes. Either tool missing is reported and skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from collections import defaultdict
+
+import numpy as np
+
+from lnhd_cli.fuzzy.engine import Engine
+from lnhd_cli.fuzzy.interchange import Source, read_rule_base, write_rule_base
+from lnhd_cli.fuzzy.interchange.crosscheck import (disagreement, fuzzylite_outputs, have_octave,
+                                                   octave_outputs, random_rule_base, sample_inputs)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=40)
+    parser.add_argument("--rows", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=1)
+    args = parser.parse_args()
+    rng = np.random.default_rng(args.seed)
+    try:
+        import fuzzylite  # noqa: F401
+        use_fuzzylite = True
+    except ImportError:
+        use_fuzzylite = False
+        print("pyfuzzylite not installed: skipped")
+    use_octave = have_octave()
+    if not use_octave:
+        print("octave with fuzzy-logic-toolkit not installed: skipped")
+    cases, rows = [], []
+    for _ in range(args.cases):
+        rule_base = random_rule_base(rng)
+        x = sample_inputs(rule_base, rng, args.rows)
+        ours = Engine(rule_base)(x)
+        source = Source(rule_base, "<random>", "yaml")
+        texts = {fmt: write_rule_base(source, fmt)[0] for fmt in ("fll", "fis")}
+        for fmt, text in texts.items():
+            back = Engine(read_rule_base(text, f"<{fmt}>", fmt).rule_base)(x)
+            if not np.array_equal(ours, back, equal_nan=True):
+                raise SystemExit(f"round trip through {fmt} changed the outputs:\n{rule_base.to_yaml()}")
+        row = {"defuzzifier": rule_base.inference.defuzzifier, "rule_base": rule_base, "ours": ours}
+        if use_fuzzylite:
+            row["fuzzylite"] = fuzzylite_outputs(texts["fll"], x)
+        cases.append((texts["fis"], x, rule_base.inference.resolution))
+        rows.append(row)
+    print(f"{args.cases} random rule bases, {args.rows} rows each: YAML -> FLL -> YAML and "
+          "YAML -> FIS -> YAML give identical lnhd outputs")
+    if use_octave:
+        start = time.perf_counter()
+        for row, values in zip(rows, octave_outputs(cases)):
+            row["octave"] = values
+        print(f"octave: {time.perf_counter() - start:.0f} s")
+    for tool in ("fuzzylite", "octave"):
+        if tool not in rows[0]:
+            continue
+        worst, beyond, counted = defaultdict(float), defaultdict(int), defaultdict(int)
+        only_theirs = only_ours = 0
+        for row in rows:
+            rule_base, ours, theirs = row["rule_base"], row["ours"], row[tool]
+            error, theirs_only, ours_only = disagreement(rule_base, ours, theirs)
+            name = row["defuzzifier"]
+            worst[name] = max(worst[name], error)
+            lo, hi = rule_base.output.range
+            both = ~np.isnan(ours) & ~np.isnan(theirs)
+            beyond[name] += int((np.abs(ours[both] - theirs[both]) > 0.01 * (hi - lo)).sum())
+            counted[name] += int(both.sum())
+            only_theirs += theirs_only
+            only_ours += ours_only
+        print(f"{tool}: by defuzzifier, largest |difference| / output range and rows beyond 1 %:")
+        for name in sorted(worst):
+            print(f"  {name:9s} {100 * worst[name]:7.2f} %   {beyond[name]:4d} of {counted[name]} rows")
+        print(f"  rows with a value only from {tool}: {only_theirs} (lnhd counts a firing strength "
+              f"below 1e-12 as none); only from lnhd: {only_ours}")
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,181 @@
+"""Rule bases to and from other tools: fuzzylite's FLL and MATLAB's .fis.
+
+:func:`read_rule_base` turns the text of a YAML, FLL or FIS file into a
+:class:`Source`: the :class:`~lnhd_cli.fuzzy.rulebase.RuleBase` plus, for every
+part of it (a variable, a term, a rule, an inference option), the line and
+column it came from. :func:`write_rule_base` writes a source in any of the three
+formats; what the target cannot express is refused with a
+:class:`~lnhd_cli.errors.RuleBaseError` located in the *source* file, and what it
+can only approximate comes back as warning lines.
+
+Nothing is converted into something that infers differently inside the
+variables' ranges: see :mod:`.shapes` for how shoulders travel, and the README
+section "Rule bases in other tools" for what does not convert.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, field
+from pathlib import PurePath
+
+from lnhd_cli import yamlio
+from lnhd_cli.errors import InputError, RuleBaseError
+from lnhd_cli.fuzzy.rulebase import RuleBase
+
+FORMATS = ("yaml", "fll", "fis")
+_EXTENSIONS = {".yaml": "yaml", ".yml": "yaml", ".fll": "fll", ".fis": "fis"}
+
+
+@dataclass
+class Source:
+    """A rule base read from a file, with where each of its parts was written."""
+
+    rule_base: RuleBase
+    file: str
+    format: str
+    marks: dict = field(default_factory=dict)  # model path -> (line, column), as yamlio.locate reads
+    warnings: list[str] = field(default_factory=list)
+
+    def error(self, message: str, path: tuple = ()) -> RuleBaseError:
+        """A RuleBaseError located at ``path`` of the model in the source file."""
+        line, column = yamlio.locate(self.marks, path) if path else (None, None)
+        return RuleBaseError(message, file=self.file, line=line, column=column)
+
+
+def format_of_path(path: str) -> str | None:
+    """The format an extension names, or None."""
+    return _EXTENSIONS.get(PurePath(path).suffix.lower())
+
+
+def detect_format(path: str, text: str) -> str:
+    """The format of an input file: from its extension, else from its first lines."""
+    by_name = format_of_path(path) if path != "-" else None
+    if by_name:
+        return by_name
+    for line in text.splitlines():
+        stripped = line.strip()
+        if not stripped or stripped[0] in "#%":
+            continue
+        if stripped.lower().startswith("[system]"):
+            return "fis"
+        if re.match(r"(Engine|InputVariable|OutputVariable|RuleBlock)\s*:", stripped):
+            return "fll"
+        return "yaml"
+    return "yaml"
+
+
+def read_rule_base(text: str, file: str, fmt: str, output: str | None = None) -> Source:
+    """Text in ``fmt`` -> :class:`Source`; a malformed file is a located RuleBaseError.
+
+    ``output`` picks one output of an FLL or .fis file that has several (its rules
+    that conclude nothing about it are left out: they take no part in its inference).
+    """
+    if fmt == "yaml":
+        if output is not None:
+            raise InputError("--output-variable picks an output of an FLL or .fis file; "
+                             "a YAML rule base has one")
+        return _read_yaml(text, file)
+    if fmt == "fll":
+        from lnhd_cli.fuzzy.interchange.fll import read_fll
+
+        return read_fll(text, file, output)
+    if fmt == "fis":
+        from lnhd_cli.fuzzy.interchange.fis import read_fis
+
+        return read_fis(text, file, output)
+    raise InputError(f"unknown format '{fmt}': use {', '.join(FORMATS)}")
+
+
+def write_rule_base(source: Source, fmt: str) -> tuple[str, list[str]]:
+    """The rule base of ``source`` as ``fmt`` text, and warnings for what is approximated."""
+    if fmt == "yaml":
+        return source.rule_base.to_yaml(), []
+    if fmt == "fll":
+        from lnhd_cli.fuzzy.interchange.fll import write_fll
+
+        return write_fll(source)
+    if fmt == "fis":
+        from lnhd_cli.fuzzy.interchange.fis import write_fis
+
+        return write_fis(source)
+    raise InputError(f"unknown format '{fmt}': use {', '.join(FORMATS)}")
+
+
+def _read_yaml(text: str, file: str) -> Source:
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+
+    rule_base = load_rule_base(text, file)
+    data, marks = yamlio.load_with_marks(text, file=file, error=RuleBaseError)
+    # rules from the table have no line of their own: point at the table
+    written = len(data.get("rules") or [])
+    for index in range(written, len(rule_base.rules)):
+        if ("table",) in marks:
+            marks[("rules", index)] = marks[("table",)]
+    return Source(rule_base, file, "yaml", marks)
+
+
+# ----------------------------------------------------------------------------- shared
+HEADER_KEY = "lnhd:"
+
+
+def header_comment(rule_base: RuleBase) -> str:
+    """What FLL and FIS cannot say, as one JSON comment body that both readers take back."""
+    info = {"name": rule_base.name, "kind": rule_base.kind, "source": rule_base.source}
+    if rule_base.description:
+        info["description"] = rule_base.description
+    units = {name: var.unit for name, var in rule_base.variables.items() if var.unit is not None}
+    if units:
+        info["units"] = units
+    info["resolution"] = rule_base.inference.resolution
+    return f"{HEADER_KEY} {json.dumps(info, ensure_ascii=False)}"
+
+
+def parse_header_comment(body: str, file: str, line: int) -> dict | None:
+    """The mapping of a ``lnhd: {...}`` comment body, None for any other comment."""
+    body = body.strip()
+    if not body.startswith(HEADER_KEY):
+        return None
+    try:
+        info = json.loads(body[len(HEADER_KEY):])
+    except json.JSONDecodeError as exc:
+        raise RuleBaseError(f"the lnhd comment is not JSON: {exc.msg}", file=file, line=line) from None
+    if not isinstance(info, dict):
+        raise RuleBaseError("the lnhd comment must be a JSON object", file=file, line=line)
+    return info
+
+
+def assemble(fmt: str, file: str, header: dict, marks: dict, warnings: list[str], *, name: str,
+             description: str, inputs: dict, output, rules: list, inference: dict) -> Source:
+    """The Source of a file read in ``fmt``: the lnhd comment (``header``) gives what the
+    format has no field for, and ``meta`` records where the rule base came from."""
+    from pydantic import ValidationError
+
+    from lnhd_cli.fuzzy.rulebase import Inference
+
+    try:
+        settings = {**inference, "resolution": header.get("resolution", inference["resolution"])}
+        rule_base = RuleBase(name=header.get("name") or name, kind=header.get("kind", "DR"),
+                             source=header.get("source", "expert"),
+                             description=header.get("description", description), inputs=inputs,
+                             output=output, inference=Inference(**settings), rules=rules,
+                             meta={"converted_from": {"format": fmt, "file": file}})
+    except RuleBaseError as exc:
+        exc.file = file
+        exc.line, exc.column = yamlio.locate(marks, exc.path)
+        raise
+    except ValidationError as exc:  # a value in the lnhd comment
+        error = exc.errors()[0]
+        raise RuleBaseError(f"the lnhd comment: {'.'.join(map(str, error['loc']))}: {error['msg']}",
+                            file=file) from None
+    return Source(rule_base, file, fmt, marks, warnings)
+
+
+def uncovered_warning(rule_base: RuleBase, tool: str, fallback: str) -> list[str]:
+    """Where no rule fires lnhd gives no value; say so if some antecedent cell has no rule."""
+    gaps = [c for c in rule_base.cells() if not rule_base.covers(c)]
+    if not gaps:
+        return []
+    return [f"{len(gaps)} antecedent cells have no rule: where no rule fires lnhd gives no value, "
+            f"{tool} {fallback}"]

@@ -1,0 +1,172 @@
+"""Judge the converters with the real implementations: pyfuzzylite and Octave.
+
+:func:`random_rule_base` draws rule bases that use every shape and inference
+option both formats share; :func:`fuzzylite_outputs` runs pyfuzzylite on an FLL
+text and :func:`octave_outputs` runs Octave's fuzzy-logic-toolkit (``readfis`` and
+``evalfis``) on several ``.fis`` texts in one Octave process. Both are optional:
+:func:`have_octave` tells whether Octave and the toolkit are installed, and
+pyfuzzylite is imported where used.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from lnhd_cli.fuzzy.numbers import FuzzyNumber
+from lnhd_cli.fuzzy.rulebase import Inference, Rule, RuleBase, Variable, shorthand_terms
+
+_OCTAVE_PACKAGE = "fuzzy-logic-toolkit"
+
+
+def _rounded(value: float) -> float:
+    return float(f"{value:.6g}")
+
+
+def _random_terms(rng: np.random.Generator, lo: float, hi: float, count: int,
+                  smooth: bool) -> dict:
+    names = [f"T{k}" for k in range(count)]
+    if rng.random() < 0.4:
+        return shorthand_terms(names, lo, hi)
+    width = hi - lo
+    terms = {}
+    centres = np.sort(rng.uniform(lo, hi, count))
+    for name, centre in zip(names, centres):
+        spread = width * rng.uniform(0.15, 0.6)
+        shape = rng.choice(["tri", "trap", "left", "right", "gauss", "gbell", "sigmoid"]
+                           if smooth else ["tri", "trap", "left", "right"])
+        a, b = _rounded(centre - spread), _rounded(centre)
+        c = _rounded(centre + spread * rng.uniform(0, 0.5))
+        d = _rounded(c + spread)
+        if shape == "tri":
+            terms[name] = FuzzyNumber("tri", (a, b, d))
+        elif shape == "trap":
+            terms[name] = FuzzyNumber("trap", (a, b, c, d))
+        elif shape == "left":  # open to the left, core ending inside or below the range
+            terms[name] = FuzzyNumber("tri", (b, b, d)) if rng.random() < 0.5 else \
+                FuzzyNumber("trap", (a, a, c, d))
+        elif shape == "right":
+            terms[name] = FuzzyNumber("tri", (a, c, c)) if rng.random() < 0.5 else \
+                FuzzyNumber("trap", (a, b, d, d))
+        elif shape == "gauss":
+            terms[name] = FuzzyNumber("gauss", (b, _rounded(spread / 2)))
+        elif shape == "gbell":
+            # whole b: Octave's gbellmf takes no other (MATLAB's does)
+            terms[name] = FuzzyNumber("gbell", (_rounded(spread / 2), float(rng.integers(1, 4)), b))
+        else:
+            slope = _rounded(rng.choice([-1, 1]) * 8 / width)
+            terms[name] = FuzzyNumber("sigmoid", (slope, b))
+    return terms
+
+
+def random_rule_base(rng: np.random.Generator, defuzzifier: str | None = None) -> RuleBase:
+    """A random Mamdani rule base (or wavg) of 1-3 inputs that both FLL and .fis can state."""
+    n_inputs = int(rng.integers(1, 4))
+    inputs = {}
+    for k in range(n_inputs):
+        lo = _rounded(rng.uniform(-5, 5))
+        hi = _rounded(lo + rng.uniform(0.5, 10))
+        inputs[f"x{k}"] = Variable(name=f"x{k}", range=(lo, hi),
+                                   terms=_random_terms(rng, lo, hi, int(rng.integers(2, 6)), True))
+    lo = _rounded(rng.uniform(-5, 5))
+    hi = _rounded(lo + rng.uniform(0.5, 10))
+    output = Variable(name="y", range=(lo, hi),
+                      terms=_random_terms(rng, lo, hi, int(rng.integers(2, 6)), rng.random() < 0.3))
+    defuzzifier = defuzzifier or str(rng.choice(["centroid", "centroid", "bisector", "mom", "som",
+                                                 "lom", "wavg"]))
+    inference = Inference(**{"and": str(rng.choice(["min", "prod"])),
+                             "implication": str(rng.choice(["min", "prod"])),
+                             "aggregation": str(rng.choice(["max", "probsum", "sum"])),
+                             "defuzzifier": defuzzifier,
+                             "resolution": int(rng.choice([101, 201, 301]))})
+    names = list(inputs)
+    rules = []
+    cells = np.array(np.meshgrid(*[np.arange(len(v.terms)) for v in inputs.values()],
+                                 indexing="ij")).reshape(n_inputs, -1).T
+    for cell in cells:
+        if rng.random() < 0.2:
+            continue  # a gap
+        antecedent = {name: inputs[name].term_names[i] for name, i in zip(names, cell)
+                      if n_inputs == 1 or rng.random() > 0.15}
+        if not antecedent:
+            antecedent = {names[0]: inputs[names[0]].term_names[cell[0]]}
+        rules.append(Rule(antecedent=antecedent,
+                          consequent=output.term_names[int(rng.integers(len(output.terms)))],
+                          dob=_rounded(rng.uniform(0.3, 1.0)) if rng.random() < 0.6 else 1.0))
+    return RuleBase(name="random", kind="DR", inputs=inputs, output=output,
+                    inference=inference, rules=rules)
+
+
+def sample_inputs(rule_base: RuleBase, rng: np.random.Generator, rows: int) -> np.ndarray:
+    """Inputs inside the ranges, both ends included."""
+    x = np.column_stack([rng.uniform(*v.range, rows) for v in rule_base.inputs.values()])
+    for i, var in enumerate(rule_base.inputs.values()):
+        x[:2, i] = var.range
+    return x
+
+
+def fuzzylite_outputs(fll_text: str, x: np.ndarray) -> np.ndarray:
+    """pyfuzzylite's outputs for the rows of ``x``."""
+    import fuzzylite as fl
+
+    engine = fl.FllImporter().from_string(fll_text)
+    engine.input_values = np.asarray(x, dtype=float)
+    engine.process()
+    return np.asarray(engine.output_values, dtype=float)[:, 0]
+
+
+def have_octave() -> bool:
+    if shutil.which("octave") is None:
+        return False
+    done = subprocess.run(["octave", "--no-gui", "--quiet", "--eval",
+                           f"pkg load {_OCTAVE_PACKAGE}; disp(42)"],
+                          capture_output=True, text=True, timeout=120)
+    return done.returncode == 0 and "42" in done.stdout
+
+
+def octave_outputs(cases: list[tuple[str, np.ndarray, int]]) -> list[np.ndarray]:
+    """Octave's ``evalfis`` on each (fis text, inputs, points), all in one Octave process."""
+    with tempfile.TemporaryDirectory(prefix="lnhd-octave-") as tmp:
+        folder = Path(tmp)
+        # MATLAB's probor (AggMethod) is the toolkit's algebraic_sum under another name
+        (folder / "probor.m").write_text("function y = probor (x, varargin)\n"
+                                         "  y = algebraic_sum (x, varargin{:});\nendfunction\n")
+        script = [f"pkg load {_OCTAVE_PACKAGE}; addpath('{folder}');"]
+        for k, (text, x, points) in enumerate(cases):
+            (folder / f"c{k}.fis").write_text(text)
+            np.savetxt(folder / f"c{k}.in", np.asarray(x, dtype=float), delimiter=",", fmt="%.17g")
+            script.append(f"fis = readfis('{folder / f'c{k}.fis'}'); x = dlmread('{folder / f'c{k}.in'}');"
+                          f" y = evalfis(x, fis, {points});"
+                          # toolkit 0.4.6's bisector returns the grid index, not the grid point
+                          " if strcmp(fis.defuzzMethod, 'bisector'), r = fis.output(1).range;"
+                          f" y = r(1) + (y - 1) * (r(2) - r(1)) / ({points} - 1); end;"
+                          f" dlmwrite('{folder / f'c{k}.out'}', y, "
+                          "'precision', 17);")
+        (folder / "run.m").write_text("\n".join(script) + "\n")
+        done = subprocess.run(["octave", "--no-gui", "--quiet", str(folder / "run.m")],
+                              capture_output=True, text=True, timeout=1800)
+        results = []
+        for k in range(len(cases)):
+            out = folder / f"c{k}.out"
+            if not out.exists():
+                raise RuntimeError(f"Octave failed on case {k}: {done.stderr.strip()[-2000:]}")
+            results.append(np.atleast_1d(np.genfromtxt(out, delimiter=",")).reshape(-1))
+        return results
+
+
+def disagreement(rule_base: RuleBase, ours: np.ndarray, theirs: np.ndarray) -> tuple[float, int, int]:
+    """(largest |difference| / output range where both give a value, rows where only the other
+    tool gives one, rows where only lnhd does).
+
+    The first count is expected to be small but not zero: lnhd counts a firing strength
+    below 1e-12 as no firing (a Gaussian's far tail), the others do not.
+    """
+    lo, hi = rule_base.output.range
+    both = ~np.isnan(ours) & ~np.isnan(theirs)
+    error = float(np.max(np.abs(ours[both] - theirs[both])) / (hi - lo)) if both.any() else 0.0
+    return error, int((np.isnan(ours) & ~np.isnan(theirs)).sum()), \
+        int((~np.isnan(ours) & np.isnan(theirs)).sum())

@@ -1,0 +1,438 @@
+"""MATLAB Fuzzy Logic Toolbox ``.fis`` files (as Octave's fuzzy-logic-toolkit reads them).
+
+Mamdani systems map onto lnhd's inference one to one; a Sugeno system whose
+outputs are constants, defuzzified by ``wtaver``, is lnhd's ``wavg`` on
+singleton terms (and lnhd's ``wavg`` is written that way). Rule weights are the
+DOBs. What the file format has no field for (lnhd's resolution, kind, units)
+travels in one ``% lnhd: {...}`` comment line, which MATLAB and Octave skip.
+"""
+
+from __future__ import annotations
+
+import re
+
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
+from lnhd_cli.fuzzy.interchange import (Source, assemble, header_comment, parse_header_comment,
+                                        uncovered_warning)
+from lnhd_cli.fuzzy.interchange.shapes import closed_corners, corners, locate, piecewise_term
+from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number
+from lnhd_cli.fuzzy.rulebase import Rule, Variable
+
+MATLAB_DEFAULT_POINTS = 101  # evalfis' number of output samples when none is given
+
+_AND = {"min": "min", "prod": "prod"}
+_IMPLICATION = {"min": "min", "prod": "prod"}
+_AGGREGATION = {"max": "max", "probor": "probsum", "sum": "sum"}
+_DEFUZZ = {"centroid": "centroid", "bisector": "bisector", "mom": "mom", "som": "som", "lom": "lom"}
+_NAME = re.compile(r"^[^\s=':,\[\]%#]+$")  # what Octave's reader can split back out of an MF line
+
+
+# ----------------------------------------------------------------------------- reading
+class _Lines:
+    """The file's significant lines, numbered, grouped into [sections]."""
+
+    def __init__(self, text: str, file: str):
+        self.file = file
+        self.sections: list[tuple[str, int, list[tuple[int, str]]]] = []
+        self.header: dict | None = None
+        for number, raw in enumerate(text.splitlines(), start=1):
+            line = raw.strip()
+            if not line:
+                continue
+            if line[0] in "%#":
+                info = parse_header_comment(line[1:], file, number)
+                if info is not None:
+                    self.header = info
+                continue
+            match = re.fullmatch(r"\[\s*([A-Za-z]+)\s*(\d*)\s*\]", line)
+            if match:
+                self.sections.append((match.group(1).lower() + match.group(2), number, []))
+            elif not self.sections:
+                raise RuleBaseError("expected [System] before this line", file=file, line=number,
+                                    column=1)
+            else:
+                self.sections[-1][2].append((number, raw))
+
+    def error(self, message: str, line: int | None = None, column: int | None = None):
+        return RuleBaseError(message, file=self.file, line=line, column=column)
+
+
+def _keys(lines: _Lines, section: str, body: list[tuple[int, str]]) -> dict[str, tuple]:
+    """key -> (value text, line, column of the value) for the key = value lines of a section."""
+    values = {}
+    for number, raw in body:
+        match = re.match(r"\s*([A-Za-z][A-Za-z0-9]*)\s*=\s*(.*?)\s*$", raw)
+        if not match:
+            raise lines.error(f"[{section}]: expected Key=Value", number, 1)
+        key = match.group(1)
+        if key in values:
+            raise lines.error(f"[{section}]: {key} given twice", number, match.start(1) + 1)
+        values[key] = (match.group(2), number, match.start(2) + 1)
+    return values
+
+
+def _string(lines: _Lines, item: tuple) -> str:
+    text, number, column = item
+    match = re.fullmatch(r"'([^']*)'", text)
+    if not match:
+        raise lines.error(f"expected a quoted string, got {text}", number, column)
+    return match.group(1)
+
+
+def _number(lines: _Lines, item: tuple, integer: bool = False) -> float:
+    text, number, column = item
+    try:
+        value = float(text)
+    except ValueError:
+        raise lines.error(f"expected a number, got {text}", number, column) from None
+    if integer and value != int(value):
+        raise lines.error(f"expected a whole number, got {text}", number, column)
+    return int(value) if integer else value
+
+
+def _vector(lines: _Lines, text: str, number: int, column: int) -> list[float]:
+    match = re.fullmatch(r"\[(.*)\]", text.strip())
+    if not match:
+        raise lines.error(f"expected [numbers], got {text}", number, column)
+    try:
+        return [float(v) for v in re.split(r"[\s,]+", match.group(1).strip()) if v]
+    except ValueError:
+        raise lines.error(f"expected [numbers], got {text}", number, column) from None
+
+
+def _required(lines: _Lines, keys: dict, key: str, section: str, number: int) -> tuple:
+    if key not in keys:
+        raise lines.error(f"[{section}]: {key} is missing", number, 1)
+    return keys[key]
+
+
+_MF = re.compile(r"\s*MF(\d+)\s*=\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*(\[.*\])\s*$")
+
+
+def _term(lines: _Lines, mf_type: str, params: list[float], lo: float, hi: float,
+          sugeno_output: bool, number: int, column: int) -> FuzzyNumber:
+    arity = {"trimf": 3, "trapmf": 4, "gaussmf": 2, "gbellmf": 3, "sigmf": 2, "constant": 1}
+    if mf_type not in arity or (mf_type == "constant") != sugeno_output:
+        known = "constant" if sugeno_output else "trimf, trapmf, gaussmf, gbellmf, sigmf"
+        raise lines.error(f"membership function '{mf_type}' does not convert here: use {known}",
+                          number, column)
+    if len(params) != arity[mf_type]:
+        raise lines.error(f"{mf_type} takes {arity[mf_type]} numbers, got {len(params)}", number, column)
+    what = f"{mf_type} [{' '.join(format_number(p) for p in params)}]"
+    try:
+        if mf_type == "trimf":
+            a, b, c = params
+            return piecewise_term(a, b, b, c, lo, hi, what)
+        if mf_type == "trapmf":
+            return piecewise_term(*params, lo, hi, what)
+        if mf_type == "gaussmf":
+            return FuzzyNumber("gauss", (params[1], params[0]))
+        if mf_type == "gbellmf":
+            return FuzzyNumber("gbell", tuple(params))
+        if mf_type == "sigmf":
+            return FuzzyNumber("sigmoid", tuple(params))
+        if not lo <= params[0] <= hi:
+            raise FuzzyNumberError(f"constant {format_number(params[0])} is outside the output "
+                                   f"range [{format_number(lo)}, {format_number(hi)}]")
+        return FuzzyNumber("singleton", (params[0],))
+    except FuzzyNumberError as exc:
+        raise locate(exc, lines.file, number, column) from None
+
+
+def _variable(lines: _Lines, section: str, number: int, body, sugeno_output: bool, marks: dict,
+              where: str, units: dict) -> Variable:
+    key_lines, mf_lines = [], []
+    for line_number, raw in body:
+        (mf_lines if re.match(r"\s*MF\d+\s*=", raw) else key_lines).append((line_number, raw))
+    keys = _keys(lines, section, key_lines)
+    name = _string(lines, _required(lines, keys, "Name", section, number))
+    name_line, name_column = keys["Name"][1], keys["Name"][2]
+    if not _NAME.match(name):
+        raise lines.error(f"variable name '{name}' needs to be one word", name_line, name_column)
+    bounds = _vector(lines, *_required(lines, keys, "Range", section, number))
+    if len(bounds) != 2 or not bounds[0] < bounds[1]:
+        raise lines.error("Range must be [min max] with min < max", *keys["Range"][1:])
+    lo, hi = bounds
+    count = _number(lines, _required(lines, keys, "NumMFs", section, number), integer=True)
+    if count != len(mf_lines):
+        raise lines.error(f"NumMFs={count}, but {len(mf_lines)} MF lines follow", *keys["NumMFs"][1:])
+    terms = {}
+    marks[(where, name)] = (name_line, name_column)
+    for k, (line_number, raw) in enumerate(mf_lines, start=1):
+        match = _MF.match(raw)
+        if not match:
+            raise lines.error("expected MFk='name':'type',[params]", line_number, 1)
+        if int(match.group(1)) != k:
+            raise lines.error(f"expected MF{k}", line_number, match.start(1))
+        term_name = match.group(2)
+        if not _NAME.match(term_name):
+            raise lines.error(f"term name '{term_name}' needs to be one word", line_number,
+                              match.start(2) + 1)
+        if term_name in terms:
+            raise lines.error(f"{name} has two terms called {term_name}", line_number, match.start(2) + 1)
+        params = _vector(lines, match.group(4), line_number, match.start(4) + 1)
+        terms[term_name] = _term(lines, match.group(3), params, lo, hi, sugeno_output, line_number,
+                                 match.start(3) + 1)
+        marks[(where, name, "terms", term_name)] = (line_number, match.start(2) + 1)
+    if not terms:
+        raise lines.error(f"{name} has no membership functions", *keys["NumMFs"][1:])
+    return Variable(name=name, range=(lo, hi), unit=units.get(name), terms=terms)
+
+
+_RULE = re.compile(r"^\s*([^,]*),([^(]*)\(\s*([^)]*)\)\s*:\s*(\S+)\s*$")
+
+
+def read_fis(text: str, file: str, output: str | None = None) -> Source:
+    """A .fis file as a rule base; of a file with several outputs, the one named ``output``."""
+    lines = _Lines(text, file)
+    sections = {name: (number, body) for name, number, body in lines.sections}
+    if "system" not in sections:
+        raise lines.error("no [System] section", 1, 1)
+    sys_line, sys_body = sections["system"]
+    system = _keys(lines, "System", sys_body)
+    header = lines.header or {}
+    marks: dict = {}
+    warnings: list[str] = []
+
+    fis_type = _string(lines, _required(lines, system, "Type", "System", sys_line)).lower()
+    if fis_type not in ("mamdani", "sugeno"):
+        raise lines.error(f"Type '{fis_type}' does not convert: use mamdani or sugeno", *system["Type"][1:])
+    sugeno = fis_type == "sugeno"
+    n_in = _number(lines, _required(lines, system, "NumInputs", "System", sys_line), integer=True)
+    n_out = _number(lines, _required(lines, system, "NumOutputs", "System", sys_line), integer=True)
+    n_rules = _number(lines, _required(lines, system, "NumRules", "System", sys_line), integer=True)
+    if n_out < 1:
+        raise lines.error("NumOutputs must be at least 1", *system["NumOutputs"][1:])
+
+    def method(key: str, table: dict):
+        value = _string(lines, _required(lines, system, key, "System", sys_line))
+        if value.lower() not in table:
+            raise lines.error(f"{key} '{value}' does not convert: use {', '.join(table)}",
+                              *system[key][1:])
+        marks[("inference", _MARK_KEY[key])] = system[key][1:]
+        return table[value.lower()], value.lower()
+
+    and_norm, _ = method("AndMethod", _AND)
+    or_method = _string(lines, system["OrMethod"]).lower() if "OrMethod" in system else "max"
+    if sugeno:
+        defuzz, _ = method("DefuzzMethod", {"wtaver": "wavg"})
+        implication, aggregation = "min", "max"  # not used by wavg
+        if "AggMethod" in system and _string(lines, system["AggMethod"]).lower() != "sum":
+            warnings.append(f"{file}:{system['AggMethod'][1]}: AggMethod is ignored: MATLAB adds "
+                            "the weights of rules with the same output constant, as lnhd's wavg does")
+    else:
+        implication, _ = method("ImpMethod", _IMPLICATION)
+        aggregation, _ = method("AggMethod", _AGGREGATION)
+        defuzz, _ = method("DefuzzMethod", _DEFUZZ)
+
+    units = header.get("units") or {}
+    inputs = {}
+    for k in range(1, n_in + 1):
+        if f"input{k}" not in sections:
+            raise lines.error(f"NumInputs={n_in}, but there is no [Input{k}]", *system["NumInputs"][1:])
+        number, body = sections[f"input{k}"]
+        var = _variable(lines, f"Input{k}", number, body, False, marks, "inputs", units)
+        if var.name in inputs:
+            raise lines.error(f"two inputs are called {var.name}", *marks[("inputs", var.name)])
+        inputs[var.name] = var
+    out_names = []
+    for k in range(1, n_out + 1):
+        if f"output{k}" not in sections:
+            raise lines.error(f"NumOutputs={n_out}, but there is no [Output{k}]",
+                              *system["NumOutputs"][1:])
+        number, body = sections[f"output{k}"]
+        keys = _keys(lines, f"Output{k}", [(n, r) for n, r in body if not re.match(r"\s*MF\d+\s*=", r)])
+        out_names.append(_string(lines, _required(lines, keys, "Name", f"Output{k}", number)))
+    if output is None and n_out > 1:
+        raise lines.error(f"{n_out} outputs ({', '.join(out_names)}): an lnhd rule base has one; "
+                          "choose it with --output-variable", *system["NumOutputs"][1:])
+    if output is not None and output not in out_names:
+        raise lines.error(f"no output called {output}: outputs are {', '.join(out_names)}",
+                          *system["NumOutputs"][1:])
+    chosen = out_names.index(output) if output is not None else 0
+    number, body = sections[f"output{chosen + 1}"]
+    output_var = _variable(lines, f"Output{chosen + 1}", number, body, sugeno, marks, "outputs", units)
+    if output_var.name in inputs:
+        raise lines.error(f"{output_var.name} is both an input and the output",
+                          *marks[("outputs", output_var.name)])
+    known = {f"input{k}" for k in range(1, n_in + 1)} | {f"output{k}" for k in range(1, n_out + 1)}
+    extra = [s for s, _, _ in lines.sections if re.fullmatch(r"(input|output)\d+", s)
+             and s not in known]
+    if extra:
+        raise lines.error(f"[{extra[0]}] is more than NumInputs/NumOutputs say", sections[extra[0]][0], 1)
+
+    rules = []
+    rule_body = sections.get("rules", (None, []))[1]
+    if len(rule_body) != n_rules:
+        raise lines.error(f"NumRules={n_rules}, but {len(rule_body)} rule lines follow",
+                          *system["NumRules"][1:])
+    names = list(inputs)
+    for number, raw in rule_body:
+        for rule in _rules(lines, raw, number, names, inputs, output_var, n_out, chosen, or_method,
+                           aggregation, defuzz, warnings):
+            marks[("rules", len(rules))] = (number, 1)
+            rules.append(rule)
+
+    name = _string(lines, _required(lines, system, "Name", "System", sys_line))
+    return assemble("fis", file, header, marks, warnings, name=name, description="", inputs=inputs,
+                    output=output_var, rules=rules,
+                    inference={"and": and_norm, "implication": implication,
+                               "aggregation": aggregation, "defuzzifier": defuzz,
+                               "resolution": MATLAB_DEFAULT_POINTS})
+
+
+_MARK_KEY = {"AndMethod": "and", "ImpMethod": "implication", "AggMethod": "aggregation",
+             "DefuzzMethod": "defuzzifier"}
+
+
+def _indices(lines, text: str, number: int, column: int, what: str) -> list[int]:
+    values = []
+    for part in text.split():
+        try:
+            value = float(part)
+        except ValueError:
+            raise lines.error(f"{what}: '{part}' is not a number", number, column) from None
+        if value != int(value):
+            raise lines.error(f"{what}: {part} has a hedge (a fraction), which lnhd does not have",
+                              number, column)
+        values.append(int(value))
+    return values
+
+
+def _rules(lines, raw, number, names, inputs, output, n_out, chosen, or_method, aggregation,
+           defuzz, warnings):
+    match = _RULE.match(raw)
+    if not match:
+        raise lines.error("expected a rule 'i j, k (weight) : connection'", number, 1)
+    antecedent = _indices(lines, match.group(1), number, match.start(1) + 1, "antecedent")
+    consequent = _indices(lines, match.group(2), number, match.start(2) + 1, "consequent")
+    if len(antecedent) != len(names):
+        raise lines.error(f"the rule names {len(antecedent)} antecedents for {len(names)} inputs",
+                          number, match.start(1) + 1)
+    if len(consequent) != n_out:
+        raise lines.error(f"the rule names {len(consequent)} consequents for {n_out} outputs", number,
+                          match.start(2) + 1)
+    consequent = consequent[chosen:chosen + 1]
+    try:
+        weight = float(match.group(3))
+        connection = int(match.group(4))
+    except ValueError:
+        raise lines.error("weight and connection must be numbers", number, match.start(3) + 1) from None
+    if not 0.0 <= weight <= 1.0:
+        raise lines.error(f"weight {match.group(3)} is outside [0, 1]", number, match.start(3) + 1)
+    if connection not in (1, 2):
+        raise lines.error(f"connection {connection}: 1 is AND, 2 is OR", number, match.start(4) + 1)
+    if any(i < 0 for i in antecedent) or consequent[0] < 0:
+        raise lines.error("a negative index is NOT, which lnhd rules do not have", number,
+                          match.start(1) + 1)
+    out_terms = output.term_names
+    if consequent[0] == 0:  # concludes nothing about this output: no part in its inference
+        if n_out == 1:
+            warnings.append(f"{lines.file}:{number}: the rule concludes nothing (consequent 0): left out")
+        return []
+    if consequent[0] > len(out_terms):
+        raise lines.error(f"consequent {consequent[0]}: {output.name} has {len(out_terms)} terms",
+                          number, match.start(2) + 1)
+    clauses = {}
+    for name, index in zip(names, antecedent):
+        if index > len(inputs[name].terms):
+            raise lines.error(f"antecedent {index}: {name} has {len(inputs[name].terms)} terms",
+                              number, match.start(1) + 1)
+        if index:
+            clauses[name] = inputs[name].term_names[index - 1]
+    if not clauses:
+        raise lines.error("the rule has no antecedent (all 0)", number, match.start(1) + 1)
+    then = out_terms[consequent[0] - 1]
+    if connection == 1 or len(clauses) == 1:
+        return [Rule(antecedent=clauses, consequent=then, dob=weight)]
+    # OR: with max as OR and max aggregation, "A or B then C" infers as "A then C" and "B then C"
+    if or_method == "max" and aggregation == "max" and defuzz != "wavg":
+        return [Rule(antecedent={name: term}, consequent=then, dob=weight)
+                for name, term in clauses.items()]
+    raise lines.error("an OR rule converts only with OrMethod 'max', AggMethod 'max' and a "
+                      "Mamdani defuzzifier (it is then one rule per condition)", number,
+                      match.start(4) + 1)
+
+
+# ----------------------------------------------------------------------------- writing
+def write_fis(source: Source) -> tuple[str, list[str]]:
+    rb = source.rule_base
+    inf = rb.inference
+    warnings = []
+    wavg = inf.defuzzifier == "wavg"
+    if inf.and_ == "lukasiewicz":
+        raise source.error("and: lukasiewicz has no MATLAB AndMethod: use min or prod",
+                           ("inference", "and"))
+    for where, var in [*(("inputs", v) for v in rb.inputs.values()), ("outputs", rb.output)]:
+        if not _NAME.match(var.name):
+            raise source.error(f"{var.name}: a .fis variable name is one word without = ' : , [ ]",
+                               (where, var.name))
+        for term_name in var.terms:
+            if not _NAME.match(term_name):
+                raise source.error(f"{term_name}: a .fis term name is one word without = ' : , [ ]",
+                                   (where, var.name, "terms", term_name))
+    for index, rule in enumerate(rb.rules):
+        if not rule.antecedent:
+            raise source.error("a rule without conditions cannot be written to .fis", ("rules", index))
+    if any(t.kind == "gbell" and t.params[1] != int(t.params[1])
+           for v in rb.variables.values() for t in v.terms.values()):
+        warnings.append("gbell with a fractional b: MATLAB reads it, Octave's gbellmf takes only "
+                        "whole numbers")
+    out = [f"% {header_comment(rb)}", "[System]",
+           f"Name='{re.sub(r'[^A-Za-z0-9_.-]', '_', rb.name)}'",
+           f"Type='{'sugeno' if wavg else 'mamdani'}'", "Version=2.0",
+           f"NumInputs={len(rb.inputs)}", "NumOutputs=1", f"NumRules={len(rb.rules)}",
+           f"AndMethod='{inf.and_}'", "OrMethod='max'"]
+    if wavg:
+        out += ["ImpMethod='prod'", "AggMethod='sum'", "DefuzzMethod='wtaver'"]
+    else:
+        aggregation = {"max": "max", "probsum": "probor", "sum": "sum"}[inf.aggregation]
+        out += [f"ImpMethod='{inf.implication}'", f"AggMethod='{aggregation}'",
+                f"DefuzzMethod='{inf.defuzzifier}'"]
+        if inf.resolution != MATLAB_DEFAULT_POINTS:
+            warnings.append(f"resolution {inf.resolution}: MATLAB and Octave sample the output at "
+                            f"{MATLAB_DEFAULT_POINTS} points unless evalfis is given {inf.resolution}")
+    for k, var in enumerate(rb.inputs.values(), start=1):
+        out += ["", f"[Input{k}]", *_variable_lines(source, "inputs", var, False)]
+    out += ["", "[Output1]", *_variable_lines(source, "outputs", rb.output, wavg), "", "[Rules]"]
+    names = rb.input_names
+    for rule in rb.rules:
+        antecedent = " ".join(str(rb.inputs[n].term_names.index(rule.antecedent[n]) + 1)
+                              if n in rule.antecedent else "0" for n in names)
+        weight = rule.dob if inf.weights == "multiply" else 1.0
+        consequent = rb.output.term_names.index(rule.consequent) + 1
+        out.append(f"{antecedent}, {consequent} ({format_number(weight)}) : 1")
+    if inf.weights == "ignore" and any(r.dob != 1.0 for r in rb.rules):
+        warnings.append("weights: ignore: the DOBs do not enter inference and are written as weight 1")
+    warnings += uncovered_warning(rb, "MATLAB", "gives the middle of the output range")
+    return "\n".join(out) + "\n", warnings
+
+
+def _variable_lines(source: Source, where: str, var: Variable, constants: bool) -> list[str]:
+    lo, hi = var.range
+    lines = [f"Name='{var.name}'", f"Range=[{format_number(lo)} {format_number(hi)}]",
+             f"NumMFs={len(var.terms)}"]
+    for k, (name, term) in enumerate(var.terms.items(), start=1):
+        lines.append(f"MF{k}='{name}':" + _mf(source, term, lo, hi, constants,
+                                                (where, var.name, "terms", name)))
+    return lines
+
+
+def _mf(source: Source, term: FuzzyNumber, lo: float, hi: float, constant: bool, path) -> str:
+    def vector(kind, values):
+        return f"'{kind}',[{' '.join(format_number(v) for v in values)}]"
+
+    if constant:  # wavg reads only each term's centre
+        return vector("constant", [term.centre(lo, hi)])
+    if corners(term) is not None:
+        params = closed_corners(term, lo, hi)
+        return vector("trimf" if len(params) == 3 else "trapmf", params)
+    p = term.params
+    if term.kind == "gauss":
+        return vector("gaussmf", [p[1], p[0]])
+    if term.kind == "gbell":
+        return vector("gbellmf", [abs(p[0]), p[1], p[2]])
+    if term.kind == "sigmoid":
+        return vector("sigmf", p)
+    raise source.error(f"{term}: a singleton term has no Mamdani .fis form (Octave needs "
+                       "a < b < c); a wavg rule base writes its outputs as constants", path)

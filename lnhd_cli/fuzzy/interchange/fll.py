@@ -1,0 +1,457 @@
+"""fuzzylite's FuzzyLite Language (``.fll``), as fuzzylite 6-8 and pyfuzzylite read it.
+
+One InputVariable block per input (``lock-range: true``: fuzzylite then clips
+inputs as lnhd does), one OutputVariable, one RuleBlock. Shoulders are written
+with an infinite foot (``Triangle -inf a c``); lnhd's ``wavg`` is fuzzylite's
+``WeightedAverage`` on ``Constant`` terms (each term's centre). DOBs are the
+rules' ``with`` weights. What FLL has no key for (kind, units) travels in one
+``# lnhd: {...}`` comment line, which fuzzylite skips.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
+from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, parse_header_comment
+from lnhd_cli.fuzzy.interchange.shapes import corners, locate, open_sides, piecewise_term
+from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number
+from lnhd_cli.fuzzy.rulebase import Rule, Variable
+
+_CONJUNCTION = {"Minimum": "min", "AlgebraicProduct": "prod", "BoundedDifference": "lukasiewicz"}
+_IMPLICATION = {"Minimum": "min", "AlgebraicProduct": "prod"}
+_AGGREGATION = {"Maximum": "max", "AlgebraicSum": "probsum", "UnboundedSum": "sum"}
+_DEFUZZIFIER = {"Centroid": "centroid", "Bisector": "bisector", "MeanOfMaximum": "mom",
+                "SmallestOfMaximum": "som", "LargestOfMaximum": "lom"}
+_IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")  # fuzzylite renames anything else
+_KEYWORDS = {"if", "is", "and", "or", "then", "with", "not", "any", "very", "somewhat",
+             "seldom", "extremely", "none"}
+DEFAULT_RESOLUTION = 100  # fuzzylite's when a defuzzifier is given without one
+
+
+def _flip(table: dict) -> dict:
+    return {v: k for k, v in table.items()}
+
+
+# ----------------------------------------------------------------------------- reading
+class _Block:
+    def __init__(self, kind: str, name: str, line: int):
+        self.kind, self.name, self.line = kind, name, line
+        self.entries: list[tuple[str, str, int, int]] = []  # key, value, line, value column
+
+    def one(self, key: str):
+        found = [e for e in self.entries if e[0] == key]
+        return found[-1] if found else None
+
+
+def _blocks(text: str, file: str) -> tuple[list[_Block], dict | None]:
+    blocks: list[_Block] = []
+    header = None
+    for number, raw in enumerate(text.splitlines(), start=1):
+        body, _, comment = raw.partition("#")
+        if comment:
+            info = parse_header_comment(comment, file, number)
+            header = info if info is not None else header
+        if not body.strip():
+            continue
+        match = re.match(r"\s*([A-Za-z][A-Za-z-]*)\s*:\s*(.*?)\s*$", body)
+        if not match:
+            raise RuleBaseError("expected 'key: value'", file=file, line=number, column=1)
+        key, value = match.group(1), match.group(2)
+        if key in ("Engine", "InputVariable", "OutputVariable", "RuleBlock"):
+            blocks.append(_Block(key, value, number))
+        elif not blocks:
+            raise RuleBaseError(f"'{key}' before any Engine, variable or RuleBlock", file=file,
+                                line=number, column=match.start(1) + 1)
+        else:
+            blocks[-1].entries.append((key, value, number, match.start(2) + 1))
+    return blocks, header
+
+
+_KEYS = {"Engine": {"description"},
+         "InputVariable": {"description", "enabled", "range", "lock-range", "term"},
+         "OutputVariable": {"description", "enabled", "range", "lock-range", "term", "aggregation",
+                            "defuzzifier", "default", "lock-previous", "lock-valid"},
+         "RuleBlock": {"description", "enabled", "conjunction", "disjunction", "implication",
+                       "activation", "rule"}}
+
+
+def _number(text: str) -> float:
+    lowered = text.lower()
+    if lowered in ("inf", "+inf", "-inf"):
+        return -math.inf if lowered.startswith("-") else math.inf
+    value = float(text)
+    if math.isnan(value):
+        raise ValueError(text)
+    return value
+
+
+def read_fll(text: str, file: str, output: str | None = None) -> Source:
+    """An FLL engine as a rule base; of one with several outputs, the one named ``output``."""
+    blocks, header = _blocks(text, file)
+    header = header or {}
+    warnings: list[str] = []
+    marks: dict = {}
+
+    def error(message, line=None, column=None):
+        return RuleBaseError(message, file=file, line=line, column=column)
+
+    for block in blocks:
+        for key, _, number, column in block.entries:
+            if key not in _KEYS[block.kind]:
+                raise error(f"'{key}' is not a key of {block.kind}", number, column)
+        enabled = block.one("enabled")
+        if enabled and enabled[1].lower() != "true":
+            raise error(f"a disabled {block.kind} does not convert", enabled[2], enabled[3])
+    outputs = [b for b in blocks if b.kind == "OutputVariable"]
+    rule_blocks = [b for b in blocks if b.kind == "RuleBlock"]
+    out_names = [b.name for b in outputs]
+    if not outputs:
+        raise error("no OutputVariable", 1, 1)
+    if output is None and len(outputs) > 1:
+        raise error(f"{len(outputs)} OutputVariables ({', '.join(out_names)}): an lnhd rule base "
+                    "has one; choose it with --output-variable", outputs[1].line, 1)
+    if output is not None and output not in out_names:
+        raise error(f"no OutputVariable called {output}: outputs are {', '.join(out_names)}", 1, 1)
+    if len(rule_blocks) != 1:
+        raise error(f"{len(rule_blocks)} RuleBlocks: lnhd converts exactly one",
+                    rule_blocks[1].line if len(rule_blocks) > 1 else 1, 1)
+    out_block = outputs[out_names.index(output) if output is not None else 0]
+    rule_block = rule_blocks[0]
+
+    # the output first: its defuzzifier says how to read its terms
+    defuzz, resolution = "centroid", DEFAULT_RESOLUTION
+    entry = out_block.one("defuzzifier")
+    if entry is None:
+        raise error("the OutputVariable has no defuzzifier", out_block.line, 1)
+    parts = entry[1].split()
+    if parts and parts[0] == "WeightedAverage":
+        defuzz = "wavg"
+        if len(parts) > 1 and parts[1] not in ("TakagiSugeno", "Automatic"):
+            raise error(f"WeightedAverage {parts[1]} does not convert: use TakagiSugeno",
+                        entry[2], entry[3])
+    elif parts and parts[0] in _DEFUZZIFIER:
+        defuzz = _DEFUZZIFIER[parts[0]]
+        if len(parts) > 1:
+            try:
+                resolution = int(parts[1])
+            except ValueError:
+                raise error(f"resolution '{parts[1]}' is not a whole number", entry[2], entry[3]) from None
+    else:
+        raise error(f"defuzzifier '{entry[1]}' does not convert: use "
+                    f"{', '.join([*_DEFUZZIFIER, 'WeightedAverage'])}", entry[2], entry[3])
+    marks[("inference", "defuzzifier")] = entry[2:]
+
+    units = header.get("units") or {}
+    inputs: dict[str, Variable] = {}
+    for block in blocks:
+        if block.kind == "InputVariable":
+            var = _variable(block, file, False, units, marks, "inputs")
+            if var.name in inputs:
+                raise error(f"two inputs are called {var.name}", block.line, 1)
+            inputs[var.name] = var
+            lock = block.one("lock-range")
+            if lock is None or lock[1].lower() != "true":
+                warnings.append(f"{file}:{block.line}: {var.name} has lock-range false: fuzzylite "
+                                "reads inputs outside the range as they are, lnhd clips them")
+    if not inputs:
+        raise error("no InputVariable", 1, 1)
+    output_var = _variable(out_block, file, defuzz == "wavg", units, marks, "outputs")
+
+    default = out_block.one("default")
+    if default is not None and default[1].lower() != "nan":
+        warnings.append(f"{file}:{default[2]}: default {default[1]}: where no rule fires lnhd gives "
+                        "no value (nan)")
+    previous = out_block.one("lock-previous")
+    if previous is not None and previous[1].lower() == "true":
+        raise error("lock-previous: true keeps the last output where no rule fires; lnhd has no "
+                    "memory", previous[2], previous[3])
+
+    aggregation = "max"
+    entry = out_block.one("aggregation")
+    agg_name = entry[1] if entry else "none"
+    if defuzz == "wavg":
+        if agg_name not in ("none", "UnboundedSum"):
+            raise error(f"aggregation {agg_name} with WeightedAverage: lnhd's wavg adds the rules' "
+                        "weights (aggregation: none)", entry[2], entry[3])
+    elif agg_name in _AGGREGATION:
+        aggregation = _AGGREGATION[agg_name]
+        marks[("inference", "aggregation")] = entry[2:]
+    else:
+        where = entry[2:] if entry else (out_block.line, 1)
+        raise error(f"aggregation '{agg_name}' does not convert: use {', '.join(_AGGREGATION)}", *where)
+
+    def norm(key, table, default, needed):
+        entry = rule_block.one(key)
+        name = entry[1] if entry else "none"
+        if name in table:
+            marks[("inference", {"conjunction": "and"}.get(key, key))] = entry[2:]
+            return table[name]
+        if name == "none" and not needed:
+            return default
+        where = entry[2:] if entry else (rule_block.line, 1)
+        raise error(f"{key} '{name}' does not convert: use {', '.join(table)}", *where)
+
+    rule_lines = [e for e in rule_block.entries if e[0] == "rule"]
+    uses_and = any(re.search(r"\band\b", e[1].split(" then ")[0]) for e in rule_lines)
+    uses_or = any(re.search(r"\bor\b", e[1].split(" then ")[0]) for e in rule_lines)
+    and_norm = norm("conjunction", _CONJUNCTION, "min", uses_and)
+    implication = "min" if defuzz == "wavg" else norm("implication", _IMPLICATION, "min", True)
+    if uses_or:
+        disjunction = rule_block.one("disjunction")
+        if not disjunction or disjunction[1] != "Maximum" or aggregation != "max" or defuzz == "wavg":
+            line = next(e for e in rule_lines if re.search(r"\bor\b", e[1]))
+            raise error("an 'or' rule converts only with disjunction Maximum, aggregation Maximum "
+                        "and a Mamdani defuzzifier (it is then one rule per condition)",
+                        line[2], line[3])
+    activation = rule_block.one("activation")
+    if activation is not None and activation[1] not in ("General", "none"):
+        raise error(f"activation {activation[1]} does not convert: lnhd fires every rule (General)",
+                    activation[2], activation[3])
+
+    rules: list[Rule] = []
+    for _, value, number, column in rule_lines:
+        for rule in _rule(value, number, column, file, inputs, output_var, out_names):
+            marks[("rules", len(rules))] = (number, column)
+            rules.append(rule)
+
+    engine = next((b for b in blocks if b.kind == "Engine"), None)
+    description = ""
+    if engine is not None and engine.one("description"):
+        description = engine.one("description")[1]
+    return assemble("fll", file, header, marks, warnings,
+                    name=engine.name if engine and engine.name else "fll", description=description,
+                    inputs=inputs, output=output_var, rules=rules,
+                    inference={"and": and_norm, "implication": implication,
+                               "aggregation": aggregation, "defuzzifier": defuzz,
+                               "resolution": resolution})
+
+
+def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dict,
+              where: str) -> Variable:
+    name = block.name
+    if not _IDENTIFIER.match(name):
+        raise RuleBaseError(f"'{name}' is not a variable name", file=file, line=block.line, column=1)
+    entry = block.one("range")
+    if entry is None:
+        raise RuleBaseError(f"{name} has no range", file=file, line=block.line, column=1)
+    try:
+        lo, hi = (_number(v) for v in entry[1].split())
+    except ValueError:
+        raise RuleBaseError(f"range '{entry[1]}': expected two numbers", file=file, line=entry[2],
+                            column=entry[3]) from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+        raise RuleBaseError("range needs finite min < max", file=file, line=entry[2], column=entry[3])
+    marks[(where, name)] = (block.line, 1)
+    terms = {}
+    for key, value, number, column in block.entries:
+        if key != "term":
+            continue
+        parts = value.split()
+        if len(parts) < 2:
+            raise RuleBaseError("expected 'term: name Type parameters'", file=file, line=number,
+                                column=column)
+        term_name, kind, raw = parts[0], parts[1], parts[2:]
+        if term_name in terms:
+            raise RuleBaseError(f"{name} has two terms called {term_name}", file=file, line=number,
+                                column=column)
+        try:
+            params = [_number(v) for v in raw]
+        except ValueError:
+            raise RuleBaseError(f"term {term_name}: parameters must be numbers", file=file,
+                                line=number, column=column) from None
+        try:
+            terms[term_name] = _term(kind, params, lo, hi, constants, f"{kind} {' '.join(raw)}")
+        except FuzzyNumberError as exc:
+            raise locate(exc, file, number, column) from None
+        marks[(where, name, "terms", term_name)] = (number, column)
+    if not terms:
+        raise RuleBaseError(f"{name} has no terms", file=file, line=block.line, column=1)
+    return Variable(name=name, range=(lo, hi), unit=units.get(name), terms=terms)
+
+
+_ARITY = {"Triangle": 3, "Trapezoid": 4, "Gaussian": 2, "Bell": 3, "Sigmoid": 2, "Constant": 1}
+
+
+def _term(kind: str, params: list[float], lo: float, hi: float, constants: bool,
+          what: str) -> FuzzyNumber:
+    if kind not in _ARITY or (kind == "Constant") != constants:
+        known = "Constant" if constants else "Triangle, Trapezoid, Gaussian, Bell, Sigmoid"
+        raise FuzzyNumberError(f"term type {kind} does not convert here: use {known}")
+    arity = _ARITY[kind]
+    if len(params) == arity + 1 and params[-1] != 1.0:
+        raise FuzzyNumberError(f"{what}: a height other than 1 has no lnhd equivalent")
+    if len(params) not in (arity, arity + 1):
+        raise FuzzyNumberError(f"{kind} takes {arity} numbers, got {len(params)}")
+    params = params[:arity]
+    if kind in ("Triangle", "Trapezoid"):
+        a, b, c, d = (params[0], params[1], params[1], params[2]) if kind == "Triangle" else params
+        if any(math.isinf(v) for v in (b, c)):
+            raise FuzzyNumberError(f"{what}: only a foot may be infinite")
+        return piecewise_term(a, b, c, d, lo, hi, what)
+    if not all(math.isfinite(v) for v in params):
+        raise FuzzyNumberError(f"{what}: parameters must be finite")
+    if kind == "Gaussian":
+        return FuzzyNumber("gauss", tuple(params))
+    if kind == "Bell":
+        centre, width, slope = params
+        return FuzzyNumber("gbell", (width, slope, centre))
+    if kind == "Sigmoid":
+        inflection, slope = params
+        return FuzzyNumber("sigmoid", (slope, inflection))
+    if not lo <= params[0] <= hi:
+        raise FuzzyNumberError(f"Constant {format_number(params[0])} is outside the output range "
+                               f"[{format_number(lo)}, {format_number(hi)}]")
+    return FuzzyNumber("singleton", (params[0],))
+
+
+def _rule(text: str, number: int, column: int, file: str, inputs: dict[str, Variable],
+          output: Variable, out_names: list[str]) -> list[Rule]:
+    """The rules one FLL rule line means for ``output`` (none if it concludes nothing about it)."""
+    def error(message):
+        return RuleBaseError(f"rule: {message}", file=file, line=number, column=column)
+
+    match = re.fullmatch(r"if\s+(.+?)\s+then\s+(.+?)(?:\s+with\s+(\S+))?", text.strip())
+    if not match:
+        raise error("expected 'if ... then OUTPUT is TERM [with w]'")
+    if "(" in match.group(1) or ")" in match.group(1):
+        raise error("parentheses do not convert")
+    weight = 1.0
+    if match.group(3) is not None:
+        try:
+            weight = float(match.group(3))
+        except ValueError:
+            raise error(f"weight '{match.group(3)}' is not a number") from None
+        if not 0.0 <= weight <= 1.0:
+            raise error(f"weight {match.group(3)} is outside [0, 1]")
+    connectives = re.findall(r"\s(and|or)\s", f" {match.group(1)} ")
+    if len(set(connectives)) > 1:
+        raise error("a rule with both 'and' and 'or' does not convert")
+    clauses: dict[str, str] = {}
+    for clause in re.split(r"\s+(?:and|or)\s+", match.group(1)):
+        words = clause.split()
+        if len(words) < 3 or words[1] != "is":
+            raise error(f"cannot read '{clause}': expected 'VARIABLE is TERM'")
+        name, hedges, term = words[0], words[2:-1], words[-1]
+        if name not in inputs:
+            raise error(f"unknown input '{name}'")
+        if term == "any" and not hedges:
+            continue  # 'is any' holds for every value: the rule does not depend on it
+        if hedges:
+            raise error(f"the hedge '{' '.join(hedges)}' does not convert")
+        if term not in inputs[name].terms:
+            raise error(f"unknown term '{term}' of {name}")
+        if name in clauses:
+            raise error(f"{name} appears twice")
+        clauses[name] = term
+    then = None
+    for conclusion in re.split(r"\s+and\s+", match.group(2)):
+        words = conclusion.split()
+        if len(words) != 3 or words[1] != "is":
+            raise error(f"'{conclusion}': lnhd converts 'OUTPUT is TERM' (no hedges)")
+        if words[0] not in out_names:
+            raise error(f"unknown output '{words[0]}'")
+        if words[0] == output.name:
+            then = words
+    if then is None:
+        return []  # concludes nothing about this output: no part in its inference
+    if then[2] not in output.terms:
+        raise error(f"unknown term '{then[2]}' of {output.name}")
+    if not clauses:
+        raise error("the rule has no conditions")
+    if connectives and connectives[0] == "or" and len(clauses) > 1:
+        # read only with Maximum as disjunction and aggregation (checked by the caller)
+        return [Rule(antecedent={k: v}, consequent=then[2], dob=weight) for k, v in clauses.items()]
+    return [Rule(antecedent=clauses, consequent=then[2], dob=weight)]
+
+
+# ----------------------------------------------------------------------------- writing
+def write_fll(source: Source) -> tuple[str, list[str]]:
+    rb = source.rule_base
+    inf = rb.inference
+    wavg = inf.defuzzifier == "wavg"
+    warnings = []
+    for where, var in [*(("inputs", v) for v in rb.inputs.values()), ("outputs", rb.output)]:
+        for name, path in [(var.name, (where, var.name)),
+                           *((t, (where, var.name, "terms", t)) for t in var.terms)]:
+            if not _IDENTIFIER.match(name) or name in _KEYWORDS:
+                raise source.error(f"'{name}': fuzzylite names are identifiers (letters, digits, _) "
+                                   "and not one of its keywords", path)
+    for index, rule in enumerate(rb.rules):
+        if not rule.antecedent:
+            raise source.error("a rule without conditions cannot be written to FLL", ("rules", index))
+    out = [f"# {header_comment(rb)}", f"Engine: {_engine_name(rb.name)}"]
+    if rb.description:
+        out.append(f"  description: {_one_line(rb.description)}")
+    for var in rb.inputs.values():
+        out += [f"InputVariable: {var.name}", "  enabled: true", f"  range: {_range(var)}",
+                "  lock-range: true"]
+        out += [f"  term: {name} {_term_text(source, term, False, var, ('inputs', var.name, 'terms', name))}"
+                for name, term in var.terms.items()]
+    var = rb.output
+    out += [f"OutputVariable: {var.name}", "  enabled: true", f"  range: {_range(var)}",
+            "  lock-range: false"]
+    if wavg:
+        out += ["  aggregation: none", "  defuzzifier: WeightedAverage TakagiSugeno"]
+    else:
+        out += [f"  aggregation: {_flip(_AGGREGATION)[inf.aggregation]}",
+                f"  defuzzifier: {_flip(_DEFUZZIFIER)[inf.defuzzifier]} {inf.resolution}"]
+        warnings.append(f"{inf.defuzzifier} on {inf.resolution} points: fuzzylite takes the "
+                        f"{inf.resolution} midpoints of equal steps where lnhd takes {inf.resolution} "
+                        "points from end to end; results differ by a fraction of a step")
+    out += ["  default: nan", "  lock-previous: false"]
+    out += [f"  term: {name} {_term_text(source, term, wavg, var, ('outputs', var.name, 'terms', name))}"
+            for name, term in var.terms.items()]
+    out += ["RuleBlock: rules", "  enabled: true",
+            f"  conjunction: {_flip(_CONJUNCTION)[inf.and_]}", "  disjunction: Maximum",
+            f"  implication: {'none' if wavg else _flip(_IMPLICATION)[inf.implication]}",
+            "  activation: General"]
+    for rule in rb.rules:
+        clauses = " and ".join(f"{k} is {v}" for k, v in rule.antecedent.items())
+        weight = rule.dob if inf.weights == "multiply" else 1.0
+        out.append(f"  rule: if {clauses} then {rb.output.name} is {rule.consequent} "
+                   f"with {format_number(weight)}")
+    if inf.weights == "ignore" and any(r.dob != 1.0 for r in rb.rules):
+        warnings.append("weights: ignore: the DOBs do not enter inference and are written as weight 1")
+    return "\n".join(out) + "\n", warnings
+
+
+def _engine_name(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_]", "_", name) or "rules"
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.replace("#", "").split())
+
+
+def _range(var: Variable) -> str:
+    return f"{format_number(var.range[0])} {format_number(var.range[1])}"
+
+
+def _term_text(source: Source, term: FuzzyNumber, constant: bool, var: Variable, path) -> str:
+    lo, hi = var.range
+    if constant:
+        return f"Constant {format_number(term.centre(lo, hi))}"
+    if corners(term) is not None:
+        a, b, c, d = corners(term)
+        left_open, right_open = open_sides(term)
+        a = -math.inf if left_open else a
+        d = math.inf if right_open else d
+        values = (a, b, d) if b == c else (a, b, c, d)
+        kind = "Triangle" if b == c else "Trapezoid"
+        return f"{kind} {' '.join(_fll_number(v) for v in values)}"
+    p = term.params
+    if term.kind == "singleton":
+        return f"Triangle {' '.join([format_number(p[0])] * 3)}"
+    if term.kind == "gauss":
+        return f"Gaussian {format_number(p[0])} {format_number(p[1])}"
+    if term.kind == "gbell":
+        return f"Bell {format_number(p[2])} {format_number(p[0])} {format_number(p[1])}"
+    return f"Sigmoid {format_number(p[1])} {format_number(p[0])}"
+
+
+def _fll_number(value: float) -> str:
+    if math.isinf(value):
+        return "-inf" if value < 0 else "inf"
+    return format_number(value)
