@@ -11,7 +11,7 @@ from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.interchange import Source, read_rule_base, write_rule_base
 from lnhd_cli.fuzzy.interchange.crosscheck import (disagreement, random_rule_base, sample_inputs)
 from lnhd_cli.fuzzy.numbers import FuzzyNumber
-from lnhd_cli.fuzzy.rulebase import load_rule_base
+from lnhd_cli.fuzzy.rulebase import Inference, load_rule_base
 
 SHIPPED = sorted((ROOT / "rules").glob("*.yaml"))
 TOOLKIT = ROOT / "tests" / "interchange"
@@ -315,7 +315,12 @@ def test_pyfuzzylite_infers_what_lnhd_infers_from_the_fll_it_writes():
     rng = np.random.default_rng(11)
     for k in range(12):
         rule_base = random_rule_base(rng, DEFUZZIFIERS[k % 3])
+        if k % 4 == 3:  # fuzzylite also has lukasiewicz (BoundedDifference), .fis does not
+            settings = rule_base.inference.model_dump(by_alias=True)
+            rule_base = rule_base.replace(inference=Inference(**{**settings, "and": "lukasiewicz"}))
         x = sample_inputs(rule_base, rng, 60)
+        lows, highs = (np.array([v.range[i] for v in rule_base.inputs.values()]) for i in (0, 1))
+        x = np.vstack([x, 2 * lows - highs, 2 * highs - lows])  # outside: both tools clip
         fll, _ = write_rule_base(Source(rule_base, "<random>", "yaml"), "fll")
         error, _, only_ours = disagreement(rule_base, Engine(rule_base)(x), fuzzylite_outputs(fll, x))
         assert error <= _tolerance(rule_base) and only_ours == 0, rule_base.to_yaml()
