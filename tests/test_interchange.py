@@ -352,3 +352,31 @@ def test_octave_reads_every_fis_written_and_infers_what_lnhd_infers():
         values = values.reshape(len(x), -1)[:, column]
         error, _, only_ours = disagreement(rule_base, Engine(rule_base)(x), values)
         assert error <= _tolerance(rule_base) and only_ours == 0, rule_base.to_yaml()
+
+
+def test_pyfuzzylite_examples_either_convert_and_agree_or_are_refused():
+    fuzzylite = pytest.importorskip("fuzzylite")
+    from pathlib import Path
+
+    from lnhd_cli.errors import InputError
+
+    converted = refused = 0
+    for path in sorted((Path(fuzzylite.__file__).parent / "examples").rglob("*.fll")):
+        text = path.read_text()
+        engine = fuzzylite.FllImporter().from_string(text)
+        for column, variable in enumerate(engine.output_variables):
+            try:
+                source = read_rule_base(text, str(path), "fll", output=variable.name)
+            except InputError as exc:
+                assert exc.exit_code == 2 and exc.line is not None, exc.located()
+                refused += 1
+                continue
+            rule_base = source.rule_base
+            x = sample_inputs(rule_base, np.random.default_rng(0), 100)
+            engine.input_values = x
+            engine.process()
+            theirs = np.asarray(engine.output_values, dtype=float)[:, column]
+            error, _, only_ours = disagreement(rule_base, Engine(rule_base)(x), theirs)
+            assert error <= _tolerance(rule_base) and only_ours == 0, path
+            converted += 1
+    assert converted >= 10 and refused >= 10  # pyfuzzylite 8.0 ships 16 that convert

@@ -256,6 +256,9 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
         if term_name in terms:
             raise RuleBaseError(f"{name} has two terms called {term_name}", file=file, line=number,
                                 column=column)
+        if kind not in _ARITY:
+            raise RuleBaseError(f"term type {kind} does not convert: use {', '.join(_ARITY)}",
+                                file=file, line=number, column=column)
         try:
             params = [_number(v) for v in raw]
         except ValueError:
