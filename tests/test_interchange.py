@@ -13,7 +13,7 @@ from lnhd_cli.fuzzy.interchange.crosscheck import (disagreement, random_rule_bas
 from lnhd_cli.fuzzy.numbers import FuzzyNumber
 from lnhd_cli.fuzzy.rulebase import Inference, load_rule_base
 
-SHIPPED = sorted((ROOT / "rules").glob("*.yaml"))
+SHIPPED = sorted((ROOT / "rules").rglob("*.yaml"))
 TOOLKIT = ROOT / "tests" / "interchange"
 
 
@@ -25,7 +25,7 @@ def _grid_csv(rule_base, path, rows=150):
 
 
 @pytest.mark.parametrize("fmt", ["fll", "fis"])
-@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: str(p.relative_to(ROOT / "rules")))
 def test_every_shipped_rule_base_round_trips_with_identical_infer_output(run, tmp_path, path, fmt):
     grid = _grid_csv(load_rule_base(path.read_text()), tmp_path / "grid.csv")
     converted, back = tmp_path / f"rules.{fmt}", tmp_path / "back.yaml"
@@ -34,8 +34,9 @@ def test_every_shipped_rule_base_round_trips_with_identical_infer_output(run, tm
     before, after = run("infer", path, grid), run("infer", back, grid)
     assert before.exit_code == after.exit_code == 0
     assert after.stdout == before.stdout
-    meta = load_rule_base(back.read_text()).meta
-    assert meta == {"converted_from": {"format": fmt, "file": str(converted)}}
+    back_base, original = load_rule_base(back.read_text()), load_rule_base(path.read_text())
+    assert back_base.meta == {"converted_from": {"format": fmt, "file": str(converted)}}
+    assert back_base.output.mirror == original.output.mirror  # the controller's, in the comment
 
 
 @pytest.mark.parametrize("seed", range(12))

@@ -30,18 +30,18 @@ _EXTENSIONS = {".yaml": "yaml", ".yml": "yaml", ".fll": "fll", ".fis": "fis"}
 
 @dataclass
 class Source:
-    """A rule base read from a file, with where each of its parts was written."""
+    """A rule base read from a file (the rule base knows the lines of its parts)."""
 
     rule_base: RuleBase
     file: str
     format: str
-    marks: dict = field(default_factory=dict)  # model path -> (line, column), as yamlio.locate reads
     warnings: list[str] = field(default_factory=list)
 
     def error(self, message: str, path: tuple = ()) -> RuleBaseError:
         """A RuleBaseError located at ``path`` of the model in the source file."""
-        line, column = yamlio.locate(self.marks, path) if path else (None, None)
-        return RuleBaseError(message, file=self.file, line=line, column=column)
+        exc = self.rule_base.error(message, path)
+        exc.file = self.file
+        return exc
 
 
 def format_of_path(path: str) -> str | None:
@@ -92,28 +92,31 @@ def write_rule_base(source: Source, fmt: str) -> tuple[str, list[str]]:
     """The rule base of ``source`` as ``fmt`` text, and warnings for what is approximated."""
     if fmt == "yaml":
         return source.rule_base.to_yaml(), []
+    if fmt not in ("fll", "fis"):
+        raise InputError(f"unknown format '{fmt}': use {', '.join(FORMATS)}")
     if fmt == "fll":
-        from lnhd_cli.fuzzy.interchange.fll import write_fll
-
-        return write_fll(source)
-    if fmt == "fis":
-        from lnhd_cli.fuzzy.interchange.fis import write_fis
-
-        return write_fis(source)
-    raise InputError(f"unknown format '{fmt}': use {', '.join(FORMATS)}")
+        from lnhd_cli.fuzzy.interchange.fll import write_fll as write
+    else:
+        from lnhd_cli.fuzzy.interchange.fis import write_fis as write
+    text, warnings = write(source)
+    mirror = source.rule_base.output.mirror
+    if mirror is not None:
+        warnings.append(f"mirror: {mirror}: the other tool evaluates the rules as written; "
+                        "the mirroring is lnhd's controller's (kept in the lnhd comment)")
+    return text, warnings
 
 
 def _read_yaml(text: str, file: str) -> Source:
     from lnhd_cli.fuzzy.rulebase import load_rule_base
 
     rule_base = load_rule_base(text, file)
-    data, marks = yamlio.load_with_marks(text, file=file, error=RuleBaseError)
+    _, marks = rule_base._source
     # rules from the table have no line of their own: point at the table
-    written = len(data.get("rules") or [])
+    written = sum(1 for key in marks if len(key) == 2 and key[0] == "rules")
     for index in range(written, len(rule_base.rules)):
         if ("table",) in marks:
             marks[("rules", index)] = marks[("table",)]
-    return Source(rule_base, file, "yaml", marks)
+    return Source(rule_base, file, "yaml")
 
 
 # ----------------------------------------------------------------------------- shared
@@ -129,6 +132,8 @@ def header_comment(rule_base: RuleBase) -> str:
     if units:
         info["units"] = units
     info["resolution"] = rule_base.inference.resolution
+    if rule_base.output.mirror is not None:
+        info["mirror"] = rule_base.output.mirror
     return f"{HEADER_KEY} {json.dumps(info, ensure_ascii=False)}"
 
 
@@ -152,9 +157,11 @@ def assemble(fmt: str, file: str, header: dict, marks: dict, warnings: list[str]
     format has no field for, and ``meta`` records where the rule base came from."""
     from pydantic import ValidationError
 
-    from lnhd_cli.fuzzy.rulebase import Inference
+    from lnhd_cli.fuzzy.rulebase import Inference, Variable
 
     try:
+        if header.get("mirror") is not None:
+            output = Variable(**{**dict(output), "mirror": header["mirror"]})
         settings = {**inference, "resolution": header.get("resolution", inference["resolution"])}
         rule_base = RuleBase(name=header.get("name") or name, kind=header.get("kind", "DR"),
                              source=header.get("source", "expert"),
@@ -169,7 +176,8 @@ def assemble(fmt: str, file: str, header: dict, marks: dict, warnings: list[str]
         error = exc.errors()[0]
         raise RuleBaseError(f"the lnhd comment: {'.'.join(map(str, error['loc']))}: {error['msg']}",
                             file=file) from None
-    return Source(rule_base, file, fmt, marks, warnings)
+    rule_base._source = (file, marks)
+    return Source(rule_base, file, fmt, warnings)
 
 
 def uncovered_warning(rule_base: RuleBase, tool: str, fallback: str) -> list[str]:
