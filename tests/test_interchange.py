@@ -381,3 +381,14 @@ def test_pyfuzzylite_examples_either_convert_and_agree_or_are_refused():
             assert error <= _tolerance(rule_base) and only_ours == 0, path
             converted += 1
     assert converted >= 10 and refused >= 10  # pyfuzzylite 8.0 ships 16 that convert
+
+
+def test_the_target_format_comes_from_to_or_the_extension(run, tmp_path):
+    path = ROOT / "rules" / "evaluation.yaml"
+    result = run("convert", path, "-o", tmp_path / "rules.txt")
+    assert result.exit_code == 2
+    assert result.stderr == (f"error: -o {tmp_path / 'rules.txt'}: cannot tell the format from the "
+                             "extension: give --to yaml|fll|fis\n")
+    assert run("convert", path, "--to", "matlab").stderr == "error: --to matlab: use yaml, fll, fis\n"
+    assert run("convert", path, "-o", tmp_path / "rules.txt", "--to", "FLL").exit_code == 0
+    assert (tmp_path / "rules.txt").read_text().startswith("# lnhd: ")
