@@ -277,6 +277,7 @@ def test_an_fll_rule_with_any_leaves_the_input_out():
     ("if a is lo and b is hi or a is hi then y is hi",
      "rule: a rule with both 'and' and 'or' does not convert"),
     ("if a is lo then y is huge", "rule: unknown term 'huge' of y"),
+    ("if a is lo or b is any then y is hi", "rule: 'is any' in an 'or' rule does not convert"),
     ("if a is lo then y is hi with 2", "rule: weight 2 is outside [0, 1]"),
 ])
 def test_what_an_fll_says_that_lnhd_cannot_is_refused_at_its_line(run, tmp_path, rule, message):

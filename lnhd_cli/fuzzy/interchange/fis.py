@@ -185,7 +185,11 @@ _RULE = re.compile(r"^\s*([^,]*),([^(]*)\(\s*([^)]*)\)\s*:\s*(\S+)\s*$")
 def read_fis(text: str, file: str, output: str | None = None) -> Source:
     """A .fis file as a rule base; of a file with several outputs, the one named ``output``."""
     lines = _Lines(text, file)
-    sections = {name: (number, body) for name, number, body in lines.sections}
+    sections = {}
+    for name, number, body in lines.sections:
+        if name in sections:
+            raise lines.error(f"a second [{name.capitalize()}] section", number, 1)
+        sections[name] = (number, body)
     if "system" not in sections:
         raise lines.error("no [System] section", 1, 1)
     sys_line, sys_body = sections["system"]
@@ -210,20 +214,20 @@ def read_fis(text: str, file: str, output: str | None = None) -> Source:
             raise lines.error(f"{key} '{value}' does not convert: use {', '.join(table)}",
                               *system[key][1:])
         marks[("inference", _MARK_KEY[key])] = system[key][1:]
-        return table[value.lower()], value.lower()
+        return table[value.lower()]
 
-    and_norm, _ = method("AndMethod", _AND)
+    and_norm = method("AndMethod", _AND)
     or_method = _string(lines, system["OrMethod"]).lower() if "OrMethod" in system else "max"
     if sugeno:
-        defuzz, _ = method("DefuzzMethod", {"wtaver": "wavg"})
+        defuzz = method("DefuzzMethod", {"wtaver": "wavg"})
         implication, aggregation = "min", "max"  # not used by wavg
         if "AggMethod" in system and _string(lines, system["AggMethod"]).lower() != "sum":
             warnings.append(f"{file}:{system['AggMethod'][1]}: AggMethod is ignored: MATLAB adds "
                             "the weights of rules with the same output constant, as lnhd's wavg does")
     else:
-        implication, _ = method("ImpMethod", _IMPLICATION)
-        aggregation, _ = method("AggMethod", _AGGREGATION)
-        defuzz, _ = method("DefuzzMethod", _DEFUZZ)
+        implication = method("ImpMethod", _IMPLICATION)
+        aggregation = method("AggMethod", _AGGREGATION)
+        defuzz = method("DefuzzMethod", _DEFUZZ)
 
     units = header.get("units") or {}
     inputs = {}

@@ -340,6 +340,8 @@ def _rule(text: str, number: int, column: int, file: str, inputs: dict[str, Vari
         if name not in inputs:
             raise error(f"unknown input '{name}'")
         if term == "any" and not hedges:
+            if "or" in connectives:  # the whole condition would hold everywhere
+                raise error("'is any' in an 'or' rule does not convert")
             continue  # 'is any' holds for every value: the rule does not depend on it
         if hedges:
             raise error(f"the hedge '{' '.join(hedges)}' does not convert")
