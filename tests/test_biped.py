@@ -199,7 +199,7 @@ def test_rule_bases_on_one_plane_add_and_a_mirror_reflects_right_foot_steps(tmp_
     both = FuzzyController([error_map, phase])
     map_only = FuzzyController([error_map])(_Obs(y=0.004, phase=0.5, foot=1))[1]
     assert both(_Obs(y=0.004, phase=0.5, foot=1))[1] == pytest.approx(map_only + 0.008)
-    assert both.planes() == ["frontal", "frontal"]
+    assert [wiring.plane for _, wiring in both.parts] == [1, 1]  # both frontal
 
 
 @pytest.mark.parametrize("old, new, key, message", [

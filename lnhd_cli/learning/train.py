@@ -41,14 +41,6 @@ def score(metrics: dict) -> float:
     return 0.5 * (metrics["zmp_rms_x_m"] + metrics["zmp_rms_y_m"])
 
 
-def relative_error(metrics: dict, reference: dict) -> float:
-    """The worse plane's ZMP RMS error as a fraction of ``reference``'s (a fall is inf)."""
-    if metrics["fell"] or metrics["zmp_rms_x_m"] is None:
-        return math.inf
-    return max(metrics["zmp_rms_x_m"] / reference["zmp_rms_x_m"],
-               metrics["zmp_rms_y_m"] / reference["zmp_rms_y_m"])
-
-
 def reached(metrics: dict, target: tuple[float, float] | None) -> bool:
     """A walk without a fall at or below the target ZMP RMS error in both planes."""
     return (target is not None and not metrics["fell"] and metrics["zmp_rms_x_m"] is not None

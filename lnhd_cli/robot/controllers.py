@@ -17,7 +17,7 @@ import numpy as np
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import RuleBase
-from lnhd_cli.robot.channels import PLANES, Wiring, channel_vector
+from lnhd_cli.robot.channels import Wiring, channel_vector
 
 CONTROLLERS = ("fuzzy", "none", "demo")
 
@@ -55,10 +55,6 @@ class FuzzyController:
             if value == value:  # NaN: no rule fired, no correction from this rule base
                 shift[wiring.plane] += sign * value
         return shift[0], shift[1]
-
-    def planes(self) -> list[str]:
-        """The plane each rule base drives, in order."""
-        return [PLANES[wiring.plane] for _, wiring in self.parts]
 
 
 class DemoController:
