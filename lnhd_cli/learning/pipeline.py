@@ -223,13 +223,14 @@ def phase_rule_figure(path: Path, start: list, learned: dict[str, list[list]], t
     planes = [(i, b) for i, b in enumerate(start) if "phase" in b.inputs]
     colours = {"numeric": "#2471a3", "fuzzy": "#c0392b"}
     for ax, (index, base) in zip(axes, planes):
-        ax.plot(phase, 1000 * Engine(base)(phase[:, None]), color="black", lw=1.6, label="start")
         for feedback, runs in learned.items():
             curves = np.array([1000 * Engine(r[index])(phase[:, None]) for r in runs])
             for c in curves:
                 ax.plot(phase, c, color=colours[feedback], lw=0.5, alpha=0.4)
-            ax.plot(phase, curves.mean(axis=0), color=colours[feedback], lw=1.6,
+            ax.plot(phase, curves.mean(axis=0), color=colours[feedback], lw=2.4,
                     label=f"after RL, {feedback} (mean; thin: seeds)")
+        ax.plot(phase, 1000 * Engine(base)(phase[:, None]), color="black", lw=1.2, ls="--",
+                label="start", zorder=5)  # on top: an unchanged curve hides under it
         ax.axhline(0, color="grey", lw=0.6)
         ax.set_xlabel("phase (fraction of the step; 0 = double support begins)")
         ax.set_ylabel(f"{base.output.name} offset (mm)" + (", left-foot frame" if base.output.mirror else ""))
@@ -331,14 +332,16 @@ def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = F
     curves = {}
     for key, spec in starts.items():
         runs = [r for r in results if r["start"] == key]
-        length = min(len(r["curve"]) for r in runs)
+        length = max(len(r["curve"]) for r in runs)
+        # a run that stopped at the target drops out of the mean from then on
         curves[spec["label"]] = [
-            {"trial": t + 1, "explored": runs[0]["curve"][t]["explored"],
-             "zmp_rms_x_m": float(np.mean([_v(r["curve"][t]["zmp_rms_x_m"]) for r in runs])),
-             "zmp_rms_y_m": float(np.mean([_v(r["curve"][t]["zmp_rms_y_m"]) for r in runs]))}
-            for t in range(length)]
+            {"trial": t + 1, "explored": max(r["curve"][t]["explored"] for r in going),
+             "zmp_rms_x_m": float(np.mean([_v(r["curve"][t]["zmp_rms_x_m"]) for r in going])),
+             "zmp_rms_y_m": float(np.mean([_v(r["curve"][t]["zmp_rms_y_m"]) for r in going]))}
+            for t in range(length) for going in [[r for r in runs if len(r["curve"]) > t]]]
     learning_curve_figure(out / "learning_curves.png", curves,
-                          f"{TRAINING} (training), walks without exploration, mean over {seeds} seeds",
+                          f"{TRAINING} (training), walks without exploration, mean over {seeds} seeds "
+                          "(runs stop at the target where it ends them)",
                           reference=reference)
     for feedback, runs in by_feedback.items():
         for base, text in zip(start, runs[0]["learned"]):
