@@ -1,4 +1,25 @@
-"""Writing outputs: atomic files, ``-`` for stdout, and the run manifest (FORMAT.md section 6)."""
+"""Reading inputs and writing outputs: one place for both.
+
+Inputs: :func:`read_text` reads a file or standard input (``-``) as UTF-8 (a
+byte-order mark is dropped), refusing bytes that are not UTF-8 and control
+characters with their line and column.
+
+Outputs: :func:`check_outputs` classifies every output a command will write
+before any work starts, and :func:`atomic_write` writes one by its kind:
+
+- ``-`` (and ``/dev/stdout``): standard output;
+- a regular file, or a name that does not exist yet: a temporary file beside
+  it, then a rename over it, so it is never half-written; the new file gets the
+  mode the umask gives (0666 minus the umask), like a file the shell creates;
+- a symbolic link: written through to the file it points to (the link stays);
+- a FIFO or a character device (``/dev/null``, a terminal): written in place,
+  never renamed over;
+- a folder, an empty name, a name ending in ``/``, a path under a regular file
+  or in a folder that cannot be written: an :class:`InputError` naming the option.
+
+Missing parent folders are created when the first output is written, never
+while checking, so a command that stops on bad input leaves nothing behind.
+"""
 
 from __future__ import annotations
 
@@ -6,39 +27,223 @@ import hashlib
 import json
 import os
 import platform
+import re
+import stat
 import sys
 import tempfile
 from pathlib import Path
 
 from lnhd_cli.errors import InputError
 
+_CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
+_FD_PATH = re.compile(r"^/(?:dev/fd|proc/self/fd)/(\d+)$")
+
+
+def _line_column(text: str, index: int) -> tuple[int, int]:
+    line = text.count("\n", 0, index) + 1
+    return line, index - (text.rfind("\n", 0, index) + 1) + 1
+
+
+def decode_text(raw: bytes, name: str) -> str:
+    """UTF-8 bytes -> text without a byte-order mark; bad bytes and control characters located."""
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line, column = _line_column(raw[:exc.start].decode("utf-8", "replace"), exc.start)
+        raise InputError(f"not UTF-8 text: byte 0x{raw[exc.start]:02x} cannot be decoded",
+                         file=name, line=line, column=column) from None
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    bad = _CONTROL.search(text)
+    if bad:
+        line, column = _line_column(text, bad.start())
+        raise InputError(f"control character 0x{ord(bad.group()):02x} is not allowed in text",
+                         file=name, line=line, column=column)
+    return text
+
 
 def read_text(path: str) -> tuple[str, str]:
     """Text of ``path`` (``-`` is standard input) and the name to use in messages."""
     if path == "-":
-        return sys.stdin.read(), "<stdin>"
+        stream = getattr(sys.stdin, "buffer", None)
+        raw = stream.read() if stream is not None else sys.stdin.read().encode("utf-8")
+        return decode_text(raw, "<stdin>"), "<stdin>"
+    if not path:
+        raise InputError("an input file name is empty")
     try:
-        return Path(path).read_text(encoding="utf-8"), path
+        raw = Path(path).read_bytes()
     except FileNotFoundError:
         raise InputError(f"no such file: {path}", file=path) from None
     except IsADirectoryError:
         raise InputError(f"is a directory, not a file: {path}", file=path) from None
-    except UnicodeDecodeError as exc:
-        raise InputError(f"not UTF-8 text ({exc.reason})", file=path) from None
+    except NotADirectoryError:
+        raise InputError(f"no such file (a parent is not a folder): {path}", file=path) from None
+    except PermissionError:
+        raise InputError(f"permission denied: {path}", file=path) from None
+    return decode_text(raw, path), path
+
+
+# ----------------------------------------------------------------------------- outputs
+STDOUT, FILE, STREAM, FD = "stdout", "file", "stream", "fd"
+
+
+def _fd_alias(path: str) -> int | None:
+    """The descriptor a /dev/stdout-like name stands for (opening it anew would truncate)."""
+    if path == "/dev/stdout":
+        return 1
+    if path == "/dev/stderr":
+        return 2
+    match = _FD_PATH.match(path)
+    return int(match.group(1)) if match else None
+
+
+def classify_output(path: str | os.PathLike, option: str = "output") -> tuple[str, str | None]:
+    """(kind, resolved path) of an output target, or an :class:`InputError` naming ``option``.
+
+    Kinds: ``stdout``; ``fd`` (a /dev/fd/N name: written to that descriptor); ``stream``
+    (FIFO or character device, written in place); ``file`` (written atomically).
+    """
+    if isinstance(path, str) and path == "-":
+        return STDOUT, None
+    text = os.fspath(path)
+    if not text:
+        raise InputError(f"{option}: the file name is empty")
+    fd = _fd_alias(text)
+    if fd == 1:
+        return STDOUT, None
+    if fd is not None:
+        return FD, str(fd)
+    if text.endswith("/") or os.path.basename(text) in (".", ".."):
+        raise InputError(f"{option} {text}: names a folder, not a file")
+    real = os.path.realpath(text)  # symbolic links: write through to their target
+    try:
+        info = os.stat(real)
+    except FileNotFoundError:
+        info = None
+    except NotADirectoryError:
+        info = None  # the parent walk below says which part is not a folder
+    except OSError as exc:
+        raise InputError(f"{option} {text}: cannot use it ({exc.strerror})") from None
+    if info is not None:
+        if stat.S_ISDIR(info.st_mode):
+            raise InputError(f"{option} {text}: is a folder, not a file")
+        if stat.S_ISFIFO(info.st_mode) or stat.S_ISCHR(info.st_mode):
+            if not os.access(real, os.W_OK):
+                raise InputError(f"{option} {text}: permission denied")
+            return STREAM, real
+        if not stat.S_ISREG(info.st_mode):
+            raise InputError(f"{option} {text}: is not a regular file, FIFO or character device")
+    _check_parent(real if os.path.islink(text) else text, text, option)
+    return FILE, real
+
+
+def _check_parent(where: str, text: str, option: str) -> None:
+    """The nearest existing ancestor of ``where`` must be a folder we may create files in."""
+    parent = os.path.dirname(where) or "."
+    while not os.path.lexists(parent):
+        up = os.path.dirname(parent) or "."
+        if up == parent:
+            break
+        parent = up
+    if not os.path.isdir(parent):
+        raise InputError(f"{option} {text}: {parent} is not a folder")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"{option} {text}: cannot create files in {parent} (permission denied)")
+
+
+def check_outputs(files: dict[str, str | None] | None = None, *, folder: str | None = None,
+                  folder_option: str = "--out", folder_files: tuple[str, ...] | list[str] = ()
+                  ) -> Path | None:
+    """Check every output of a command before any work starts; returns the folder's path.
+
+    ``files`` maps an option to its target (None: not asked for); ``folder`` is an
+    ``--out`` folder whose files ``folder_files`` the command writes. Refuses a target
+    that cannot be written, two outputs on one file, and two outputs on standard output.
+    Creates nothing.
+    """
+    seen: dict[str, str] = {}
+    stdout_by = None
+
+    def claim(kind: str, where: str | None, option: str, shown: str) -> None:
+        nonlocal stdout_by
+        if kind == STDOUT:
+            if stdout_by is not None:
+                raise InputError(f"{option} {shown}: standard output already carries {stdout_by}")
+            stdout_by = option
+        elif kind == FILE:
+            if where in seen:
+                raise InputError(f"{option} {shown}: the same file as {seen[where]}")
+            seen[where] = option
+
+    out_dir = None
+    if folder is not None:
+        out_dir = check_out_dir(folder, folder_option)
+        for name in folder_files:
+            kind, where = classify_output(out_dir / name, folder_option)
+            claim(kind, where, folder_option, str(out_dir / name))
+    for option, target in (files or {}).items():
+        if target is None:
+            continue
+        kind, where = classify_output(target, option)
+        claim(kind, where, option, target)
+    return out_dir
+
+
+def check_out_dir(out: str, option: str = "--out") -> Path:
+    """An output folder: it exists as a folder, or can be created. Creates nothing."""
+    if out == "-":
+        raise InputError(f"{option} needs a folder, not '-'")
+    if not out:
+        raise InputError(f"{option}: the folder name is empty")
+    real = os.path.realpath(out)
+    if os.path.exists(real):
+        if not os.path.isdir(real):
+            raise InputError(f"{option} {out}: exists and is not a folder")
+        if not os.access(real, os.W_OK | os.X_OK):
+            raise InputError(f"{option} {out}: cannot create files in it (permission denied)")
+    else:
+        _check_parent(real if os.path.islink(out) else out.rstrip("/") or "/", out, option)
+    return Path(out)
+
+
+def _umask_mode() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask
 
 
 def atomic_write(path: str | Path, data: str | bytes) -> None:
-    """Write to a temporary file beside ``path``, then rename over it."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    """Write one output by its kind (see the module docstring): atomically for files."""
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    kind, where = classify_output(path)
+    if kind == STDOUT:
+        sys.stdout.flush()
+        stream = getattr(sys.stdout, "buffer", None)
+        if stream is None:
+            sys.stdout.write(raw.decode("utf-8"))
+        else:
+            stream.write(raw)
+        sys.stdout.flush()
+        return
+    if kind == FD:
+        if where == "2":
+            sys.stderr.flush()
+        _write_all(int(where), raw)
+        return
+    if kind == STREAM:
+        with open(where, "wb") as handle:
+            handle.write(raw)
+        return
+    target = Path(where)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
     try:
+        os.fchmod(fd, _umask_mode())  # mkstemp makes 0600
         with os.fdopen(fd, "wb") as handle:
             handle.write(raw)
             handle.flush()
             os.fsync(handle.fileno())
-        os.replace(tmp, path)
+        os.replace(tmp, target)
     except BaseException:
         try:
             os.unlink(tmp)
@@ -47,13 +252,15 @@ def atomic_write(path: str | Path, data: str | bytes) -> None:
         raise
 
 
+def _write_all(fd: int, raw: bytes) -> None:
+    view = memoryview(raw)
+    while view:
+        view = view[os.write(fd, view):]
+
+
 def write_output(target: str, text: str) -> None:
-    """``-`` writes to standard output, anything else atomically to that file."""
-    if target == "-":
-        sys.stdout.write(text)
-        sys.stdout.flush()
-    else:
-        atomic_write(target, text)
+    """``-`` writes to standard output, anything else by :func:`atomic_write`."""
+    atomic_write(target, text)
 
 
 def sha256_file(path: str | Path) -> str:
@@ -108,12 +315,3 @@ def write_manifest(out_dir: str | Path, *, command: list[str], inputs: dict[str,
     }
     write_json(out_dir / "manifest.json", manifest)
 
-
-def check_out_dir(out: str) -> Path:
-    if out == "-":
-        raise InputError("--out needs a folder, not '-'")
-    path = Path(out)
-    if path.exists() and not path.is_dir():
-        raise InputError(f"--out {out} exists and is not a folder")
-    path.mkdir(parents=True, exist_ok=True)
-    return path

@@ -16,11 +16,33 @@ from pathlib import Path
 from typing import List, Optional
 
 import typer
+from typer.core import TyperGroup
 
-from lnhd_cli import __version__, console
+from lnhd_cli import __version__, console, options
 from lnhd_cli.errors import InputError, LnhdError, WorkError
 
+
+class _OneLineUsageErrors(TyperGroup):
+    """Usage errors (unknown option, missing argument, bad value) as one stderr line, exit 2."""
+
+    def main(self, *args, standalone_mode: bool = True, **kwargs):
+        usage_error = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "UsageError")
+        try:
+            code = super().main(*args, standalone_mode=False, **kwargs)
+        except usage_error as exc:
+            if type(exc).__name__ == "NoArgsIsHelpError":  # bare `lnhd`: the help, as --help
+                typer.echo(exc.format_message())
+                code = 0
+            else:
+                typer.echo(f"error: {' '.join(exc.format_message().split())}", err=True)
+                code = exc.exit_code
+        if not standalone_mode:
+            return code
+        sys.exit(code if isinstance(code, int) else 0)
+
+
 app = typer.Typer(
+    cls=_OneLineUsageErrors,
     add_completion=False, no_args_is_help=True, rich_markup_mode=None,
     help="lnhd: fuzzy rules from experts and sensor logs, fused, and learned on a PyBullet biped.\n\n"
          "Example: lnhd check rules/sagittal_expert.yaml",
@@ -62,11 +84,14 @@ def _reports_errors(fn):
         except KeyboardInterrupt:
             typer.echo("error: interrupted", err=True)
             raise typer.Exit(130) from None
-        except BrokenPipeError:  # the reader of stdout went away (| head): stop quietly
+        except BrokenPipeError:
+            # The reader of stdout went away (| head): stop quietly with exit 0. Not 141: an
+            # output that fits the pipe's buffer is written before the reader leaves, so the
+            # code would depend on timing; 0 is what every such run can report.
             import os
 
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-            raise typer.Exit(141) from None
+            raise typer.Exit(0) from None
         except Exception as exc:  # a bug: say so plainly, details with --debug
             if _state["debug"]:
                 traceback.print_exc()
@@ -156,11 +181,12 @@ def infer(
     """
     import numpy as np
 
-    from lnhd_cli.artifacts import read_text, write_output
+    from lnhd_cli.artifacts import check_outputs, read_text, write_output
     from lnhd_cli.fuzzy.engine import Engine
     from lnhd_cli.fuzzy.numbers import format_number
-    from lnhd_cli.knowledge.logs import read_numeric_table, split_header
+    from lnhd_cli.knowledge.logs import csv_line, read_numeric_table, table_rows
 
+    check_outputs({"-o": output})
     _single_stdin([rules, inputs])
     rule_base, _ = _load_rules(rules)
     text, name = read_text(inputs)
@@ -176,10 +202,9 @@ def infer(
         out_name = f"{out_name}_inferred"
         console.warn(f"{name} already has a column {rule_base.output.name}; "
                      f"the result is written as {out_name}")
-    _, _, body, _ = split_header(text, name)
-    rows = [line for line in body.splitlines() if line.strip()]
-    lines = [",".join(header + [out_name])]
-    lines += [f"{row},{'' if np.isnan(v) else format_number(v)}" for row, v in zip(rows, values)]
+    rows = table_rows(text, name)
+    lines = [csv_line(header + [out_name])]
+    lines += [csv_line(row + ["" if np.isnan(v) else format_number(v)]) for row, v in zip(rows, values)]
     unfired = int(np.isnan(values).sum())
     if unfired:
         console.warn(f"no rule fired (or an input was missing) on {unfired} of {len(values)} rows: "
@@ -206,14 +231,20 @@ def extract(
 
     Example: lnhd extract data/sagittal_dd.csv --schema rules/sagittal_expert.yaml -o nfrb.yaml
     """
-    from lnhd_cli.artifacts import read_text, write_json, write_output
-    from lnhd_cli.knowledge.extract import RuleExtractor
+    from lnhd_cli.artifacts import check_outputs, read_text, write_json, write_output
+    from lnhd_cli.knowledge.extract import AGGREGATES, METHODS, RuleExtractor
     from lnhd_cli.knowledge.logs import read_log_in_frame, split_header
 
+    check_outputs({"-o": output, "--report": report})
+    options.choice(kind, "--kind", ("DD", "ID"))
+    method = options.choice(method, "--method", METHODS)
+    options.finite(threshold, "--threshold", low=0.0, high=1.0, low_open=True)
+    aggregate = options.choice(aggregate, "--aggregate", AGGREGATES)
+    for name in ("threshold", "aggregate"):
+        options.refuse(f"--{name}", "is used only by --method heuristic",
+                       when=method == "direct" and options.given(name))
     _single_stdin([data, schema])
     schema_base, _ = _load_rules(schema)
-    if kind is not None and kind.upper() not in ("DD", "ID"):
-        raise InputError(f"--kind {kind}: use DD or ID")
     text, name = read_text(data)
     declared = split_header(text, name)[0].get("kind", "").upper() or None
     wanted = "DD" if schema_base.kind == "DR" else "ID"
@@ -258,9 +289,10 @@ def invert(
 
     Example: lnhd invert rules/sagittal_model_ir.yaml --for swing -o dr.yaml
     """
-    from lnhd_cli.artifacts import write_json, write_output
+    from lnhd_cli.artifacts import check_outputs, write_json, write_output
     from lnhd_cli.knowledge.invert import invert as invert_rules
 
+    check_outputs({"-o": output, "--report": report})
     ir, _ = _load_rules(rules)
     dr, done = invert_rules(ir, control)
     for item in done["non_monotone"]:
@@ -304,20 +336,17 @@ def fuse(
     Example: lnhd extract data/sagittal_dd.csv --schema rules/sagittal_expert.yaml
     | lnhd fuse rules/sagittal_expert.yaml - --op wavg --alpha 0.5 > ufrb.yaml
     """
-    from lnhd_cli.artifacts import write_json, write_output
-    from lnhd_cli.knowledge.fuse import fuse as fuse_rules
+    from lnhd_cli.artifacts import check_outputs, write_json, write_output
+    from lnhd_cli.knowledge.fuse import check_fuse_options, fuse as fuse_rules
 
+    check_outputs({"-o": output, "--report": report})
+    parsed_weights = check_fuse_options(
+        len(rules), op=op, alpha=alpha, weights=weights, median_a=median_a,
+        reliability=reliability, fill=fill, given={n for n in ("alpha", "weights", "median_a")
+                                                   if options.given(n)})
     _single_stdin(rules)
-    if len(rules) < 2:
-        raise InputError("fuse needs at least two rule bases")
     bases = [_load_rules(path)[0] for path in rules]
     labels = _labels(rules)
-    parsed_weights = None
-    if weights is not None:
-        try:
-            parsed_weights = [float(w) for w in weights.split(",")]
-        except ValueError:
-            raise InputError(f"--weights {weights}: expected numbers separated by commas") from None
     fused, done = fuse_rules(bases, labels, op=op, alpha=alpha, weights=parsed_weights,
                              a=median_a, reliability=reliability, fill=fill)
     for clash in done["conflicts"]:
@@ -415,11 +444,17 @@ def simulate(
     """
     import sys as _sys
 
-    from lnhd_cli.artifacts import check_out_dir, write_manifest
+    from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
     from lnhd_cli.robot.controllers import make_controller
     from lnhd_cli.robot.simulate import record_logs, summary, walk, write_run
 
+    controller = options.choice(controller, "--controller", ("fuzzy", "none", "demo"))
     rules = (rules or []) + (more_rules or [])
+    options.refuse("--rules", f"is used only by --controller fuzzy, not {controller}",
+                   when=bool(rules) and controller != "fuzzy")
+    options.seed(seed)
+    check_outputs({"--record-dd": record_dd, "--record-id": record_id}, folder=out,
+                  folder_files=["trajectory.csv", "metrics.json", "zmp.png", "manifest.json"])
     _single_stdin(rules + ([scenario] if scenario else []))
     rules = _default_rules(rules) if controller == "fuzzy" else rules
     rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
@@ -494,10 +529,11 @@ def train(
     """
     import sys as _sys
 
-    from lnhd_cli.artifacts import atomic_write, check_out_dir, write_json, write_manifest
+    from lnhd_cli.artifacts import atomic_write, check_out_dir, check_outputs, write_json, write_manifest
     from lnhd_cli.learning.train import Trainer, curve_csv, evaluate, learning_curve_figure
     from lnhd_cli.shipped import shipped_path
 
+    check_outputs(folder=out, folder_files=["checkpoint.json", "metrics.json", "manifest.json"])
     rules = _default_rules((rules or []) + (more_rules or []))
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":

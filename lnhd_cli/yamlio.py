@@ -1,13 +1,22 @@
-"""YAML in and out: node marks kept for error messages, canonical output.
+"""YAML in and out: the one loader for every YAML file lnhd reads, and canonical output.
 
+Only plain data is read: mappings, sequences, strings, numbers, ``true``/``false``
+and ``null``. Refused with the line and column: aliases and anchors (a few
+hundred bytes of nested aliases expand to gigabytes), tags other than the
+standard ones (``!!str`` and friends), nesting deeper than ``MAX_DEPTH``, files
+over ``MAX_BYTES``, merge keys (``<<``), numbers that are not finite (``.inf``,
+``.nan``, ``1e400``) and duplicate keys (which PyYAML would silently merge).
 Loading keeps the line and column of every mapping key and sequence item, so a
-validation error deep in a document can name where it is. Duplicate keys, which
-PyYAML would silently merge, are errors. Only ``true``/``false`` read as
-booleans: a term called ``NO`` or ``ON`` stays a name.
+validation error deep in a document can name where it is. Only ``true``/``false``
+read as booleans (a term called ``NO`` or ``ON`` stays a name), dates stay text,
+and ``1e-3`` is a number as in YAML 1.2. Models are validated strictly: a number
+field takes a number, not ``true`` nor a quoted string.
 """
 
 from __future__ import annotations
 
+import json
+import math
 import re
 from typing import Any
 
@@ -17,26 +26,83 @@ from lnhd_cli.errors import InputError
 
 Marks = dict[tuple, tuple[int, int]]
 
+MAX_DEPTH = 64
+MAX_BYTES = 8 * 1024 * 1024
+_STANDARD = "tag:yaml.org,2002:"
+_PLAIN_TAGS = {_STANDARD + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
+
+
+class _Refused(yaml.MarkedYAMLError):
+    """YAML that is valid but not plain data."""
+
 
 class _Loader(yaml.SafeLoader):
-    pass
+    _depth = 0
+
+    def compose_node(self, parent, index):
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            raise _Refused(problem=f"YAML aliases (*{event.anchor}) are not allowed: write the "
+                           "value out", problem_mark=event.start_mark)
+        if getattr(event, "anchor", None) is not None:
+            raise _Refused(problem=f"YAML anchors (&{event.anchor}) are not allowed",
+                           problem_mark=event.start_mark)
+        tag = getattr(event, "tag", None)
+        if tag not in (None, "!") and tag not in _PLAIN_TAGS:
+            shown = "!!" + tag[len(_STANDARD):] if tag.startswith(_STANDARD) else tag
+            raise _Refused(problem=f"YAML tag '{shown}' is not allowed: plain data only",
+                           problem_mark=event.start_mark)
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise _Refused(problem=f"nesting deeper than {MAX_DEPTH} levels",
+                               problem_mark=event.start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
 
 
-# YAML 1.1 reads yes/no/on/off as booleans; in rule files they are names.
+_FLOAT = re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*\.[0-9_]*|\.[0-9][0-9_]*|[0-9][0-9_]*(?=[eE]))
+    (?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$""", re.X)
+
+# YAML 1.1 reads yes/no/on/off as booleans and 2024-01-01 as a date; in lnhd files they
+# are names and text. Floats as YAML 1.2: 1e-3 is a number.
 _Loader.yaml_implicit_resolvers = {
-    key: [(tag, regexp) for tag, regexp in value if tag != "tag:yaml.org,2002:bool"]
+    key: [(tag, regexp) for tag, regexp in value
+          if tag not in (_STANDARD + "bool", _STANDARD + "float", _STANDARD + "timestamp",
+                         _STANDARD + "value")]
     for key, value in yaml.SafeLoader.yaml_implicit_resolvers.copy().items()
 }
 _Loader.add_implicit_resolver(
     "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
+for _first, _resolvers in _Loader.yaml_implicit_resolvers.items():
+    if _first in "-+.0123456789":
+        _resolvers.insert(0, (_STANDARD + "float", _FLOAT))  # before int: 1e3 is a float
+for _first in "-+.0123456789":
+    _Loader.yaml_implicit_resolvers.setdefault(_first, [(_STANDARD + "float", _FLOAT)])
+
+
+def _line_column(text: str, index: int) -> tuple[int, int]:
+    line = text.count("\n", 0, index) + 1
+    return line, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
 def load_with_marks(text: str, *, file: str, error: type[InputError] = InputError) -> tuple[Any, Marks]:
     """Parse one YAML document into plain Python data and a map path -> (line, column)."""
+    if len(text) > MAX_BYTES:
+        raise error(f"larger than {MAX_BYTES // (1024 * 1024)} MB: not a file lnhd reads",
+                    file=file)
     loader = _Loader(text)
     try:
         try:
             node = loader.get_single_node()
+        except _Refused as exc:
+            mark = exc.problem_mark
+            raise error(exc.problem, file=file, line=mark.line + 1, column=mark.column + 1) from None
+        except yaml.reader.ReaderError as exc:
+            line, column = _line_column(text, exc.position)
+            raise error(f"character 0x{exc.character:x} is not allowed in YAML", file=file,
+                        line=line, column=column) from None
         except yaml.MarkedYAMLError as exc:
             mark = exc.problem_mark or exc.context_mark
             problem = exc.problem or exc.context or "invalid YAML"
@@ -57,14 +123,16 @@ def load_with_marks(text: str, *, file: str, error: type[InputError] = InputErro
 def _construct(loader, node, path, marks, file, error):
     marks.setdefault(path, (node.start_mark.line + 1, node.start_mark.column + 1))
     if isinstance(node, yaml.MappingNode):
-        loader.flatten_mapping(node)
         result = {}
         for key_node, value_node in node.value:
-            key = loader.construct_object(key_node, deep=True)
             where = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
-            if isinstance(key, (list, dict)):
+            if key_node.tag == _STANDARD + "merge":
+                raise error("YAML merge keys (<<) are not allowed", file=file,
+                            line=where[0], column=where[1])
+            if not isinstance(key_node, yaml.ScalarNode):
                 raise error("a mapping key must be a plain value", file=file,
                             line=where[0], column=where[1])
+            key = _scalar(loader, key_node, file, error)
             if key in result:
                 raise error(f"duplicate key '{key}'", file=file, line=where[0], column=where[1])
             marks[path + (key,)] = where
@@ -73,7 +141,22 @@ def _construct(loader, node, path, marks, file, error):
     if isinstance(node, yaml.SequenceNode):
         return [_construct(loader, item, path + (i,), marks, file, error)
                 for i, item in enumerate(node.value)]
-    return loader.construct_object(node, deep=True)
+    return _scalar(loader, node, file, error)
+
+
+def _scalar(loader, node, file, error):
+    try:
+        value = loader.construct_object(node, deep=True)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or node.start_mark
+        raise error(f"{exc.problem}", file=file, line=mark.line + 1, column=mark.column + 1) from None
+    if isinstance(value, float) and not math.isfinite(value):
+        raise error(f"'{node.value}' is not a finite number", file=file,
+                    line=node.start_mark.line + 1, column=node.start_mark.column + 1)
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 2 ** 63:
+        raise error(f"'{node.value}' is too large a number", file=file,
+                    line=node.start_mark.line + 1, column=node.start_mark.column + 1)
+    return value
 
 
 def locate(marks: Marks, path: tuple) -> tuple[int | None, int | None]:
@@ -89,7 +172,8 @@ def validate(model, data, marks: Marks, *, file: str, error: type[InputError]):
     from pydantic import ValidationError
 
     try:
-        return model.model_validate(data)
+        # through JSON, strictly: numbers must be numbers (not true, not "0.5"), lists may be tuples
+        return model.model_validate_json(json.dumps(data), strict=True)
     except ValidationError as exc:
         err = exc.errors()[0]
         loc = _document_path(data, err["loc"])
@@ -121,7 +205,21 @@ def _document_path(data, loc) -> tuple:
     return tuple(path)
 
 
+_EXPECTED = {"float_type": "a number", "float_parsing": "a number", "int_type": "a whole number",
+             "int_from_float": "a whole number", "int_parsing": "a whole number",
+             "string_type": "text", "bool_type": "true or false", "list_type": "a list",
+             "tuple_type": "a list", "dict_type": "a mapping", "model_type": "a mapping",
+             "model_attributes_type": "a mapping", "finite_number": "a finite number"}
+
+
+def _shown(value) -> str:
+    text = json.dumps(value) if not isinstance(value, str) else repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def _message(err: dict) -> str:
+    if err["type"] in _EXPECTED:
+        return f"expected {_EXPECTED[err['type']]}, got {_shown(err.get('input'))}"
     if err["type"] == "extra_forbidden":
         return "unknown field"
     if err["type"] == "missing" and err["loc"] and isinstance(err["loc"][-1], int):

@@ -17,7 +17,7 @@ EXPECTED = {
     "out_of_order_triangle.yaml": ":9:7: term Z of X: tri(0.5, 0, 0.5) is out of order: need a <= b <= c",
     "duplicate_key.yaml": ":8:3: duplicate key 'X'",
     "yaml_syntax.yaml": ":7:10: YAML syntax error: expected ',' or ']', but got ':'",
-    "wrong_type.yaml": ":6:5: inputs.X.range: Input should be a valid tuple",
+    "wrong_type.yaml": ":6:5: inputs.X.range: expected a list, got 'wide'",
     "empty.yaml": ":1:1: the file is empty",
     "unknown_field.yaml": ":4:1: colour: unknown field",
     "unknown_output.yaml": ":14:5: unknown output 'v': the output is u",

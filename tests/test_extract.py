@@ -103,7 +103,7 @@ def test_unreached_cells_are_listed():
     ('X,u\n"[0.3, 0.1]",0.1\n', "log.csv:2:1: column X: interval(0.3, 0.1) is out of order: need a <= b"),
     ("X,u\n0.1,0.1,7\n", "log.csv:2: row has 3 cells, the header has 2"),
     ("X\n0.1\n", "log.csv:1: missing column u (columns are X)"),
-    ("# reliability: 2\nX,u\n0.1,0.1\n", "log.csv: metadata reliability: '2' is not a number in [0, 1]"),
+    ("# reliability: 2\nX,u\n0.1,0.1\n", "log.csv:1:1: metadata reliability: '2' is not a number in [0, 1]"),
     ("# only metadata\n", "log.csv:1: no header line with column names"),
 ])
 def test_bad_logs_name_file_row_and_column(text, message):

@@ -188,7 +188,7 @@ def test_cli_errors_for_fuse_and_extract(run):
                              "frontal_expert has Y, DY\n")
     result = run("fuse", ROOT / "rules/sagittal_expert.yaml", ROOT / "rules/sagittal_expert.yaml",
                  "--op", "wavg", "--alpha", "2")
-    assert result.exit_code == 2 and result.stderr == "error: alpha = 2.0 is outside [0, 1]\n"
+    assert result.exit_code == 2 and result.stderr == "error: --alpha 2: must be in [0, 1]\n"
     result = run("extract", ROOT / "data/sagittal_id.csv", "--schema", ROOT / "rules/sagittal_expert.yaml")
     assert result.exit_code == 2
     assert result.stderr == (f"error: {ROOT / 'data/sagittal_id.csv'} has kind ID, but "

@@ -30,6 +30,29 @@ _INTERVAL = re.compile(r"^\s*\[(.*)\]\s*$", re.S)
 _CRISP = re.compile(rf"^\s*{_NUMBER}\s*$")
 
 
+_MISSING = {"", "nan", "+nan", "-nan"}
+
+
+def read_number(text: str) -> float | None:
+    """The one rule for a number written as text (CSV cells, option values).
+
+    A finite decimal number (``-0.5``, ``1e-3``) gives its float; an empty text or
+    ``nan`` (any case) is missing and gives None, for the caller to accept or refuse;
+    anything else, ``inf`` and numbers too large for a float included, raises
+    :class:`FuzzyNumberError`.
+    """
+    stripped = text.strip()
+    if stripped.lower() in _MISSING:
+        return None
+    if _CRISP.match(stripped):
+        value = float(stripped)
+        if math.isfinite(value):
+            return value
+    elif stripped.lower().lstrip("+-") not in ("inf", "infinity"):
+        raise FuzzyNumberError(f"'{stripped}' is not a number")
+    raise FuzzyNumberError(f"'{stripped}' is not a finite number")
+
+
 def format_number(value: float) -> str:
     """Shortest text that reads back as the same float (canonical output)."""
     value = float(value)

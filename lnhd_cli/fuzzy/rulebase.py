@@ -15,6 +15,7 @@ column for every error; :meth:`RuleBase.to_yaml` writes the canonical form
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from typing import Any, Literal
 
@@ -99,6 +100,13 @@ class RuleBaseFile(_Strict):
     rules: list[str | RuleMappingFile] = []
     table: TableFile | None = None
     meta: dict[str, Any] | None = Field(None, description="Provenance written by lnhd commands")
+
+    @field_validator("lnhd", mode="before")
+    @classmethod
+    def _version_is_a_number(cls, value):
+        if isinstance(value, bool):  # True == 1 in Python, and pydantic's Literal takes it
+            raise ValueError(f"the format version is the number 1, not {str(value).lower()}")
+        return value
 
     _kind = field_validator("kind", "source", mode="before")(
         lambda v: v.upper() if isinstance(v, str) and v.upper() in ("DR", "IR") else _lower(v))
@@ -325,6 +333,8 @@ def parse_rule_text(text: str, output: str) -> Rule:
             dob = float(match.group("with"))
         except ValueError:
             raise RuleBaseError(f"degree of belief '{match.group('with')}' is not a number") from None
+        if not math.isfinite(dob):
+            raise RuleBaseError(f"degree of belief '{match.group('with')}' is not a finite number")
     return Rule(antecedent=antecedent, consequent=then.group(2), dob=dob)
 
 

@@ -26,7 +26,7 @@ import itertools
 
 import numpy as np
 
-from lnhd_cli.errors import InputError
+from lnhd_cli.errors import DataError, InputError
 from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
 from lnhd_cli.knowledge.logs import Log
 
@@ -69,6 +69,7 @@ class RuleExtractor:
             candidates, unmatched = _heuristic(matches, out_match, sizes, self.threshold,
                                                self.aggregate)
         cell_codes, consequents, raw, support, disagree = candidates
+        _check_not_empty(log, len(rows), int(unmatched), len(cell_codes))
         raw = raw * log.reliability
         top = raw.max() if len(raw) else 0.0
         rules = []
@@ -104,6 +105,19 @@ class RuleExtractor:
             description=f"Rules extracted from {log.file} ({self.method} matching).",
             rules=rules, meta=meta)
         return self
+
+
+def _check_not_empty(log: Log, usable: int, unmatched: int, rules: int) -> None:
+    """An extraction that yields no rule is an error that says why, not an empty rule base."""
+    if log.rows_read == 0:
+        raise DataError("no data rows after the header: nothing to extract rules from",
+                        file=log.file)
+    if usable == 0:
+        raise DataError(f"every one of the {log.rows_read} rows has a missing cell (empty or nan): "
+                        "nothing to extract rules from", file=log.file)
+    if rules == 0:
+        raise DataError(f"none of the {usable} complete rows matches the schema's terms "
+                        f"({unmatched} match no term): no rules", file=log.file)
 
 
 def _strides(sizes: list[int]) -> np.ndarray:

@@ -23,7 +23,7 @@ import numpy as np
 from lnhd_cli.errors import InputError, MismatchError
 from lnhd_cli.fuzzy.check import uncovered_cells
 from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
-from lnhd_cli.knowledge.fusion import get_operator
+from lnhd_cli.knowledge.fusion import OPERATORS, get_operator
 
 
 def check_same_variables(bases: list[RuleBase], labels: list[str]) -> None:
@@ -49,6 +49,53 @@ def check_same_variables(bases: list[RuleBase], labels: list[str]) -> None:
                                         f"{other_label} has {theirs.terms[term]}")
             if tuple(var.range) != tuple(theirs.range):
                 raise MismatchError(f"range of {name} differs between {label} and {other_label}")
+
+
+def check_fuse_options(n_sources: int, *, op: str, alpha: float | None = None,
+                       weights: str | None = None, median_a: float = 0.5,
+                       reliability: list[float] | None = None, fill: str | None = None,
+                       given: set[str] | frozenset[str] = frozenset()) -> list[float] | None:
+    """The command line's fusion options, checked together before any file is read.
+
+    Refuses an option the operator does not use (``--alpha`` but not wavg), options
+    that say the same thing twice (``--alpha`` and ``--weights``), counts that do not
+    match the rule bases, and numbers that are not finite or out of range. ``given``
+    names the options typed with a default (``median_a``). Returns the weights.
+    """
+    from lnhd_cli import options
+
+    if n_sources < 2:
+        raise InputError("fuse needs at least two rule bases")
+    try:
+        name = get_operator(op).name
+    except InputError:
+        raise InputError(f"--op {op}: unknown fusion operator; use one of "
+                         f"{', '.join(OPERATORS)}") from None
+    options.finite(alpha, "--alpha", low=0.0, high=1.0)
+    options.refuse("--alpha", f"is used only by --op wavg, not {name}",
+                   when=alpha is not None and name != "wavg")
+    options.refuse("--weights", f"is used only by --op wavg or owa, not {name}",
+                   when=weights is not None and name not in ("wavg", "owa"))
+    options.refuse("--alpha", "and --weights both set wavg's weights: give one of them",
+                   when=alpha is not None and weights is not None)
+    parsed = options.number_list(weights, "--weights", count=n_sources, low=0.0)
+    if parsed is not None and sum(parsed) <= 0:
+        raise InputError(f"--weights {weights}: the weights need a positive sum")
+    options.refuse("--op", f"wavg without --weights fuses exactly two rule bases (--alpha); give "
+                   f"--weights for {n_sources}", when=name == "wavg" and parsed is None
+                   and n_sources != 2)
+    options.refuse("--op", "owa needs --weights (one per rule base, the largest DOB's first)",
+                   when=name == "owa" and parsed is None)
+    options.finite(median_a, "--median-a", low=0.0, high=1.0)
+    options.refuse("--median-a", f"is used only by --op median, not {name}",
+                   when="median_a" in given and name != "median")
+    if reliability:
+        if len(reliability) != n_sources:
+            raise InputError(f"--reliability was given {len(reliability)} times for "
+                             f"{n_sources} rule bases: give one per rule base, in order")
+        options.each(reliability, "--reliability", low=0.0, high=1.0)
+    options.choice(fill, "--fill", ("nearest",))
+    return parsed
 
 
 def fuse(bases: list[RuleBase], labels: list[str], *, op: str = "max",

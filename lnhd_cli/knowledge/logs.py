@@ -22,7 +22,7 @@ import numpy as np
 
 from lnhd_cli.errors import DataError, FuzzyNumberError
 from lnhd_cli.fuzzy.numbers import (FuzzyNumber, TermBank, interval_possibility, parse_fuzzy_number,
-                                    possibility)
+                                    possibility, read_number)
 from lnhd_cli.fuzzy.rulebase import MIRRORED_INPUTS, RuleBase, Variable
 
 _NUMERIC_CHARS = {ord(c): None for c in "0123456789eE+-., \t\r\n"}
@@ -119,12 +119,23 @@ class Log:
         return self.meta.get("source")
 
 
+class Metadata(dict):
+    """``# key: value`` lines as a mapping; ``lines`` gives each key's line number."""
+
+    def __init__(self):
+        super().__init__()
+        self.lines: dict[str, int] = {}
+
+
 def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, int]:
     """Metadata, column names, the body text and the line number the body starts on.
 
     Scans only up to the header, so a million-row body is never split into lines here.
+    A key given twice is an error; a byte-order mark before the first line is dropped.
     """
-    meta: dict[str, str] = {}
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    meta = Metadata()
     offset, line_no = 0, 1
     while True:
         end = text.find("\n", offset)
@@ -135,11 +146,18 @@ def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, 
         if stripped.startswith("#"):
             key, sep, value = stripped[1:].partition(":")
             if sep and key.strip():
-                meta[key.strip().lower()] = value.strip()
+                key = key.strip().lower()
+                if key in meta:
+                    raise DataError(f"metadata {key} is given twice (first on line "
+                                    f"{meta.lines[key]})", file=file, line=line_no, column=1)
+                meta[key] = value.strip()
+                meta.lines[key] = line_no
         if end < 0:
             raise DataError("no header line with column names", file=file,
                             line=max(1, line_no - (0 if line else 1)))
         offset, line_no = end + 1, line_no + 1
+    if line.count('"') % 2:
+        raise DataError("the header has an unclosed quote", file=file, line=line_no)
     header = [h.strip() for h in next(csv.reader([line]))]
     if any(not h for h in header):
         raise DataError("the header has an empty column name", file=file, line=line_no)
@@ -154,10 +172,12 @@ def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, 
 
 
 def _check_meta(meta: dict[str, str], file: str) -> None:
+    lines = getattr(meta, "lines", {})
     if "kind" in meta:
         meta["kind"] = meta["kind"].upper()
         if meta["kind"] not in ("DD", "ID"):
-            raise DataError(f"metadata kind: '{meta['kind']}' is not DD or ID", file=file)
+            shown = f"'{meta['kind']}' is not DD or ID" if meta["kind"] else "empty: use DD or ID"
+            raise DataError(f"metadata kind: {shown}", file=file, line=lines.get("kind"), column=1)
     if "reliability" in meta:
         try:
             value = float(meta["reliability"])
@@ -165,7 +185,7 @@ def _check_meta(meta: dict[str, str], file: str) -> None:
             value = float("nan")
         if not 0.0 <= value <= 1.0:
             raise DataError(f"metadata reliability: '{meta['reliability']}' is not a number "
-                            "in [0, 1]", file=file)
+                            "in [0, 1]", file=file, line=lines.get("reliability"), column=1)
 
 
 def read_numeric_table(text: str, file: str) -> tuple[dict[str, str], list[str], np.ndarray, int]:
@@ -183,15 +203,12 @@ def read_numeric_table(text: str, file: str) -> tuple[dict[str, str], list[str],
     for line_no, row in _rows(body, first_line, len(header), file):
         values = []
         for col, cell in enumerate(row):
-            cell = cell.strip()
-            if not cell:
-                values.append(np.nan)
-                continue
             try:
-                values.append(float(cell))
-            except ValueError:
-                raise DataError(f"column {header[col]}: '{cell}' is not a number", file=file,
+                value = read_number(cell)
+            except FuzzyNumberError as exc:
+                raise DataError(f"column {header[col]}: {exc.message}", file=file,
                                 line=line_no, column=col + 1) from None
+            values.append(np.nan if value is None else value)
         rows.append(values)
     if rows:
         array = np.array(rows, dtype=float)
@@ -217,15 +234,37 @@ def _fast_numeric(body: str, width: int) -> np.ndarray | None:
                                ndmin=2, dtype=float)
         except ValueError:
             return None
-    if array.shape[1] != width:
-        return None
+    if array.shape[1] != width or np.isinf(array).any():
+        return None  # the row-by-row reader names the cell
     return array
 
 
+def table_rows(text: str, file: str) -> list[list[str]]:
+    """The body's rows as cell texts, CSV quoting honoured (a quoted cell may span lines)."""
+    _, header, body, first_line = split_header(text, file)
+    return [row for _, row in _rows(body, first_line, len(header), file)]
+
+
+def csv_line(cells: list[str]) -> str:
+    """One CSV row, cells quoted where CSV needs it (a comma, a quote, a line break)."""
+    out = io.StringIO()
+    csv.writer(out, lineterminator="").writerow(cells)
+    return out.getvalue()
+
+
 def _rows(body: str, first_line: int, width: int, file: str):
-    reader = csv.reader(io.StringIO(body))
-    for row in reader:
-        line_no = first_line + reader.line_num - 1
+    reader = csv.reader(io.StringIO(body, newline=""), strict=True)
+    done = 0  # lines read so far: a quoted cell may span several
+    while True:
+        line_no = first_line + done
+        try:
+            row = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as exc:
+            message = str(exc).replace("unexpected end of data", "a quoted cell is not closed")
+            raise DataError(f"bad CSV: {message}", file=file, line=line_no) from None
+        done = reader.line_num
         if not row or (len(row) == 1 and not row[0].strip()):
             continue
         if len(row) != width:
@@ -263,7 +302,7 @@ def read_log(text: str, file: str, rule_base: RuleBase, *, kind: str | None = No
     for line_no, row in _rows(body, first_line, len(header), file):
         for name, position in wanted.items():
             text_cell = row[position].strip()
-            if not text_cell:
+            if not text_cell or text_cell.lower() == "nan":  # missing
                 cells[name].append((np.nan, np.nan))
                 continue
             key = (name, text_cell)
@@ -284,6 +323,16 @@ def read_log(text: str, file: str, rule_base: RuleBase, *, kind: str | None = No
 
 
 def _parse_cell(text: str, var: Variable, file: str, line: int, position: int):
+    if text[0] in "+-.0123456789" or text.lower() in ("inf", "infinity"):
+        try:
+            value = read_number(text)
+        except FuzzyNumberError:
+            value = None  # not a plain number: an interval, a fuzzy number or an error below
+        else:
+            return (np.nan, np.nan) if value is None else (value, value)
+        if text.lower().lstrip("+-") in ("inf", "infinity") or _looks_numeric(text):
+            raise DataError(f"column {var.name}: '{text}' is not a finite number", file=file,
+                            line=line, column=position + 1)
     try:
         datum = parse_fuzzy_number(text, data=True)
     except FuzzyNumberError as exc:
@@ -300,6 +349,14 @@ def _parse_cell(text: str, var: Variable, file: str, line: int, position: int):
     if datum.kind == "interval":
         return (datum.params[0], datum.params[1])
     return datum
+
+
+def _looks_numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _finish(file, meta, columns, rows, ignored) -> Log:

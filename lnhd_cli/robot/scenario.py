@@ -64,7 +64,7 @@ class Scenario(_Strict):
     payload: Payload = Payload()
     pushes: list[Push] = []
     sensor_noise: SensorNoise = SensorNoise()
-    seed: int = 0
+    seed: int = Field(0, ge=0)
     control_rate: int = Field(60, ge=10, le=1000, description="balance controller ticks per second")
 
     @model_validator(mode="after")

@@ -90,8 +90,12 @@ def record_logs(ticks, *, dd: str | None, id_: str | None, source: str) -> None:
 def summary(metrics: dict) -> str:
     fell = (f"FELL at {metrics['fall_time_s']:.2f} s ({metrics['fall_reason']})"
             if metrics["fell"] else "no fall")
-    return (f"ZMP RMS error {1000 * (metrics['zmp_rms_x_m'] or float('nan')):.1f} mm sagittal, "
-            f"{1000 * (metrics['zmp_rms_y_m'] or float('nan')):.1f} mm frontal; "
+    if metrics["zmp_rms_x_m"] is None:  # a run that ended before any ZMP was measured
+        zmp = "ZMP RMS error not measured (no ZMP reading after the settle); "
+    else:
+        zmp = (f"ZMP RMS error {1000 * metrics['zmp_rms_x_m']:.1f} mm sagittal, "
+               f"{1000 * metrics['zmp_rms_y_m']:.1f} mm frontal; ")
+    return (zmp +
             f"{metrics['steps_taken']}/{metrics['steps_planned']} steps, "
             f"{metrics['distance_walked_m']:.3f} m; {fell}; "
-            f"{metrics['real_time_factor']:.1f}x real time")
+            f"{metrics['real_time_factor'] or 0:.1f}x real time")

@@ -1,0 +1,123 @@
+"""Checks of command-line option values, shared by every command.
+
+Each raises :class:`InputError` with one line that names the option, so that a
+command can check all its options before it reads a file or writes anything.
+Numbers follow the one number rule of :func:`lnhd_cli.fuzzy.numbers.read_number`:
+finite, ``nan`` is missing (and an option is never missing once given).
+:func:`given` tells an option typed on the command line from its default, for
+options that only make sense together.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+from typing import Iterable, Sequence
+
+from lnhd_cli.errors import FuzzyNumberError, InputError
+from lnhd_cli.fuzzy.numbers import format_number, read_number
+
+
+def _shown(value) -> str:
+    if isinstance(value, float):
+        return format_number(value) if math.isfinite(value) else str(value)
+    return str(value)
+
+
+def finite(value: float | None, option: str, *, low: float | None = None,
+           high: float | None = None, low_open: bool = False, high_open: bool = False) -> float | None:
+    """``value`` unchanged if it is finite and inside the bounds (None passes: not given)."""
+    if value is None:
+        return None
+    if not math.isfinite(value):
+        raise InputError(f"{option} {_shown(value)}: must be a finite number")
+    too_low = low is not None and (value <= low if low_open else value < low)
+    too_high = high is not None and (value >= high if high_open else value > high)
+    if too_low or too_high:
+        left = "(" if low_open else "["
+        right = ")" if high_open else "]"
+        span = (f"{left}{_shown(float(low)) if low is not None else '-inf'}, "
+                f"{_shown(float(high)) if high is not None else 'inf'}{right}")
+        raise InputError(f"{option} {_shown(value)}: must be in {span}")
+    return value
+
+
+def at_least(value: int | None, option: str, minimum: int) -> int | None:
+    """An integer option that must be >= ``minimum`` (None passes)."""
+    if value is not None and value < minimum:
+        raise InputError(f"{option} {value}: must be at least {minimum}")
+    return value
+
+
+def seed(value: int | None, option: str = "--seed") -> int | None:
+    """A seed: a whole number >= 0 (numpy's Generators take no negative seeds)."""
+    return at_least(value, option, 0)
+
+
+def choice(value: str | None, option: str, choices: Sequence[str]) -> str | None:
+    """``value`` in lower case if it is one of ``choices`` (case-insensitive; None passes)."""
+    if value is None:
+        return None
+    if value.lower() not in [c.lower() for c in choices]:
+        raise InputError(f"{option} {value}: use {_alternatives(choices)}")
+    return value.lower()
+
+
+def _alternatives(choices: Sequence[str]) -> str:
+    choices = list(choices)
+    return choices[0] if len(choices) == 1 else f"{', '.join(choices[:-1])} or {choices[-1]}"
+
+
+def number_list(text: str | None, option: str, *, count: int | None = None,
+                low: float | None = None, high: float | None = None) -> list[float] | None:
+    """Comma-separated finite numbers (``1,0.5``); ``count`` of them if given (None passes)."""
+    if text is None:
+        return None
+    values = []
+    for part in text.split(","):
+        try:
+            value = read_number(part)
+        except FuzzyNumberError as exc:
+            raise InputError(f"{option} {text}: {exc.message}") from None
+        if value is None:
+            raise InputError(f"{option} {text}: an empty or nan item; give a number for each")
+        values.append(value)
+    if count is not None and len(values) != count:
+        raise InputError(f"{option} {text}: needs {count} numbers (one per rule base), "
+                         f"got {len(values)}")
+    for value in values:
+        finite(value, option, low=low, high=high)
+    return values
+
+
+def each(values: Iterable[float] | None, option: str, **bounds) -> None:
+    """:func:`finite` on every value of a repeated option."""
+    for value in values or ():
+        finite(value, option, **bounds)
+
+
+def refuse(option: str, reason: str, when: bool = True) -> None:
+    """An option that the rest of the command line makes meaningless: one line naming it."""
+    if when:
+        raise InputError(f"{option} {reason}")
+
+
+def given(name: str) -> bool:
+    """Whether the option whose parameter is ``name`` was typed (not left at its default).
+
+    Outside a running command (the library called from Python) nothing counts as given.
+    """
+    context = _click_globals().get_current_context(silent=True)
+    if context is None:
+        return False
+    source = context.get_parameter_source(name)
+    return source is not None and source.name in ("COMMANDLINE", "ENVIRONMENT", "PROMPT")
+
+
+def _click_globals():
+    """click's context stack, wherever this typer takes click from (its own copy or click)."""
+    import typer
+
+    core = next(c.__module__ for c in typer.Context.__mro__
+                if c.__module__.endswith(".core") and c.__module__ != "typer.core")
+    return importlib.import_module(core.rsplit(".", 1)[0] + ".globals")
