@@ -7,7 +7,8 @@ characters with their line and column.
 Outputs: :func:`check_outputs` classifies every output a command will write
 before any work starts, and :func:`atomic_write` writes one by its kind:
 
-- ``-`` (and ``/dev/stdout``): standard output;
+- ``-`` (and ``/dev/stdout``): standard output; ``/dev/stderr``: standard error; ``/dev/fd/N``:
+  that descriptor (never reopened, which would truncate what the shell redirected);
 - a regular file, or a name that does not exist yet: a temporary file beside
   it, then a rename over it, so it is never half-written; the new file gets the
   mode the umask gives (0666 minus the umask), like a file the shell creates;
@@ -84,7 +85,7 @@ def read_text(path: str) -> tuple[str, str]:
 
 
 # ----------------------------------------------------------------------------- outputs
-STDOUT, FILE, STREAM, FD = "stdout", "file", "stream", "fd"
+STDOUT, STDERR, FILE, STREAM, FD = "stdout", "stderr", "file", "stream", "fd"
 
 
 def _fd_alias(path: str) -> int | None:
@@ -111,6 +112,8 @@ def classify_output(path: str | os.PathLike, option: str = "output") -> tuple[st
     fd = _fd_alias(text)
     if fd == 1:
         return STDOUT, None
+    if fd == 2:
+        return STDERR, None
     if fd is not None:
         return FD, str(fd)
     if text.endswith("/") or os.path.basename(text) in (".", ".."):
@@ -225,9 +228,11 @@ def atomic_write(path: str | Path, data: str | bytes) -> None:
             stream.write(raw)
         sys.stdout.flush()
         return
+    if kind == STDERR:
+        sys.stderr.write(raw.decode("utf-8"))
+        sys.stderr.flush()
+        return
     if kind == FD:
-        if where == "2":
-            sys.stderr.flush()
         _write_all(int(where), raw)
         return
     if kind == STREAM:

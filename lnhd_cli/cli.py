@@ -190,7 +190,7 @@ def infer(
     _single_stdin([rules, inputs])
     rule_base, _ = _load_rules(rules)
     text, name = read_text(inputs)
-    _, header, table, _ = read_numeric_table(text, name)
+    _, header, table, _ = read_numeric_table(text, name, columns=rule_base.input_names)
     missing = [n for n in rule_base.input_names if n not in header]
     if missing:
         raise InputError(f"missing input column{'s' if len(missing) > 1 else ''} "
@@ -233,7 +233,7 @@ def extract(
     """
     from lnhd_cli.artifacts import check_outputs, read_text, write_json, write_output
     from lnhd_cli.knowledge.extract import AGGREGATES, METHODS, RuleExtractor
-    from lnhd_cli.knowledge.logs import read_log_in_frame, split_header
+    from lnhd_cli.knowledge.logs import read_log_in_frame, read_metadata
 
     check_outputs({"-o": output, "--report": report})
     options.choice(kind, "--kind", ("DD", "ID"))
@@ -246,7 +246,7 @@ def extract(
     _single_stdin([data, schema])
     schema_base, _ = _load_rules(schema)
     text, name = read_text(data)
-    declared = split_header(text, name)[0].get("kind", "").upper() or None
+    declared = read_metadata(text, name).get("kind")
     wanted = "DD" if schema_base.kind == "DR" else "ID"
     if kind is None and declared is not None and declared != wanted:
         raise InputError(f"{name} has kind {declared}, but {schema} is a {schema_base.kind} rule "
@@ -255,14 +255,14 @@ def extract(
     if kind is not None and kind.upper() != wanted:
         raise InputError(f"--kind {kind.upper()} does not go with the {schema_base.kind} rule base "
                          f"{schema}: use --kind {wanted}")
-    if kind is not None and declared is not None and declared != kind.upper():
-        console.warn(f"{name} says kind {declared}; read as {kind.upper()} (columns by name)")
     log = read_log_in_frame(text, name, schema_base, kind=kind)
-    if log.ignored_columns:
-        console.warn(f"{name}: columns not in the schema are ignored: "
-                     f"{', '.join(log.ignored_columns)}")
     extractor = RuleExtractor(method=method, threshold=threshold, aggregate=aggregate).fit(
         log, schema_base)
+    if kind is not None and declared is not None and declared != kind.upper():  # after the checks:
+        console.warn(f"{name} says kind {declared}; read as {kind.upper()} (columns by name)")
+    if log.ignored_columns:  # an exit 2 stays one line
+        console.warn(f"{name}: columns not in the schema are ignored: "
+                     f"{', '.join(log.ignored_columns)}")
     done = extractor.report_
     console.message(f"{name}: {done['rows_used']} rows used of {done['rows_read']} "
                     f"({done['rows_missing']} with missing cells, {done['rows_unmatched']} "

@@ -31,7 +31,9 @@ class LnhdError(Exception):
                 if self.column is not None:
                     where += f":{self.column}"
             where += ": "
-        return f"{where}{self.message}"
+        # one line whatever the message quotes (a CSV cell may hold a line break)
+        message = self.message.replace("\r", "\\r").replace("\n", "\\n")
+        return f"{where}{message}"
 
     def __str__(self) -> str:
         return self.located()

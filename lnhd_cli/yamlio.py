@@ -36,7 +36,9 @@ class _Refused(yaml.MarkedYAMLError):
     """YAML that is valid but not plain data."""
 
 
-class _Loader(yaml.SafeLoader):
+class _PlainComposer(yaml.composer.Composer):
+    """PyYAML's composer, refusing aliases, anchors, tags and depth as it builds the nodes."""
+
     _depth = 0
 
     def compose_node(self, parent, index):
@@ -60,6 +62,31 @@ class _Loader(yaml.SafeLoader):
             return super().compose_node(parent, index)
         finally:
             self._depth -= 1
+
+
+try:  # libyaml's parser when PyYAML has it (ten times faster); the composer stays ours
+    from yaml._yaml import CParser as _Parser
+except ImportError:  # pragma: no cover - PyYAML built without libyaml
+    _Parser = None
+
+
+if _Parser is not None:
+    class _Loader(_PlainComposer, yaml.constructor.SafeConstructor, yaml.resolver.Resolver, _Parser):
+        def __init__(self, stream):
+            _Parser.__init__(self, stream)
+            _PlainComposer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+else:  # pragma: no cover
+    class _Loader(yaml.reader.Reader, yaml.scanner.Scanner, yaml.parser.Parser, _PlainComposer,
+                  yaml.constructor.SafeConstructor, yaml.resolver.Resolver):
+        def __init__(self, stream):
+            yaml.reader.Reader.__init__(self, stream)
+            yaml.scanner.Scanner.__init__(self)
+            yaml.parser.Parser.__init__(self)
+            _PlainComposer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
 
 
 _FLOAT = re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*\.[0-9_]*|\.[0-9][0-9_]*|[0-9][0-9_]*(?=[eE]))
@@ -87,8 +114,12 @@ def _line_column(text: str, index: int) -> tuple[int, int]:
     return line, index - (text.rfind("\n", 0, index) + 1) + 1
 
 
-def load_with_marks(text: str, *, file: str, error: type[InputError] = InputError) -> tuple[Any, Marks]:
-    """Parse one YAML document into plain Python data and a map path -> (line, column)."""
+def load_with_marks(text: str, *, file: str, error: type[InputError] = InputError,
+                    allow_empty: bool = False) -> tuple[Any, Marks]:
+    """Parse one YAML document into plain Python data and a map path -> (line, column).
+
+    An empty document (nothing but blanks and comments) is an error, or None with ``allow_empty``.
+    """
     if len(text) > MAX_BYTES:
         raise error(f"larger than {MAX_BYTES // (1024 * 1024)} MB: not a file lnhd reads",
                     file=file)
@@ -101,17 +132,22 @@ def load_with_marks(text: str, *, file: str, error: type[InputError] = InputErro
             raise error(exc.problem, file=file, line=mark.line + 1, column=mark.column + 1) from None
         except yaml.reader.ReaderError as exc:
             line, column = _line_column(text, exc.position)
-            raise error(f"character 0x{exc.character:x} is not allowed in YAML", file=file,
+            character = exc.character if isinstance(exc.character, int) else ord(exc.character)
+            raise error(f"character 0x{character:x} is not allowed in YAML", file=file,
                         line=line, column=column) from None
         except yaml.MarkedYAMLError as exc:
             mark = exc.problem_mark or exc.context_mark
             problem = exc.problem or exc.context or "invalid YAML"
+            if problem == "but found another document":
+                problem = "a second document (---): a file holds one"
             raise error(f"YAML syntax error: {problem}", file=file,
                         line=mark.line + 1 if mark else None,
                         column=mark.column + 1 if mark else None) from None
         except yaml.YAMLError as exc:
             raise error(f"YAML syntax error: {exc}", file=file) from None
         if node is None:
+            if allow_empty:
+                return None, {}
             raise error("the file is empty", file=file, line=1, column=1)
         marks: Marks = {}
         data = _construct(loader, node, (), marks, file, error)
@@ -175,7 +211,10 @@ def validate(model, data, marks: Marks, *, file: str, error: type[InputError]):
         # through JSON, strictly: numbers must be numbers (not true, not "0.5"), lists may be tuples
         return model.model_validate_json(json.dumps(data), strict=True)
     except ValidationError as exc:
-        err = exc.errors()[0]
+        # the most specific error: for a union (a rule is text or a mapping) the member the
+        # data was meant as fails deepest
+        errors = exc.errors()
+        err = max(errors, key=lambda e: len(_document_path(data, e["loc"])))
         loc = _document_path(data, err["loc"])
         line, column = locate(marks, loc)
         where = ".".join(str(p) for p in loc) or "document"

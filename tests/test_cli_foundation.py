@@ -16,7 +16,7 @@ EXPECTED = {
     "reversed_range.yaml": ":6:5: range of X is [1, -1]: need min < max",
     "out_of_order_triangle.yaml": ":9:7: term Z of X: tri(0.5, 0, 0.5) is out of order: need a <= b <= c",
     "duplicate_key.yaml": ":8:3: duplicate key 'X'",
-    "yaml_syntax.yaml": ":7:10: YAML syntax error: expected ',' or ']', but got ':'",
+    "yaml_syntax.yaml": ":7:10: YAML syntax error: did not find expected ',' or ']'",
     "wrong_type.yaml": ":6:5: inputs.X.range: expected a list, got 'wide'",
     "empty.yaml": ":1:1: the file is empty",
     "unknown_field.yaml": ":4:1: colour: unknown field",

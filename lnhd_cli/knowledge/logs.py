@@ -171,6 +171,13 @@ def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, 
     return meta, header, body, line_no + 1
 
 
+def read_metadata(text: str, file: str) -> dict[str, str]:
+    """The checked ``# key: value`` lines of a log (kind upper-cased), without reading its body."""
+    meta = split_header(text, file)[0]
+    _check_meta(meta, file)
+    return meta
+
+
 def _check_meta(meta: dict[str, str], file: str) -> None:
     lines = getattr(meta, "lines", {})
     if "kind" in meta:
@@ -188,8 +195,12 @@ def _check_meta(meta: dict[str, str], file: str) -> None:
                             "in [0, 1]", file=file, line=lines.get("reliability"), column=1)
 
 
-def read_numeric_table(text: str, file: str) -> tuple[dict[str, str], list[str], np.ndarray, int]:
-    """A CSV of numbers only (empty cells -> NaN): metadata, header, (rows, columns) array."""
+def read_numeric_table(text: str, file: str, columns: list[str] | None = None
+                       ) -> tuple[dict[str, str], list[str], np.ndarray, int]:
+    """A CSV of numbers (empty or nan cells -> NaN): metadata, header, (rows, columns) array.
+
+    With ``columns`` only those columns must hold numbers; the others are NaN in the array.
+    """
     meta, header, body, first_line = split_header(text, file)
     _check_meta(meta, file)
     if _blank(body):
@@ -200,15 +211,16 @@ def read_numeric_table(text: str, file: str) -> tuple[dict[str, str], list[str],
             return meta, header, array, first_line
     array = np.full((0, len(header)), np.nan)
     rows = []
+    wanted = [col for col, name in enumerate(header) if columns is None or name in columns]
     for line_no, row in _rows(body, first_line, len(header), file):
-        values = []
-        for col, cell in enumerate(row):
+        values = [np.nan] * len(header)
+        for col in wanted:
             try:
-                value = read_number(cell)
+                value = read_number(row[col])
             except FuzzyNumberError as exc:
                 raise DataError(f"column {header[col]}: {exc.message}", file=file,
                                 line=line_no, column=col + 1) from None
-            values.append(np.nan if value is None else value)
+            values[col] = np.nan if value is None else value
         rows.append(values)
     if rows:
         array = np.array(rows, dtype=float)
@@ -248,8 +260,8 @@ def table_rows(text: str, file: str) -> list[list[str]]:
 def csv_line(cells: list[str]) -> str:
     """One CSV row, cells quoted where CSV needs it (a comma, a quote, a line break)."""
     out = io.StringIO()
-    csv.writer(out, lineterminator="").writerow(cells)
-    return out.getvalue()
+    csv.writer(out, lineterminator="\n").writerow(cells)  # the terminator's \n gets quoted too
+    return out.getvalue()[:-1]
 
 
 def _rows(body: str, first_line: int, width: int, file: str):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import ScenarioError
@@ -67,22 +67,23 @@ class Scenario(_Strict):
     seed: int = Field(0, ge=0)
     control_rate: int = Field(60, ge=10, le=1000, description="balance controller ticks per second")
 
-    @model_validator(mode="after")
-    def _version(self):
-        if self.lnhd != 1:
+    @field_validator("lnhd")
+    @classmethod
+    def _version(cls, value):
+        if value != 1:
             raise ValueError("only format version 1 is known")
-        return self
+        return value
 
     def with_changes(self, **changes) -> "Scenario":
         return Scenario.model_validate({**self.model_dump(), **changes})
 
 
 def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | None = None) -> Scenario:
-    """A scenario from YAML text (None: the defaults); relative robot paths resolve
-    against the scenario file's folder."""
+    """A scenario from YAML text (None, or nothing but comments: the defaults); relative
+    robot paths resolve against the scenario file's folder."""
     if text is None or not text.strip():
         return Scenario()
-    data, marks = yamlio.load_with_marks(text, file=file, error=ScenarioError)
+    data, marks = yamlio.load_with_marks(text, file=file, error=ScenarioError, allow_empty=True)
     if data is None:
         data = {}
     if not isinstance(data, dict):

@@ -1,0 +1,620 @@
+"""A corpus of bad inputs, grouped by class: each exits 2 with its exact one-line message
+and leaves every file as it was (nothing created, replaced or removed).
+
+Every case runs in a fresh folder holding copies of the shipped rules under short names,
+so messages name files as a user would type them. Commands that walk the biped are only
+given inputs that fail before any physics starts.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+import typer.main
+import typer.testing
+from typer.testing import CliRunner
+
+from conftest import ROOT
+from lnhd_cli.cli import app
+
+SHORT_SCENARIO = "lnhd: 1\nduration: 0.3\n"
+DD_LOG = "# kind: DD\n# reliability: 0.8\nX,DX,swing\n0.01,0.002,0.001\n-0.02,0,-0.003\n0,0,0\n"
+PROBE = "X,DX\n0,0\n0.05,-0.01\n"
+
+
+def _balance_rules(error: str, change: str, shift: str) -> str:
+    """A small valid balance rule base (the shipped ones take longer to read, case after case)."""
+    return (f"lnhd: 1\nname: {shift}-small\nkind: DR\ninputs:\n"
+            f"  {error}: {{range: [-0.06, 0.06], terms: [NM, ZE, PM]}}\n"
+            f"  {change}: {{range: [-0.02, 0.02], terms: [NM, ZE, PM]}}\n"
+            f"outputs:\n  {shift}: {{range: [-0.01, 0.01], terms: [NM, NS, ZE, PS, PM]}}\nrules:\n"
+            f"  - IF {error} is NM THEN {shift} is NM\n  - IF {error} is ZE THEN {shift} is ZE\n"
+            f"  - IF {error} is PM THEN {shift} is PM\n")
+
+
+def _prepare(folder: Path) -> None:
+    (folder / "sag.yaml").write_text(_balance_rules("X", "DX", "swing"))
+    (folder / "fro.yaml").write_text(_balance_rules("Y", "DY", "sway"))
+    for short, shipped in (("ir.yaml", "sagittal_model_ir.yaml"), ("eval.yaml", "evaluation.yaml")):
+        (folder / short).write_text((ROOT / "rules" / shipped).read_text())
+    (folder / "short.yaml").write_text(SHORT_SCENARIO)
+    (folder / "dd.csv").write_text(DD_LOG)
+    (folder / "probe.csv").write_text(PROBE)
+    (folder / "afile").write_text("a regular file\n")
+    (folder / "adir").mkdir()
+    (folder / "busy").mkdir()
+    (folder / "busy" / "trajectory.csv").mkdir()  # a folder where an output file goes
+    (folder / "busy" / "checkpoint.json").mkdir()
+
+
+def _snapshot(folder: Path) -> dict:
+    """Every path under ``folder`` with what would change if it were written, replaced or removed."""
+    state = {}
+    for path in folder.rglob("*"):
+        info = path.lstat()
+        state[str(path.relative_to(folder))] = (info.st_mode, info.st_ino, info.st_size, info.st_mtime_ns)
+    return state
+
+
+@pytest.fixture(scope="module")
+def run():
+    """The conftest runner, with the click command built once (typer rebuilds it per call)."""
+    command = typer.main.get_command(app)
+    runner = CliRunner()
+    saved = getattr(typer.testing, "_get_command", None)
+    typer.testing._get_command = lambda _app: command
+    try:
+        yield lambda *args, input=None: runner.invoke(app, [str(a) for a in args], input=input,
+                                                       catch_exceptions=False)
+    finally:
+        typer.testing._get_command = saved
+
+
+@pytest.fixture
+def work(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _prepare(tmp_path)
+    return tmp_path
+
+
+def _failures(run, work, argv, message, files=None, stdin=None) -> list[str]:
+    """Run one bad input; what is wrong with how it was handled (nothing: an empty list)."""
+    made = []
+    for name, content in (files or {}).items():
+        path = work / name
+        for parent in reversed(path.relative_to(work).parents[:-1]):
+            if not (work / parent).exists():
+                (work / parent).mkdir()
+                made.append(work / parent)
+        path.write_bytes(content if isinstance(content, bytes) else content.encode("utf-8"))
+        made.append(path)
+    before = _snapshot(work)
+    result = run(*argv, input=stdin)
+    after = _snapshot(work)
+    for path in reversed(made):
+        path.rmdir() if path.is_dir() else path.unlink()
+    wrong = []
+    if (result.exit_code, result.stderr) != (2, f"error: {message}\n"):
+        wrong.append(f"exit {result.exit_code}, stderr {result.stderr!r}, expected {message!r}")
+    if result.stdout:
+        wrong.append(f"stdout {result.stdout[:80]!r}")
+    if after != before:
+        changed = sorted(set(after) ^ set(before) | {k for k in after if before.get(k) != after[k]})
+        wrong.append(f"files changed: {changed}")
+    return [f"{' '.join(map(str, argv))}: {w}" for w in wrong]
+
+
+def _expect_exit_2(run, work, argv, message, files=None, stdin=None):
+    assert _failures(run, work, argv, message, files, stdin) == []
+
+
+def _expect_all(run, work, cases):
+    """``cases``: (argv, message[, files[, stdin]]); every one must exit 2 with its message."""
+    wrong = [w for case in cases for w in _failures(run, work, *case)]
+    assert wrong == [], f"{len(wrong)} of {len(cases)} cases:\n" + "\n".join(wrong)
+
+
+# ============================================================================ 1. output targets
+FILE_OUTPUTS = {
+    "infer -o": ["infer", "sag.yaml", "probe.csv", "-o"],
+    "extract -o": ["extract", "dd.csv", "--schema", "sag.yaml", "-o"],
+    "extract --report": ["extract", "dd.csv", "--schema", "sag.yaml", "-o", "n.yaml", "--report"],
+    "invert -o": ["invert", "ir.yaml", "--for", "swing", "-o"],
+    "invert --report": ["invert", "ir.yaml", "--for", "swing", "-o", "d.yaml", "--report"],
+    "fuse -o": ["fuse", "sag.yaml", "sag.yaml", "-o"],
+    "fuse --report": ["fuse", "sag.yaml", "sag.yaml", "-o", "u.yaml", "--report"],
+    "simulate --record-dd": ["simulate", "--controller", "none", "--scenario", "short.yaml",
+                             "--out", "run", "--record-dd"],
+    "simulate --record-id": ["simulate", "--controller", "none", "--scenario", "short.yaml",
+                             "--out", "run", "--record-id"],
+}
+BAD_FILE_TARGETS = [
+    (".", "{opt} .: names a folder, not a file"),
+    ("adir", "{opt} adir: is a folder, not a file"),
+    ("adir/", "{opt} adir/: names a folder, not a file"),
+    ("new/", "{opt} new/: names a folder, not a file"),
+    ("adir/..", "{opt} adir/..: names a folder, not a file"),
+    ("", "{opt}: the file name is empty"),
+    ("afile/x.csv", "{opt} afile/x.csv: afile is not a folder"),
+    ("afile/deeper/x.csv", "{opt} afile/deeper/x.csv: afile is not a folder"),
+    ("loop", "{opt} loop: cannot use it (Too many levels of symbolic links)"),
+    ("todir", "{opt} todir: is a folder, not a file"),
+]
+
+
+@pytest.mark.parametrize("command", FILE_OUTPUTS)
+def test_an_output_that_cannot_be_a_file_is_refused_before_any_work(run, work, command):
+    os.symlink("loop", work / "loop")
+    os.symlink("adir", work / "todir")
+    option = command.split()[1]
+    _expect_all(run, work, [(FILE_OUTPUTS[command] + [target], message.format(opt=option))
+                            for target, message in BAD_FILE_TARGETS])
+
+
+FOLDER_OUTPUTS = {
+    "simulate": ["simulate", "--controller", "none", "--scenario", "short.yaml", "--out"],
+    "train": ["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--trials", "1", "--out"],
+    "pipeline": ["pipeline", "--quick", "--out"],
+}
+BAD_FOLDERS = [
+    ("-", "--out needs a folder, not '-'"),
+    ("", "--out: the folder name is empty"),
+    ("afile", "--out afile: exists and is not a folder"),
+    ("afile/run", "--out afile/run: afile is not a folder"),
+    ("afile/a/b", "--out afile/a/b: afile is not a folder"),
+]
+
+
+@pytest.mark.parametrize("command", FOLDER_OUTPUTS)
+def test_an_out_folder_that_cannot_be_one_is_refused(run, work, command):
+    _expect_all(run, work, [(FOLDER_OUTPUTS[command] + [target], message) for target, message in BAD_FOLDERS])
+
+
+CLASHING_OUTPUTS = [
+    (["simulate", "--controller", "none", "--scenario", "short.yaml", "--out", "busy"],
+     "--out busy/trajectory.csv: is a folder, not a file"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--out", "busy"],
+     "--out busy/checkpoint.json: is a folder, not a file"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--report", "-"],
+     "--report -: standard output already carries -o"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--report", "/dev/stdout"],
+     "--report /dev/stdout: standard output already carries -o"),
+    (["invert", "ir.yaml", "--for", "swing", "--report", "-"],
+     "--report -: standard output already carries -o"),
+    (["fuse", "sag.yaml", "sag.yaml", "--report", "-"], "--report -: standard output already carries -o"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "-o", "x.yaml", "--report", "x.yaml"],
+     "--report x.yaml: the same file as -o"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "-o", "x.yaml", "--report", "./adir/../x.yaml"],
+     "--report ./adir/../x.yaml: the same file as -o"),
+    (["fuse", "sag.yaml", "sag.yaml", "-o", "lnk", "--report", "afile"],
+     "--report afile: the same file as -o"),
+    (["simulate", "--controller", "none", "--scenario", "short.yaml", "--out", "run",
+      "--record-dd", "-", "--record-id", "-"], "--record-id -: standard output already carries --record-dd"),
+    (["simulate", "--controller", "none", "--scenario", "short.yaml", "--out", "run",
+      "--record-dd", "l.csv", "--record-id", "l.csv"], "--record-id l.csv: the same file as --record-dd"),
+    (["simulate", "--controller", "none", "--scenario", "short.yaml", "--out", "run",
+      "--record-dd", "run/metrics.json"], "--record-dd run/metrics.json: the same file as --out"),
+]
+
+
+def test_two_outputs_on_one_place_are_refused(run, work):
+    os.symlink("afile", work / "lnk")
+    _expect_all(run, work, CLASHING_OUTPUTS)
+
+
+# ============================================================================ 2. YAML that is not plain data
+YAML_READERS = {
+    "check": ["check", "bad.yaml"],
+    "infer": ["infer", "bad.yaml", "probe.csv"],
+    "extract --schema": ["extract", "dd.csv", "--schema", "bad.yaml"],
+    "invert": ["invert", "bad.yaml", "--for", "swing"],
+    "fuse 1st": ["fuse", "bad.yaml", "sag.yaml"],
+    "fuse 2nd": ["fuse", "sag.yaml", "bad.yaml"],
+    "simulate --rules": ["simulate", "--rules", "bad.yaml", "--rules", "fro.yaml",
+                         "--scenario", "short.yaml", "--out", "run"],
+    "simulate --scenario": ["simulate", "--controller", "none", "--scenario", "bad.yaml", "--out", "run"],
+    "train --rules": ["train", "--rules", "sag.yaml", "--rules", "bad.yaml", "--out", "run"],
+    "train --evaluation": ["train", "--rules", "sag.yaml", "--rules", "fro.yaml",
+                           "--evaluation", "bad.yaml", "--out", "run"],
+    "train --scenario": ["train", "--rules", "sag.yaml", "--rules", "fro.yaml",
+                         "--scenario", "bad.yaml", "--out", "run"],
+    "train --eval-scenario": ["train", "--rules", "sag.yaml", "--rules", "fro.yaml",
+                              "--eval-scenario", "bad.yaml", "--out", "run"],
+}
+NESTED = "x: " + "[" * 70 + "]" * 70 + "\n"
+BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+    f"a{i}: &a{i} [{', '.join([f'*a{i - 1}' if i > 1 else '*a'] * 9)}]\n" for i in range(1, 12))
+NOT_PLAIN_YAML = [
+    ("anchor", "lnhd: 1\nname: &n x\n", "2:7: YAML anchors (&n) are not allowed"),
+    ("alias", "lnhd: 1\nname: *n\n", "2:7: YAML aliases (*n) are not allowed: write the value out"),
+    ("alias bomb", BOMB, "1:4: YAML anchors (&a) are not allowed"),
+    ("custom tag", "lnhd: 1\nname: !foo x\n", "2:7: YAML tag '!foo' is not allowed: plain data only"),
+    ("python tag", "lnhd: 1\nname: !!python/object/apply:os.system [ls]\n",
+     "2:7: YAML tag '!!python/object/apply:os.system' is not allowed: plain data only"),
+    ("binary tag", "lnhd: 1\nname: !!binary aGk=\n", "2:7: YAML tag '!!binary' is not allowed: plain data only"),
+    ("set tag", "lnhd: 1\nname: !!set {a: null}\n", "2:7: YAML tag '!!set' is not allowed: plain data only"),
+    ("deep nesting", NESTED, "1:67: nesting deeper than 64 levels"),
+    ("NUL byte", "lnhd: 1\nna\x00me: x\n", "2:3: control character 0x00 is not allowed in text"),
+    ("escape character", "lnhd: 1\nname: \x1b[31mx\n", "2:7: control character 0x1b is not allowed in text"),
+    ("not UTF-8", b"lnhd: 1\nname: caf\xe9\n", "2:10: not UTF-8 text: byte 0xe9 cannot be decoded"),
+    ("merge key", "lnhd: 1\n<<: {name: x}\n", "2:1: YAML merge keys (<<) are not allowed"),
+    ("infinite", "lnhd: 1\nname: x\nlimit: .inf\n", "3:8: '.inf' is not a finite number"),
+    ("nan", "lnhd: 1\nlimit: .NaN\n", "2:8: '.NaN' is not a finite number"),
+    ("overflow", "lnhd: 1\nlimit: 1e400\n", "2:8: '1e400' is not a finite number"),
+    ("huge integer", "lnhd: 1\nlimit: 1" + "0" * 25 + "\n", f"2:8: '1{'0' * 25}' is too large a number"),
+    ("two documents", "lnhd: 1\n---\nlnhd: 1\n", "2:1: YAML syntax error: a second document (---): a file holds one"),
+    ("syntax", "lnhd: 1\nname: [x\n", "3:1: YAML syntax error: did not find expected ',' or ']'"),
+    ("empty", "", "1:1: the file is empty"),
+    ("comments only", "# nothing here\n", "1:1: the file is empty"),
+    ("duplicate key", "lnhd: 1\nlnhd: 1\n", "2:1: duplicate key 'lnhd'"),
+    ("mapping key", "lnhd: 1\n[a, b]: 1\n", "2:1: a mapping key must be a plain value"),
+]
+
+
+@pytest.mark.parametrize("reader", YAML_READERS)
+def test_every_yaml_reader_refuses_what_is_not_plain_data(run, work, reader):
+    scenario = "scenario" in reader  # an empty scenario is valid: all defaults
+    _expect_all(run, work, [(YAML_READERS[reader], f"bad.yaml:{where}", {"bad.yaml": text})
+                            for name, text, where in NOT_PLAIN_YAML
+                            if not (scenario and name in ("empty", "comments only"))])
+
+
+def test_yaml_on_stdin_is_located_too(run, work):
+    _expect_exit_2(run, work, ["check", "-"], "<stdin>:1:4: YAML anchors (&a) are not allowed", stdin=BOMB)
+    _expect_exit_2(run, work, ["check", "-"], "<stdin>:1:4: not UTF-8 text: byte 0xff cannot be decoded",
+                   stdin=b"x: \xff\n")
+
+
+def test_a_yaml_file_over_the_size_limit_is_refused_unread(run, work):
+    from lnhd_cli.yamlio import MAX_BYTES
+
+    big = "lnhd: 1\n" + "# padding\n" * (MAX_BYTES // 10 + 1)
+    _expect_exit_2(run, work, ["check", "bad.yaml"], "bad.yaml: larger than 8 MB: not a file lnhd reads",
+                   files={"bad.yaml": big})
+
+
+# ============================================================================ 3. numbers
+RULE_HEAD = ("lnhd: 1\nname: t\nkind: DR\ninputs:\n  X: {range: [-1, 1], terms: [N, Z, P]}\n"
+             "outputs:\n  u: {range: [-1, 1], terms: [N, Z, P]}\n")
+RULE_NUMBERS = [
+    ("version true", "lnhd: true\nname: t\n", "1:1: lnhd: the format version is the number 1, not true"),
+    ("version text", "lnhd: '1'\nname: t\n", "1:1: lnhd: Input should be 1"),
+    ("version 2", "lnhd: 2\nname: t\n", "1:1: lnhd: Input should be 1"),
+    ("range infinite", RULE_HEAD.replace("[-1, 1], terms: [N", "[-1, .inf], terms: [N", 1),
+     "5:19: '.inf' is not a finite number"),
+    ("range quoted", RULE_HEAD.replace("[-1, 1], terms: [N", "['-1', 1], terms: [N", 1),
+     "5:15: inputs.X.range.0: expected a number, got '-1'"),
+    ("range true", RULE_HEAD.replace("[-1, 1], terms: [N", "[true, 1], terms: [N", 1),
+     "5:15: inputs.X.range.0: expected a number, got true"),
+    ("range short", RULE_HEAD.replace("[-1, 1], terms: [N", "[1], terms: [N", 1),
+     "5:7: inputs.X.range: too few items: needs at least 2"),
+    ("WITH nan", RULE_HEAD + "rules:\n  - IF X is N THEN u is P WITH nan\n",
+     "9:5: degree of belief 'nan' is not a finite number"),
+    ("WITH inf", RULE_HEAD + "rules:\n  - IF X is N THEN u is P WITH inf\n",
+     "9:5: degree of belief 'inf' is not a finite number"),
+    ("WITH 1e400", RULE_HEAD + "rules:\n  - IF X is N THEN u is P WITH 1e400\n",
+     "9:5: degree of belief '1e400' is not a finite number"),
+    ("WITH word", RULE_HEAD + "rules:\n  - IF X is N THEN u is P WITH high\n",
+     "9:5: degree of belief 'high' is not a number"),
+    ("dob true", RULE_HEAD + "rules:\n  - {if: {X: N}, then: P, dob: true}\n",
+     "9:27: rules.0.dob: expected a number, got true"),
+    ("dob quoted", RULE_HEAD + "rules:\n  - {if: {X: N}, then: P, dob: '0.5'}\n",
+     "9:27: rules.0.dob: expected a number, got '0.5'"),
+    ("dob nan", RULE_HEAD + "rules:\n  - {if: {X: N}, then: P, dob: .nan}\n", "9:32: '.nan' is not a finite number"),
+    ("dob 1e-3 is a number", RULE_HEAD + "rules:\n  - {if: {X: N}, then: P, dob: 2e-0}\n",
+     "9:5: degree of belief 2 is outside [0, 1]"),
+    ("term infinite", RULE_HEAD.replace("terms: [N, Z, P]}\nout", "terms: {N: 'tri(-1, 0, 1e400)'}}\nout", 1),
+     "5:31: term N of X: tri: parameters must be finite numbers"),
+    ("resolution float", RULE_HEAD + "inference: {resolution: 50.5}\n",
+     "8:13: inference.resolution: expected a whole number, got 50.5"),
+    ("resolution true", RULE_HEAD + "inference: {resolution: true}\n",
+     "8:13: inference.resolution: expected a whole number, got true"),
+    ("table dob nan", RULE_HEAD.replace("[-1, 1], terms: [N", "[-1, 1], terms: [N", 1)
+     + "  Y: {range: [0, 1], terms: [L]}\n".replace("  Y", "  Y") * 0
+     + "table: {rows: X, cols: X, cells: [[N]], dob_table: [[.nan]]}\n", "8:54: '.nan' is not a finite number"),
+]
+
+
+def test_numbers_in_rule_files_must_be_finite_numbers(run, work):
+    _expect_all(run, work, [(argv, f"bad.yaml:{where}", {"bad.yaml": text}) for _, text, where in RULE_NUMBERS
+                            for argv in (["check", "bad.yaml"], ["fuse", "sag.yaml", "bad.yaml", "-o", "u.yaml"])])
+
+
+SCENARIO_NUMBERS = [
+    ("version true", "lnhd: true\n", "1:1: lnhd: expected a whole number, got true"),
+    ("version 2", "lnhd: 2\n", "1:1: lnhd: only format version 1 is known"),
+    ("duration zero", "duration: 0\n", "1:1: duration: Input should be greater than 0"),
+    ("duration text", "duration: '7'\n", "1:1: duration: expected a number, got '7'"),
+    ("duration overflow", "duration: 1e400\n", "1:11: '1e400' is not a finite number"),
+    ("seed negative", "seed: -1\n", "1:1: seed: Input should be greater than or equal to 0"),
+    ("seed float", "seed: 1.5\n", "1:1: seed: expected a whole number, got 1.5"),
+    ("steps true", "gait: {steps: true}\n", "1:8: gait.steps: expected a whole number, got true"),
+    ("steps negative", "gait: {steps: -2}\n", "1:8: gait.steps: Input should be greater than or equal to 0"),
+    ("control rate float", "control_rate: 60.5\n", "1:1: control_rate: expected a whole number, got 60.5"),
+    ("push force infinite", "pushes: [{at: 1, duration: 0.1, force: [.inf, 0, 0]}]\n",
+     "1:41: '.inf' is not a finite number"),
+    ("push force short", "pushes: [{at: 1, duration: 0.1, force: [1, 0]}]\n",
+     "1:33: pushes.0.force: too few items: needs at least 3"),
+    ("push at negative", "pushes: [{at: -1, duration: 0.1, force: [1, 0, 0]}]\n",
+     "1:11: pushes.0.at: Input should be greater than or equal to 0"),
+    ("payload offset nan", "payload: {mass: 0.1, offset: [.nan, 0, 0]}\n", "1:31: '.nan' is not a finite number"),
+    ("payload mass text", "payload: {mass: heavy}\n", "1:11: payload.mass: expected a number, got 'heavy'"),
+    ("friction zero", "physics: {friction: 0}\n", "1:11: physics.friction: Input should be greater than 0"),
+    ("noise negative", "sensor_noise: {zmp_std: -0.1}\n",
+     "1:16: sensor_noise.zmp_std: Input should be greater than or equal to 0"),
+    ("not a mapping", "- 1\n", "1:1: a scenario is a mapping (lnhd: 1, gait: ...)"),
+    ("unknown field", "colour: red\n", "1:1: colour: unknown field"),
+    ("double support", "gait: {step_time: 0.5, double_support: 0.6}\n",
+     "1:1: gait: double_support must be shorter than step_time"),
+]
+
+
+def test_numbers_in_scenarios_must_be_finite_and_in_range(run, work):
+    _expect_all(run, work, [(["simulate", "--controller", "none", "--scenario", "bad.yaml", "--out", "run"],
+                             f"bad.yaml:{where}", {"bad.yaml": text}) for _, text, where in SCENARIO_NUMBERS])
+
+
+BAD_CELLS = ["inf", "-inf", "+Infinity", "1e400", "-1e999"]
+
+
+def test_a_non_finite_cell_is_an_error_in_every_log(run, work):
+    # an all-numeric log (read by numpy) and a mixed one (row by row) say the same
+    _expect_all(run, work, [(["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml"],
+                             f"bad.csv:3:1: column X: '{cell}' is not a finite number",
+                             {"bad.csv": f"X,DX,swing\n0,0,0\n{cell},0,{other}\n"})
+                            for cell in BAD_CELLS for other in ("0.001", "PS")])
+
+
+def test_infer_reads_only_finite_numbers_in_its_input_columns(run, work):
+    cells = [(c, "is not a finite number") for c in BAD_CELLS] + [
+        (c, "is not a number") for c in ("1_000", "0x10", "fast", "--1")]
+    _expect_all(run, work, [(["infer", "sag.yaml", "bad.csv", "-o", "o.csv"],
+                             f"bad.csv:3:2: column DX: '{cell}' {reason}", {"bad.csv": f"X,DX\n0,0\n0,{cell}\n"})
+                            for cell, reason in cells])
+
+
+BAD_OPTION_NUMBERS = [
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--alpha", "nan"], "--alpha nan: must be a finite number"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--alpha", "inf"], "--alpha inf: must be a finite number"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--alpha", "1.5"], "--alpha 1.5: must be in [0, 1]"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--alpha", "-0.1"], "--alpha -0.1: must be in [0, 1]"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--weights", "nan,1"],
+     "--weights nan,1: an empty or nan item; give a number for each"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--weights", "1,"],
+     "--weights 1,: an empty or nan item; give a number for each"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--weights", "inf,1"],
+     "--weights inf,1: 'inf' is not a finite number"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--weights", "1e400,1"],
+     "--weights 1e400,1: '1e400' is not a finite number"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "owa", "--weights", "a,b"], "--weights a,b: 'a' is not a number"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "owa", "--weights", "-1,2"], "--weights -1: must be in [0, inf]"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "owa", "--weights", "0,0"],
+     "--weights 0,0: the weights need a positive sum"),
+    (["fuse", "sag.yaml", "sag.yaml", "--reliability", "nan", "--reliability", "1"],
+     "--reliability nan: must be a finite number"),
+    (["fuse", "sag.yaml", "sag.yaml", "--reliability", "1.2", "--reliability", "1"],
+     "--reliability 1.2: must be in [0, 1]"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "median", "--median-a", "nan"],
+     "--median-a nan: must be a finite number"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "median", "--median-a", "2"], "--median-a 2: must be in [0, 1]"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--method", "heuristic", "--threshold", "nan"],
+     "--threshold nan: must be a finite number"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--method", "heuristic", "--threshold", "0"],
+     "--threshold 0: must be in (0, 1]"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--method", "heuristic", "--threshold", "1.01"],
+     "--threshold 1.01: must be in (0, 1]"),
+    (["simulate", "--controller", "none", "--seed", "-1", "--out", "run"], "--seed -1: must be at least 0"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--seed", "-5", "--out", "run"],
+     "--seed -5: must be at least 0"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--trials", "0", "--out", "run"],
+     "--trials 0: must be at least 1"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "nan", "--out", "run"],
+     "--target-zmp-rms nan: must be a finite number"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "-inf", "--out", "run"],
+     "--target-zmp-rms -inf: must be a finite number"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "0", "--out", "run"],
+     "--target-zmp-rms 0: must be in (0, inf]"),
+    (["pipeline", "--workers", "0", "--out", "run"], "--workers 0: must be at least 1"),
+    (["pipeline", "--seeds", "0", "--out", "run"], "--seeds and --trials must be at least 1"),
+]
+
+
+def test_numbers_in_options_must_be_finite_and_in_range(run, work):
+    _expect_all(run, work, BAD_OPTION_NUMBERS)
+
+
+# ============================================================================ 4. CSV
+BAD_LOGS = [
+    ("header only", "X,DX,swing\n", "bad.csv: no data rows after the header: nothing to extract rules from"),
+    ("header and blank lines", "X,DX,swing\n\n\n", "bad.csv: no data rows after the header: nothing to extract rules from"),
+    ("all missing", "X,DX,swing\n,0,0\nnan,0,0\n0,NaN,PS\n",
+     "bad.csv: every one of the 3 rows has a missing cell (empty or nan): nothing to extract rules from"),
+    ("all missing numeric", "X,DX,swing\n,0,0\n0,,0\n",
+     "bad.csv: every one of the 2 rows has a missing cell (empty or nan): nothing to extract rules from"),
+    ("bom header only", "\ufeff# kind: DD\nX,DX,swing\n",
+     "bad.csv: no data rows after the header: nothing to extract rules from"),
+    ("reliability too big", "# reliability: 1.5\nX,DX,swing\n0,0,0\n",
+     "bad.csv:1:1: metadata reliability: '1.5' is not a number in [0, 1]"),
+    ("reliability negative", "# kind: DD\n# reliability: -0.1\nX,DX,swing\n0,0,0\n",
+     "bad.csv:2:1: metadata reliability: '-0.1' is not a number in [0, 1]"),
+    ("reliability nan", "# reliability: nan\nX,DX,swing\n0,0,0\n",
+     "bad.csv:1:1: metadata reliability: 'nan' is not a number in [0, 1]"),
+    ("reliability empty", "# reliability:\nX,DX,swing\n0,0,0\n",
+     "bad.csv:1:1: metadata reliability: '' is not a number in [0, 1]"),
+    ("kind empty", "# source: me\n# kind:\nX,DX,swing\n0,0,0\n", "bad.csv:2:1: metadata kind: empty: use DD or ID"),
+    ("kind unknown", "# kind: XY\nX,DX,swing\n0,0,0\n", "bad.csv:1:1: metadata kind: 'XY' is not DD or ID"),
+    ("kind twice", "# kind: DD\n# kind: DD\nX,DX,swing\n0,0,0\n",
+     "bad.csv:2:1: metadata kind is given twice (first on line 1)"),
+    ("reliability twice", "# reliability: 1\n# Reliability: 0.5\nX,DX,swing\n0,0,0\n",
+     "bad.csv:2:1: metadata reliability is given twice (first on line 1)"),
+    ("bom and kind", "\ufeff# kind: ID\nX,DX,swing\n0,0,0\n",
+     "bad.csv has kind ID, but sag.yaml is a DR rule base: DD logs go with DR rules (an ID log reads "
+     "as DD against an inverted rule base with --kind DD)"),
+    ("unclosed quote", 'X,DX,swing\n0,0,0\n0,0,"0\n', "bad.csv:3: bad CSV: a quoted cell is not closed"),
+    ("text after quote", 'X,DX,swing\n0,"0"x,0\n', "bad.csv:2: bad CSV: ',' expected after '\"'"),
+    ("quoted newline in a cell", 'X,DX,swing\n0,"0\n1",0\n', "bad.csv:2:2: column DX: '0\\n1' is not a fuzzy number (e.g. tri(a, b, c))"),
+    ("header unclosed quote", 'X,"DX,swing\n0,0,0\n', "bad.csv:1: the header has an unclosed quote"),
+    ("header empty name", "X,,swing\n0,0,0\n", "bad.csv:1: the header has an empty column name"),
+    ("header duplicate", "X,DX,X,swing\n0,0,0,0\n", "bad.csv:1:3: column 'X' appears twice"),
+    ("no header", "# kind: DD\n", "bad.csv:1: no header line with column names"),
+    ("empty file", "", "bad.csv:1: no header line with column names"),
+    ("missing column", "X,swing\n0,0\n", "bad.csv:1: missing column DX (columns are X, swing)"),
+    ("short row", "X,DX,swing\n0,0\n", "bad.csv:2: row has 2 cells, the header has 3"),
+    ("long row", "X,DX,swing\n0,0,0,0\n", "bad.csv:2: row has 4 cells, the header has 3"),
+    ("unknown word", "X,DX,swing\n0,0,fast\n", "bad.csv:2:3: column swing: unknown term 'fast': terms are NM, NS, ZE, PS, PM"),
+    ("reversed interval", 'X,DX,swing\n"[0.02, 0.01]",0,0\n',
+     "bad.csv:2:1: column X: interval(0.02, 0.01) is out of order: need a <= b"),
+    ("infinite interval", 'X,DX,swing\n"[0, 1e400]",0,0\n', "bad.csv:2:1: column X: interval: parameters must be finite numbers"),
+    ("NUL byte", "X,DX,swing\n0,0\x00,0\n", "bad.csv:2:4: control character 0x00 is not allowed in text"),
+    ("not UTF-8", b"X,DX,swing\n0,0,\xff\n", "bad.csv:2:5: not UTF-8 text: byte 0xff cannot be decoded"),
+]
+
+
+def test_bad_logs_are_located_and_an_empty_result_says_why(run, work):
+    _expect_all(run, work, [(["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml", "--report", "r.json"],
+                             message, {"bad.csv": text}) for _, text, message in BAD_LOGS])
+
+
+def test_a_log_that_matches_no_term_is_an_error_not_an_empty_rule_base(run, work):
+    (work / "narrow.yaml").write_text(
+        "lnhd: 1\nname: narrow\nkind: DR\ninputs:\n  X: {range: [-0.06, 0.06], terms: {ZE: 'tri(-0.001, 0, 0.001)'}}\n"
+        "  DX: {range: [-0.02, 0.02], terms: [N, P]}\noutputs:\n  swing: {range: [-0.01, 0.01], terms: [N, P]}\n")
+    _expect_exit_2(run, work, ["extract", "bad.csv", "--schema", "narrow.yaml"],
+                   "bad.csv: none of the 2 complete rows matches the schema's terms (2 match no term): no rules",
+                   files={"bad.csv": "X,DX,swing\n0.05,0,0\n-0.05,0,0\n"})
+
+
+BAD_INFER_CSV = [
+    ("no header", "", "bad.csv:1: no header line with column names"),
+    ("missing column", "X\n0\n", "bad.csv: missing input column DX (columns are X)"),
+    ("kind empty", "# kind:\nX,DX\n0,0\n", "bad.csv:1:1: metadata kind: empty: use DD or ID"),
+    ("unclosed quote", 'X,DX\n"0,0\n', "bad.csv:2: bad CSV: a quoted cell is not closed"),
+    ("short row", "X,DX\n0\n", "bad.csv:2: row has 1 cells, the header has 2"),
+]
+
+
+def test_bad_infer_inputs(run, work):
+    _expect_all(run, work, [(["infer", "sag.yaml", "bad.csv", "-o", "o.csv"], message, {"bad.csv": text})
+                            for _, text, message in BAD_INFER_CSV])
+
+
+# ============================================================================ 5. options wrong together
+BAD_COMBINATIONS = [
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--weights", "1"],
+     "--weights 1: needs 2 numbers (one per rule base), got 1"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "owa", "--weights", "1,1,1"],
+     "--weights 1,1,1: needs 2 numbers (one per rule base), got 3"),
+    (["fuse", "sag.yaml", "sag.yaml", "sag.yaml", "--op", "wavg", "--alpha", "0.3"],
+     "--op wavg without --weights fuses exactly two rule bases (--alpha); give --weights for 3"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "owa"],
+     "--op owa needs --weights (one per rule base, the largest DOB's first)"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "max", "--alpha", "0.3"], "--alpha is used only by --op wavg, not max"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "owa", "--alpha", "0.3", "--weights", "1,1"],
+     "--alpha is used only by --op wavg, not owa"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--alpha", "0.3", "--weights", "1,1"],
+     "--alpha and --weights both set wavg's weights: give one of them"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "mean", "--weights", "1,1"],
+     "--weights is used only by --op wavg or owa, not mean"),
+    (["fuse", "sag.yaml", "sag.yaml", "--weights", "1,1"], "--weights is used only by --op wavg or owa, not max"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "min", "--median-a", "0.3"],
+     "--median-a is used only by --op median, not min"),
+    (["fuse", "sag.yaml", "sag.yaml", "--reliability", "1"],
+     "--reliability was given 1 times for 2 rule bases: give one per rule base, in order"),
+    (["fuse", "sag.yaml", "sag.yaml", "--fill", "zero"], "--fill zero: use nearest"),
+    (["fuse", "sag.yaml", "sag.yaml", "--op", "average"],
+     "--op average: unknown fusion operator; use one of min, prod, lukasiewicz, max, probsum, "
+     "boundedsum, mean, geometric, harmonic, quadratic, median, wavg, owa"),
+    (["fuse", "sag.yaml"], "fuse needs at least two rule bases"),
+    (["fuse", "-", "-"], "standard input ('-') can be read only once"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--threshold", "0.3"],
+     "--threshold is used only by --method heuristic"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--method", "direct", "--aggregate", "max"],
+     "--aggregate is used only by --method heuristic"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--method", "best"], "--method best: use direct or heuristic"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--method", "heuristic", "--aggregate", "median"],
+     "--aggregate median: use sum, mean or max"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--kind", "XD"], "--kind XD: use DD or ID"),
+    (["extract", "dd.csv", "--schema", "sag.yaml", "--kind", "ID"],
+     "--kind ID does not go with the DR rule base sag.yaml: use --kind DD"),
+    (["extract", "-", "--schema", "-"], "standard input ('-') can be read only once"),
+    (["infer", "-", "-"], "standard input ('-') can be read only once"),
+    (["invert", "ir.yaml", "--for", "nothing"], "--for nothing: not an input of sagittal-model (inputs are X, swing)"),
+    (["simulate", "--controller", "none", "--rules", "sag.yaml", "--out", "run"],
+     "--rules is used only by --controller fuzzy, not none"),
+    (["simulate", "--controller", "demo", "--rules", "sag.yaml", "--rules", "fro.yaml", "--out", "run"],
+     "--rules is used only by --controller fuzzy, not demo"),
+    (["simulate", "--controller", "pid", "--out", "run"], "--controller pid: use fuzzy, none or demo"),
+    (["simulate", "--rules", "sag.yaml", "--scenario", "short.yaml", "--out", "run"],
+     "--controller fuzzy needs two --rules: sagittal first, then frontal"),
+    (["simulate", "--rules", "eval.yaml", "--rules", "fro.yaml", "--scenario", "short.yaml", "--out", "run"],
+     "the sagittal rule base zmp-evaluation must be a DR rule base with two inputs (error, change "
+     "of error); it has E"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "numeric",
+      "--evaluation", "eval.yaml", "--out", "run"], "--evaluation is used only by --feedback fuzzy"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "praise", "--out", "run"],
+     "--feedback praise: use fuzzy or numeric"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--init", "zero", "--out", "run"],
+     "--init zero: use rules or random"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--keep", "first", "--out", "run"],
+     "--keep first: use best or last"),
+    (["train", "--rules", "sag.yaml", "--out", "run"], "train needs two --rules: sagittal first, then frontal"),
+]
+
+
+def test_options_wrong_together_name_the_option(run, work):
+    _expect_all(run, work, BAD_COMBINATIONS)
+
+
+USAGE_ERRORS = [
+    (["infer"], "Missing argument 'rules'."),
+    (["simulate", "--out"], "Option '--out' requires an argument."),
+    (["check", "sag.yaml", "--colour"], "No such option: --colour"),
+    (["bogus"], "No such command 'bogus'."),
+    (["train", "--rules", "sag.yaml", "--trials", "many", "--out", "run"],
+     "Invalid value for '--trials': Input should be a valid integer, unable to parse string as an integer"),
+    (["fuse", "sag.yaml", "sag.yaml", "--alpha", "half"],
+     "Invalid value for '--alpha': Input should be a valid number, unable to parse string as a number"),
+    (["simulate", "--seed", "1.5", "--out", "run"], "Invalid value for '--seed': Input should be a valid integer, unable to parse string as an integer"),
+]
+
+
+def test_usage_errors_are_one_line(run, work):
+    _expect_all(run, work, USAGE_ERRORS)
+
+
+# ============================================================================ 6. state
+CHECKPOINTS = [
+    ("empty", "", "run/checkpoint.json: --resume: the file is empty"),
+    ("blank", "\n  \n", "run/checkpoint.json: --resume: the file is empty"),
+    ("truncated", '{"fingerprint": "ab", "curve": [', "run/checkpoint.json:1:33: --resume: not complete JSON "
+     "(Expecting value)"),
+    ("not JSON", "fingerprint: x\n", "run/checkpoint.json:1:1: --resume: not complete JSON (Expecting value)"),
+    ("a list", "[1, 2]\n", "run/checkpoint.json: --resume: not a file lnhd wrote: the top level is not a JSON object"),
+    ("foreign object", '{"epoch": 3}\n', "run/checkpoint.json: --resume: not a file lnhd wrote: 'fingerprint' is missing"),
+    ("wrong type", '{"fingerprint": 7}\n', "run/checkpoint.json: --resume: not a file lnhd wrote: 'fingerprint' has the wrong type"),
+    ("nested missing", json.dumps({"fingerprint": "x", "curve": [], "actors": [], "critic": {},
+                                   "rng": {"bit_generator": "PCG64"}}),
+     "run/checkpoint.json: --resume: not a file lnhd wrote: 'rng.state' is missing"),
+    ("not UTF-8", b"\xff\xfe{}", "run/checkpoint.json: --resume: not UTF-8 JSON"),
+    ("another run", json.dumps({"fingerprint": "x", "curve": [], "actors": [], "critic": {},
+                                "rng": {"bit_generator": "PCG64", "state": {}},
+                                "best": {"score": 1.0, "trial": 0, "actors": []}}),
+     "--resume: run/checkpoint.json was made by another configuration (rules, scenario, feedback, "
+     "init, seed or settings differ)"),
+]
+
+
+def test_a_damaged_checkpoint_is_exit_2_naming_the_file(run, work):
+    (work / "run").mkdir()
+    (work / "run" / "learning_curve.csv").write_text("trial\n1\n")  # left by the earlier run
+    _expect_all(run, work, [(["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "numeric",
+                              "--scenario", "short.yaml", "--trials", "2", "--out", "run", "--resume"],
+                             message, {"run/checkpoint.json": content}) for _, content, message in CHECKPOINTS])
+
+
+def test_resume_without_a_checkpoint_creates_nothing(run, work):
+    _expect_exit_2(run, work, ["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--out", "run", "--resume"],
+                   "--resume: no checkpoint at run/checkpoint.json")
