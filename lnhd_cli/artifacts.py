@@ -71,6 +71,8 @@ def read_text(path: str) -> tuple[str, str]:
         return decode_text(raw, "<stdin>"), "<stdin>"
     if not path:
         raise InputError("an input file name is empty")
+    if _fd_alias(path) in (1, 2):  # reading one's own stdout (a pipe) would wait forever
+        raise InputError(f"{path} is an output, not an input", file=path)
     try:
         raw = Path(path).read_bytes()
     except FileNotFoundError:
