@@ -381,10 +381,11 @@ def convert(
 
     Example: lnhd convert rules/sagittal_expert.yaml -o sagittal.fis
     """
-    from lnhd_cli.artifacts import read_text, write_output
+    from lnhd_cli.artifacts import check_outputs, read_text, write_output
     from lnhd_cli.fuzzy.interchange import (FORMATS, detect_format, format_of_path,
                                             read_rule_base, write_rule_base)
 
+    check_outputs({"-o": output})
     target = to.lower() if to else (format_of_path(output) if output != "-" else "yaml")
     if target is None:
         raise InputError(f"-o {output}: cannot tell the format from the extension: give --to "

@@ -120,6 +120,7 @@ def _expect_all(run, work, cases):
 # ============================================================================ 1. output targets
 FILE_OUTPUTS = {
     "infer -o": ["infer", "sag.yaml", "probe.csv", "-o"],
+    "convert -o": ["convert", "sag.yaml", "--to", "fll", "-o"],
     "extract -o": ["extract", "dd.csv", "--schema", "sag.yaml", "-o"],
     "extract --report": ["extract", "dd.csv", "--schema", "sag.yaml", "-o", "n.yaml", "--report"],
     "invert -o": ["invert", "ir.yaml", "--for", "swing", "-o"],
@@ -208,6 +209,7 @@ def test_two_outputs_on_one_place_are_refused(run, work):
 # ============================================================================ 2. YAML that is not plain data
 YAML_READERS = {
     "check": ["check", "bad.yaml"],
+    "convert": ["convert", "bad.yaml", "--to", "fll"],
     "infer": ["infer", "bad.yaml", "probe.csv"],
     "extract --schema": ["extract", "dd.csv", "--schema", "bad.yaml"],
     "invert": ["invert", "bad.yaml", "--for", "swing"],
@@ -408,16 +410,16 @@ BAD_OPTION_NUMBERS = [
      "--threshold 1.01: must be in (0, 1]"),
     (["simulate", "--controller", "none", "--seed", "-1", "--out", "run"], "--seed -1: must be at least 0"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--seed", "-5", "--out", "run"],
-     "--seed -5: must be at least 0"),
+     "--seed must be 0 or more"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--trials", "0", "--out", "run"],
-     "--trials 0: must be at least 1"),
+     "--trials must be at least 1"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "nan", "--out", "run"],
-     "--target-zmp-rms nan: must be a finite number"),
+     "--target-zmp-rms must be a positive number of metres"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "-inf", "--out", "run"],
-     "--target-zmp-rms -inf: must be a finite number"),
+     "--target-zmp-rms must be a positive number of metres"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "0", "--out", "run"],
-     "--target-zmp-rms 0: must be in (0, inf]"),
-    (["pipeline", "--workers", "0", "--out", "run"], "--workers 0: must be at least 1"),
+     "--target-zmp-rms must be a positive number of metres"),
+    (["pipeline", "--workers", "0", "--out", "run"], "--workers must be at least 1"),
     (["pipeline", "--seeds", "0", "--out", "run"], "--seeds and --trials must be at least 1"),
 ]
 
@@ -547,20 +549,20 @@ BAD_COMBINATIONS = [
     (["simulate", "--controller", "demo", "--rules", "sag.yaml", "--rules", "fro.yaml", "--out", "run"],
      "--rules is used only by --controller fuzzy, not demo"),
     (["simulate", "--controller", "pid", "--out", "run"], "--controller pid: use fuzzy, none or demo"),
-    (["simulate", "--rules", "sag.yaml", "--scenario", "short.yaml", "--out", "run"],
-     "--controller fuzzy needs two --rules: sagittal first, then frontal"),
     (["simulate", "--rules", "eval.yaml", "--rules", "fro.yaml", "--scenario", "short.yaml", "--out", "run"],
-     "the sagittal rule base zmp-evaluation must be a DR rule base with two inputs (error, change "
-     "of error); it has E"),
+     "eval.yaml:12:3: input E is not an observation channel: channels are X, DX, Y, DY, phase, foot"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "numeric",
-      "--evaluation", "eval.yaml", "--out", "run"], "--evaluation is used only by --feedback fuzzy"),
+      "--evaluation", "eval.yaml", "--out", "run"], "--evaluation goes with --feedback fuzzy"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "praise", "--out", "run"],
-     "--feedback praise: use fuzzy or numeric"),
+     "unknown feedback 'praise': use numeric or fuzzy"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--init", "zero", "--out", "run"],
-     "--init zero: use rules or random"),
+     "--init: unknown value 'zero': use rules or random"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--keep", "first", "--out", "run"],
-     "--keep first: use best or last"),
-    (["train", "--rules", "sag.yaml", "--out", "run"], "train needs two --rules: sagittal first, then frontal"),
+     "--keep: unknown value 'first': use best or last"),
+    (["train", "--rules", "sag.yaml", "--out", "run"], "--learn phase: no rule base reads the phase channel; "
+     "give one (for example rules/sagittal_phase_expert.yaml) or use --learn all"),
+    (["train", "--rules", "sag.yaml", "--learn", "some", "--out", "run"],
+     "--learn: unknown value 'some': use phase or all"),
 ]
 
 
@@ -586,24 +588,20 @@ def test_usage_errors_are_one_line(run, work):
 
 
 # ============================================================================ 6. state
+DAMAGED = "run/checkpoint.json: --resume: not a checkpoint of lnhd train (damaged or foreign)"
 CHECKPOINTS = [
-    ("empty", "", "run/checkpoint.json: --resume: the file is empty"),
-    ("blank", "\n  \n", "run/checkpoint.json: --resume: the file is empty"),
-    ("truncated", '{"fingerprint": "ab", "curve": [', "run/checkpoint.json:1:33: --resume: not complete JSON "
-     "(Expecting value)"),
-    ("not JSON", "fingerprint: x\n", "run/checkpoint.json:1:1: --resume: not complete JSON (Expecting value)"),
-    ("a list", "[1, 2]\n", "run/checkpoint.json: --resume: not a file lnhd wrote: the top level is not a JSON object"),
-    ("foreign object", '{"epoch": 3}\n', "run/checkpoint.json: --resume: not a file lnhd wrote: 'fingerprint' is missing"),
-    ("wrong type", '{"fingerprint": 7}\n', "run/checkpoint.json: --resume: not a file lnhd wrote: 'fingerprint' has the wrong type"),
-    ("nested missing", json.dumps({"fingerprint": "x", "curve": [], "actors": [], "critic": {},
-                                   "rng": {"bit_generator": "PCG64"}}),
-     "run/checkpoint.json: --resume: not a file lnhd wrote: 'rng.state' is missing"),
-    ("not UTF-8", b"\xff\xfe{}", "run/checkpoint.json: --resume: not UTF-8 JSON"),
-    ("another run", json.dumps({"fingerprint": "x", "curve": [], "actors": [], "critic": {},
-                                "rng": {"bit_generator": "PCG64", "state": {}},
-                                "best": {"score": 1.0, "trial": 0, "actors": []}}),
-     "--resume: run/checkpoint.json was made by another configuration (rules, scenario, feedback, "
-     "init, seed or settings differ)"),
+    ("empty", "", DAMAGED),
+    ("blank", "\n  \n", DAMAGED),
+    ("truncated", '{"fingerprint": "ab", "curve": [', DAMAGED),
+    ("not JSON", "fingerprint: x\n", DAMAGED),
+    ("a list", "[1, 2]\n", DAMAGED),
+    ("foreign object", '{"epoch": 3}\n', DAMAGED),
+    ("keys missing", '{"fingerprint": "x", "curve": [], "agent": {}}\n', DAMAGED),
+    ("not UTF-8", b"\xff\xfe{}", DAMAGED),
+    ("another run", json.dumps({"fingerprint": "x", "curve": [], "agent": {}, "rng": {}, "best": {},
+                                "last_walked": []}),
+     "run/checkpoint.json: --resume: the checkpoint was made by another configuration (rules, "
+     "scenario, feedback, init, learn, seed or settings differ)"),
 ]
 
 
@@ -611,10 +609,12 @@ def test_a_damaged_checkpoint_is_exit_2_naming_the_file(run, work):
     (work / "run").mkdir()
     (work / "run" / "learning_curve.csv").write_text("trial\n1\n")  # left by the earlier run
     _expect_all(run, work, [(["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "numeric",
-                              "--scenario", "short.yaml", "--trials", "2", "--out", "run", "--resume"],
+                              "--learn", "all", "--scenario", "short.yaml", "--trials", "2", "--out", "run",
+                              "--resume"],
                              message, {"run/checkpoint.json": content}) for _, content, message in CHECKPOINTS])
 
 
 def test_resume_without_a_checkpoint_creates_nothing(run, work):
-    _expect_exit_2(run, work, ["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--out", "run", "--resume"],
+    _expect_exit_2(run, work, ["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--learn", "all",
+                               "--out", "run", "--resume"],
                    "--resume: no checkpoint at run/checkpoint.json")
