@@ -9,6 +9,7 @@ travels in one ``% lnhd: {...}`` comment line, which MATLAB and Octave skip.
 
 from __future__ import annotations
 
+import math
 import re
 
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
@@ -85,6 +86,8 @@ def _number(lines: _Lines, item: tuple, integer: bool = False) -> float:
         value = float(text)
     except ValueError:
         raise lines.error(f"expected a number, got {text}", number, column) from None
+    if not math.isfinite(value):  # the one number rule: nan and inf are no numbers here
+        raise lines.error(f"expected a finite number, got {text}", number, column)
     if integer and value != int(value):
         raise lines.error(f"expected a whole number, got {text}", number, column)
     return int(value) if integer else value
@@ -95,9 +98,12 @@ def _vector(lines: _Lines, text: str, number: int, column: int) -> list[float]:
     if not match:
         raise lines.error(f"expected [numbers], got {text}", number, column)
     try:
-        return [float(v) for v in re.split(r"[\s,]+", match.group(1).strip()) if v]
+        values = [float(v) for v in re.split(r"[\s,]+", match.group(1).strip()) if v]
     except ValueError:
         raise lines.error(f"expected [numbers], got {text}", number, column) from None
+    if not all(math.isfinite(v) for v in values):
+        raise lines.error(f"expected finite numbers, got {text}", number, column)
+    return values
 
 
 def _required(lines: _Lines, keys: dict, key: str, section: str, number: int) -> tuple:
@@ -296,6 +302,8 @@ def _indices(lines, text: str, number: int, column: int, what: str) -> list[int]
             value = float(part)
         except ValueError:
             raise lines.error(f"{what}: '{part}' is not a number", number, column) from None
+        if not math.isfinite(value):
+            raise lines.error(f"{what}: '{part}' is not a finite number", number, column)
         if value != int(value):
             raise lines.error(f"{what}: {part} has a hedge (a fraction), which lnhd does not have",
                               number, column)
