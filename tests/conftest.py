@@ -26,6 +26,24 @@ def run():
     return invoke
 
 
+@pytest.fixture(scope="module")
+def run_fast():
+    """As ``run``, with the click command built once: typer rebuilds it on every call (about
+    20 ms), which dominates tables of hundreds of quick cases."""
+    import typer.main
+    import typer.testing
+
+    command = typer.main.get_command(app)
+    runner = CliRunner()
+    saved = getattr(typer.testing, "_get_command", None)
+    typer.testing._get_command = lambda _app: command
+    try:
+        yield lambda *args, input=None: runner.invoke(app, [str(a) for a in args], input=input,
+                                                       catch_exceptions=False)
+    finally:
+        typer.testing._get_command = saved
+
+
 def rule_base_text(inputs: dict, output: tuple, rules: list[str], inference: dict | None = None) -> str:
     """A small rule base in YAML, for tests."""
     lines = ["lnhd: 1", "name: test", "kind: DR", "inputs:"]

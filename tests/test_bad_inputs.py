@@ -13,12 +13,8 @@ import os
 from pathlib import Path
 
 import pytest
-import typer.main
-import typer.testing
-from typer.testing import CliRunner
 
 from conftest import ROOT
-from lnhd_cli.cli import app
 
 SHORT_SCENARIO = "lnhd: 1\nduration: 0.3\n"
 DD_LOG = "# kind: DD\n# reliability: 0.8\nX,DX,swing\n0.01,0.002,0.001\n-0.02,0,-0.003\n0,0,0\n"
@@ -59,18 +55,9 @@ def _snapshot(folder: Path) -> dict:
     return state
 
 
-@pytest.fixture(scope="module")
-def run():
-    """The conftest runner, with the click command built once (typer rebuilds it per call)."""
-    command = typer.main.get_command(app)
-    runner = CliRunner()
-    saved = getattr(typer.testing, "_get_command", None)
-    typer.testing._get_command = lambda _app: command
-    try:
-        yield lambda *args, input=None: runner.invoke(app, [str(a) for a in args], input=input,
-                                                       catch_exceptions=False)
-    finally:
-        typer.testing._get_command = saved
+@pytest.fixture
+def run(run_fast):
+    return run_fast
 
 
 @pytest.fixture

@@ -14,28 +14,15 @@ import threading
 from pathlib import Path
 
 import pytest
-import typer.main
-import typer.testing
-from typer.testing import CliRunner
 
 from conftest import ROOT
-from lnhd_cli.cli import app
 
 SAGITTAL = ROOT / "rules/sagittal_expert.yaml"
 
 
-@pytest.fixture(scope="module")
-def run():
-    """The conftest runner, with the click command built once (typer rebuilds it per call)."""
-    command = typer.main.get_command(app)
-    runner = CliRunner()
-    saved = getattr(typer.testing, "_get_command", None)
-    typer.testing._get_command = lambda _app: command
-    try:
-        yield lambda *args, input=None: runner.invoke(app, [str(a) for a in args], input=input,
-                                                       catch_exceptions=False)
-    finally:
-        typer.testing._get_command = saved
+@pytest.fixture
+def run(run_fast):
+    return run_fast
 
 
 # ----------------------------------------------------------------------------- output kinds
