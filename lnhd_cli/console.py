@@ -1,4 +1,8 @@
-"""Messages and progress on stderr; silent with --quiet or when stderr is not a terminal."""
+"""Messages and progress on stderr.
+
+Messages (summaries, warnings) are printed unless --quiet, also to a redirected stderr
+(a summary in a log file is useful); progress bars only on a terminal.
+"""
 
 from __future__ import annotations
 
