@@ -34,7 +34,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from lnhd_cli.errors import InputError
+from lnhd_cli.errors import InputError, WorkError
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
 _FD_PATH = re.compile(r"^/(?:dev/fd|proc/self/fd)/(\d+)$")
@@ -218,9 +218,21 @@ def _umask_mode() -> int:
 
 
 def atomic_write(path: str | Path, data: str | bytes) -> None:
-    """Write one output by its kind (see the module docstring): atomically for files."""
+    """Write one output by its kind (see the module docstring): atomically for files.
+
+    A write the system refuses (a full disk, /dev/full) is a :class:`WorkError` naming the path.
+    """
     raw = data.encode("utf-8") if isinstance(data, str) else data
     kind, where = classify_output(path)
+    try:
+        _write(kind, where, raw)
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        raise WorkError(f"cannot write {os.fspath(path)}: {exc.strerror or exc}") from None
+
+
+def _write(kind: str, where: str | None, raw: bytes) -> None:
     if kind == STDOUT:
         sys.stdout.flush()
         stream = getattr(sys.stdout, "buffer", None)

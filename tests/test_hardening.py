@@ -64,6 +64,12 @@ def test_dev_null_stays_a_device_and_dev_stdout_is_stdout(run, tmp_path):
     assert result.exit_code == 0 and result.stdout.startswith("X,DX,swing\n")
 
 
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_a_write_the_system_refuses_is_exit_1_with_one_line(run):
+    result = run("infer", SAGITTAL, "-", "-o", "/dev/full", input="X,DX\n0,0\n")
+    assert (result.exit_code, result.stderr) == (1, "error: cannot write /dev/full: No space left on device\n")
+
+
 def test_dash_is_stdout_for_every_output(run, tmp_path):
     dd = ROOT / "data/sagittal_dd_synthetic.csv"
     result = run("extract", dd, "--schema", SAGITTAL, "-o", tmp_path / "n.yaml", "--report", "-")
