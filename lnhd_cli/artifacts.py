@@ -157,12 +157,13 @@ def _check_parent(where: str, text: str, option: str) -> None:
 
 
 def check_outputs(files: dict[str, str | None] | None = None, *, folder: str | None = None,
-                  folder_option: str = "--out", folder_files: tuple[str, ...] | list[str] = ()
-                  ) -> Path | None:
+                  folder_option: str = "--out", folder_files: tuple[str, ...] | list[str] = (),
+                  folder_dirs: tuple[str, ...] | list[str] = ()) -> Path | None:
     """Check every output of a command before any work starts; returns the folder's path.
 
     ``files`` maps an option to its target (None: not asked for); ``folder`` is an
-    ``--out`` folder whose files ``folder_files`` the command writes. Refuses a target
+    ``--out`` folder whose files ``folder_files`` (and subfolders ``folder_dirs``) the
+    command writes. Refuses a target
     that cannot be written, two outputs on one file, and two outputs on standard output.
     Creates nothing.
     """
@@ -183,6 +184,8 @@ def check_outputs(files: dict[str, str | None] | None = None, *, folder: str | N
     out_dir = None
     if folder is not None:
         out_dir = check_out_dir(folder, folder_option)
+        for name in folder_dirs:
+            check_out_dir(str(out_dir / name), folder_option)
         for name in folder_files:
             kind, where = classify_output(out_dir / name, folder_option)
             claim(kind, where, folder_option, str(out_dir / name))

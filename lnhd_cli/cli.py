@@ -534,7 +534,9 @@ def train(
     from lnhd_cli.learning.train import Trainer, curve_csv, evaluate, learning_curve_figure
     from lnhd_cli.shipped import shipped_path
 
-    check_outputs(folder=out, folder_files=["checkpoint.json", "metrics.json", "manifest.json"])
+    check_outputs(folder=out, folder_dirs=["rules"], folder_files=[
+        "checkpoint.json", "learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png",
+        "manifest.json"])
     rules = _default_rules((rules or []) + (more_rules or []))
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":

@@ -41,6 +41,7 @@ def _prepare(folder: Path) -> None:
     (folder / "probe.csv").write_text(PROBE)
     (folder / "afile").write_text("a regular file\n")
     (folder / "adir").mkdir()
+    (folder / "adir" / "rules").write_text("not a folder\n")  # where train writes its rules/
     (folder / "busy").mkdir()
     (folder / "busy" / "trajectory.csv").mkdir()  # a folder where an output file goes
     (folder / "busy" / "checkpoint.json").mkdir()
@@ -166,6 +167,8 @@ CLASHING_OUTPUTS = [
      "--out busy/trajectory.csv: is a folder, not a file"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--out", "busy"],
      "--out busy/checkpoint.json: is a folder, not a file"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--out", "adir"],
+     "--out adir/rules: exists and is not a folder"),
     (["extract", "dd.csv", "--schema", "sag.yaml", "--report", "-"],
      "--report -: standard output already carries -o"),
     (["extract", "dd.csv", "--schema", "sag.yaml", "--report", "/dev/stdout"],
