@@ -546,8 +546,8 @@ def train(
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
     evaluations = {"training": scene}
-    for path in eval_scenario or []:
-        evaluations[Path(path).stem if path != "-" else "stdin"] = _scenario(path)
+    for label, path in zip(_labels(["training"] + list(eval_scenario or []))[1:], eval_scenario or []):
+        evaluations[label] = _scenario(path)  # unique names: a stem may repeat or be "training"
     trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
                       learn=learn, seed=seed, trials=trials, keep=keep,
                       target=None if target_zmp_rms is None else (target_zmp_rms, target_zmp_rms))

@@ -544,7 +544,7 @@ BAD_COMBINATIONS = [
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "numeric",
       "--evaluation", "eval.yaml", "--out", "run"], "--evaluation goes with --feedback fuzzy"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "praise", "--out", "run"],
-     "unknown feedback 'praise': use numeric or fuzzy"),
+     "--feedback: unknown value 'praise': use numeric or fuzzy"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--init", "zero", "--out", "run"],
      "--init: unknown value 'zero': use rules or random"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--keep", "first", "--out", "run"],

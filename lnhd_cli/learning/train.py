@@ -24,7 +24,7 @@ from lnhd_cli.learning.actor import RuleBaseActor
 from lnhd_cli.learning.agent import Agent, LearnerSettings, record_walk
 from lnhd_cli.robot.channels import Wiring
 from lnhd_cli.robot.controllers import FuzzyController
-from lnhd_cli.robot.env import FeedbackSignal
+from lnhd_cli.robot.env import FEEDBACKS, FeedbackSignal
 from lnhd_cli.robot.scenario import Scenario
 
 CURVE_COLUMNS = ["trial", "explored", "zmp_rms_x_m", "zmp_rms_y_m", "mean_reward", "fell", "steps",
@@ -79,7 +79,8 @@ class Trainer:
     # ------------------------------------------------------------------ set-up
     def validate(self) -> None:
         """Every check that needs no walk: run before anything is written."""
-        for name, value, allowed in (("--init", self.init, INITS), ("--learn", self.learn, LEARNS),
+        for name, value, allowed in (("--feedback", self.feedback, FEEDBACKS),
+                                     ("--init", self.init, INITS), ("--learn", self.learn, LEARNS),
                                      ("--keep", self.keep, KEEPS)):
             if value not in allowed:
                 raise InputError(f"{name}: unknown value '{value}': use {' or '.join(allowed)}")
@@ -142,11 +143,18 @@ class Trainer:
         best = None  # (score, trial, centres) of the best walk without exploration
         if resume:
             state = self._read_checkpoint(checkpoint, fingerprint)
-            agent.load(state["agent"])
-            rng.bit_generator.state = state["rng"]
-            curve = state["curve"]
-            best = (state["best"]["score"], state["best"]["trial"], np.array(state["best"]["centres"]))
-            last_walked = np.array(state["last_walked"])
+            try:
+                agent.load(state["agent"])
+                rng.bit_generator.state = state["rng"]
+                curve = list(state["curve"])
+                best = (float(state["best"]["score"]), int(state["best"]["trial"]),
+                        np.array(state["best"]["centres"], dtype=float))
+                last_walked = np.array(state["last_walked"], dtype=float)
+                if best[2].shape != agent.centres.shape or last_walked.shape != agent.centres.shape:
+                    raise ValueError("centres of another shape")
+            except (KeyError, TypeError, ValueError, IndexError, AttributeError):
+                raise InputError("--resume: not a checkpoint of lnhd train (damaged or foreign)",
+                                 file=str(checkpoint)) from None
             if advance:
                 advance(len(curve))
         self.walks_to_target_ = next((r["trial"] for r in curve if not r["explored"]
