@@ -599,9 +599,9 @@ def _mm(metrics: dict) -> str:
 def pipeline(
     out: str = typer.Option("runs/pipeline", "--out", help="Folder for report.md and the rest."),
     quick: bool = typer.Option(False, "--quick", help="Seconds, not minutes: short walks, "
-                               "2 seeds, 3 walks per run."),
+                               "1 seed, 3 walks per run, 2 held-out scenarios."),
     seeds: Optional[int] = typer.Option(None, "--seeds", help="Seeds per configuration "
-                                        "(default 5, quick 2)."),
+                                        "(default 5, quick 1)."),
     trials: Optional[int] = typer.Option(None, "--trials", help="Walks per training run "
                                          "(default 25, quick 3)."),
     workers: int = typer.Option(2, "--workers", help="Training processes at a time."),
@@ -623,7 +623,7 @@ def pipeline(
                                             scenario_path)
     from lnhd_cli.shipped import shipped_path
 
-    n_seeds = seeds if seeds is not None else (2 if quick else 5)
+    n_seeds = seeds if seeds is not None else (1 if quick else 5)
     n_trials = trials if trials is not None else (3 if quick else 25)
     if n_seeds < 1 or n_trials < 1:
         raise InputError("--seeds and --trials must be at least 1")

@@ -40,7 +40,7 @@ RANDOM_BUDGET = 5  # the random start gets this many times the training budget
 DRAFTS = ("rules/sagittal_expert_draft.yaml", "rules/frontal_expert_draft.yaml",
           "rules/sagittal_phase_expert.yaml", "rules/frontal_phase_expert.yaml")
 GOAL_UNSEEN, GOAL_PUSH = 0.25, 0.40  # fractions below the error-map UFRB
-QUICK = {"duration": 2.5, "gait": {"steps": 3}}
+QUICK = {"duration": 2.0, "gait": {"steps": 2}}
 OTHER_ROWS = {  # training runs whose trained rules the scenario tables show, and their rows
     "lnhd-numeric": "after RL, numeric feedback",
     "lnhd-fuzzy": "after RL, fuzzy feedback",
@@ -61,7 +61,7 @@ def load_scenarios(names, quick: bool) -> dict[str, Scenario]:
         scene = load_scenario(path.read_text(), str(path), path.parent)
         if quick:
             scene = scene.with_changes(duration=QUICK["duration"], gait=QUICK["gait"],
-                                       pushes=[p.model_copy(update={"at": min(p.at, 1.5)})
+                                       pushes=[p.model_copy(update={"at": min(p.at, 1.2)})
                                                for p in scene.pushes])
         scenarios[name] = scene
     return scenarios
@@ -271,7 +271,7 @@ def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = F
 
     train_scene = load_scenarios([TRAINING], quick)[TRAINING]
     unseen = load_scenarios(UNSEEN[:2] if quick else UNSEEN, quick)
-    seen = load_scenarios(SEEN, quick)
+    seen = load_scenarios(() if quick else SEEN, quick)
     evaluation_text = shipped_path("rules/evaluation.yaml").read_text()
 
     start, integration = integrate(out)
