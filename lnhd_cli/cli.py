@@ -177,39 +177,19 @@ def infer(
     Inputs outside a variable's range are clipped to it. Where no rule fires the
     output cell is left empty (and counted on stderr).
 
-    Example: lnhd infer rules/sagittal_expert.yaml data/sagittal_dd.csv -o out.csv
+    Example: lnhd infer rules/sagittal_expert.yaml data/sagittal_probe.csv -o swing.csv
     """
-    import numpy as np
-
     from lnhd_cli.artifacts import check_outputs, read_text, write_output
-    from lnhd_cli.fuzzy.engine import Engine
-    from lnhd_cli.fuzzy.numbers import format_number
-    from lnhd_cli.knowledge.logs import csv_line, read_numeric_table, table_rows
+    from lnhd_cli.knowledge.infer import infer_table
 
     check_outputs({"-o": output})
     _single_stdin([rules, inputs])
     rule_base, _ = _load_rules(rules)
     text, name = read_text(inputs)
-    _, header, table, _ = read_numeric_table(text, name, columns=rule_base.input_names)
-    missing = [n for n in rule_base.input_names if n not in header]
-    if missing:
-        raise InputError(f"missing input column{'s' if len(missing) > 1 else ''} "
-                         f"{', '.join(missing)} (columns are {', '.join(header)})", file=name)
-    x = table[:, [header.index(n) for n in rule_base.input_names]]
-    values = Engine(rule_base)(x) if len(x) else np.zeros(0)
-    out_name = rule_base.output.name
-    if out_name in header:
-        out_name = f"{out_name}_inferred"
-        console.warn(f"{name} already has a column {rule_base.output.name}; "
-                     f"the result is written as {out_name}")
-    rows = table_rows(text, name)
-    lines = [csv_line(header + [out_name])]
-    lines += [csv_line(row + ["" if np.isnan(v) else format_number(v)]) for row, v in zip(rows, values)]
-    unfired = int(np.isnan(values).sum())
-    if unfired:
-        console.warn(f"no rule fired (or an input was missing) on {unfired} of {len(values)} rows: "
-                     "their output cell is empty")
-    write_output(output, "\n".join(lines) + "\n")
+    done = infer_table(rule_base, text, name)
+    for warning in done.warnings:
+        console.warn(warning)
+    write_output(output, done.text)
 
 
 # ----------------------------------------------------------------------------- extract
@@ -229,11 +209,11 @@ def extract(
 ):
     """Extract a rule base with degrees of belief (NFRB) from a DD or ID log.
 
-    Example: lnhd extract data/sagittal_dd.csv --schema rules/sagittal_expert.yaml -o nfrb.yaml
+    Example: lnhd extract data/sagittal_dd_synthetic.csv --schema rules/sagittal_expert.yaml
+    -o nfrb.yaml
     """
     from lnhd_cli.artifacts import check_outputs, read_text, write_json, write_output
-    from lnhd_cli.knowledge.extract import AGGREGATES, METHODS, RuleExtractor
-    from lnhd_cli.knowledge.logs import read_log_in_frame, read_metadata
+    from lnhd_cli.knowledge.extract import AGGREGATES, METHODS, extract_log, summary
 
     check_outputs({"-o": output, "--report": report})
     options.choice(kind, "--kind", ("DD", "ID"))
@@ -246,31 +226,14 @@ def extract(
     _single_stdin([data, schema])
     schema_base, _ = _load_rules(schema)
     text, name = read_text(data)
-    declared = read_metadata(text, name).get("kind")
-    wanted = "DD" if schema_base.kind == "DR" else "ID"
-    if kind is None and declared is not None and declared != wanted:
-        raise InputError(f"{name} has kind {declared}, but {schema} is a {schema_base.kind} rule "
-                         f"base: {wanted} logs go with {schema_base.kind} rules (an ID log reads "
-                         "as DD against an inverted rule base with --kind DD)")
-    if kind is not None and kind.upper() != wanted:
-        raise InputError(f"--kind {kind.upper()} does not go with the {schema_base.kind} rule base "
-                         f"{schema}: use --kind {wanted}")
-    log = read_log_in_frame(text, name, schema_base, kind=kind)
-    extractor = RuleExtractor(method=method, threshold=threshold, aggregate=aggregate).fit(
-        log, schema_base)
-    if kind is not None and declared is not None and declared != kind.upper():  # after the checks:
-        console.warn(f"{name} says kind {declared}; read as {kind.upper()} (columns by name)")
-    if log.ignored_columns:  # an exit 2 stays one line
-        console.warn(f"{name}: columns not in the schema are ignored: "
-                     f"{', '.join(log.ignored_columns)}")
-    done = extractor.report_
-    console.message(f"{name}: {done['rows_used']} rows used of {done['rows_read']} "
-                    f"({done['rows_missing']} with missing cells, {done['rows_unmatched']} "
-                    f"matching no term); {done['rules']} rules; {len(done['unreached'])} of "
-                    f"{done['cells']} cells never reached")
+    extractor, warnings = extract_log(text, name, schema_base, schema_file=schema, kind=kind,
+                                      method=method, threshold=threshold, aggregate=aggregate)
+    for warning in warnings:
+        console.warn(warning)
+    console.message(summary(extractor.report_))
     write_output(output, extractor.rule_base_.to_yaml())
     if report:
-        write_json(report, done)
+        write_json(report, extractor.report_)
 
 
 # ----------------------------------------------------------------------------- invert
@@ -290,20 +253,13 @@ def invert(
     Example: lnhd invert rules/sagittal_model_ir.yaml --for swing -o dr.yaml
     """
     from lnhd_cli.artifacts import check_outputs, write_json, write_output
-    from lnhd_cli.knowledge.invert import invert as invert_rules
+    from lnhd_cli.knowledge.invert import invert as invert_rules, report_lines
 
     check_outputs({"-o": output, "--report": report})
     ir, _ = _load_rules(rules)
     dr, done = invert_rules(ir, control)
-    for item in done["non_monotone"]:
-        state = " AND ".join(f"{k} is {v}" for k, v in item["state"].items())
-        path = ", ".join(f"{k}->{v}" for k, v in item["next_by_control"].items())
-        console.warn(f"not monotone in {control} where {state} ({path}): no rules there")
-    if done["unreachable"]:
-        console.warn(f"{len(done['unreachable'])} (state, target) cells no control reaches: "
-                     + "; ".join(" AND ".join(f"{k} is {v}" for k, v in c.items())
-                                 for c in done["unreachable"][:8])
-                     + (" ..." if len(done["unreachable"]) > 8 else ""))
+    for line in report_lines(done):
+        console.warn(line)
     console.message(f"{dr.name}: {len(dr.rules)} rules")
     write_output(output, dr.to_yaml())
     if report:
@@ -333,11 +289,12 @@ def fuse(
 ):
     """Fuse expert and data rule bases into one uniform rule base (UFRB).
 
-    Example: lnhd extract data/sagittal_dd.csv --schema rules/sagittal_expert.yaml
+    Example: lnhd extract data/sagittal_dd_synthetic.csv --schema rules/sagittal_expert.yaml
     | lnhd fuse rules/sagittal_expert.yaml - --op wavg --alpha 0.5 > ufrb.yaml
     """
     from lnhd_cli.artifacts import check_outputs, write_json, write_output
-    from lnhd_cli.knowledge.fuse import check_fuse_options, fuse as fuse_rules
+    from lnhd_cli.knowledge.fuse import (check_fuse_options, fuse as fuse_rules, report_lines,
+                                         source_labels)
 
     check_outputs({"-o": output, "--report": report})
     parsed_weights = check_fuse_options(
@@ -346,16 +303,11 @@ def fuse(
                                                    if options.given(n)})
     _single_stdin(rules)
     bases = [_load_rules(path)[0] for path in rules]
-    labels = _labels(rules)
+    labels = source_labels(rules)
     fused, done = fuse_rules(bases, labels, op=op, alpha=alpha, weights=parsed_weights,
                              a=median_a, reliability=reliability, fill=fill)
-    for clash in done["conflicts"]:
-        cond = " AND ".join(f"{k} is {v}" for k, v in clash["if"].items())
-        others = ", ".join(f"{c['then']} ({c['dob']:.3g})" for c in clash["candidates"])
-        console.message(f"conflict where {cond}: {others}; kept {clash['chosen']}")
-    if done["gaps"]:
-        state = "filled" if fill else "left open (--fill nearest fills them)"
-        console.message(f"{len(done['gaps'])} uncovered cells {state}")
+    for line in report_lines(done):
+        console.message(line)
     write_output(output, fused.to_yaml())
     if report:
         write_json(report, done)
@@ -645,14 +597,6 @@ def pipeline(
                    seed=None)
     met = sum(g["met"] for g in metrics["goals"])
     console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met")
-
-
-def _labels(paths: list[str]) -> list[str]:
-    """Short unique names for the sources: file stems, numbered where they clash."""
-    stems = ["stdin" if p == "-" else Path(p).stem for p in paths]
-    if len(set(stems)) == len(stems):
-        return stems
-    return [f"{i + 1}:{s}" for i, s in enumerate(stems)]
 
 
 def main():

@@ -2,18 +2,7 @@
 
 from __future__ import annotations
 
-from lnhd_cli.fuzzy.rulebase import RuleBase
-
-
-def uncovered_cells(rule_base: RuleBase) -> list[dict[str, str]]:
-    """Antecedent cells (one term per input) that no rule covers."""
-    names = rule_base.input_names
-    keys = [r.key(names) for r in rule_base.rules]
-    gaps = []
-    for cell in rule_base.cells():
-        if not any(all(t is None or t == c for t, c in zip(key, cell)) for key in keys):
-            gaps.append(dict(zip(names, cell)))
-    return gaps
+from lnhd_cli.fuzzy.rulebase import RuleBase, condition_text
 
 
 def conflicts(rule_base: RuleBase) -> list[dict]:
@@ -32,7 +21,8 @@ def conflicts(rule_base: RuleBase) -> list[dict]:
 
 
 def check_report(rule_base: RuleBase, file: str) -> dict:
-    gaps = uncovered_cells(rule_base)
+    """What ``lnhd check --json`` prints for one file: validity, completeness, consistency."""
+    gaps = rule_base.uncovered_cells()
     clashes = conflicts(rule_base)
     return {
         "file": file,
@@ -51,6 +41,7 @@ def check_report(rule_base: RuleBase, file: str) -> dict:
 
 
 def format_report(report: dict) -> str:
+    """The report of :func:`check_report` as the lines ``lnhd check`` prints."""
     lines = [f"{report['file']}: valid {report['kind']} rule base '{report['name']}', "
              f"{report['rules']} rules over {', '.join(report['inputs'])} -> {report['output']}"]
     if report["complete"]:
@@ -59,14 +50,14 @@ def format_report(report: dict) -> str:
         lines.append(f"  incomplete: {len(report['uncovered'])} of {report['cells']} "
                      "antecedent cells covered by no rule:")
         for gap in report["uncovered"]:
-            lines.append("    " + " AND ".join(f"{k} is {v}" for k, v in gap.items()))
+            lines.append("    " + condition_text(gap))
     if report["consistent"]:
         lines.append("  consistent: no antecedent has two consequents")
     else:
         lines.append(f"  inconsistent: {len(report['conflicts'])} antecedents with different "
                      "consequents:")
         for clash in report["conflicts"]:
-            cond = " AND ".join(f"{k} is {v}" for k, v in clash["if"].items()) or "(always)"
+            cond = condition_text(clash["if"]) or "(always)"
             lines.append(f"    {cond}: {' / '.join(clash['consequents'])} "
                          f"(rules {', '.join(map(str, clash['rules']))})")
     return "\n".join(lines)

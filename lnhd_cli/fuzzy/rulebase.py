@@ -1,4 +1,4 @@
-"""The rule-base model: one representation for every command (FORMAT.md section 2).
+"""The rule-base model: one representation for every command (docs/formats.md, "Rule bases").
 
 Two layers, both pydantic with ``extra="forbid"``:
 
@@ -17,7 +17,7 @@ from __future__ import annotations
 import itertools
 import math
 import re
-from typing import Any, Literal
+from typing import Any, Iterator, Literal, Mapping
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
@@ -45,6 +45,8 @@ def _lower(value):
 
 # --------------------------------------------------------------------------- file layer
 class VariableFile(_Strict):
+    """One input or output as written: a range, an optional unit and its terms."""
+
     range: tuple[float, float]
     unit: str | None = None
     terms: list[str] | dict[str, str] = Field(
@@ -57,7 +59,7 @@ class VariableFile(_Strict):
 
 
 class Inference(_Strict):
-    """How rules combine; the defaults are FORMAT.md's."""
+    """How rules combine (the ``inference:`` section); the defaults are those of docs/formats.md."""
 
     model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
 
@@ -73,6 +75,8 @@ class Inference(_Strict):
 
 
 class RuleMappingFile(_Strict):
+    """A rule in mapping form: ``{if: {X: PM}, then: PS, dob: 0.8, meta: {...}}``."""
+
     if_: dict[str, str] = Field(alias="if")
     then: str | dict[str, str]
     dob: float = 1.0
@@ -80,6 +84,8 @@ class RuleMappingFile(_Strict):
 
 
 class TableFile(_Strict):
+    """The grid shorthand: one rule per cell of a rows x cols table of consequents."""
+
     rows: str
     cols: str
     cells: list[list[str | None]]
@@ -87,7 +93,7 @@ class TableFile(_Strict):
 
 
 class RuleBaseFile(_Strict):
-    """A rule base as written in YAML (FORMAT.md section 2)."""
+    """A rule base as written in YAML (docs/formats.md, "Rule bases")."""
 
     lnhd: Literal[1]
     name: str
@@ -126,13 +132,16 @@ class Variable(_Strict):
 
     @property
     def term_names(self) -> list[str]:
+        """The term names in their order (the order of the grid and of ``lnhd invert``)."""
         return list(self.terms)
 
     def centres(self) -> list[float]:
+        """Each term's mean of maximum inside the range, in term order."""
         lo, hi = self.range
         return [t.centre(lo, hi) for t in self.terms.values()]
 
     def with_terms(self, terms: dict[str, FuzzyNumber]) -> "Variable":
+        """The same variable with other terms."""
         return Variable(name=self.name, range=self.range, unit=self.unit, terms=terms,
                         mirror=self.mirror)
 
@@ -150,9 +159,15 @@ class Rule(_Strict):
         return tuple(self.antecedent.get(name) for name in inputs)
 
     def text(self, output: str) -> str:
-        clauses = " AND ".join(f"{var} is {term}" for var, term in self.antecedent.items())
+        """The rule in the string form of a rule file, ``WITH`` always written."""
+        clauses = condition_text(self.antecedent)
         head = f"IF {clauses} " if clauses else ""
         return f"{head}THEN {output} is {self.consequent} WITH {format_number(self.dob)}"
+
+
+def condition_text(antecedent: Mapping[str, str]) -> str:
+    """``X is PM AND DX is NS``: how every message and rule file writes a condition."""
+    return " AND ".join(f"{var} is {term}" for var, term in antecedent.items())
 
 
 class RuleBase(_Strict):
@@ -199,20 +214,36 @@ class RuleBase(_Strict):
     # ----- views ------------------------------------------------------------
     @property
     def input_names(self) -> list[str]:
+        """The inputs' names in order (the column order of :class:`Engine` inputs)."""
         return list(self.inputs)
 
     @property
     def variables(self) -> dict[str, Variable]:
+        """Inputs and the output by name."""
         return {**self.inputs, self.output.name: self.output}
 
     def cells(self) -> list[tuple[str, ...]]:
         """Every antecedent cell of the grid (one term per input), in term order."""
         return list(itertools.product(*(v.term_names for v in self.inputs.values())))
 
-    def covers(self, cell: tuple[str, ...]) -> bool:
-        names = self.input_names
-        return any(all(term is None or term == c for term, c in zip(r.key(names), cell))
-                   for r in self.rules)
+    def cells_of(self, rule: Rule) -> Iterator[tuple[str, ...]]:
+        """The full cells ``rule`` covers: its own terms, every term of an input it leaves out."""
+        return itertools.product(*([rule.antecedent[n]] if n in rule.antecedent
+                                   else var.term_names for n, var in self.inputs.items()))
+
+    def best_rules(self) -> dict[tuple[str, ...], int]:
+        """Every covered full cell -> index of the covering rule of highest DOB (first on ties)."""
+        best: dict[tuple[str, ...], int] = {}
+        for index, rule in enumerate(self.rules):
+            for cell in self.cells_of(rule):
+                if cell not in best or rule.dob > self.rules[best[cell]].dob:
+                    best[cell] = index
+        return best
+
+    def uncovered_cells(self) -> list[dict[str, str]]:
+        """Antecedent cells (one term per input) that no rule covers, in grid order."""
+        covered = self.best_rules()
+        return [dict(zip(self.inputs, cell)) for cell in self.cells() if cell not in covered]
 
     def replace(self, **changes) -> "RuleBase":
         """A validated copy with some fields changed."""
@@ -222,6 +253,7 @@ class RuleBase(_Strict):
 
     # ----- writing ----------------------------------------------------------
     def to_file_dict(self) -> dict:
+        """The canonical document as plain data (what :meth:`to_yaml` writes)."""
         inference = self.inference.model_dump(by_alias=True)
         doc: dict[str, Any] = {"lnhd": FORMAT_VERSION, "name": self.name, "kind": self.kind,
                                "source": self.source}
@@ -236,6 +268,7 @@ class RuleBase(_Strict):
         return doc
 
     def to_yaml(self) -> str:
+        """The canonical YAML text: loading and writing it again gives the same bytes."""
         return yamlio.dump(self.to_file_dict())
 
 
@@ -339,6 +372,7 @@ def parse_rule_text(text: str, output: str) -> Rule:
 
 
 def check_range(name: str, lo: float, hi: float, path: tuple) -> None:
+    """A :class:`RuleBaseError` at ``path`` unless lo < hi."""
     if not lo < hi:
         raise RuleBaseError(f"range of {name} is [{format_number(lo)}, {format_number(hi)}]: "
                             "need min < max", path=path)
@@ -457,6 +491,7 @@ def load_rule_base(text: str, file: str = "<rules>") -> RuleBase:
 
 
 def rule_base_json_schema() -> dict:
+    """The JSON Schema (draft 2020-12) of the rule-base YAML (``lnhd schema``)."""
     schema = RuleBaseFile.model_json_schema(by_alias=True)
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "lnhd rule base (format v1)"

@@ -28,10 +28,11 @@ import numpy as np
 
 from lnhd_cli.errors import DataError, InputError
 from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
-from lnhd_cli.knowledge.logs import Log
+from lnhd_cli.knowledge.logs import Log, read_log_in_frame, read_metadata
 
 METHODS = ("direct", "heuristic")
 AGGREGATES = ("sum", "mean", "max")
+LOG_KINDS = ("DD", "ID")
 
 
 class RuleExtractor:
@@ -47,6 +48,11 @@ class RuleExtractor:
         self.aggregate = aggregate
 
     def fit(self, log: Log, schema: RuleBase) -> "RuleExtractor":
+        """Extract the NFRB of ``log`` over the variables and terms of ``schema``.
+
+        Sets ``rule_base_`` (a DR for a DD log, an IR for an ID log, ``source: data``)
+        and ``report_`` (rows read, used, missing and unmatched; cells never reached).
+        """
         if self.method not in METHODS:
             raise InputError(f"unknown method '{self.method}': use direct or heuristic")
         if self.aggregate not in AGGREGATES:
@@ -85,7 +91,7 @@ class RuleExtractor:
         unreached = [dict(zip(names, cell)) for code, cell in enumerate(
             itertools.product(*(schema.inputs[n].term_names for n in names)))
             if code not in reached]
-        kind = "DR" if (log.kind or ("DD" if schema.kind == "DR" else "ID")) == "DD" else "IR"
+        kind = "DR" if (log.kind or log_kind_for(schema)) == "DD" else "IR"
         self.report_ = {
             "file": log.file, "method": self.method, "rows_read": log.rows_read,
             "rows_missing": log.rows_missing, "rows_unmatched": int(unmatched),
@@ -118,6 +124,61 @@ def _check_not_empty(log: Log, usable: int, unmatched: int, rules: int) -> None:
     if rules == 0:
         raise DataError(f"none of the {usable} complete rows matches the schema's terms "
                         f"({unmatched} match no term): no rules", file=log.file)
+
+
+def log_kind_for(schema: RuleBase) -> str:
+    """The kind of log that goes with a rule base: DD with DR, ID with IR."""
+    return "DD" if schema.kind == "DR" else "ID"
+
+
+def check_log_kind(schema: RuleBase, declared: str | None, requested: str | None, *,
+                   log_file: str, schema_file: str) -> list[str]:
+    """Check the kind a log says (``# kind:``) and the kind asked for (``--kind``) against
+    the schema's kind; a mismatch is an :class:`InputError`. Returns warnings."""
+    wanted = log_kind_for(schema)
+    declared = declared.upper() if declared else None
+    if requested is None:
+        if declared is not None and declared != wanted:
+            raise InputError(f"{log_file} has kind {declared}, but {schema_file} is a {schema.kind} "
+                             f"rule base: {wanted} logs go with {schema.kind} rules (an ID log "
+                             "reads as DD against an inverted rule base with --kind DD)")
+        return []
+    if requested.upper() not in LOG_KINDS:
+        raise InputError(f"--kind {requested}: use DD or ID")
+    requested = requested.upper()
+    if requested != wanted:
+        raise InputError(f"--kind {requested} does not go with the {schema.kind} rule base "
+                         f"{schema_file}: use --kind {wanted}")
+    if declared is not None and declared != requested:
+        return [f"{log_file} says kind {declared}; read as {requested} (columns by name)"]
+    return []
+
+
+def extract_log(text: str, file: str, schema: RuleBase, *, schema_file: str,
+                kind: str | None = None, method: str = "direct", threshold: float = 0.5,
+                aggregate: str = "sum") -> tuple[RuleExtractor, list[str]]:
+    """``lnhd extract`` as one call: read the log text against ``schema`` (in the
+    left-foot frame where its output says ``mirror: foot``) and fit.
+
+    Returns the fitted :class:`RuleExtractor` and the warnings for the user, who sees
+    them only once the extraction succeeded (an error stays one line).
+    """
+    declared = read_metadata(text, file).get("kind")
+    warnings = check_log_kind(schema, declared, kind, log_file=file, schema_file=schema_file)
+    log = read_log_in_frame(text, file, schema, kind=kind)
+    extractor = RuleExtractor(method=method, threshold=threshold, aggregate=aggregate).fit(log, schema)
+    if log.ignored_columns:
+        warnings.append(f"{file}: columns not in the schema are ignored: "
+                        f"{', '.join(log.ignored_columns)}")
+    return extractor, warnings
+
+
+def summary(report: dict) -> str:
+    """One sentence on an extraction: rows used of read, rules, cells never reached."""
+    return (f"{report['file']}: {report['rows_used']} rows used of {report['rows_read']} "
+            f"({report['rows_missing']} with missing cells, {report['rows_unmatched']} matching "
+            f"no term); {report['rules']} rules; {len(report['unreached'])} of {report['cells']} "
+            "cells never reached")
 
 
 def _strides(sizes: list[int]) -> np.ndarray:

@@ -18,20 +18,9 @@ from __future__ import annotations
 import itertools
 
 from lnhd_cli.errors import InputError
-from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
+from lnhd_cli.fuzzy.rulebase import Rule, RuleBase, condition_text
 
-
-def _expanded_table(ir: RuleBase) -> dict[tuple, tuple[str, float, int]]:
-    """Every full antecedent cell -> (consequent, dob, rule index); highest DOB wins."""
-    names = ir.input_names
-    table: dict[tuple, tuple[str, float, int]] = {}
-    for index, rule in enumerate(ir.rules):
-        choices = [[rule.antecedent[n]] if n in rule.antecedent else ir.inputs[n].term_names
-                   for n in names]
-        for cell in itertools.product(*choices):
-            if cell not in table or rule.dob > table[cell][1]:
-                table[cell] = (rule.consequent, rule.dob, index)
-    return table
+MAX_LISTED = 8  # unreachable cells named in one warning line; the report has them all
 
 
 def invert(ir: RuleBase, control: str) -> tuple[RuleBase, dict]:
@@ -47,16 +36,16 @@ def invert(ir: RuleBase, control: str) -> tuple[RuleBase, dict]:
     states = [n for n in names if n != control]
     control_terms = ir.inputs[control].term_names
     targets = ir.output.term_names
-    table = _expanded_table(ir)
+    best_rule = ir.best_rules()
     rules, non_monotone, unreachable, plateaus = [], [], [], []
     for state in itertools.product(*(ir.inputs[n].term_names for n in states)):
         where = dict(zip(states, state))
         path = []  # (control index, target index, dob) along the control terms
         for k, term in enumerate(control_terms):
             cell = tuple(where[n] if n != control else term for n in names)
-            if cell in table:
-                consequent, dob, _ = table[cell]
-                path.append((k, targets.index(consequent), dob))
+            if cell in best_rule:
+                rule = ir.rules[best_rule[cell]]
+                path.append((k, targets.index(rule.consequent), rule.dob))
         steps = [b[1] - a[1] for a, b in zip(path, path[1:])]
         if any(s > 0 for s in steps) and any(s < 0 for s in steps):
             non_monotone.append({"state": where, "next_by_control": {
@@ -88,3 +77,19 @@ def invert(ir: RuleBase, control: str) -> tuple[RuleBase, dict]:
               "non_monotone_states": [s["state"] for s in non_monotone],
               "unreachable": unreachable})
     return dr, report
+
+
+def report_lines(report: dict) -> list[str]:
+    """The warnings ``lnhd invert`` prints: non-monotone states and unreachable targets."""
+    control = report["control"]
+    lines = []
+    for item in report["non_monotone"]:
+        path = ", ".join(f"{k}->{v}" for k, v in item["next_by_control"].items())
+        lines.append(f"not monotone in {control} where {condition_text(item['state'])} "
+                     f"({path}): no rules there")
+    unreachable = report["unreachable"]
+    if unreachable:
+        listed = "; ".join(condition_text(cell) for cell in unreachable[:MAX_LISTED])
+        more = " ..." if len(unreachable) > MAX_LISTED else ""
+        lines.append(f"{len(unreachable)} (state, target) cells no control reaches: {listed}{more}")
+    return lines
