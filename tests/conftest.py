@@ -2,12 +2,17 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 from typer.testing import CliRunner
 
 from lnhd_cli.cli import app
 
 ROOT = Path(__file__).resolve().parent.parent
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+# No per-example deadline: a deadline measures the machine's load, not the code.
+settings.register_profile("lnhd", deadline=None)
+settings.load_profile("lnhd")
 
 
 @pytest.fixture
@@ -21,7 +26,8 @@ def run():
     runner = CliRunner()
 
     def invoke(*args, input=None):
-        return runner.invoke(app, [str(a) for a in args], input=input, catch_exceptions=False)
+        return runner.invoke(app, [str(a) for a in args], input=input, catch_exceptions=False,
+                             prog_name="lnhd")
 
     return invoke
 

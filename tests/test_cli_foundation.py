@@ -116,8 +116,14 @@ def test_schema_is_json_and_describes_the_format(run):
 
 
 def test_version_and_help(run):
-    assert run("--version").stdout.startswith("lnhd ")
-    assert "Example:" in run("infer", "--help").stdout
+    from lnhd_cli import __version__
+
+    result = run("--version")
+    assert result.exit_code == 0 and result.stdout == f"lnhd {__version__}\n"
+    result = run("infer", "--help")  # every command's example is run in test_docs.py
+    assert result.exit_code == 0 and result.stdout.startswith("Usage: lnhd infer ")
+    result = run("bogus")
+    assert result.exit_code == 2 and "No such command 'bogus'" in result.stderr
 
 
 def test_help_and_infer_do_not_import_heavy_modules(tmp_path):

@@ -7,6 +7,7 @@ from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import load_rule_base
 
 from conftest import rule_base_text
+from test_engine_properties import grid_centroid
 
 TWO = {"L": "tri(0, 0, 1)", "H": "tri(0, 1, 1)"}
 
@@ -88,5 +89,4 @@ def test_fast_centroid_equals_the_grid_on_the_shipped_rules(root):
         engine = Engine(load_rule_base((root / "rules" / name).read_text()))
         rng = np.random.default_rng(1)
         x = rng.uniform(engine.lows * 1.2, engine.highs * 1.2, size=(2000, 2))
-        grid = engine._defuzzify_grid(engine._aggregate_grid(engine.strengths(x)))
-        assert np.allclose(engine(x), grid, atol=1e-12, equal_nan=True)
+        assert np.allclose(engine(x), grid_centroid(engine, x), atol=1e-12, equal_nan=True)

@@ -68,10 +68,9 @@ def test_one_shared_consequent_gives_that_terms_own_value(rb, seed):
     engine = Engine(rb)
     out = engine(random_inputs(engine, seed))
     term = rb.rules[0].consequent
-    if rb.inference.defuzzifier == "wavg":
-        alone = rb.output.terms[term].centre(*rb.output.range)
-    else:
-        alone = engine._defuzzify_grid(engine.term_grid[[rb.output.term_names.index(term)]])[0]
+    # a rule without conditions fires fully everywhere: its output is the term's own value
+    alone = Engine(rb.replace(rules=[Rule(antecedent={}, consequent=term)]))(
+        np.array([engine.lows]))[0]
     fired = ~np.isnan(out)
     assert np.allclose(out[fired], alone, atol=1e-9 * (1 + abs(alone)))
 
@@ -93,5 +92,21 @@ def test_a_batch_equals_its_rows_one_by_one(rb, seed):
 def test_fast_centroid_equals_the_grid_computation(rb, seed):
     engine = Engine(rb)
     x = random_inputs(engine, seed)
-    grid = engine._defuzzify_grid(engine._aggregate_grid(engine.strengths(x)))
-    assert np.allclose(engine(x), grid, equal_nan=True, atol=1e-9 * (1 + np.abs(rb.output.range).max()))
+    assert np.allclose(engine(x), grid_centroid(engine, x), equal_nan=True,
+                       atol=1e-9 * (1 + np.abs(rb.output.range).max()))
+
+
+def grid_centroid(engine, x):
+    """Mamdani with min implication by the book, on the engine's output grid."""
+    s = engine.strengths(x)
+    clipped = np.minimum(s[:, :, None], engine.term_grid[engine.rule_output][None, :, :])
+    aggregation = engine.rule_base.inference.aggregation
+    if aggregation == "max":
+        output = clipped.max(axis=1)
+    elif aggregation == "sum":
+        output = clipped.sum(axis=1)
+    else:
+        output = 1.0 - np.prod(1.0 - clipped, axis=1)
+    area = output.sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(area > 0, (output @ engine.grid) / area, np.nan)

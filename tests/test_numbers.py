@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given, settings, strategies as st
 
 from lnhd_cli.errors import FuzzyNumberError
 from lnhd_cli.fuzzy.numbers import FuzzyNumber, interval_possibility, parse_fuzzy_number, possibility
@@ -59,6 +59,7 @@ def test_possibility_by_hand():
 finite = st.floats(-10, 10, allow_nan=False)
 
 
+@settings(deadline=None)  # two memberships on a 200,001-point grid per example
 @given(st.lists(finite, min_size=3, max_size=3), st.lists(finite, min_size=3, max_size=3))
 def test_possibility_is_symmetric_bounded_and_matches_a_fine_grid(p, q):
     a, b = FuzzyNumber("tri", tuple(sorted(p))), FuzzyNumber("tri", tuple(sorted(q)))

@@ -1,0 +1,82 @@
+"""Every command's --help carries an example, and every example runs from the repository root.
+
+Like sqlite-utils' test_docs: the examples are read from the help text itself, so an
+example that stops working fails here. They run in-process with CliRunner, in a
+folder that links to the repository's ``rules``, ``data`` and ``robots`` (so the
+relative paths of the examples resolve as from the root) and takes their outputs.
+"""
+
+import shlex
+
+import pytest
+import typer
+
+from lnhd_cli.cli import app
+
+from conftest import ROOT
+
+COMMANDS = sorted(typer.main.get_command(app).commands)
+
+# The learning examples train for minutes as written; these options, appended (the
+# last value of an option wins), keep the same commands to a few seconds.
+SHORT_SCENARIO = "lnhd: 1\nduration: 1.5\ngait: {steps: 1}\n"
+CHEAP = {
+    "train": ["--trials", "1", "--scenario", "short.yaml"],
+    "pipeline": ["--quick", "--seeds", "1", "--trials", "1", "--workers", "1"],
+}
+
+
+def example(help_text: str) -> str:
+    """The text after 'Example:' up to the next blank line, its lines joined."""
+    assert "Example:" in help_text, help_text
+    paragraph = help_text.split("Example:", 1)[1].strip().split("\n\n")[0]
+    return " ".join(line.strip() for line in paragraph.splitlines())
+
+
+def run_example(run, command_line: str, extra: list[str]):
+    """Run ``lnhd A | lnhd B > FILE`` stage by stage: each stage's stdout is the next one's stdin."""
+    stages = [shlex.split(stage) for stage in command_line.split(" | ")]
+    target = None
+    if ">" in stages[-1]:
+        at = stages[-1].index(">")
+        stages[-1], target = stages[-1][:at], stages[-1][at + 1]
+    stdin = None
+    outputs = []
+    for words in stages:
+        assert words[0] == "lnhd", command_line
+        args = words[1:] + (extra if words[1] in CHEAP else [])
+        result = run(*args, input=stdin)
+        assert result.exit_code == 0, f"{command_line}\n{result.stderr}"
+        stdin = result.stdout
+        outputs += [args[i + 1] for i, a in enumerate(args[:-1]) if a in ("-o", "--out")]
+    if target is not None:
+        with open(target, "w") as handle:
+            handle.write(stdin)
+        outputs.append(target)
+    return outputs
+
+
+@pytest.fixture
+def at_root_copy(tmp_path, monkeypatch):
+    for name in ("rules", "data", "robots"):
+        (tmp_path / name).symlink_to(ROOT / name)
+    (tmp_path / "short.yaml").write_text(SHORT_SCENARIO)
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+def test_the_main_help_has_an_example_that_runs(run, at_root_copy):
+    result = run("--help")
+    assert result.exit_code == 0
+    assert example(result.stdout).startswith("lnhd check ")
+    run_example(run, example(result.stdout), [])
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_every_command_help_example_runs(run, at_root_copy, command):
+    result = run(command, "--help")
+    assert result.exit_code == 0 and result.stderr == ""
+    line = example(result.stdout)
+    assert line.startswith(f"lnhd {command} ") or f"| lnhd {command} " in line, line
+    for output in run_example(run, line, CHEAP.get(command, [])):
+        assert (at_root_copy / output).exists(), output
