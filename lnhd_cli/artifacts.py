@@ -20,6 +20,7 @@ before any work starts, and :func:`atomic_write` writes one by its kind:
 
 Missing parent folders are created when the first output is written, never
 while checking, so a command that stops on bad input leaves nothing behind.
+The run manifest is docs/formats.md, "Artifacts".
 """
 
 from __future__ import annotations
@@ -291,10 +292,6 @@ def sha256_file(path: str | Path) -> str:
         for block in iter(lambda: handle.read(1 << 20), b""):
             digest.update(block)
     return digest.hexdigest()
-
-
-def sha256_text(text: str) -> str:
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
 def package_versions() -> dict[str, str]:

@@ -68,7 +68,7 @@ def _global(
 
 
 def _reports_errors(fn):
-    """Turn the library's exceptions into one stderr line and the FORMAT.md exit code."""
+    """Turn the library's exceptions into one stderr line and an exit code (docs/cli.md)."""
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):

@@ -13,6 +13,7 @@ _state = {"quiet": False}
 
 
 def set_quiet(quiet: bool) -> None:
+    """Silence (or restore) messages, warnings and progress for this process."""
     _state["quiet"] = quiet
 
 
@@ -29,6 +30,7 @@ def warn(text: str) -> None:
 
 
 def interactive() -> bool:
+    """Is a person watching stderr (a terminal, and not --quiet)?"""
     return not _state["quiet"] and sys.stderr.isatty()
 
 

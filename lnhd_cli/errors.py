@@ -46,19 +46,19 @@ class InputError(LnhdError):
 
 
 class RuleBaseError(InputError):
-    """A rule base that does not follow FORMAT.md section 2."""
+    """A rule base that does not follow docs/formats.md ("Rule bases")."""
 
 
 class FuzzyNumberError(InputError):
-    """Text that is not a fuzzy number in the notation of FORMAT.md section 1."""
+    """Text that is not a fuzzy number in the notation of docs/formats.md ("Fuzzy numbers")."""
 
 
 class DataError(InputError):
-    """A sensor log that does not follow FORMAT.md section 3."""
+    """A sensor log that does not follow docs/formats.md ("Sensor logs")."""
 
 
 class ScenarioError(InputError):
-    """A scenario file that does not follow FORMAT.md section 4."""
+    """A scenario file that does not follow docs/formats.md ("Scenarios")."""
 
 
 class MismatchError(InputError):

@@ -80,3 +80,20 @@ def test_every_command_help_example_runs(run, at_root_copy, command):
     assert line.startswith(f"lnhd {command} ") or f"| lnhd {command} " in line, line
     for output in run_example(run, line, CHEAP.get(command, [])):
         assert (at_root_copy / output).exists(), output
+
+
+# In modules being rewritten on another branch; strict: once documented, drop them here.
+UNDOCUMENTED_YET = {"lnhd_cli.robot.env.BipedBalanceEnv", "lnhd_cli.robot.controllers.make_controller"}
+
+
+@pytest.mark.parametrize("package", ["lnhd_cli", "lnhd_cli.fuzzy", "lnhd_cli.knowledge",
+                                     "lnhd_cli.robot"])
+def test_every_public_name_imports_and_has_a_docstring(package):
+    import importlib
+
+    module = importlib.import_module(package)
+    for name in module.__all__:
+        value = getattr(module, name)
+        if callable(value):
+            where = f"{value.__module__}.{value.__qualname__}"
+            assert bool(value.__doc__) != (where in UNDOCUMENTED_YET), where

@@ -43,6 +43,8 @@ from lnhd_cli.fuzzy.rulebase import RuleBase
 _MAX_OVERLAP = 10  # beyond this many terms overlapping at one point, use the grid
 _CHUNK_ELEMENTS = 4_000_000
 _NEGLIGIBLE = 1e-12  # firing strengths below this count as zero
+_EMPTY_AREA = 1e-300  # an output area at or below this is no output (NaN), not a division
+_AT_TOP = 1.0 - 1e-9  # mom/som/lom: grid points within this share of the top are "at the maximum"
 
 
 class _ClipTables:
@@ -254,7 +256,7 @@ class Engine:
             result = y[index]
         else:
             top = agg.max(axis=1, keepdims=True)
-            at_top = agg >= top * (1.0 - 1e-9)
+            at_top = agg >= top * _AT_TOP
             if kind == "mom":
                 result = (at_top @ y) / at_top.sum(axis=1)
             elif kind == "som":
@@ -382,10 +384,10 @@ class Engine:
             n = len(m)
             area += sign * (cum_m[j] + h * (n - j))
             moment += sign * (cum_ym[j] + h * (cum_y[n] - cum_y[j]))
-        return moment / area if area > 1e-300 else math.nan
+        return moment / area if area > _EMPTY_AREA else math.nan
 
 
 def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:
-    positive = denominator > 1e-300
+    positive = denominator > _EMPTY_AREA
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(positive, numerator / np.where(positive, denominator, 1.0), np.nan)

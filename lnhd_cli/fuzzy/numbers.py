@@ -1,4 +1,4 @@
-"""Fuzzy numbers in the one text notation of FORMAT.md section 1.
+"""Fuzzy numbers in the one text notation of docs/formats.md ("Fuzzy numbers").
 
 Every membership function and every fuzzy datum is a :class:`FuzzyNumber`:
 parsed here, evaluated here on numpy arrays, compared here by possibility.
@@ -23,6 +23,9 @@ from lnhd_cli.errors import FuzzyNumberError
 ARITY = {"tri": 3, "trap": 4, "gauss": 2, "gbell": 3, "sigmoid": 2, "singleton": 1,
          "interval": 2, "crisp": 1}
 RULE_FILE_KINDS = ("tri", "trap", "gauss", "gbell", "sigmoid", "singleton")
+GAUSS_REACH = 8.0  # sigmas: a Gaussian's support for possibility (membership < 1.3e-14 beyond)
+GBELL_FLOOR = 1e-6  # a generalized bell's support ends where its membership falls below this
+SMOOTH_GRID = 4000  # intervals of the grid on which possibility searches smooth shapes
 
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _CALL = re.compile(r"^\s*([A-Za-z_]\w*)\s*\((.*)\)\s*$", re.S)
@@ -86,11 +89,13 @@ class FuzzyNumber:
     # ----- shape ------------------------------------------------------------
     @property
     def is_point(self) -> bool:
+        """A single point: a singleton, a crisp datum, or a triangle with a = c."""
         return self.kind in ("singleton", "crisp") or (
             self.kind == "tri" and self.params[0] == self.params[2])
 
     @property
     def is_piecewise_linear(self) -> bool:
+        """Straight between its breakpoints (possibility is then computed exactly)."""
         return self.kind in ("tri", "trap", "singleton", "crisp", "interval")
 
     def membership(self, x) -> np.ndarray:
@@ -190,13 +195,14 @@ class FuzzyNumber:
         if k == "interval":
             return p
         if k == "gauss":
-            return p[0] - 8.0 * p[1], p[0] + 8.0 * p[1]
-        if k == "gbell":  # membership below 1e-6 outside
-            reach = abs(p[0]) * (1e6) ** (1.0 / (2.0 * p[1]))
+            return p[0] - GAUSS_REACH * p[1], p[0] + GAUSS_REACH * p[1]
+        if k == "gbell":  # 1 / (1 + r^(2b)) < GBELL_FLOOR where r > (1 / GBELL_FLOOR)^(1 / 2b)
+            reach = abs(p[0]) * (1.0 / GBELL_FLOOR) ** (1.0 / (2.0 * p[1]))
             return p[2] - reach, p[2] + reach
         return -math.inf, math.inf
 
     def breakpoints(self) -> list[float]:
+        """Where the shape bends or peaks: the points :func:`possibility` examines."""
         k, p = self.kind, self.params
         if k in ("tri", "trap", "interval", "singleton", "crisp"):
             return list(p)
@@ -303,10 +309,10 @@ def possibility(a: FuzzyNumber, b: FuzzyNumber) -> float:
         roots = mid_l[cross] + t * (mid_r[cross] - mid_l[cross])
         probe = np.concatenate([xs, roots, mid_l, mid_r])
         return float(np.max(np.minimum(a.membership(probe), b.membership(probe))))
-    grid = np.unique(np.concatenate([np.linspace(lo, hi, 4001), np.array(candidates)]))
+    grid = np.unique(np.concatenate([np.linspace(lo, hi, SMOOTH_GRID + 1), np.array(candidates)]))
     values = np.minimum(a.membership(grid), b.membership(grid))
     best = int(np.argmax(values))
-    step = (hi - lo) / 4000
+    step = (hi - lo) / SMOOTH_GRID
     fine = np.linspace(grid[best] - step, grid[best] + step, 201)
     return float(max(values[best], np.max(np.minimum(a.membership(fine), b.membership(fine)))))
 

@@ -27,6 +27,8 @@ CONJUNCTIVE, DISJUNCTIVE, COMPROMISE = "conjunctive", "disjunctive", "compromise
 
 @dataclass(frozen=True)
 class FusionOperator:
+    """A named fusion operator and its class; calling it fuses along axis 0, clipped to [0, 1]."""
+
     name: str
     cls: str
     doc: str
@@ -114,6 +116,7 @@ ALIASES = {"product": "prod", "bsum": "boundedsum", "bounded_sum": "boundedsum",
 
 
 def get_operator(name: str) -> FusionOperator:
+    """The operator called ``name`` (case-insensitive; aliases such as ``product`` accepted)."""
     key = ALIASES.get(name.lower(), name.lower())
     if key not in OPERATORS:
         raise InputError(f"unknown fusion operator '{name}': use one of {', '.join(OPERATORS)}")

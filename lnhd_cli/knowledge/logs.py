@@ -1,4 +1,4 @@
-"""Sensor logs: CSV with ``#`` metadata and cells in any form of FORMAT.md section 1.
+"""Sensor logs: CSV with ``#`` metadata and cells in any form of docs/formats.md ("Fuzzy numbers").
 
 A column is stored as closed intervals ``[low, high]`` for every crisp or
 interval cell (a crisp number has low == high), NaN where the cell is missing,
@@ -86,13 +86,6 @@ class Column:
             degree[start:start + chunk] = np.where(present, value, 0.0)
         return index, degree
 
-    def crisp_values(self) -> np.ndarray:
-        """A representative number per cell (interval midpoint, fuzzy centre; NaN if missing)."""
-        values = 0.5 * (self.low + self.high)
-        for row, datum in self.fuzzy.items():
-            values[row] = datum.centre()
-        return values
-
 
 @dataclass
 class Log:
@@ -113,10 +106,6 @@ class Log:
     @property
     def reliability(self) -> float:
         return float(self.meta.get("reliability", 1.0))
-
-    @property
-    def source(self) -> str | None:
-        return self.meta.get("source")
 
 
 class Metadata(dict):

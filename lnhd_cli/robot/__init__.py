@@ -1,12 +1,12 @@
 """The PyBullet biped: scenario, URDF model and IK, ZMP gait, ZMP measurement,
 observation channels, balance controllers, the walking simulation, and its
-gymnasium environment. See docs/learning.md for the channels.
+gymnasium environment. See docs/biped.md, and docs/learning.md for the channels.
 
 pybullet, scipy and matplotlib are imported inside these modules only; names
-here are imported on first use.
+here are imported on first use, so reading a scenario does not load gymnasium.
 """
 
-from importlib import import_module
+from lnhd_cli import _lazy_exports
 
 _WHERE = {
     "BipedBalanceEnv": "lnhd_cli.robot.env",
@@ -19,13 +19,15 @@ _WHERE = {
     "check_balance_rule_base": "lnhd_cli.robot.channels",
     "Scenario": "lnhd_cli.robot.scenario",
     "load_scenario": "lnhd_cli.robot.scenario",
+    "BipedGeometry": "lnhd_cli.robot.model",
+    "read_geometry": "lnhd_cli.robot.model",
+    "leg_ik": "lnhd_cli.robot.model",
+    "GaitPlan": "lnhd_cli.robot.gait",
+    "plan_gait": "lnhd_cli.robot.gait",
+    "contact_cop": "lnhd_cli.robot.zmp",
     "Walker": "lnhd_cli.robot.sim",
     "walk": "lnhd_cli.robot.simulate",
 }
 __all__ = list(_WHERE)
 
-
-def __getattr__(name):
-    if name in _WHERE:
-        return getattr(import_module(_WHERE[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = _lazy_exports(_WHERE, __name__)

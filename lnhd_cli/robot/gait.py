@@ -26,6 +26,8 @@ PREVIEW_TIME = 1.6  # s of the future ZMP the preview controller looks at
 
 @dataclass
 class GaitPlan:
+    """The walk sampled at the physics rate: desired ZMP, planned COM, ankle paths, phases."""
+
     dt: float
     time: np.ndarray  # (K,)
     zmp_ref: np.ndarray  # (K, 2)
@@ -35,10 +37,10 @@ class GaitPlan:
     phase: np.ndarray  # (K,) fraction of the current step in [0, 1); STANDING_PHASE between walks
     foot: np.ndarray  # (K,) the current step's support foot: 1 left, -1 right, 0 standing
     touchdowns: np.ndarray  # times at which a swing foot lands
-    com_height: float
     slope: float  # rad
 
     def ground_z(self, x):
+        """Height of the (possibly sloped) ground at ``x``."""
         return np.asarray(x) * math.tan(self.slope)
 
 
@@ -90,6 +92,7 @@ def _smooth(s):
 
 
 def plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) -> GaitPlan:
+    """The gait of ``scenario`` for a robot whose COM stands ``com_height`` m above the ground."""
     gait, dt = scenario.gait, scenario.physics.timestep
     slope = math.radians(scenario.physics.slope_deg)
     k_total = int(round(scenario.duration / dt)) + 1
@@ -144,5 +147,5 @@ def plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) ->
     for side in feet:
         feet[side][:, 2] += geometry.sole + feet[side][:, 0] * math.tan(slope)
     return GaitPlan(dt=dt, time=t, zmp_ref=zmp_ref, com=com, feet=feet, support=support,
-                    phase=phase, foot=foot, touchdowns=np.array([e[2] for e in events]), com_height=com_height,
+                    phase=phase, foot=foot, touchdowns=np.array([e[2] for e in events]),
                     slope=slope)

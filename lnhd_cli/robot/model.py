@@ -19,17 +19,19 @@ from lnhd_cli.errors import ScenarioError
 
 LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 SIDES = ("left", "right")
+MAX_REACH = 0.999  # of the leg's length: the knee never locks straight (the IK is singular there)
 
 
 @dataclass(frozen=True)
 class BipedGeometry:
+    """The lengths the gait and the IK need, in metres, read from the URDF."""
+
     hip_offset: dict[str, np.ndarray]  # hip joint centre in the trunk frame
     thigh: float
     shin: float
     sole: float  # ankle axis above the sole
     foot_size: tuple[float, float]  # length (x), width (y)
     foot_centre_x: float  # sole centre ahead of the ankle
-    total_mass: float
 
 
 def _xyz(element) -> np.ndarray:
@@ -38,12 +40,25 @@ def _xyz(element) -> np.ndarray:
         else np.zeros(3)
 
 
+def read_urdf(urdf: str | Path) -> ET.Element:
+    """The root element of a URDF file, or a :class:`ScenarioError` saying why it can't be read."""
+    try:
+        return ET.parse(urdf).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise ScenarioError(f"robot: cannot read {urdf}: {exc}") from None
+
+
+def pushable_links(urdf: str | Path) -> list[str]:
+    """Names a push may act on: 'trunk' for the root link (whatever its name), then every
+    link a joint moves."""
+    root = read_urdf(urdf)
+    children = {j.find("child").get("link") for j in root.findall("joint")}
+    return ["trunk"] + [l.get("name") for l in root.findall("link") if l.get("name") in children]
+
+
 def read_geometry(urdf: str | Path) -> BipedGeometry:
     """Leg lengths, hip offsets and foot size from the URDF (joint names as in biped.urdf)."""
-    try:
-        root = ET.parse(urdf).getroot()
-    except (ET.ParseError, OSError) as exc:
-        raise ScenarioError(f"cannot read robot {urdf}: {exc}") from None
+    root = read_urdf(urdf)
     joints = {j.get("name"): j for j in root.findall("joint")}
     links = {l.get("name"): l for l in root.findall("link")}
     needed = [f"{s}_{j}" for s in SIDES for j in LEG_JOINTS]
@@ -58,19 +73,18 @@ def read_geometry(urdf: str | Path) -> BipedGeometry:
     size = [float(v) for v in collision.find("geometry/box").get("size").split()]
     centre = _xyz(collision)
     sole = -(centre[2] - size[2] / 2)
-    mass = sum(float(l.find("inertial/mass").get("value")) for l in links.values()
-               if l.find("inertial/mass") is not None)
     return BipedGeometry(hip_offset=hip, thigh=thigh, shin=shin, sole=sole,
-                         foot_size=(size[0], size[1]), foot_centre_x=float(centre[0]),
-                         total_mass=mass)
+                         foot_size=(size[0], size[1]), foot_centre_x=float(centre[0]))
 
 
 def rot_x(a):
+    """Rotation matrix about x by ``a`` rad."""
     c, s = math.cos(a), math.sin(a)
     return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
 
 
 def rot_y(a):
+    """Rotation matrix about y by ``a`` rad."""
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
@@ -91,7 +105,7 @@ def leg_ik(geometry: BipedGeometry, side: str, trunk_pos, trunk_rot, ankle_pos, 
     d = [hip[i] - float(ankle_pos[i]) for i in range(3)]
     r = [fr[0][i] * d[0] + fr[1][i] * d[1] + fr[2][i] * d[2] for i in range(3)]  # foot frame
     c = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
-    reach = 0.999 * (a + b)
+    reach = MAX_REACH * (a + b)
     if c > reach:
         r = [v * (reach / c) for v in r]
         c = reach

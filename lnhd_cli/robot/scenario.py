@@ -1,4 +1,4 @@
-"""Scenarios (FORMAT.md section 4): what the biped is asked to do and what goes wrong."""
+"""Scenarios (docs/formats.md, "Scenarios"): what the biped is asked to do and what goes wrong."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import ScenarioError
+from lnhd_cli.robot.model import pushable_links
 from lnhd_cli.shipped import shipped_root
 
 DEFAULT_ROBOT = shipped_root() / "robots" / "urdf" / "biped.urdf"
@@ -18,6 +19,8 @@ class _Strict(BaseModel):
 
 
 class Gait(_Strict):
+    """Footsteps: how many, how long (m), how fast (s) and how high the swing foot rises (m)."""
+
     steps: int = Field(8, ge=0, le=200)
     step_length: float = Field(0.05, ge=-0.1, le=0.1)
     step_time: float = Field(0.5, gt=0.2, le=3.0)
@@ -32,17 +35,23 @@ class Gait(_Strict):
 
 
 class Physics(_Strict):
+    """The simulated world: timestep (s), ground friction, ground slope (degrees, uphill positive)."""
+
     timestep: float = Field(1.0 / 240.0, gt=0.0005, le=0.01)
     friction: float = Field(1.0, gt=0.0, le=5.0)
     slope_deg: float = Field(0.0, ge=-10.0, le=10.0)
 
 
 class Payload(_Strict):
+    """A mass (kg) fixed to the trunk at ``offset`` (m, trunk frame), unknown to the gait planner."""
+
     mass: float = Field(0.0, ge=0.0, le=3.0)
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 class Push(_Strict):
+    """An external force (N, world frame) on a link from ``at`` for ``duration`` s."""
+
     at: float = Field(ge=0.0)
     duration: float = Field(gt=0.0, le=5.0)
     force: tuple[float, float, float]
@@ -50,6 +59,8 @@ class Push(_Strict):
 
 
 class SensorNoise(_Strict):
+    """Gaussian noise (standard deviation, m) added to the measured ZMP."""
+
     zmp_std: float = Field(0.0, ge=0.0, le=0.05)
 
 
@@ -75,6 +86,7 @@ class Scenario(_Strict):
         return value
 
     def with_changes(self, **changes) -> "Scenario":
+        """A validated copy with some top-level fields replaced."""
         return Scenario.model_validate({**self.model_dump(), **changes})
 
 
@@ -95,7 +107,7 @@ def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | N
     if not robot.exists():
         line, column = yamlio.locate(marks, ("robot",))
         raise ScenarioError(f"robot: no such file: {robot}", file=file, line=line, column=column)
-    links = urdf_links(robot)
+    links = pushable_links(robot)
     for index, push in enumerate(scenario.pushes):
         if push.link not in links:
             line, column = yamlio.locate(marks, ("pushes", index, "link"))
@@ -103,15 +115,3 @@ def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | N
                                 file=file, line=line, column=column)
     return scenario.model_copy(update={"robot": str(robot.resolve())})
 
-
-def urdf_links(robot: Path) -> list[str]:
-    """Link names of a URDF; its root link is called 'trunk' in pushes, whatever its name."""
-    import xml.etree.ElementTree as ET
-
-    try:
-        root = ET.parse(robot).getroot()
-    except (ET.ParseError, OSError) as exc:
-        raise ScenarioError(f"robot: cannot read {robot}: {exc}") from None
-    children = {j.find("child").get("link") for j in root.findall("joint")}
-    return ["trunk"] + [l.get("name") for l in root.findall("link")
-                        if l.get("name") in children]
