@@ -97,3 +97,21 @@ def test_every_public_name_imports_and_has_a_docstring(package):
         if callable(value):
             where = f"{value.__module__}.{value.__qualname__}"
             assert bool(value.__doc__) != (where in UNDOCUMENTED_YET), where
+
+
+def test_every_citation_of_the_docs_names_a_file_and_heading_that_exist():
+    import re
+
+    cited = re.compile(r'docs/(\w+)\.md(?:,? \(?"([^"]+)"\)?)?')
+    texts = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")),
+             *sorted((ROOT / "lnhd_cli").rglob("*.py"))]
+    found = 0
+    for path in texts:
+        for name, section in cited.findall(path.read_text()):
+            doc = ROOT / "docs" / f"{name}.md"
+            assert doc.exists(), (path, name)
+            if section:
+                headings = re.findall(r"^#+ (.+)$", doc.read_text(), re.M)
+                assert any(h.strip("`").startswith(section) for h in headings), (path, name, section)
+            found += 1
+    assert found >= 20  # the docstrings and the README cite the docs
