@@ -315,7 +315,6 @@ class Engine:
         per_input = []
         for i, name in enumerate(self.input_names):
             bank, start = self._banks[i]
-            p, rise, fall = bank.params, bank.rise, bank.fall
             cols = start + bank.linear
             entries = []
             for k, col in enumerate(cols):
@@ -323,8 +322,8 @@ class Engine:
                 for r in range(self.n_rules):
                     if self.rule_inputs[r, i] in (col, self._ones_column):
                         masks |= 1 << r
-                entries.append((float(p[k, 0]), float(p[k, 1]), float(p[k, 2]), float(p[k, 3]),
-                                float(rise[k]), float(fall[k]), masks, int(col)))
+                entries.append((float(bank.rise[k]), float(bank.rise_offset[k]),
+                                float(bank.fall_slope[k]), float(bank.fall_offset[k]), masks, int(col)))
             free = 0
             for r in range(self.n_rules):
                 if self.rule_inputs[r, i] == self._ones_column:
@@ -347,9 +346,9 @@ class Engine:
             if x != x:
                 return math.nan
             hits = free
-            for a, b, c, d, rise, fall, mask, col in entries:
-                up = (x - a) * rise if rise > 0 else 1.0
-                down = (d - x) * fall if fall > 0 else 1.0
+            for rise, rise_offset, fall_slope, fall_offset, mask, col in entries:
+                up = x * rise + rise_offset  # TermBank.ramps, one x at a time
+                down = x * fall_slope + fall_offset
                 m = up if up < down else down
                 if m > 0.0:
                     mu[col] = m if m < 1.0 else 1.0

@@ -344,26 +344,37 @@ class TermBank:
         with np.errstate(divide="ignore", over="ignore"):
             self.rise = np.where(rising, np.minimum(1e300, 1.0 / np.where(rising, p[:, 1] - p[:, 0], 1.0)), 0.0)
             self.fall = np.where(falling, np.minimum(1e300, 1.0 / np.where(falling, p[:, 3] - p[:, 2], 1.0)), 0.0)
-        self._rise_offset = np.where(rising, -p[:, 0] * self.rise, 2.0)
-        self._fall_slope = -self.fall
-        self._fall_offset = np.where(falling, p[:, 3] * self.fall, 2.0)
+        self.rise_offset = np.where(rising, -p[:, 0] * self.rise, 2.0)
+        self.fall_slope = -self.fall
+        self.fall_offset = np.where(falling, p[:, 3] * self.fall, 2.0)
 
     _CHUNK = 1 << 15  # rows per pass: keeps the temporaries in cache
 
+    def ramps(self, x: np.ndarray, terms_first: bool = False) -> np.ndarray:
+        """The piecewise-linear terms' memberships at ``x`` (N,): (N, K), or (K, N) with
+        ``terms_first`` (reductions over rows then run along the fast axis).
+
+        The one formula: clip(min(rise x + rise_offset, fall_slope x + fall_offset), 0, 1).
+        """
+        shape = (-1, 1) if terms_first else (1, -1)
+        xs = x[None, :] if terms_first else x[:, None]
+        up = xs * self.rise.reshape(shape)
+        up += self.rise_offset.reshape(shape)
+        down = xs * self.fall_slope.reshape(shape)
+        down += self.fall_offset.reshape(shape)
+        np.minimum(up, down, out=up)
+        np.clip(up, 0.0, 1.0, out=up)
+        return up
+
     def __call__(self, x: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Memberships of every term at every x: (N,) -> (N, n_terms)."""
         x = np.asarray(x, dtype=float)
         if out is None:
             out = np.empty((x.shape[0], self.n_terms))
         if len(self.linear):
             whole = len(self.linear) == self.n_terms
             for start in range(0, x.shape[0], self._CHUNK):
-                column = x[start:start + self._CHUNK, None]
-                up = column * self.rise
-                up += self._rise_offset
-                down = column * self._fall_slope
-                down += self._fall_offset
-                np.minimum(up, down, out=up)
-                np.clip(up, 0.0, 1.0, out=up)
+                up = self.ramps(x[start:start + self._CHUNK])
                 if whole:
                     out[start:start + self._CHUNK] = up
                 else:
@@ -372,7 +383,6 @@ class TermBank:
             out[:, k] = term.membership(x)
         return out
 
-
     def best(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Index of the highest-membership term of each x (first on ties) and that membership."""
         x = np.asarray(x, dtype=float)
@@ -380,13 +390,7 @@ class TermBank:
             m = self(x)
             index = m.argmax(axis=1)
             return index, np.take_along_axis(m, index[:, None], axis=1)[:, 0]
-        # terms along axis 0: the reductions then run across rows, which numpy does fast
-        up = self.rise[:, None] * x
-        up += self._rise_offset[:, None]
-        down = self._fall_slope[:, None] * x
-        down += self._fall_offset[:, None]
-        np.minimum(up, down, out=up)
-        np.clip(up, 0.0, 1.0, out=up)
+        up = self.ramps(x, terms_first=True)
         index = up.argmax(axis=0)
         return index, up[index, np.arange(len(x))]
 
