@@ -22,14 +22,17 @@ def bare(seconds: float) -> float:
     from lnhd_cli.robot.sim import Walker
 
     walker = Walker(Scenario(duration=seconds))
-    walker.reset()
-    p, cid = walker._p, walker._client
-    steps = int(round(seconds / walker.dt))
-    start = time.perf_counter()
-    for _ in range(steps):
-        p.stepSimulation(physicsClientId=cid)
-    elapsed = time.perf_counter() - start
-    walker.close()
+    try:
+        walker.reset()
+        # the walker's own world, stepped without its control loop (no public handle exists)
+        p, cid = walker._p, walker._client
+        steps = int(round(seconds / walker.dt))
+        start = time.perf_counter()
+        for _ in range(steps):
+            p.stepSimulation(physicsClientId=cid)
+        elapsed = time.perf_counter() - start
+    finally:
+        walker.close()
     return steps / elapsed
 
 
