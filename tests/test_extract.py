@@ -133,3 +133,35 @@ def test_chunked_best_match_equals_the_full_match_matrix():
     full = column.match(schema.inputs["X"])
     assert np.array_equal(index[~np.isnan(values)], full.argmax(axis=1)[~np.isnan(values)])
     assert np.allclose(degree, full.max(axis=1))
+
+
+def test_the_kind_of_a_log_must_go_with_the_schema():
+    from lnhd_cli.errors import InputError
+    from lnhd_cli.knowledge.extract import check_log_kind
+
+    names = {"log_file": "log.csv", "schema_file": "s.yaml"}
+    assert check_log_kind(SCHEMA, "dd", None, **names) == []
+    assert check_log_kind(SCHEMA, None, "dd", **names) == []
+    assert check_log_kind(SCHEMA, "ID", "DD", **names) == [
+        "log.csv says kind ID; read as DD (columns by name)"]
+    with pytest.raises(InputError) as info:
+        check_log_kind(SCHEMA, "ID", None, **names)
+    assert info.value.message.startswith("log.csv has kind ID, but s.yaml is a DR rule base")
+    with pytest.raises(InputError) as info:
+        check_log_kind(SCHEMA, None, "ID", **names)
+    assert info.value.message == "--kind ID does not go with the DR rule base s.yaml: use --kind DD"
+    with pytest.raises(InputError) as info:
+        check_log_kind(SCHEMA, None, "xx", **names)
+    assert info.value.message == "--kind xx: use DD or ID"
+
+
+def test_infer_table_renames_a_clashing_output_column_and_counts_unfired_rows():
+    from lnhd_cli.knowledge.infer import infer_table
+
+    done = infer_table(SCHEMA, "# kind: DD\nX,u\n0,9\n,9\n", "in.csv")
+    assert done.text.splitlines()[0] == "X,u,u_inferred"
+    assert done.text.splitlines()[2] == ",9,"
+    assert (done.rows, done.unfired) == (2, 1)
+    assert done.warnings == ["in.csv already has a column u; the result is written as u_inferred",
+                             "no rule fired (or an input was missing) on 1 of 2 rows: their "
+                             "output cell is empty"]

@@ -197,3 +197,16 @@ def test_cli_errors_for_fuse_and_extract(run):
                              "with --kind DD)\n")
     result = run("invert", ROOT / "rules/sagittal_model_ir.yaml", "--for", "swing", "-o", "-")
     assert result.exit_code == 0 and "warning: 6 (state, target) cells no control reaches" in result.stderr
+
+
+def test_fuse_messages_are_sentences():
+    from lnhd_cli.knowledge.fuse import report_lines, source_labels
+
+    _, report = fuse([EXPERT, DATA], ["expert", "data"], op="max")
+    assert report_lines(report) == [
+        "conflict where X is L AND Y is H: L (0.9), H (0.5); kept L",
+        "1 uncovered cells left open (--fill nearest fills them)"]
+    _, report = fuse([EXPERT, DATA], ["expert", "data"], op="max", fill="nearest")
+    assert report_lines(report)[-1] == "1 uncovered cells filled"
+    assert source_labels(["a/x.yaml", "-", "b/y.yaml"]) == ["x", "stdin", "y"]
+    assert source_labels(["a/x.yaml", "b/x.yaml"]) == ["1:x", "2:x"]
