@@ -287,6 +287,7 @@ def write_output(target: str, text: str) -> None:
 
 
 def sha256_file(path: str | Path) -> str:
+    """The SHA-256 of a file's bytes, as hex (read in 1 MiB blocks)."""
     digest = hashlib.sha256()
     with open(path, "rb") as handle:
         for block in iter(lambda: handle.read(1 << 20), b""):
@@ -295,6 +296,7 @@ def sha256_file(path: str | Path) -> str:
 
 
 def package_versions() -> dict[str, str]:
+    """Python's version and those of lnhd and its main dependencies that are installed."""
     from importlib import metadata
 
     versions = {"python": platform.python_version()}
@@ -308,6 +310,7 @@ def package_versions() -> dict[str, str]:
 
 
 def write_json(path: str | Path, data) -> None:
+    """Indented JSON with sorted keys, atomically; NaN and infinities are refused."""
     atomic_write(path, json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n")
 
 

@@ -40,6 +40,7 @@ class Column:
     fuzzy: dict[int, FuzzyNumber] = field(default_factory=dict)  # row -> datum (words resolved)
 
     def present(self) -> np.ndarray:
+        """Boolean per row: is the cell there (not missing)?"""
         mask = ~np.isnan(self.low)
         if self.fuzzy:
             mask[list(self.fuzzy)] = True
@@ -101,10 +102,12 @@ class Log:
 
     @property
     def kind(self) -> str | None:
+        """``DD``, ``ID`` or None: the ``# kind:`` line (or the kind it was read as)."""
         return self.meta.get("kind")
 
     @property
     def reliability(self) -> float:
+        """The ``# reliability:`` line, 1 when absent."""
         return float(self.meta.get("reliability", 1.0))
 
 
