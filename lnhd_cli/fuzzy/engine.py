@@ -190,6 +190,7 @@ class Engine:
 
     # ------------------------------------------------------------------ inference
     def __call__(self, inputs) -> np.ndarray:
+        """(N, n_inputs) inputs, columns in input order -> N outputs (NaN where no rule fires)."""
         x = self.prepare(inputs)
         out = np.empty(x.shape[0])
         per_row = max(1, len(self._columns) + self.n_rules * self.n_inputs
