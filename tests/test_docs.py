@@ -82,10 +82,6 @@ def test_every_command_help_example_runs(run, at_root_copy, command):
         assert (at_root_copy / output).exists(), output
 
 
-# In modules being rewritten on another branch; strict: once documented, drop them here.
-UNDOCUMENTED_YET = {"lnhd_cli.robot.env.BipedBalanceEnv", "lnhd_cli.robot.controllers.make_controller"}
-
-
 @pytest.mark.parametrize("package", ["lnhd_cli", "lnhd_cli.fuzzy", "lnhd_cli.knowledge",
                                      "lnhd_cli.robot"])
 def test_every_public_name_imports_and_has_a_docstring(package):
@@ -95,8 +91,7 @@ def test_every_public_name_imports_and_has_a_docstring(package):
     for name in module.__all__:
         value = getattr(module, name)
         if callable(value):
-            where = f"{value.__module__}.{value.__qualname__}"
-            assert bool(value.__doc__) != (where in UNDOCUMENTED_YET), where
+            assert value.__doc__, f"{value.__module__}.{value.__qualname__}"
 
 
 def test_every_citation_of_the_docs_names_a_file_and_heading_that_exist():
