@@ -1,6 +1,6 @@
 """Knowledge: sensor logs, rule extraction (NFRB), inversion (IR -> DR) and fusion (UFRB)."""
 
-from lnhd_cli.knowledge.logs import Log, read_log
+from lnhd_cli.knowledge.logs import Log, read_log, read_log_in_frame
 from lnhd_cli.knowledge.extract import RuleExtractor, extract_log
 from lnhd_cli.knowledge.infer import InferredTable, infer_table
 from lnhd_cli.knowledge.invert import invert
@@ -9,5 +9,6 @@ from lnhd_cli.knowledge.fuse import fuse, source_labels
 
 __all__ = [
     "FusionOperator", "InferredTable", "Log", "OPERATORS", "RuleExtractor", "extract_log",
-    "fuse", "get_operator", "infer_table", "invert", "read_log", "source_labels",
+    "fuse", "get_operator", "infer_table", "invert", "read_log", "read_log_in_frame",
+    "source_labels",
 ]
