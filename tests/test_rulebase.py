@@ -85,3 +85,14 @@ def test_yes_no_on_off_stay_names():
                                        ["IF X is NO THEN u is OFF", "{if: {X: ON}, then: YES}"]))
     assert rb.input_names == ["X"] and rb.output.term_names == ["OFF", "YES"]
     assert rb.rules[1].consequent == "YES"
+
+
+def test_cells_a_rule_covers_and_the_best_rule_of_each_cell():
+    rb = load_rule_base(rule_base_text(
+        {"X": (0, 1, ["L", "H"]), "Y": (0, 1, ["L", "H"])}, ("u", (0, 1, ["L", "H"])),
+        ["IF X is L THEN u is L WITH 0.5",              # covers (L, L) and (L, H)
+         "IF X is L AND Y is H THEN u is H WITH 0.9",   # beats it on (L, H)
+         "IF X is L AND Y is L THEN u is H WITH 0.5"])) # ties on (L, L): the first rule stays
+    assert list(rb.cells_of(rb.rules[0])) == [("L", "L"), ("L", "H")]
+    assert rb.best_rules() == {("L", "L"): 0, ("L", "H"): 1}
+    assert rb.uncovered_cells() == [{"X": "H", "Y": "L"}, {"X": "H", "Y": "H"}]
