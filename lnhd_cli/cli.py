@@ -483,6 +483,7 @@ def train(
     import sys as _sys
 
     from lnhd_cli.artifacts import atomic_write, check_out_dir, check_outputs, write_json, write_manifest
+    from lnhd_cli.knowledge.fuse import source_labels
     from lnhd_cli.learning.train import Trainer, curve_csv, evaluate, learning_curve_figure
     from lnhd_cli.shipped import shipped_path
 
@@ -508,7 +509,7 @@ def train(
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
         trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
     names = []
-    for label, base in zip(_labels(rules), trainer.learned_rule_bases_):
+    for label, base in zip(source_labels(rules), trainer.learned_rule_bases_):
         name = f"rules/{label.replace(':', '_')}.yaml"
         atomic_write(out_dir / name, base.to_yaml())
         names.append(name)

@@ -23,6 +23,8 @@ CONTROLLERS = ("fuzzy", "none", "demo")
 
 
 class NoController:
+    """No correction: both hip shifts 0 (the baseline walk)."""
+
     name = "none"
 
     def reset(self):
