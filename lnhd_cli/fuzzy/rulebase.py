@@ -165,9 +165,10 @@ class Rule(_Strict):
         return f"{head}THEN {output} is {self.consequent} WITH {format_number(self.dob)}"
 
 
-def condition_text(antecedent: Mapping[str, str]) -> str:
-    """``X is PM AND DX is NS``: how every message and rule file writes a condition."""
-    return " AND ".join(f"{var} is {term}" for var, term in antecedent.items())
+def condition_text(antecedent: Mapping[str, str], conjunction: str = "AND") -> str:
+    """``X is PM AND DX is NS``: how every message and rule file writes a condition
+    (fuzzylite's files spell the conjunction ``and``)."""
+    return f" {conjunction} ".join(f"{var} is {term}" for var, term in antecedent.items())
 
 
 class RuleBase(_Strict):

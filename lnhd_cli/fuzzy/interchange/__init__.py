@@ -182,7 +182,7 @@ def assemble(fmt: str, file: str, header: dict, marks: dict, warnings: list[str]
 
 def uncovered_warning(rule_base: RuleBase, tool: str, fallback: str) -> list[str]:
     """Where no rule fires lnhd gives no value; say so if some antecedent cell has no rule."""
-    gaps = [c for c in rule_base.cells() if not rule_base.covers(c)]
+    gaps = rule_base.uncovered_cells()
     if not gaps:
         return []
     return [f"{len(gaps)} antecedent cells have no rule: where no rule fires lnhd gives no value, "

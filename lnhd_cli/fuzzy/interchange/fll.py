@@ -17,7 +17,7 @@ from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
 from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, parse_header_comment
 from lnhd_cli.fuzzy.interchange.shapes import corners, locate, open_sides, piecewise_term
 from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number
-from lnhd_cli.fuzzy.rulebase import Rule, Variable
+from lnhd_cli.fuzzy.rulebase import Rule, Variable, condition_text
 
 _CONJUNCTION = {"Minimum": "min", "AlgebraicProduct": "prod", "BoundedDifference": "lukasiewicz"}
 _IMPLICATION = {"Minimum": "min", "AlgebraicProduct": "prod"}
@@ -413,7 +413,7 @@ def write_fll(source: Source) -> tuple[str, list[str]]:
             f"  implication: {'none' if wavg else _flip(_IMPLICATION)[inf.implication]}",
             "  activation: General"]
     for rule in rb.rules:
-        clauses = " and ".join(f"{k} is {v}" for k, v in rule.antecedent.items())
+        clauses = condition_text(rule.antecedent, "and")
         weight = rule.dob if inf.weights == "multiply" else 1.0
         out.append(f"  rule: if {clauses} then {rb.output.name} is {rule.consequent} "
                    f"with {format_number(weight)}")
