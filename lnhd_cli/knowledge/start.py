@@ -36,6 +36,8 @@ def start_paths() -> list[str]:
 
 @dataclass
 class StartPart:
+    """One part of the start: the expert's rule base, its NFRB, the fused UFRB and both reports."""
+
     name: str
     expert: RuleBase
     nfrb: RuleBase

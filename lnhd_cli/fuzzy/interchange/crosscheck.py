@@ -120,6 +120,7 @@ def fuzzylite_outputs(fll_text: str, x: np.ndarray) -> np.ndarray:
 
 
 def have_octave() -> bool:
+    """Is Octave with its fuzzy-logic toolkit installed and loadable?"""
     if shutil.which("octave") is None:
         return False
     done = subprocess.run(["octave", "--no-gui", "--quiet", "--eval",

@@ -368,6 +368,7 @@ def _rules(lines, raw, number, names, inputs, output, n_out, chosen, or_method, 
 
 # ----------------------------------------------------------------------------- writing
 def write_fis(source: Source) -> tuple[str, list[str]]:
+    """The rule base as MATLAB ``.fis`` text, and the warnings on what it states only approximately."""
     rb = source.rule_base
     inf = rb.inference
     warnings = []

@@ -373,6 +373,7 @@ def _rule(text: str, number: int, column: int, file: str, inputs: dict[str, Vari
 
 # ----------------------------------------------------------------------------- writing
 def write_fll(source: Source) -> tuple[str, list[str]]:
+    """The rule base as fuzzylite FLL text, and the warnings on what it states only approximately."""
     rb = source.rule_base
     inf = rb.inference
     wavg = inf.defuzzifier == "wavg"

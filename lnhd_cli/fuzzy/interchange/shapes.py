@@ -34,6 +34,7 @@ def corners(term: FuzzyNumber) -> tuple[float, float, float, float] | None:
 
 
 def open_sides(term: FuzzyNumber) -> tuple[bool, bool]:
+    """(open to the left, open to the right) of a triangle or trapezoid."""
     a, b, c, d = corners(term)
     return a == b, c == d
 
@@ -41,7 +42,7 @@ def open_sides(term: FuzzyNumber) -> tuple[bool, bool]:
 def closed_corners(term: FuzzyNumber, lo: float, hi: float) -> tuple[float, ...]:
     """Strictly increasing feet (trimf: 3 numbers, trapmf: 4) equal to ``term`` on [lo, hi]."""
     a, b, c, d = corners(term)
-    left_open, right_open = a == b, c == d
+    left_open, right_open = open_sides(term)
     width = hi - lo
     if left_open:
         b = min(c, lo)
@@ -87,4 +88,5 @@ def piecewise_term(a: float, b: float, c: float, d: float, lo: float, hi: float,
 
 
 def locate(exc: FuzzyNumberError, file: str, line: int, column: int | None = None) -> RuleBaseError:
+    """A fuzzy-number error of a foreign file as a rule-base error at its line and column."""
     return RuleBaseError(exc.message, file=file, line=line, column=column)
