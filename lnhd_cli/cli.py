@@ -499,7 +499,8 @@ def train(
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
     evaluations = {"training": scene}
-    for label, path in zip(_labels(["training"] + list(eval_scenario or []))[1:], eval_scenario or []):
+    eval_labels = source_labels(["training"] + list(eval_scenario or []))[1:]
+    for label, path in zip(eval_labels, eval_scenario or []):
         evaluations[label] = _scenario(path)  # unique names: a stem may repeat or be "training"
     trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
                       learn=learn, seed=seed, trials=trials, keep=keep,
