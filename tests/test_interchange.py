@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, rule_base_text
+from lnhd_cli.errors import RuleBaseError
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.interchange import Source, read_rule_base, write_rule_base
 from lnhd_cli.fuzzy.interchange.crosscheck import (disagreement, random_rule_base, sample_inputs)
@@ -206,7 +207,7 @@ def test_a_sugeno_system_with_constants_is_wavg_and_wavg_is_written_as_one():
     written, _ = write_rule_base(Source(rb, "s.yaml", "yaml"), "fis")
     assert "Type='sugeno'" in written and "MF2='big':'constant',[25]" in written
     linear = text.replace("'constant',[25]", "'linear',[1 2 3]")
-    with pytest.raises(Exception) as caught:
+    with pytest.raises(RuleBaseError) as caught:
         read_rule_base(linear, "s.fis", "fis")
     assert caught.value.located() == ("s.fis:33:12: membership function 'linear' does not convert "
                                       "here: use constant")
