@@ -8,7 +8,7 @@
 #   every DX dependence tried (either sign) made the error larger, because the
 #   COP's change over one tick is dominated by touchdown spikes, not by a trend;
 # - the sign is kept: ZMP ahead (X positive) -> hip forward (swing positive).
-#   The plant is non-minimum-phase (DESIGN.md section 2); with the simulator's
+#   The plant is non-minimum-phase (docs/biped.md, "The plant's sign"); with the simulator's
 #   0.2 s actuator lag this static map acts as a leaky integral of X.
 # Measured: see the README section "Balance on the biped" (lnhd simulate).
 lnhd: 1

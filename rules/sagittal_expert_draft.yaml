@@ -4,7 +4,7 @@
 # period. The biped is non-minimum-phase: moving the hip forward first moves the
 # ZMP backward. So when the ZMP runs ahead (X positive) the rules swing the hip
 # FORWARD (positive), which pulls the ZMP back at once; the naive opposite sign
-# (ZMP ahead, hip back) makes the error grow and the robot fall (DESIGN.md 2).
+# (ZMP ahead, hip back) makes the error grow and the robot fall (docs/biped.md).
 lnhd: 1
 name: sagittal-balance-draft
 kind: DR

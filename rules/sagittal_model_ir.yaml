@@ -1,7 +1,7 @@
 # Indirect rules: how the biped's sagittal ZMP error responds to the hip swing.
 # An expert's model, not a controller: IF state AND control THEN next state.
 # Non-minimum-phase: swinging the hip forward by 1 cm moves the ZMP back about
-# 6 cm at first (DESIGN.md section 2), so X_next falls as swing rises. At the
+# 6 cm at first (docs/biped.md, "The plant's sign"), so X_next falls as swing rises. At the
 # ends of the range the error saturates, so several controls reach the same
 # extreme term (plateaus that `lnhd invert` reports and resolves).
 lnhd: 1

@@ -3,7 +3,7 @@
 Per rule base of the controller (the error map and the gait-phase rules, per
 plane): the NFRB extracted (Wang-Mendel) from the demonstrator's DD log against
 the expert's rule base, fused with it by the weighted mean (alpha 0.5). The
-results are shipped in ``rules/start/`` (remade by ``bash rules/make_start.sh``,
+results are shipped in ``rules/start/`` (remade by ``python rules/make_start.py``,
 the same steps as shell commands) and are what ``lnhd simulate`` and
 ``lnhd train`` use when no ``--rules`` is given.
 """

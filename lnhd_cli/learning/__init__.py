@@ -4,7 +4,7 @@ update), the trainer and the pipeline. See docs/learning.md.
 Names are imported on first use, so importing the package costs nothing.
 """
 
-from importlib import import_module
+from lnhd_cli import _lazy_exports
 
 _WHERE = {
     "RuleBaseActor": "lnhd_cli.learning.actor",
@@ -17,8 +17,4 @@ _WHERE = {
 }
 __all__ = list(_WHERE)
 
-
-def __getattr__(name):
-    if name in _WHERE:
-        return getattr(import_module(_WHERE[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = _lazy_exports(_WHERE, __name__)

@@ -215,9 +215,9 @@ def goals(unseen: dict, seen: dict, reach: dict) -> list[dict]:
 def phase_rule_figure(path: Path, start: list, learned: dict[str, list[list]], title: str) -> None:
     """The phase rule bases' hip shift over the step (left-foot frame), start and learned."""
     from lnhd_cli.fuzzy.engine import Engine
-    from lnhd_cli.robot.plots import _pyplot, save_figure
+    from lnhd_cli.robot.plots import pyplot, save_figure
 
-    plt = _pyplot()
+    plt = pyplot()
     phase = np.linspace(0.0, 0.999, 200)
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     planes = [(i, b) for i, b in enumerate(start) if "phase" in b.inputs]

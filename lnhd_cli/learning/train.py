@@ -241,9 +241,9 @@ def curve_csv(curve: list[dict]) -> str:
 def learning_curve_figure(path: Path, curves: dict[str, list[dict]], title: str,
                           reference: dict | None = None) -> None:
     """ZMP RMS error per plane over the trials' walks without exploration."""
-    from lnhd_cli.robot.plots import _pyplot, save_figure
+    from lnhd_cli.robot.plots import pyplot, save_figure
 
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     for label, curve in curves.items():
         rows = [r for r in curve if not r.get("explored")]

@@ -75,6 +75,7 @@ class Wiring:
 
     @classmethod
     def of(cls, base: RuleBase) -> "Wiring":
+        """The wiring of a balance rule base (checked: a located error if it cannot drive)."""
         check_balance_rule_base(base)
         mirrored = base.output.mirror == "foot"
         return cls(tuple(CHANNEL_NAMES.index(n) for n in base.input_names),

@@ -9,7 +9,8 @@ import numpy as np
 from lnhd_cli.artifacts import atomic_write
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib's pyplot on the Agg backend (no screen needed), imported on first use."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -22,7 +23,7 @@ def save_figure(fig, path: str | Path) -> None:
     """PNG without a timestamp (same figure, same bytes), written atomically; closes ``fig``."""
     import io
 
-    plt = _pyplot()
+    plt = pyplot()
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
     plt.close(fig)
@@ -44,7 +45,7 @@ def shade_support(ax, time, support):
 def zmp_figure(path: str | Path, runs: list[tuple[str, np.ndarray]], columns: list[str],
                title: str) -> None:
     """One panel per plane; ``runs`` are (label, trajectory rows) drawn over one desired path."""
-    plt = _pyplot()
+    plt = pyplot()
     col = {name: i for i, name in enumerate(columns)}
     fig, axes = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
     first = runs[0][1]

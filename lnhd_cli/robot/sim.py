@@ -68,6 +68,8 @@ class Observation:
 
 @dataclass
 class RunRecord:
+    """A walk's trajectory rows and how it ended."""
+
     rows: list = field(default_factory=list)
     fell: bool = False
     fall_time: float | None = None
@@ -107,6 +109,7 @@ class Walker:
 
     # ------------------------------------------------------------------ world
     def close(self):
+        """Disconnect from pybullet and remove the temporary URDF (safe to call twice)."""
         if self._client is not None:
             self._p.disconnect(physicsClientId=self._client)
             self._client = None
@@ -173,7 +176,7 @@ class Walker:
         return (leg_ik(self.geometry, "left", trunk, _UPRIGHT, feet["left"], foot_rot)
                 + leg_ik(self.geometry, "right", trunk, _UPRIGHT, feet["right"], foot_rot))
 
-    def _pose(self, trunk_xy, base) -> None:
+    def _pose(self, base) -> None:
         """Put the robot at rest: trunk at ``base``, feet flat at their start."""
         p, cid, g = self._p, self._client, self.geometry
         feet = {s: np.array([0.0, g.hip_offset[s][1], g.sole]) for s in SIDES}
@@ -199,6 +202,7 @@ class Walker:
         return moment / total
 
     def reset(self) -> Observation:
+        """Build the world, plan the gait, stand the robot at its start; the first observation."""
         sc = self.scenario
         self._build_world()
         self.rng = np.random.default_rng(self.seed)
@@ -209,7 +213,7 @@ class Walker:
         # moves the COM, the IK moves the trunk
         self.com_offset = np.zeros(3)
         self.plan = None
-        self._pose(np.zeros(2), np.array([0.0, 0.0, self.trunk_height]))
+        self._pose(np.array([0.0, 0.0, self.trunk_height]))
         self.com_offset = self._com() - np.array([0.0, 0.0, self.trunk_height])
         self.plan = plan_gait(sc, g, float(self.com_offset[2] + self.trunk_height))
         self._slope_tan = math.tan(self.plan.slope)
@@ -220,8 +224,7 @@ class Walker:
         self._com_offset_x, self._com_offset_y = float(self.com_offset[0]), float(self.com_offset[1])
         self.shift = [0.0, 0.0]
         self.command = [0.0, 0.0]
-        self._pose(self.plan.com[0] - self.com_offset[:2],
-                   np.array([*(self.plan.com[0] - self.com_offset[:2]), self.trunk_height + 0.002]))
+        self._pose(np.array([*(self.plan.com[0] - self.com_offset[:2]), self.trunk_height + 0.002]))
         self.k = 0
         self.record = RunRecord()
         self.error = np.zeros(2)
@@ -330,7 +333,7 @@ class Walker:
         p, cid, g = self._p, self._client, self.geometry
         corners = []
         for side in SIDES:
-            if forces[side] > 1.0:
+            if forces[side] > zmp_tools.SUPPORT_FORCE:
                 state = p.getLinkState(self.robot, self.foot_links[side], physicsClientId=cid)
                 m = p.getMatrixFromQuaternion(state[5])
                 rot = (m[0:3], m[3:6], m[6:9])
@@ -340,9 +343,12 @@ class Walker:
 
     # ------------------------------------------------------------------ results
     def trajectory(self) -> np.ndarray:
+        """The walk so far: one row per control tick, columns ``TRAJECTORY_COLUMNS``."""
         return np.array(self.record.rows, dtype=float).reshape(-1, len(TRAJECTORY_COLUMNS))
 
     def metrics(self) -> dict:
+        """The walk's figures (units in the keys): ZMP RMS and peak errors after the settle,
+        falls, steps, distance, wall time."""
         rows = self.trajectory()
         col = {name: i for i, name in enumerate(TRAJECTORY_COLUMNS)}
         walking = rows[:, col["time"]] >= SETTLE

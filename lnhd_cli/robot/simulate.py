@@ -2,7 +2,7 @@
 
 trajectory.csv (one row per control tick), metrics.json, zmp.png and
 manifest.json in the output folder; optionally DD and ID sensor logs of the
-controller's ticks, in FORMAT.md's CSV, ready for ``lnhd extract``.
+controller's ticks, in the CSV of docs/formats.md, ready for ``lnhd extract``.
 """
 
 from __future__ import annotations
@@ -44,6 +44,7 @@ def _cell(value) -> str:
 
 
 def csv_text(columns: list[str], rows, meta: dict[str, str] | None = None) -> str:
+    """CSV with ``# key: value`` metadata lines; None and NaN cells empty."""
     lines = [f"# {k}: {v}" for k, v in (meta or {}).items()]
     lines.append(",".join(columns))
     lines += [",".join(_cell(v) for v in row) for row in rows]
@@ -79,6 +80,7 @@ def write_run(out: Path, walker: Walker, label: str, title: str) -> dict:
 
 
 def record_logs(ticks, *, dd: str | None, id_: str | None, source: str) -> None:
+    """Write the walk's ticks as a DD and/or an ID sensor log (``-``: standard output)."""
     if dd:
         atomic_write(dd, csv_text(DD_COLUMNS, dd_rows(ticks),
                                   {"kind": "DD", "source": source, "reliability": "1.0"}))
@@ -88,6 +90,7 @@ def record_logs(ticks, *, dd: str | None, id_: str | None, source: str) -> None:
 
 
 def summary(metrics: dict) -> str:
+    """One sentence on a walk for people: errors, steps, distance, fall, speed."""
     fell = (f"FELL at {metrics['fall_time_s']:.2f} s ({metrics['fall_reason']})"
             if metrics["fell"] else "no fall")
     if metrics["zmp_rms_x_m"] is None:  # a run that ended before any ZMP was measured

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 MIN_FORCE = 5.0  # N
+SUPPORT_FORCE = 1.0  # N: a foot pressing harder than this is part of the support polygon
 
 
 def contact_cop(points) -> tuple[np.ndarray | None, float]:
