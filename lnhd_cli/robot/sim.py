@@ -242,81 +242,112 @@ class Walker:
             raise SimulationError("step() before reset()")
         if self.done:
             raise SimulationError("the run is over: reset() to start another")
-        p, cid, plan = self._p, self._client, self.plan
         command = np.array([swing_x, swing_y], dtype=float)
         command = np.where(np.isfinite(command), command, 0.0)
         self.command = [float(v) for v in np.clip(command, -MAX_SHIFT, MAX_SHIFT)]
-        step_limit = RATE_LIMIT * self.dt
-        follow = self.dt / self.lag
         cop_sum, cop_n = np.zeros(2), 0
         forces = {s: 0.0 for s in SIDES}
-        pushes = self.scenario.pushes
-        last = len(plan.time) - 1
         for _ in range(self.substeps):
-            for i in (0, 1):
-                move = (self.command[i] - self.shift[i]) * follow
-                self.shift[i] += max(-step_limit, min(step_limit, move))
-            q = self._targets(self.k, self.shift)
-            p.setJointMotorControlArray(self.robot, self.all_ids, p.POSITION_CONTROL,
-                                        targetPositions=q, forces=[MOTOR_FORCE] * 12,
-                                        physicsClientId=cid)
-            t = self.k * self.dt
-            for push in pushes:
-                if push.at <= t < push.at + push.duration:
-                    link = self.links[push.link]
-                    where = (p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)[0]
-                             if link == -1 else p.getLinkState(self.robot, link, physicsClientId=cid)[0])
-                    p.applyExternalForce(self.robot, link, push.force, where, p.WORLD_FRAME,
-                                         physicsClientId=cid)
-            p.stepSimulation(physicsClientId=cid)
+            self._follow_command()
+            self._drive_joints()
+            self._apply_pushes(self.k * self.dt)
+            self._p.stepSimulation(physicsClientId=self._client)
             self.k += 1
-            contacts = p.getContactPoints(self.robot, self.ground, physicsClientId=cid)
-            cop, _ = zmp_tools.contact_cop(contacts)
+            cop = self._read_contacts(forces)
             if cop is not None:
                 cop_sum += cop
                 cop_n += 1
-            for c in contacts:
-                link = c[3]
-                if link == self.foot_links["left"]:
-                    forces["left"] += c[9] / self.substeps
-                elif link == self.foot_links["right"]:
-                    forces["right"] += c[9] / self.substeps
-                elif not self.record.fell:
-                    self._fall(f"{self._link_name(link)} touched the ground")
-        k_ref = min(self.k, last)
+        k_ref = min(self.k, len(self.plan.time) - 1)
         t = self.k * self.dt
-        pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
-        roll, pitch, _ = p.getEulerFromQuaternion(orn)
+        zmp, defined = self._measure_zmp(cop_sum, cop_n, self.plan.zmp_ref[k_ref])
+        in_support = bool(defined and zmp_tools.inside(self._support_polygon(forces), (zmp[0], zmp[1])))
+        pos, roll, pitch = self._trunk()
+        self._check_fall(pos, roll, pitch)
+        self._log(t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support)
+        self.done = self.record.fell or self.k >= len(self.plan.time) - 1
+        if self.done:
+            self.record.wall_time = wallclock.perf_counter() - self._started
+        plan = self.plan
+        return Observation(t, self.error.copy(), self.error - self.last_error, defined,
+                           int(plan.support[k_ref]), float(plan.phase[k_ref]), int(plan.foot[k_ref]),
+                           in_support, self.record.fell, self.done)
+
+    # the pieces of a tick, in the order ``step`` runs them
+    def _follow_command(self) -> None:
+        """The hip shifts follow their command through the lag, rate-limited (one physics step)."""
+        step_limit = RATE_LIMIT * self.dt
+        follow = self.dt / self.lag
+        for i in (0, 1):
+            move = (self.command[i] - self.shift[i]) * follow
+            self.shift[i] += max(-step_limit, min(step_limit, move))
+
+    def _drive_joints(self) -> None:
+        q = self._targets(self.k, self.shift)
+        self._p.setJointMotorControlArray(self.robot, self.all_ids, self._p.POSITION_CONTROL,
+                                          targetPositions=q, forces=[MOTOR_FORCE] * 12,
+                                          physicsClientId=self._client)
+
+    def _apply_pushes(self, t: float) -> None:
+        p, cid = self._p, self._client
+        for push in self.scenario.pushes:
+            if push.at <= t < push.at + push.duration:
+                link = self.links[push.link]
+                where = (p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)[0]
+                         if link == -1 else p.getLinkState(self.robot, link, physicsClientId=cid)[0])
+                p.applyExternalForce(self.robot, link, push.force, where, p.WORLD_FRAME,
+                                     physicsClientId=cid)
+
+    def _read_contacts(self, forces: dict) -> np.ndarray | None:
+        """This physics step's centre of pressure; adds the feet's forces; a fall if another
+        link touches the ground."""
+        contacts = self._p.getContactPoints(self.robot, self.ground, physicsClientId=self._client)
+        cop, _ = zmp_tools.contact_cop(contacts)
+        for c in contacts:
+            link = c[3]
+            if link == self.foot_links["left"]:
+                forces["left"] += c[9] / self.substeps
+            elif link == self.foot_links["right"]:
+                forces["right"] += c[9] / self.substeps
+            elif not self.record.fell:
+                self._fall(f"{self._link_name(link)} touched the ground")
+        return cop
+
+    def _measure_zmp(self, cop_sum: np.ndarray, cop_n: int, ref: np.ndarray):
+        """The tick's mean COP with sensor noise, and the error (held where undefined)."""
         defined = cop_n > 0
         zmp = cop_sum / cop_n if defined else np.full(2, np.nan)
         if defined and self.scenario.sensor_noise.zmp_std > 0:
             zmp = zmp + self.rng.normal(0.0, self.scenario.sensor_noise.zmp_std, 2)
-        ref = plan.zmp_ref[k_ref]
         self.last_error = self.error.copy()
         if defined:
             self.error = zmp - ref
             if not self._measured:  # no earlier measurement: no change to report
                 self.last_error = self.error.copy()
                 self._measured = True
-        polygon = self._support_polygon(forces)
-        in_support = bool(defined and zmp_tools.inside(polygon, (zmp[0], zmp[1])))
-        if not self.record.fell:
-            if abs(roll) > FALL_TILT or abs(pitch) > FALL_TILT:
-                self._fall(f"trunk tilted {math.degrees(max(abs(roll), abs(pitch))):.0f} degrees")
-            elif pos[2] - plan.ground_z(pos[0]) < FALL_HEIGHT:
-                self._fall("trunk fell below its height limit")
+        return zmp, defined
+
+    def _trunk(self):
+        p, cid = self._p, self._client
+        pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
+        roll, pitch, _ = p.getEulerFromQuaternion(orn)
+        return pos, roll, pitch
+
+    def _check_fall(self, pos, roll: float, pitch: float) -> None:
+        if self.record.fell:
+            return
+        if abs(roll) > FALL_TILT or abs(pitch) > FALL_TILT:
+            self._fall(f"trunk tilted {math.degrees(max(abs(roll), abs(pitch))):.0f} degrees")
+        elif pos[2] - self.plan.ground_z(pos[0]) < FALL_HEIGHT:
+            self._fall("trunk fell below its height limit")
+
+    def _log(self, t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support) -> None:
+        ref = self.plan.zmp_ref[k_ref]
         self.record.rows.append((t, ref[0], ref[1], zmp[0], zmp[1],
                                  self.error[0] if defined else np.nan,
                                  self.error[1] if defined else np.nan,
                                  pos[0], pos[1], pos[2], roll, pitch, forces["left"],
                                  forces["right"], self.shift[0], self.shift[1],
-                                 int(plan.support[k_ref]), int(in_support)))
-        self.done = self.record.fell or self.k >= last
-        if self.done:
-            self.record.wall_time = wallclock.perf_counter() - self._started
-        return Observation(t, self.error.copy(), self.error - self.last_error, defined,
-                           int(plan.support[k_ref]), float(plan.phase[k_ref]), int(plan.foot[k_ref]),
-                           in_support, self.record.fell, self.done)
+                                 int(self.plan.support[k_ref]), int(in_support)))
 
     def _link_name(self, index: int) -> str:
         for name, i in self.links.items():
