@@ -482,14 +482,13 @@ def train(
     """
     import sys as _sys
 
-    from lnhd_cli.artifacts import atomic_write, check_out_dir, check_outputs, write_json, write_manifest
+    from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
     from lnhd_cli.knowledge.fuse import source_labels
-    from lnhd_cli.learning.train import Trainer, curve_csv, evaluate, learning_curve_figure
+    from lnhd_cli.learning.train import TRAINING_FILES, Trainer, write_training
     from lnhd_cli.shipped import shipped_path
 
-    check_outputs(folder=out, folder_dirs=["rules"], folder_files=[
-        "checkpoint.json", "learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png",
-        "manifest.json"])
+    check_outputs(folder=out, folder_dirs=["rules"],
+                  folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json"])
     rules = _default_rules((rules or []) + (more_rules or []))
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
@@ -509,32 +508,15 @@ def train(
     out_dir = check_out_dir(out)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
         trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
-    names = []
-    for label, base in zip(source_labels(rules), trainer.learned_rule_bases_):
-        name = f"rules/{label.replace(':', '_')}.yaml"
-        atomic_write(out_dir / name, base.to_yaml())
-        names.append(name)
-    atomic_write(out_dir / "learning_curve.csv", curve_csv(trainer.curve_))
-    write_json(out_dir / "critic.json", trainer.agent_.critic.state())
-    before = evaluate(trainer.initial_rule_bases_, evaluations)
-    after = evaluate(trainer.learned_rule_bases_, evaluations)
-    metrics = {"trials": len(trainer.curve_), "kept": keep, "kept_trial": trainer.kept_trial_,
-               "target_zmp_rms_m": target_zmp_rms, "walks_to_target": trainer.walks_to_target_,
-               "feedback": feedback, "init": init, "learn": learn, "seed": seed,
-               "learned_rule_bases": [names[i] for i in trainer.learned_indices_],
-               "evaluation": {name: {"initial": before[name], "trained": after[name]}
-                              for name in evaluations}}
-    write_json(out_dir / "metrics.json", metrics)
-    learning_curve_figure(out_dir / "learning_curve.png", {f"{feedback}, init {init}": trainer.curve_},
-                          f"Learning curve ({feedback} feedback, seed {seed}), walks without exploration")
+    names = [f"rules/{label.replace(':', '_')}.yaml" for label in source_labels(rules)]
+    before, after = write_training(out_dir, trainer, names, evaluations)
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation
     if scenario and scenario != "-":
         inputs["scenario"] = scenario
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
-                   outputs=names + ["learning_curve.csv", "critic.json", "metrics.json",
-                                    "learning_curve.png"], seed=seed)
+                   outputs=names + list(TRAINING_FILES), seed=seed)
     for name in evaluations:
         console.message(f"{name}: ZMP RMS {_mm(before[name])} before, {_mm(after[name])} after "
                         "(sagittal/frontal)")

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lnhd_cli.artifacts import write_json
+from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase
 from lnhd_cli.learning.actor import RuleBaseActor
@@ -32,6 +32,7 @@ CURVE_COLUMNS = ["trial", "explored", "zmp_rms_x_m", "zmp_rms_y_m", "mean_reward
 INITS = ("rules", "random")
 LEARNS = ("phase", "all")
 KEEPS = ("best", "last")
+TRAINING_FILES = ("learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png")
 
 
 def score(metrics: dict) -> float:
@@ -222,6 +223,31 @@ class Trainer:
                              "(rules, scenario, feedback, init, learn, seed or settings differ)",
                              file=str(checkpoint))
         return state
+
+
+def write_training(out: Path, trainer: Trainer, rule_files: list[str],
+                   scenarios: dict[str, Scenario]) -> tuple[dict, dict]:
+    """A fitted trainer's artifacts in ``out``: every rule base (as ``rule_files``, in the
+    order given), the learning curve, the critic, metrics with the initial and trained
+    rules walked on ``scenarios``, and the plot. Returns (before, after) metrics."""
+    for name, base in zip(rule_files, trainer.learned_rule_bases_):
+        atomic_write(out / name, base.to_yaml())
+    atomic_write(out / "learning_curve.csv", curve_csv(trainer.curve_))
+    write_json(out / "critic.json", trainer.agent_.critic.state())
+    before = evaluate(trainer.initial_rule_bases_, scenarios)
+    after = evaluate(trainer.learned_rule_bases_, scenarios)
+    t = trainer
+    target = None if t.target is None else list(t.target)
+    write_json(out / "metrics.json", {
+        "trials": len(t.curve_), "kept": t.keep, "kept_trial": t.kept_trial_,
+        "target_zmp_rms_m": target, "walks_to_target": t.walks_to_target_,
+        "feedback": t.feedback, "init": t.init, "learn": t.learn, "seed": t.seed,
+        "learned_rule_bases": [rule_files[i] for i in t.learned_indices_],
+        "evaluation": {name: {"initial": before[name], "trained": after[name]} for name in scenarios}})
+    learning_curve_figure(out / "learning_curve.png", {f"{t.feedback}, init {t.init}": t.curve_},
+                          f"Learning curve ({t.feedback} feedback, seed {t.seed}), walks without "
+                          "exploration")
+    return before, after
 
 
 def evaluate(rule_bases: list[RuleBase], scenarios: dict[str, Scenario]) -> dict[str, dict]:
