@@ -583,6 +583,57 @@ def pipeline(
     console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met")
 
 
+# ----------------------------------------------------------------------------- sweep
+@app.command()
+@_reports_errors
+def sweep(
+    spec: str = typer.Argument(..., help="Sweep file (YAML): the grid, trials, training and "
+                               "evaluation scenarios."),
+    out: str = typer.Option(..., "--out", help="Folder for results.csv, summary.md, fusion.png, "
+                            "points.json, manifest.json."),
+    backend: str = typer.Option("local", "--backend", help="local (a process pool) or ray "
+                                "(pip install 'lnhd[ray]'; the cluster at RAY_ADDRESS if set, "
+                                "else a local Ray)."),
+    workers: Optional[int] = typer.Option(None, "--workers", help="Points at a time (default: "
+                                          "the CPUs here; with ray, the cluster's)."),
+    resume: bool = typer.Option(False, "--resume", help="Keep the points OUT/points.json holds "
+                                "for the same jobs; run the rest (and the failed ones) again."),
+    quick: bool = typer.Option(False, "--quick", help="Short scenarios and the file's quick: "
+                               "grid, for a check in seconds."),
+):
+    """Fuse, walk, train and walk again over a grid: which fusion beats the plain mean?
+
+    One point per combination of the file's operators, alphas, sources (expert,
+    data, both), seeds, feedback and training scenarios; every point walks the
+    evaluation scenarios before and after learning. A point that fails is
+    recorded and the sweep goes on (exit 1 at the end).
+
+    Example: lnhd sweep sweeps/fusion.yaml --quick --out runs/sweep-quick
+    """
+    import sys as _sys
+
+    from lnhd_cli.artifacts import check_out_dir, read_text, write_manifest
+    from lnhd_cli.learning.sweep import FIGURE, STATE, load_sweep, run_sweep
+
+    if spec == "-":
+        raise InputError("a sweep file names files relative to itself: give its path, not '-'")
+    text, name = read_text(spec)
+    plan = load_sweep(text, name, Path(spec).resolve().parent, quick=quick)
+    n_points = len(plan.points())
+    out_dir = check_out_dir(out)
+    with console.progress("sweep points", n_points) as advance:
+        counts = run_sweep(plan, out_dir, backend=backend, workers=workers, resume=resume,
+                           advance=advance, message=console.warn)
+    outputs = ["results.csv", "summary.md", FIGURE, STATE]
+    write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=plan.inputs,
+                   outputs=outputs, seed=None)
+    console.message(f"{counts['points']} points: {counts['run']} run, {counts['skipped']} kept "
+                    f"from before, {counts['failed']} failed; summary: {out_dir / 'summary.md'}")
+    if counts["failed"]:
+        raise WorkError(f"{counts['failed']} of {counts['points']} points failed: their errors "
+                        f"are in {out_dir / 'results.csv'}")
+
+
 def main():
     app()
 

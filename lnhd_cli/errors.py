@@ -71,3 +71,7 @@ class WorkError(LnhdError):
 
 class SimulationError(WorkError):
     """The simulation could not run to its end."""
+
+
+class SweepError(InputError):
+    """A sweep file (``lnhd sweep``) that does not follow its format."""

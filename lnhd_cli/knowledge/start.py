@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase, load_rule_base
 from lnhd_cli.knowledge.extract import RuleExtractor
 from lnhd_cli.knowledge.fuse import fuse
@@ -27,6 +28,7 @@ EXPERT_SOURCES = {
     "frontal_phase": "rules/frontal_phase_expert.yaml",
 }
 FUSION = {"op": "wavg", "alpha": 0.5}
+SOURCES = ("expert", "data", "both")  # which knowledge a start is built from
 
 
 def start_paths() -> list[str]:
@@ -46,9 +48,10 @@ class StartPart:
     fusion: dict
 
 
-def build_start(expert_paths: dict[str, str] | None = None, demonstration: str | None = None
-                ) -> list[StartPart]:
-    """Extract and fuse every part of the start from the shipped (or given) files."""
+def build_start(expert_paths: dict[str, str] | None = None, demonstration: str | None = None,
+                *, op: str = FUSION["op"], alpha: float | None = FUSION["alpha"]) -> list[StartPart]:
+    """Extract and fuse (by ``op``, ``alpha``) every part of the start from the shipped (or
+    given) files."""
     expert_paths = expert_paths or {k: str(shipped_path(v)) for k, v in EXPERT_SOURCES.items()}
     log_path = demonstration or str(shipped_path(DEMONSTRATION))
     with open(log_path, encoding="utf-8") as handle:
@@ -59,6 +62,24 @@ def build_start(expert_paths: dict[str, str] | None = None, demonstration: str |
             expert = load_rule_base(handle.read(), path)
         log = read_log_in_frame(log_text, log_path, expert)
         extractor = RuleExtractor().fit(log, expert)
-        fused, report = fuse([expert, extractor.rule_base_], ["expert", "data"], **FUSION)
+        fused, report = fuse_part(expert, extractor.rule_base_, op=op, alpha=alpha)
         parts.append(StartPart(name, expert, extractor.rule_base_, fused, extractor.report_, report))
     return parts
+
+
+def fuse_part(expert: RuleBase, nfrb: RuleBase, *, op: str, alpha: float | None
+              ) -> tuple[RuleBase, dict]:
+    """One part's UFRB: the expert's rules (first) fused with the NFRB (second)."""
+    return fuse([expert, nfrb], ["expert", "data"], op=op, alpha=alpha)
+
+
+def start_rule_bases(parts: list[StartPart], sources: str, *, op: str = FUSION["op"],
+                     alpha: float | None = FUSION["alpha"]) -> list[RuleBase]:
+    """A start from ``parts``: the experts' rules alone, the NFRBs alone, or both fused."""
+    if sources == "expert":
+        return [part.expert for part in parts]
+    if sources == "data":
+        return [part.nfrb for part in parts]
+    if sources == "both":
+        return [fuse_part(part.expert, part.nfrb, op=op, alpha=alpha)[0] for part in parts]
+    raise InputError(f"unknown sources '{sources}': use {', '.join(SOURCES)}")

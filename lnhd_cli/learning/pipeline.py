@@ -59,12 +59,15 @@ def load_scenarios(names, quick: bool) -> dict[str, Scenario]:
     for name in names:
         path = scenario_path(name)
         scene = load_scenario(path.read_text(), str(path), path.parent)
-        if quick:
-            scene = scene.with_changes(duration=QUICK["duration"], gait=QUICK["gait"],
-                                       pushes=[p.model_copy(update={"at": min(p.at, 1.2)})
-                                               for p in scene.pushes])
-        scenarios[name] = scene
+        scenarios[name] = shortened(scene) if quick else scene
     return scenarios
+
+
+def shortened(scene: Scenario) -> Scenario:
+    """The --quick form of a scenario: a short walk, its pushes early enough to happen."""
+    return scene.with_changes(duration=min(scene.duration, QUICK["duration"]), gait=QUICK["gait"],
+                              pushes=[p.model_copy(update={"at": min(p.at, 1.2)})
+                                      for p in scene.pushes])
 
 
 # ----------------------------------------------------------------------------- 1. integrate
