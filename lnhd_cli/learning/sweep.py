@@ -232,9 +232,10 @@ def load_sweep(text: str, file: str, base_dir: Path, *, quick: bool = False) -> 
             scene = load_scenario(found.read_text(), str(found), found.parent)
             out[found.stem] = shortened(scene) if quick else scene
             inputs[f"{key}_{found.stem}"] = str(found)
+            robots.setdefault(scene.robot, f"robot_{len(robots) + 1}")
         return out
 
-    inputs = {"sweep": file}
+    inputs, robots = {"sweep": file}, {}
     if quick and spec.quick is not None:
         if spec.quick.sweep is not None:
             given = {k: getattr(spec.quick.sweep, k) for k in spec.quick.sweep.model_fields_set}
@@ -256,6 +257,7 @@ def load_sweep(text: str, file: str, base_dir: Path, *, quick: bool = False) -> 
     inputs.update({f"expert_{k}": v for k, v in experts.items()})
     inputs["demonstration"] = demonstration
     inputs["evaluation"] = str(evaluation)
+    inputs.update({role: path for path, role in robots.items()})
     parts = build_start(experts, demonstration)
     starts = {}
     g = spec.sweep
@@ -337,13 +339,16 @@ def _kept(metrics: dict[str, dict]) -> dict[str, dict]:
 # ----------------------------------------------------------------------------- backends
 def run_local(jobs: list[dict], workers: int) -> Iterator[dict]:
     """Points on a local process pool, yielded as they finish."""
-    with ProcessPoolExecutor(max_workers=max(1, workers)) as pool:
+    pool = ProcessPoolExecutor(max_workers=max(1, workers))
+    try:
         futures = {pool.submit(run_point, job): job for job in jobs}
         for future in as_completed(futures):
             try:
                 yield future.result()
             except Exception as exc:  # the worker process died (run_point itself never raises)
                 yield _lost(futures[future], exc)
+    finally:  # interrupted: the points not started yet are dropped, not run
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def run_ray(jobs: list[dict], workers: int | None) -> Iterator[dict]:
