@@ -40,7 +40,7 @@ def main():
     ops = OPS[:max(0, args.points - 2)]
     with tempfile.TemporaryDirectory() as scratch:
         folder = Path(scratch)
-        scenario = ROOT / "robots/scenarios/heldout_push.yaml"
+        scenario = ROOT / "robots/scenarios/heldout_load.yaml"
         (folder / "walk.yaml").write_text(scenario.read_text().replace(
             "duration: 7.0", f"duration: {args.duration}").replace(
             "../urdf/biped.urdf", str(ROOT / "robots/urdf/biped.urdf")))

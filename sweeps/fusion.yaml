@@ -15,10 +15,10 @@ sweep:
 trials: 25
 train: ../robots/scenarios/payload.yaml
 evaluate:
-  - ../robots/scenarios/heldout_gait.yaml
-  - ../robots/scenarios/heldout_payload.yaml
-  - ../robots/scenarios/heldout_push.yaml
-  - ../robots/scenarios/heldout_slope.yaml
+  - ../robots/scenarios/heldout_stride.yaml
+  - ../robots/scenarios/heldout_load.yaml
+  - ../robots/scenarios/heldout_shove.yaml
+  - ../robots/scenarios/heldout_downhill.yaml
 quick:
   sweep: {op: [mean, max], sources: [expert, both], seed: [0]}
   trials: 1

@@ -108,11 +108,11 @@ def test_shipped_sweep_validates():
 
     path = shipped_path("sweeps/fusion.yaml")
     full = sw.load_sweep(path.read_text(), str(path), path.parent)
-    assert set(full.evaluate) == {"heldout_gait", "heldout_payload", "heldout_push",
-                                  "heldout_slope"} and list(full.train) == ["payload"]
+    assert set(full.evaluate) == {"heldout_stride", "heldout_load", "heldout_shove",
+                                  "heldout_downhill"} and list(full.train) == ["payload"]
     assert len(full.points()) == 60
     quick = sw.load_sweep(path.read_text(), str(path), path.parent, quick=True)
-    assert len(quick.points()) == 3 and quick.evaluate["heldout_push"].duration == 2.5
+    assert len(quick.points()) == 3 and quick.evaluate["heldout_shove"].duration == 2.5
 
 
 def test_one_and_two_workers_give_the_same_results_and_resume_skips(run, folder):

@@ -11,7 +11,7 @@ A sweep file (YAML) names the grid and the scenarios::
       feedback: [fuzzy, numeric]
     trials: 25                   # walks of learning per point; 0: walk the start only
     train: robots/scenarios/payload.yaml      # one file or a list (a dimension of the grid)
-    evaluate: [robots/scenarios/heldout_push.yaml]
+    evaluate: [robots/scenarios/heldout_shove.yaml]
     learn: phase                 # optional: phase | all
     experts: {sagittal: rules/sagittal_expert.yaml, ...}   # optional: the shipped ones
     demonstration: data/biped_demo_dd.csv     # optional: the shipped DD log
