@@ -63,6 +63,16 @@ def test_sweep_file_errors_are_located(run, folder, body, where, message):
     assert result.stderr == f"error: {path}:{where}: {message}\n"
 
 
+def test_learning_needs_a_training_scenario(run, folder):
+    path = spec(folder, "lnhd: 1\ntrials: 2\nevaluate: [short.yaml]\n")
+    result = run("sweep", path, "--out", folder / "out")
+    assert (result.exit_code, result.stderr) == (2, f"error: {path}:1:1: train: required when "
+                                                    "trials is 2 (learning needs a training "
+                                                    "scenario)\n")
+    plan = sw.load_sweep("lnhd: 1\ntrials: 0\nevaluate: [short.yaml]\n", "s.yaml", folder)
+    assert [p["id"] for p in plan.points()] == ["sources=both op=wavg alpha=0.5"]
+
+
 def test_missing_evaluate_and_stdin(run, folder):
     path = spec(folder, "lnhd: 1\ntrain: short.yaml\n")
     result = run("sweep", path, "--out", folder / "out")

@@ -35,7 +35,6 @@ in ``points.json`` (written after each point), which ``resume`` reads back.
 from __future__ import annotations
 
 import csv
-import hashlib
 import io
 import json
 import math
@@ -90,7 +89,7 @@ Probability = Annotated[float, Field(ge=0.0, le=1.0)]
 class Grid(_Strict):
     op: list[Annotated[str, AfterValidator(_checked_operator)]] = Field(["wavg"], min_length=1)
     alpha: list[Probability] = Field([0.5], min_length=1)
-    sources: list[Literal["expert", "data", "both"]] = Field(["both"], min_length=1)
+    sources: list[Literal[SOURCES]] = Field(["both"], min_length=1)
     seed: list[Annotated[int, Field(ge=0)]] = Field([0], min_length=1)
     feedback: list[Literal["fuzzy", "numeric"]] = Field(["fuzzy"], min_length=1)
 
@@ -115,7 +114,7 @@ class SweepFile(_Strict):
     lnhd: int = 1
     sweep: Grid = Grid()
     trials: int = Field(25, ge=0, le=10000)
-    train: str | list[str]
+    train: str | Annotated[list[str], Field(min_length=1)] | None = None
     evaluate: list[str] = Field(min_length=1)
     learn: Literal["phase", "all"] = "phase"
     experts: dict[str, str] | None = Field(None, min_length=1)
@@ -128,6 +127,7 @@ class SweepFile(_Strict):
         if self.lnhd != 1:
             raise ValueError("only format version 1 is known")
         return self
+
 
 
 @dataclass
@@ -152,7 +152,7 @@ class Sweep:
         robots = {s.robot: Path(s.robot).read_text() for s in
                   [*self.train.values(), *self.evaluate.values()]}
         evaluate = {name: s.model_dump() for name, s in self.evaluate.items()}
-        for train in self.train:
+        for train in (self.train if self.trials else [None]):  # unused without learning
             for sources in g.sources:
                 for op in g.op:
                     for alpha in g.alpha:
@@ -242,7 +242,11 @@ def load_sweep(text: str, file: str, base_dir: Path, *, quick: bool = False) -> 
             spec = spec.model_copy(update={"sweep": spec.sweep.model_copy(update=given)})
         if spec.quick.trials is not None:
             spec = spec.model_copy(update={"trials": spec.quick.trials})
-    train = scenarios([spec.train] if isinstance(spec.train, str) else spec.train, "train")
+    if spec.train is None and spec.trials:
+        raise SweepError(f"train: required when trials is {spec.trials} (learning needs a "
+                         "training scenario)", file=file, line=1, column=1)
+    train = scenarios([] if spec.train is None else [spec.train] if isinstance(spec.train, str)
+                      else spec.train, "train")
     evaluate = scenarios(spec.evaluate, "evaluate")
     if spec.experts is None:
         experts = {k: str(shipped_path(v)) for k, v in EXPERT_SOURCES.items()}
