@@ -627,7 +627,8 @@ def sweep(
     outputs = ["results.csv", "summary.md", FIGURE, STATE]
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=plan.inputs,
                    outputs=outputs, seed=None)
-    console.message(f"{counts['points']} points: {counts['run']} run, {counts['skipped']} kept "
+    n = counts["points"]
+    console.message(f"{n} point{'s' * (n != 1)}: {counts['run']} run, {counts['skipped']} kept "
                     f"from before, {counts['failed']} failed; summary: {out_dir / 'summary.md'}")
     if counts["failed"]:
         raise WorkError(f"{counts['failed']} of {counts['points']} points failed: their errors "

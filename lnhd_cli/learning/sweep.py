@@ -604,12 +604,15 @@ def summary_markdown(rows: list[dict], sweep: Sweep, figure_name: str) -> str:
     table = aggregate(rows)
     stages = ("before", "after") if sweep.trials else ("before",)
     n_points = len({tuple(r[k] for k in GRID) for r in rows})
+    learning = (f"{sweep.trials} walks of learning each on {', '.join(sweep.train)}"
+                if sweep.trials else "no learning (trials 0)")
     lines = ["# Sweep: when does fusion beat the plain mean?", "",
-             f"Sweep file `{Path(sweep.file).name}`: {n_points} points, trials {sweep.trials} "
-             f"per point, evaluated on {', '.join(sweep.evaluate)} (walks without exploration). "
+             f"Sweep file `{Path(sweep.file).name}`: {n_points} point{'s' * (n_points != 1)}, "
+             f"{learning}, evaluated on {', '.join(sweep.evaluate)} (walks without exploration). "
              "Score: the mean of the sagittal and frontal ZMP RMS error (mm), lower is better; "
              "mean over the evaluation scenarios and the seeds, ± its standard deviation over "
-             "seeds. Before learning every seed walks the same rules.", ""]
+             "seeds." + (" Before learning every seed walks the same rules." if sweep.trials
+                         else ""), ""]
     for (train, feedback), configs in table.items():
         heading = f"trained on {train}" + (f", {feedback} feedback" if feedback else "")
         lines += [f"## {heading.capitalize() if sweep.trials else 'The starts, no learning'}", ""]
