@@ -1,4 +1,4 @@
-"""Build hook: the top-level rules/, data/ and robots/ travel inside the wheel.
+"""Build hook: the top-level rules/, data/, robots/ and sweeps/ travel inside the wheel.
 
 They stay at the top of the repository as the one source of truth; building
 copies every file in them (except Python caches) to lnhd_cli/_shipped/, where
@@ -11,7 +11,7 @@ from pathlib import Path
 from setuptools import setup
 from setuptools.command.build_py import build_py
 
-SHIPPED = ("rules", "data", "robots")
+SHIPPED = ("rules", "data", "robots", "sweeps")
 
 
 class BuildWithShippedFiles(build_py):

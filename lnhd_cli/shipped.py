@@ -1,4 +1,5 @@
-"""The files lnhd ships: rule bases (rules/), logs (data/), the biped and its scenarios (robots/).
+"""The files lnhd ships: rule bases (rules/), logs (data/), the biped and its scenarios (robots/),
+sweep files (sweeps/).
 
 In the repository (and an editable install) they are the top-level folders; a
 wheel carries copies under ``lnhd_cli/_shipped/`` (see setup.py). Either way
@@ -15,7 +16,7 @@ from lnhd_cli.errors import WorkError
 
 
 def shipped_root() -> Path:
-    """The folder holding rules/, data/ and robots/."""
+    """The folder holding rules/, data/, robots/ and sweeps/."""
     packaged = resources.files("lnhd_cli").joinpath("_shipped")
     if packaged.is_dir():
         return Path(str(packaged))

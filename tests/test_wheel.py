@@ -1,4 +1,4 @@
-"""The wheel carries rules/, data/ and robots/, and lnhd finds them there."""
+"""The wheel carries rules/, data/, robots/ and sweeps/, and lnhd finds them there."""
 
 import os
 import shutil
@@ -10,7 +10,7 @@ import pytest
 
 from conftest import ROOT
 
-SHIPPED = ("rules", "data", "robots")
+SHIPPED = ("rules", "data", "robots", "sweeps")
 
 
 def _shipped_files() -> set[str]:
@@ -40,7 +40,7 @@ def test_the_wheel_carries_every_shipped_file(wheel):
     expected = {f"lnhd_cli/_shipped/{name}" for name in _shipped_files()}
     assert expected and expected <= names
     assert "lnhd_cli/shipped.py" in names
-    assert not any(name.startswith(("rules/", "data/", "robots/")) for name in names)
+    assert not any(name.startswith(("rules/", "data/", "robots/", "sweeps/")) for name in names)
 
 
 def test_installed_from_the_wheel_lnhd_finds_its_files_from_any_folder(wheel, tmp_path):
