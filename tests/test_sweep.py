@@ -8,6 +8,7 @@ import math
 import pytest
 
 from lnhd_cli.learning import sweep as sw
+from lnhd_cli.learning.pipeline import QUICK
 
 SHORT = "lnhd: 1\nduration: 1.0\ngait: {steps: 2}\n"  # a 1 s walk: the tests' scenario
 
@@ -122,7 +123,8 @@ def test_shipped_sweep_validates():
                                   "heldout_downhill"} and list(full.train) == ["payload"]
     assert len(full.points()) == 60
     quick = sw.load_sweep(path.read_text(), str(path), path.parent, quick=True)
-    assert len(quick.points()) == 3 and quick.evaluate["heldout_shove"].duration == 2.5
+    assert len(quick.points()) == 3
+    assert quick.evaluate["heldout_shove"].duration == QUICK["duration"]
 
 
 def test_one_and_two_workers_give_the_same_results_and_resume_skips(run, folder):
