@@ -35,6 +35,7 @@ in ``points.json`` (written after each point), which ``resume`` reads back.
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import json
 import math
@@ -49,7 +50,7 @@ import numpy as np
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 
 from lnhd_cli import yamlio
-from lnhd_cli.artifacts import atomic_write, sha256_text, write_json
+from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.errors import InputError, LnhdError, SweepError
 from lnhd_cli.knowledge.fusion import get_operator
 from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, SOURCES
@@ -174,7 +175,8 @@ class Sweep:
                                        if self.trials else None,
                                        "evaluate": evaluate, "robots": robots}
                                 job["id"] = point_id(grid)
-                                job["fingerprint"] = sha256_text(json.dumps(job, sort_keys=True))
+                                job["fingerprint"] = hashlib.sha256(
+                                    json.dumps(job, sort_keys=True).encode()).hexdigest()
                                 jobs.append(job)
         return jobs
 
