@@ -20,5 +20,5 @@ evaluate:
   - ../robots/scenarios/heldout_shove.yaml
   - ../robots/scenarios/heldout_downhill.yaml
 quick:
-  sweep: {op: [mean, max], sources: [expert, both], seed: [0]}
-  trials: 1
+  sweep: {op: [mean], sources: [expert, both], seed: [0]}
+  trials: 0

@@ -2,7 +2,7 @@
 
 Like sqlite-utils' test_docs: the examples are read from the help text itself, so an
 example that stops working fails here. They run in-process with CliRunner, in a
-folder that links to the repository's ``rules``, ``data`` and ``robots`` (so the
+folder that links to the repository's ``rules``, ``data``, ``robots`` and ``sweeps`` (so the
 relative paths of the examples resolve as from the root) and takes their outputs.
 """
 
@@ -58,7 +58,7 @@ def run_example(run, command_line: str, extra: list[str]):
 
 @pytest.fixture
 def at_root_copy(tmp_path, monkeypatch):
-    for name in ("rules", "data", "robots"):
+    for name in ("rules", "data", "robots", "sweeps"):
         (tmp_path / name).symlink_to(ROOT / name)
     (tmp_path / "short.yaml").write_text(SHORT_SCENARIO)
     monkeypatch.chdir(tmp_path)

@@ -123,7 +123,7 @@ def test_shipped_sweep_validates():
                                   "heldout_downhill"} and list(full.train) == ["payload"]
     assert len(full.points()) == 60
     quick = sw.load_sweep(path.read_text(), str(path), path.parent, quick=True)
-    assert len(quick.points()) == 3
+    assert len(quick.points()) == 2
     assert quick.evaluate["heldout_shove"].duration == QUICK["duration"]
 
 
