@@ -650,9 +650,9 @@ def summary_markdown(rows: list[dict], sweep: Sweep, figure_name: str) -> str:
 
 def figure(path: Path, rows: list[dict], trials: int) -> None:
     """Score per start (operator x alpha, no-fusion starts), before and after, with spread."""
-    from lnhd_cli.robot.plots import _pyplot, save_figure
+    from lnhd_cli.robot.plots import pyplot, save_figure
 
-    plt = _pyplot()
+    plt = pyplot()
     table = aggregate(rows)
     stages = ("before", "after") if trials else ("before",)
     fig, axes = plt.subplots(len(table), 1, figsize=(max(6.0, 0.7 * max(
