@@ -72,14 +72,38 @@ def test_the_main_help_has_an_example_that_runs(run, at_root_copy):
     run_example(run, example(result.stdout), [])
 
 
+def pipeline_report_is_complete(out):
+    """The pipeline example doubles as the pipeline's test (one run of it in the suite)."""
+    import json
+
+    report = (out / "report.md").read_text()
+    for needle in ("## Goals", "## ZMP RMS error on scenarios never used in training or tuning",
+                   "| error map UFRB |", "| after RL, fuzzy feedback |", "## Walks to a fixed target",
+                   "## The learned gait-phase rules", "zmp_fuzzy_rl.png"):
+        assert needle in report
+    for name in ("zmp_before.png", "zmp_numeric_rl.png", "zmp_fuzzy_rl.png", "learning_curves.png",
+                 "phase_rules.png", "metrics.json", "manifest.json", "ufrb_sagittal_phase.yaml",
+                 "nfrb_frontal.yaml", "learned_fuzzy/frontal_phase.yaml"):
+        assert (out / name).exists(), name
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert all(part["same_as_shipped"] for part in metrics["integration"].values())
+    assert len(metrics["goals"]) == 5 and all(isinstance(g["met"], bool) for g in metrics["goals"])
+
+
+AFTER = {"pipeline": pipeline_report_is_complete}
+
+
 @pytest.mark.parametrize("command", COMMANDS)
 def test_every_command_help_example_runs(run, at_root_copy, command):
     result = run(command, "--help")
     assert result.exit_code == 0 and result.stderr == ""
     line = example(result.stdout)
     assert line.startswith(f"lnhd {command} ") or f"| lnhd {command} " in line, line
-    for output in run_example(run, line, CHEAP.get(command, [])):
+    outputs = run_example(run, line, CHEAP.get(command, []))
+    for output in outputs:
         assert (at_root_copy / output).exists(), output
+    if command in AFTER:
+        AFTER[command](at_root_copy / outputs[0])
 
 
 @pytest.mark.parametrize("package", ["lnhd_cli", "lnhd_cli.fuzzy", "lnhd_cli.knowledge",

@@ -184,19 +184,3 @@ def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did
     last = curve[-1].split(",")
     assert (again["zmp_rms_x_m"], again["zmp_rms_y_m"]) == (float(last[2]), float(last[3]))
     assert metrics["evaluation"]["short"]["trained"]["zmp_rms_x_m"] == again["zmp_rms_x_m"]
-
-
-def test_pipeline_quick_writes_the_report(run, tmp_path):
-    result = run("--quiet", "pipeline", "--quick", "--out", tmp_path / "p")
-    assert result.exit_code == 0, result.stderr
-    report = (tmp_path / "p/report.md").read_text()
-    for needle in ("## Goals", "## ZMP RMS error on scenarios never used in training or tuning",
-                   "| error map UFRB |", "| after RL, fuzzy feedback |", "## Walks to a fixed target",
-                   "## The learned gait-phase rules", "zmp_fuzzy_rl.png"):
-        assert needle in report
-    for name in ("zmp_before.png", "zmp_numeric_rl.png", "zmp_fuzzy_rl.png", "learning_curves.png",
-                 "phase_rules.png", "metrics.json", "manifest.json", "ufrb_sagittal_phase.yaml",
-                 "nfrb_frontal.yaml", "learned_fuzzy/frontal_phase.yaml"):
-        assert (tmp_path / "p" / name).exists(), name
-    metrics = json.loads((tmp_path / "p/metrics.json").read_text())
-    assert all(part["same_as_shipped"] for part in metrics["integration"].values())
