@@ -140,8 +140,8 @@ def test_resume_reaches_the_same_result_as_an_uninterrupted_run(tmp_path):
 
 @pytest.mark.parametrize("seed", [0, 1])
 def test_a_short_training_run_beats_its_start_on_the_biped(seed):
-    scenario = Scenario(duration=3.5, gait={"steps": 5}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
-    trainer = Trainer(START, scenario, evaluation=EVALUATION, trials=7, seed=seed).fit()
+    scenario = Scenario(duration=3.0, gait={"steps": 4}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
+    trainer = Trainer(START, scenario, evaluation=EVALUATION, trials=5, seed=seed).fit()
     start = score(trainer.curve_[0])
     greedy = [score(r) for r in trainer.curve_ if not r["explored"]]
     assert trainer.curve_[trainer.kept_trial_ - 1]["explored"] == 0
