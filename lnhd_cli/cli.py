@@ -535,7 +535,7 @@ def _mm(metrics: dict) -> str:
 def pipeline(
     out: str = typer.Option("runs/pipeline", "--out", help="Folder for report.md and the rest."),
     quick: bool = typer.Option(False, "--quick", help="Seconds, not minutes: short walks, "
-                               "1 seed, 3 walks per run, 2 held-out scenarios."),
+                               "1 seed, 3 walks per run, 1 held-out scenario."),
     seeds: Optional[int] = typer.Option(None, "--seeds", help="Seeds per configuration "
                                         "(default 5, quick 1)."),
     trials: Optional[int] = typer.Option(None, "--trials", help="Walks per training run "

@@ -87,7 +87,7 @@ def pipeline_report_is_complete(out):
         assert (out / name).exists(), name
     metrics = json.loads((out / "metrics.json").read_text())
     assert all(part["same_as_shipped"] for part in metrics["integration"].values())
-    assert len(metrics["goals"]) == 5 and all(isinstance(g["met"], bool) for g in metrics["goals"])
+    assert len(metrics["goals"]) == 4 and all(isinstance(g["met"], bool) for g in metrics["goals"])
 
 
 AFTER = {"pipeline": pipeline_report_is_complete}

@@ -114,8 +114,9 @@ def training_jobs(starts: dict[str, dict], scenario: Scenario, evaluation_text: 
                   target: tuple[float, float], eval_scenarios: dict[str, Scenario]) -> list[dict]:
     jobs = []
     for start, spec in starts.items():
+        texts = [rb.to_yaml() for rb in spec["rules"]]
         for seed in range(seeds):
-            jobs.append({"start": start, "rules": [rb.to_yaml() for rb in spec["rules"]],
+            jobs.append({"start": start, "rules": texts,
                          "evaluation": evaluation_text, "scenario": scenario.model_dump(),
                          "feedback": spec["feedback"], "init": spec["init"], "learn": spec["learn"],
                          "seed": seed, "trials": spec["trials"],
@@ -273,7 +274,7 @@ def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = F
     from lnhd_cli.robot.simulate import walk
 
     train_scene = load_scenarios([TRAINING], quick)[TRAINING]
-    unseen = load_scenarios(UNSEEN[:2] if quick else UNSEEN, quick)
+    unseen = load_scenarios(UNSEEN[:1] if quick else UNSEEN, quick)
     seen = load_scenarios(() if quick else SEEN, quick)
     evaluation_text = shipped_path("rules/evaluation.yaml").read_text()
 
