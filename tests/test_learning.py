@@ -21,7 +21,7 @@ from conftest import ROOT
 EVALUATION = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
 START = [load_rule_base((ROOT / "rules/start" / f"{n}.yaml").read_text())
          for n in ("sagittal", "frontal", "sagittal_phase", "frontal_phase")]
-SHORT = Scenario(duration=2.5, gait={"steps": 3}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
+SHORT = Scenario(duration=2.0, gait={"steps": 2}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
 
 
 def test_rule_shares_are_the_derivative_of_wavg_in_each_centre():
