@@ -37,7 +37,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from lnhd_cli.learning.actor import RuleBaseActor
-from lnhd_cli.robot.channels import Wiring
+from lnhd_cli.robot.channels import Wiring, channel_vector
 from lnhd_cli.robot.gait import SETTLE
 
 
@@ -88,8 +88,6 @@ class WalkRecord:
 def record_walk(ticks, actors: list[RuleBaseActor], wirings: list[Wiring], centres: list,
                 feedback, metrics: dict) -> WalkRecord:
     """A :class:`WalkRecord` from the (observation, command) ticks of ``walk``."""
-    from lnhd_cli.robot.channels import channel_vector
-
     observations = [obs for obs, _ in ticks]
     channels = np.array([channel_vector(o) for o in observations[:-1]])
     after = observations[1:]
