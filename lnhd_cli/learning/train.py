@@ -96,10 +96,13 @@ class Trainer:
         for base in self.rule_bases:
             Wiring.of(base)
         FeedbackSignal(self.feedback, self.evaluation)
-        learned = [b for b in self.rule_bases if self.learn == "all" or reads_phase(b)]
-        if not learned:
+        if not self._learned():
             raise InputError("--learn phase: no rule base reads the phase channel; give one "
                              "(for example rules/sagittal_phase_expert.yaml) or use --learn all")
+
+    def _learned(self) -> list[int]:
+        """Indices of the rule bases ``learn`` adjusts."""
+        return [i for i, b in enumerate(self.rule_bases) if self.learn == "all" or reads_phase(b)]
 
     def _fingerprint(self) -> str:
         parts = [rb.to_yaml() for rb in self.rule_bases]
@@ -112,7 +115,7 @@ class Trainer:
         self.validate()
         rng = np.random.default_rng(np.random.SeedSequence(self.seed))
         walk_seed = int(rng.integers(0, 2**31 - 1))
-        learned = [i for i, b in enumerate(self.rule_bases) if self.learn == "all" or reads_phase(b)]
+        learned = self._learned()
         actors = [RuleBaseActor(self.rule_bases[i]) for i in learned]
         if self.init == "random":
             for actor in actors:
@@ -121,11 +124,11 @@ class Trainer:
                       1.0 / self.scenario.control_rate)
         return rng, walk_seed, learned, agent
 
-    def rule_bases_for(self, learned: list[int], actors, centres: np.ndarray, meta=None) -> list[RuleBase]:
+    def rule_bases_for(self, learned: list[int], agent: Agent, centres: np.ndarray,
+                       meta=None) -> list[RuleBase]:
         """All rule bases, the learned ones with the given centres (flat, in actor order)."""
         bases = list(self.rule_bases)
-        parts = np.split(centres, np.cumsum([a.n_rules for a in actors])[:-1]) if actors else []
-        for index, actor, part in zip(learned, actors, parts):
+        for index, actor, part in zip(learned, agent.actors, agent.split(centres)):
             bases[index] = actor.rule_base(part, meta=meta, source="learned" if meta else None)
         return bases
 
@@ -138,7 +141,7 @@ class Trainer:
 
         rng, walk_seed, learned, agent = self._build()
         feedback = FeedbackSignal(self.feedback, self.evaluation)
-        self.initial_rule_bases_ = self.rule_bases_for(learned, agent.actors, agent.centres)
+        self.initial_rule_bases_ = self.rule_bases_for(learned, agent, agent.centres)
         fingerprint = self._fingerprint()
         curve: list[dict] = []
         best = None  # (score, trial, centres) of the best walk without exploration
@@ -166,7 +169,7 @@ class Trainer:
             explored = (trial + 1) % self.settings.explore_every == 0 and trial < self.trials - 1
             delta = agent.explore() if explored else None
             walked = agent.centres + delta if explored else agent.centres.copy()
-            bases = self.rule_bases_for(learned, agent.actors, walked)
+            bases = self.rule_bases_for(learned, agent, walked)
             walker, ticks = walk(self.scenario, FuzzyController(bases), seed=walk_seed)
             metrics = walker.metrics()
             record = record_walk(ticks, agent.actors, agent.wirings, agent.split(walked), feedback,
@@ -177,9 +180,9 @@ class Trainer:
                    "fell": int(metrics["fell"]), "steps": metrics["steps_taken"],
                    "sigma_m": agent.sigma if explored else 0.0}
             curve.append(row)
-            if not explored and reached(metrics, self.target):
-                self.walks_to_target_ = self.walks_to_target_ or trial + 1
             if not explored:
+                if reached(metrics, self.target):
+                    self.walks_to_target_ = trial + 1  # the loop stops after this walk
                 if best is None or score(metrics) < best[0]:
                     best = (score(metrics), trial + 1, walked.copy())
                 elif self.settings.anchor_best:
@@ -202,7 +205,7 @@ class Trainer:
         meta = {"trained_from": [b.name for b in self.rule_bases], "init": self.init,
                 "learn": self.learn, "feedback": self.feedback, "trials": len(curve),
                 "seed": self.seed, "kept": self.keep, "kept_trial": kept[1]}
-        self.learned_rule_bases_ = self.rule_bases_for(learned, agent.actors, kept[2], meta=meta)
+        self.learned_rule_bases_ = self.rule_bases_for(learned, agent, kept[2], meta=meta)
         self.learned_indices_ = learned
         return self
 
