@@ -210,6 +210,9 @@ class Agent:
                  settings: LearnerSettings, control_tick: float):
         self.actors, self.wirings, self.rng, self.settings = actors, wirings, rng, settings
         self.sizes = [a.n_rules for a in actors]
+        # the plane each centre drives, in the flat order of ``centres``
+        self.planes = np.concatenate([np.full(n, w.plane) for n, w in zip(self.sizes, wirings)]) \
+            if actors else np.zeros(0, dtype=int)
         taps = max(1, int(round(settings.response_time / control_tick)))
         self.critic = Critic(sum(self.sizes), taps, settings)
         self.centres = np.concatenate([a.centres_ for a in actors]) if actors else np.zeros(0)
@@ -239,14 +242,13 @@ class Agent:
                 model.add(record.command[:, plane] - self.previous.command[:, plane],
                           record.error[:, plane] - self.previous.error[:, plane], mask)
         self.previous = record
-        planes = np.concatenate([np.full(n, w.plane) for n, w in zip(self.sizes, self.wirings)])
         shares = np.concatenate(record.shares, axis=1)
         influence = np.zeros_like(shares)
         target = self.centres.copy()
         weights = -record.slope / np.maximum(np.hypot(*record.error.T), s.error_floor)
         weights = np.where(record.counted, np.maximum(weights, 0.0), 0.0)
         for plane, model in enumerate(self.critic.responses):
-            rules = planes == plane
+            rules = self.planes == plane
             if not rules.any() or not model.identified:
                 continue
             sensitivity = model.sensitivity(shares[:, rules])
