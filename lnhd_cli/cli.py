@@ -79,7 +79,7 @@ def _reports_errors(fn):
         except LnhdError as exc:
             if _state["debug"]:
                 traceback.print_exc()
-            typer.echo(f"error: {exc.located()}", err=True)
+            typer.echo(f"error: {exc.located(_option_of(exc.field))}", err=True)
             raise typer.Exit(exc.exit_code) from None
         except KeyboardInterrupt:
             typer.echo("error: interrupted", err=True)
@@ -100,6 +100,18 @@ def _reports_errors(fn):
             raise typer.Exit(1) from None
 
     return wrapper
+
+
+def _option_of(field: str | None) -> str | None:
+    """The command-line option of the running command whose parameter is ``field``
+    (its long name), so that the library's errors about its fields name the option."""
+    if field is None:
+        return None
+    context = options.click_context()
+    for param in (context.command.params if context is not None else ()):
+        if param.name == field and param.opts:
+            return max(param.opts, key=len)
+    return None
 
 
 def _load_rules(path: str):

@@ -13,16 +13,20 @@ class LnhdError(Exception):
     exit_code = 1
 
     def __init__(self, message: str, *, file: str | None = None, line: int | None = None,
-                 column: int | None = None, path: tuple = ()):
+                 column: int | None = None, path: tuple = (), field: str | None = None):
         super().__init__(message)
         self.message = message
         self.file = file
         self.line = line  # 1-based
         self.column = column  # 1-based
         self.path = tuple(path)  # location inside a document, resolved to line/column by loaders
+        # the library parameter the error is about (``trials``, ``alpha``): the message reads
+        # after its name, and the command line puts the option's name there (``--trials``)
+        self.field = field
 
-    def located(self) -> str:
-        """One line: ``file:line:column: message`` with whatever location is known."""
+    def located(self, field_name: str | None = None) -> str:
+        """One line: ``file:line:column: message`` with whatever location is known; an error
+        about a field reads ``NAME message``, NAME ``field_name`` if given, else the field."""
         where = ""
         if self.file is not None:
             where = self.file
@@ -33,6 +37,8 @@ class LnhdError(Exception):
             where += ": "
         # one line whatever the message quotes (a CSV cell may hold a line break)
         message = self.message.replace("\r", "\\r").replace("\n", "\\n")
+        if self.field is not None:
+            message = f"{field_name or self.field} {message}"
         return f"{where}{message}"
 
     def __str__(self) -> str:

@@ -107,11 +107,16 @@ def given(name: str) -> bool:
 
     Outside a running command (the library called from Python) nothing counts as given.
     """
-    context = _click_globals().get_current_context(silent=True)
+    context = click_context()
     if context is None:
         return False
     source = context.get_parameter_source(name)
     return source is not None and source.name in ("COMMANDLINE", "ENVIRONMENT", "PROMPT")
+
+
+def click_context():
+    """The running command's click context, or None outside a command."""
+    return _click_globals().get_current_context(silent=True)
 
 
 def _click_globals():

@@ -137,3 +137,13 @@ def test_help_and_infer_do_not_import_heavy_modules(tmp_path):
         done = subprocess.run([sys.executable, "-c", probe, *args], input="X,DX\n0,0\n",
                               capture_output=True, text=True, cwd=tmp_path)
         assert "HEAVY []" in done.stderr, (args, done.stderr)
+
+
+def test_library_errors_about_a_field_name_the_option_on_the_command_line():
+    from lnhd_cli.errors import InputError
+
+    error = InputError("must be at least 1", field="trials")
+    assert error.located() == "trials must be at least 1"  # the library's own name
+    assert error.located("--trials") == "--trials must be at least 1"
+    located = InputError("must be at least 1", file="spec.yaml", line=3, column=9, field="trials")
+    assert located.located() == "spec.yaml:3:9: trials must be at least 1"

@@ -86,7 +86,7 @@ class Trainer:
             if value not in allowed:
                 raise InputError(f"{name}: unknown value '{value}': use {' or '.join(allowed)}")
         if not isinstance(self.trials, int) or self.trials < 1:
-            raise InputError("--trials must be at least 1")
+            raise InputError("must be at least 1", field="trials")
         if self.seed < 0:
             raise InputError("--seed must be 0 or more")
         if self.target is not None and not all(math.isfinite(t) and t > 0 for t in self.target):
