@@ -179,8 +179,8 @@ def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
     assert (good["train"], good["error"], good["walks"]) == ("short", "", "3")
     assert good["zmp_rms_x_after_mm"] != ""
     assert bad["train"] == "broken" and bad["zmp_rms_x_after_mm"] == ""
-    assert bad["error"].startswith(f"ScenarioError: robot {folder / 'broken.urdf'} lacks the "
-                                   "joints left_hip_yaw, ")
+    assert bad["error"] == (f"ScenarioError: robot {folder / 'broken.urdf'}: no link has a "
+                            "collision shape: nothing would touch the ground")
     assert "## Failed points" in (out / "summary.md").read_text()
 
 

@@ -15,11 +15,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lnhd_cli.errors import ScenarioError
 from lnhd_cli.robot.channels import STANDING_PHASE
-from lnhd_cli.robot.model import BipedGeometry
+from lnhd_cli.robot.model import MAX_REACH, BipedGeometry
 from lnhd_cli.robot.scenario import Scenario
 
 SETTLE = 0.6  # s standing before the first step
+STANDING_BEND = 0.875  # hip to ankle, standing, as a share of the leg's length (knees bent)
+SHORTEST_LEG = 0.15  # of the leg's length: a lifted foot leaves the hip at least this much more
+SWING_RATE = 2.0  # joint speed (rad/s) per (swing foot speed / leg length) at the knee
 GRAVITY = 9.81
 PREVIEW_TIME = 1.6  # s of the future ZMP the preview controller looks at
 
@@ -87,6 +91,46 @@ def com_from_zmp(zmp_ref: np.ndarray, dt: float, zc: float) -> np.ndarray:
     return out
 
 
+def check_gait(scenario: Scenario, robot) -> None:
+    """A :class:`ScenarioError` naming the gait field that the robot's legs cannot do: a step
+    out of reach, a lift the knee cannot fold for, a step faster than the joints turn."""
+    gait, g = scenario.gait, robot.geometry
+    leg = g.thigh + g.shin
+    standing = STANDING_BEND * leg
+    # the leading ankle a full step ahead of the hip at the standing height, within reach
+    longest = leg * math.sqrt(max(0.0, MAX_REACH ** 2 - STANDING_BEND ** 2))
+    if abs(gait.step_length) > longest:
+        raise ScenarioError(f"gait.step_length: {gait.step_length:g} m is out of reach of legs "
+                            f"of {leg:.3f} m (at most {longest:.3f} m)", path=("gait", "step_length"))
+    knee = _knee_fold(robot)
+    shortest = math.sqrt(max(0.0, g.thigh ** 2 + g.shin ** 2 + 2 * g.thigh * g.shin * math.cos(knee)))
+    highest = standing - shortest - SHORTEST_LEG * leg
+    if gait.step_height > max(highest, 0.0):
+        raise ScenarioError(f"gait.step_height: {gait.step_height:g} m is more than the knees fold "
+                            f"for on legs of {leg:.3f} m (at most {max(highest, 0.0):.3f} m)",
+                            path=("gait", "step_height"))
+    swing = gait.step_time - gait.double_support
+    speed = math.hypot(math.pi / 2 * 2 * abs(gait.step_length) / swing,
+                       math.pi * gait.step_height / swing)
+    fastest = robot.slowest_leg_joint()
+    if fastest is not None and SWING_RATE * speed / leg > fastest:
+        quickest = gait.double_support + SWING_RATE * math.hypot(
+            math.pi * abs(gait.step_length), math.pi * gait.step_height) / (leg * fastest)
+        raise ScenarioError(f"gait.step_time: {gait.step_time:g} s swings the foot faster than the "
+                            f"leg joints turn ({fastest:g} rad/s): at least {quickest:.2f} s",
+                            path=("gait", "step_time"))
+
+
+def _knee_fold(robot) -> float:
+    """How far the knee bends at most (rad; 2.5 where the URDF sets no limit)."""
+    fold = 2.5
+    for leg in robot.legs.values():
+        joint = robot.tree.joints[leg.joints[leg.roles.index("knee")]]
+        if joint.lower is not None:
+            fold = min(fold, max(abs(joint.lower), abs(joint.upper)))
+    return fold
+
+
 def _smooth(s):
     return 0.5 - 0.5 * np.cos(np.pi * np.clip(s, 0.0, 1.0))
 
@@ -97,7 +141,7 @@ def plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) ->
     slope = math.radians(scenario.physics.slope_deg)
     k_total = int(round(scenario.duration / dt)) + 1
     t = np.arange(k_total) * dt
-    half = {s: float(geometry.hip_offset[s][1]) for s in ("left", "right")}
+    half = {s: geometry.stance_y(s) for s in ("left", "right")}
     sole_dx = geometry.foot_centre_x
     foot_x = {"left": 0.0, "right": 0.0}  # footholds (ankle x) per side
     events = []  # (start of DS, start of SS, end of SS, swing side, x from, x to)
@@ -115,7 +159,7 @@ def plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) ->
     position = {"left": 0.0, "right": 0.0}
     for ds, ss, end, swing, x_from, x_to in events:
         support = "left" if swing == "right" else "right"
-        centre = (position[support] + sole_dx, half[support])
+        centre = (position[support] + sole_dx, half[support] + geometry.sole_y(support))
         knots_t += [ss, end]  # the ZMP moves over during double support, then stays
         knots += [centre, centre]
         position[swing] = x_to

@@ -1,9 +1,10 @@
-"""The biped's geometry, read from its URDF, and its closed-form leg inverse kinematics.
+"""The biped's geometry and its closed-form leg inverse kinematics.
 
-Each leg is hip yaw (z), hip roll (x), hip pitch (y), knee (y), ankle pitch (y),
-ankle roll (x), with intersecting hip axes and intersecting ankle axes, so the
-six angles follow in closed form from the trunk and foot poses (Kajita et al.,
-Introduction to Humanoid Robotics, section 2.5).
+Where a leg is hip yaw (z), hip roll (x), hip pitch (y), knee (y), ankle pitch (y),
+ankle roll (x), with intersecting hip axes and intersecting ankle axes (the shipped
+biped), the six angles follow in closed form from the trunk and foot poses (Kajita et
+al., Introduction to Humanoid Robotics, section 2.5); other legs are solved numerically
+(:mod:`lnhd_cli.robot.ik`). The legs themselves are found by :mod:`lnhd_cli.robot.legs`.
 """
 
 from __future__ import annotations
@@ -26,18 +27,22 @@ MAX_REACH = 0.999  # of the leg's length: the knee never locks straight (the IK 
 class BipedGeometry:
     """The lengths the gait and the IK need, in metres, read from the URDF."""
 
-    hip_offset: dict[str, np.ndarray]  # hip joint centre in the trunk frame
-    thigh: float
-    shin: float
-    sole: float  # ankle axis above the sole
+    hip_offset: dict[str, np.ndarray]  # hip centre (the hip pitch axis) in the trunk frame
+    thigh: float  # hip pitch axis to knee axis
+    shin: float  # knee axis to the foot's origin (the ankle)
+    sole: float  # ankle above the sole
     foot_size: tuple[float, float]  # length (x), width (y)
     foot_centre_x: float  # sole centre ahead of the ankle
+    stance: dict[str, float] | None = None  # side -> the foot's y in the trunk frame, standing
+    sole_centre_y: dict[str, float] | None = None  # side -> sole centre left of the ankle
 
+    def stance_y(self, side: str) -> float:
+        """Where the foot of ``side`` stands across (y, trunk frame)."""
+        return float(self.hip_offset[side][1]) if self.stance is None else self.stance[side]
 
-def _xyz(element) -> np.ndarray:
-    origin = element.find("origin")
-    return np.array([float(v) for v in origin.get("xyz", "0 0 0").split()]) if origin is not None \
-        else np.zeros(3)
+    def sole_y(self, side: str) -> float:
+        """The sole centre's y offset from the ankle of ``side``."""
+        return 0.0 if self.sole_centre_y is None else self.sole_centre_y[side]
 
 
 def read_urdf(urdf: str | Path) -> ET.Element:
@@ -48,33 +53,22 @@ def read_urdf(urdf: str | Path) -> ET.Element:
         raise ScenarioError(f"robot: cannot read {urdf}: {exc}") from None
 
 
-def pushable_links(urdf: str | Path) -> list[str]:
+def pushable_links(robot: str | Path) -> list[str]:
     """Names a push may act on: 'trunk' for the root link (whatever its name), then every
-    link a joint moves."""
-    root = read_urdf(urdf)
-    children = {j.find("child").get("link") for j in root.findall("joint")}
+    link a joint moves (``robot``: a URDF or a robot file)."""
+    from lnhd_cli.robot.legs import urdf_of
+
+    root = read_urdf(urdf_of(robot))
+    children = {j.find("child").get("link") for j in root.findall("joint")
+                if j.find("child") is not None}
     return ["trunk"] + [l.get("name") for l in root.findall("link") if l.get("name") in children]
 
 
-def read_geometry(urdf: str | Path) -> BipedGeometry:
-    """Leg lengths, hip offsets and foot size from the URDF (joint names as in biped.urdf)."""
-    root = read_urdf(urdf)
-    joints = {j.get("name"): j for j in root.findall("joint")}
-    links = {l.get("name"): l for l in root.findall("link")}
-    needed = [f"{s}_{j}" for s in SIDES for j in LEG_JOINTS]
-    missing = [n for n in needed if n not in joints]
-    if missing:
-        raise ScenarioError(f"robot {urdf} lacks the joints {', '.join(missing)}")
-    hip = {s: _xyz(joints[f"{s}_hip_yaw"]) for s in SIDES}
-    thigh = -_xyz(joints["left_knee"])[2]
-    shin = -_xyz(joints["left_ankle_pitch"])[2]
-    foot = links[joints["left_ankle_roll"].find("child").get("link")]
-    collision = foot.find("collision")
-    size = [float(v) for v in collision.find("geometry/box").get("size").split()]
-    centre = _xyz(collision)
-    sole = -(centre[2] - size[2] / 2)
-    return BipedGeometry(hip_offset=hip, thigh=thigh, shin=shin, sole=sole,
-                         foot_size=(size[0], size[1]), foot_centre_x=float(centre[0]))
+def read_geometry(robot: str | Path) -> BipedGeometry:
+    """Leg lengths, hip offsets and foot size of the biped in a URDF or a robot file."""
+    from lnhd_cli.robot.legs import load_robot
+
+    return load_robot(robot).geometry
 
 
 def rot_x(a):

@@ -90,9 +90,11 @@ class Scenario(_Strict):
         return Scenario.model_validate({**self.model_dump(), **changes})
 
 
-def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | None = None) -> Scenario:
+def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | None = None,
+                  *, check_robot: bool = False) -> Scenario:
     """A scenario from YAML text (None, or nothing but comments: the defaults); relative
-    robot paths resolve against the scenario file's folder."""
+    robot paths resolve against the scenario file's folder. With ``check_robot`` the robot
+    must be a biped (:func:`lnhd_cli.robot.legs.load_robot`) able to walk the gait."""
     if text is None or not text.strip():
         return Scenario()
     data, marks = yamlio.load_with_marks(text, file=file, error=ScenarioError, allow_empty=True)
@@ -113,5 +115,17 @@ def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | N
             line, column = yamlio.locate(marks, ("pushes", index, "link"))
             raise ScenarioError(f"pushes: unknown link '{push.link}': links are {', '.join(links)}",
                                 file=file, line=line, column=column)
-    return scenario.model_copy(update={"robot": str(robot.resolve())})
+    scenario = scenario.model_copy(update={"robot": str(robot.resolve())})
+    if check_robot:
+        from lnhd_cli.robot.gait import check_gait
+        from lnhd_cli.robot.legs import load_robot
+
+        try:
+            check_gait(scenario, load_robot(scenario.robot))
+        except ScenarioError as exc:
+            if exc.path and exc.file is None:  # a scenario field the robot cannot do: locate it
+                exc.file = file
+                exc.line, exc.column = yamlio.locate(marks, exc.path)
+            raise
+    return scenario
 

@@ -30,18 +30,21 @@ import numpy as np
 from lnhd_cli.errors import ScenarioError, SimulationError
 from lnhd_cli.robot import zmp as zmp_tools
 from lnhd_cli.robot.bullet import pybullet
-from lnhd_cli.robot.gait import SETTLE, GaitPlan, plan_gait
-from lnhd_cli.robot.model import LEG_JOINTS, SIDES, leg_ik, read_geometry, rot_y
+from lnhd_cli.robot.gait import SETTLE, GaitPlan, check_gait, plan_gait
+from lnhd_cli.robot.ik import solvers
+from lnhd_cli.robot.legs import load_robot
+from lnhd_cli.robot.model import SIDES, rot_y
 from lnhd_cli.robot.scenario import Scenario
 
 MAX_SHIFT = 0.02  # m, hard bound of a balance hip shift
 RATE_LIMIT = 0.15  # m/s, fastest change of a hip shift
 SHIFT_LAG = 0.2  # s, time constant with which the hip shift follows its command
 FALL_TILT = 0.6  # rad of trunk roll or pitch
-FALL_HEIGHT = 0.16  # m, trunk centre above the ground
-MOTOR_FORCE = 20.0  # N m
+FALL_HEIGHT = 0.5  # of the standing trunk height: the trunk centre below this has fallen
 _UPRIGHT = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
 FOOT_FRICTION = 1.0
+
+PAYLOAD = "payload"  # the payload link's name (lnhd_payload if the robot has a payload link)
 
 TRAJECTORY_COLUMNS = [
     "time", "zmp_ref_x", "zmp_ref_y", "zmp_x", "zmp_y", "zmp_error_x", "zmp_error_y",
@@ -77,18 +80,33 @@ class RunRecord:
     wall_time: float = 0.0
 
 
-def _with_payload(robot: str, mass: float, offset) -> str:
-    """URDF text of the robot with the payload as a link fixed to the trunk."""
-    text = Path(robot).read_text()
+def _with_payload(model, mass: float, offset) -> str:
+    """URDF text of the robot with the payload as a link fixed to the trunk (meshes named by
+    absolute paths: the copy lives elsewhere)."""
+    text = Path(model.urdf).read_text(encoding="utf-8")
+    if model.tree.has_meshes:
+        text = _absolute_meshes(text, Path(model.urdf).resolve().parent)
     if mass <= 0:
         return text
     r = 0.02
     inertia = 0.4 * mass * r * r
-    link = (f'  <link name="payload"><inertial><origin xyz="0 0 0"/><mass value="{mass}"/>'
+    name = PAYLOAD if PAYLOAD not in model.tree.links else f"lnhd_{PAYLOAD}"
+    link = (f'  <link name="{name}"><inertial><origin xyz="0 0 0"/><mass value="{mass}"/>'
             f'<inertia ixx="{inertia}" ixy="0" ixz="0" iyy="{inertia}" iyz="0" izz="{inertia}"/>'
-            f'</inertial></link>\n  <joint name="payload_mount" type="fixed"><parent link="trunk"/>'
-            f'<child link="payload"/><origin xyz="{offset[0]} {offset[1]} {offset[2]}"/></joint>\n')
+            f'</inertial></link>\n  <joint name="{name}_mount" type="fixed"><parent '
+            f'link="{model.trunk}"/><child link="{name}"/><origin xyz="{offset[0]} {offset[1]} '
+            f'{offset[2]}"/></joint>\n')
     return text.replace("</robot>", link + "</robot>")
+
+
+def _absolute_meshes(text: str, folder: Path) -> str:
+    import re
+
+    from lnhd_cli.robot.urdf import mesh_path
+
+    def absolute(match):
+        return f'{match.group(1)}"{mesh_path(match.group(2), folder, "mesh")}"'
+    return re.sub(r'(<mesh\b[^>]*?\bfilename=)"([^"]*)"', absolute, text)
 
 
 class Walker:
@@ -98,7 +116,13 @@ class Walker:
         self.scenario = scenario
         self.lag = lag
         self.seed = scenario.seed if seed is None else seed
-        self.geometry = read_geometry(scenario.robot)
+        self.model = load_robot(scenario.robot)
+        self.geometry = self.model.geometry
+        check_gait(scenario, self.model)
+        self._solvers = solvers(self.model)
+        scale = self.model.scale  # shift bounds in proportion to the sole, per plane
+        self.max_shift = (MAX_SHIFT * scale[0], MAX_SHIFT * scale[1])
+        self._rate_limit = (RATE_LIMIT * scale[0], RATE_LIMIT * scale[1])
         self.dt = scenario.physics.timestep
         self.substeps = max(1, int(round(1.0 / (scenario.control_rate * self.dt))))
         self.tick = self.substeps * self.dt
@@ -140,7 +164,8 @@ class Walker:
         if self._urdf_file is None:
             handle, self._urdf_file = tempfile.mkstemp(suffix=".urdf", prefix="lnhd-biped-")
             os.close(handle)
-        Path(self._urdf_file).write_text(_with_payload(sc.robot, sc.payload.mass, sc.payload.offset))
+        Path(self._urdf_file).write_text(_with_payload(self.model, sc.payload.mass,
+                                                       sc.payload.offset))
         try:
             self.robot = p.loadURDF(self._urdf_file, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
                                     physicsClientId=cid)
@@ -151,16 +176,27 @@ class Walker:
             info = p.getJointInfo(self.robot, j, physicsClientId=cid)
             self.joints[info[1].decode()] = j
             self.links[info[12].decode()] = j
-        self.leg_ids = {s: [self.joints[f"{s}_{n}"] for n in LEG_JOINTS] for s in SIDES}
-        self.all_ids = self.leg_ids["left"] + self.leg_ids["right"]
-        self.foot_links = {s: self.links[f"{s}_foot"] for s in SIDES}
-        for s in SIDES:
-            p.changeDynamics(self.robot, self.foot_links[s], lateralFriction=FOOT_FRICTION,
-                             physicsClientId=cid)
+        self._set_up_joints()
         for name in {push.link for push in sc.pushes}:
             if name not in self.links:
                 raise ScenarioError(f"pushes: unknown link '{name}': links are "
                                     f"{', '.join(self.links)}")
+
+    def _set_up_joints(self) -> None:
+        """Leg and held joints, motor forces, the feet and their friction."""
+        p, cid, m = self._p, self._client, self.model
+        legs = [name for s in SIDES for name in m.legs[s].joints]
+        self.leg_ids = {s: [self.joints[n] for n in m.legs[s].joints] for s in SIDES}
+        self.all_ids = self.leg_ids["left"] + self.leg_ids["right"]
+        self.held_ids = [self.joints[n] for n in m.held]
+        self._held_q = list(m.held.values())
+        self._motor_ids = self.all_ids + self.held_ids
+        self._motor_forces = [m.forces[n] for n in legs + list(m.held)]
+        self.foot_links = {s: self.links[m.legs[s].foot] for s in SIDES}
+        self._foot_side = {self.links[name]: s for s in SIDES for name in m.legs[s].foot_links}
+        self._sole_points = {s: m.legs[s].sole.points for s in SIDES}
+        for link in self._foot_side:
+            p.changeDynamics(self.robot, link, lateralFriction=FOOT_FRICTION, physicsClientId=cid)
 
     def _targets(self, k: int, shift: np.ndarray) -> np.ndarray:
         plan = self.plan
@@ -173,17 +209,18 @@ class Walker:
         return self._ik(trunk, feet, self._foot_rot)
 
     def _ik(self, trunk, feet, foot_rot) -> list[float]:
-        return (leg_ik(self.geometry, "left", trunk, _UPRIGHT, feet["left"], foot_rot)
-                + leg_ik(self.geometry, "right", trunk, _UPRIGHT, feet["right"], foot_rot))
+        solve = self._solvers
+        return (solve["left"](trunk, _UPRIGHT, feet["left"], foot_rot)
+                + solve["right"](trunk, _UPRIGHT, feet["right"], foot_rot))
 
     def _pose(self, base) -> None:
         """Put the robot at rest: trunk at ``base``, feet flat at their start."""
         p, cid, g = self._p, self._client, self.geometry
-        feet = {s: np.array([0.0, g.hip_offset[s][1], g.sole]) for s in SIDES}
+        feet = {s: np.array([0.0, g.stance_y(s), g.sole]) for s in SIDES}
         q = self._ik(base, feet, self._foot_rot if self.plan is not None else _UPRIGHT)
         p.resetBasePositionAndOrientation(self.robot, base.tolist(), [0, 0, 0, 1],
                                           physicsClientId=cid)
-        for j, angle in zip(self.all_ids, q):
+        for j, angle in zip(self._motor_ids, q + self._held_q):
             p.resetJointState(self.robot, j, angle, physicsClientId=cid)
 
     def _com(self) -> np.ndarray:
@@ -193,7 +230,7 @@ class Walker:
         moment = mass * np.array(p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)[0])
         total = mass
         for j in range(p.getNumJoints(self.robot, physicsClientId=cid)):
-            if j == self.links.get("payload"):
+            if j == self._payload_link:
                 continue
             m = p.getDynamicsInfo(self.robot, j, physicsClientId=cid)[0]
             moment += m * np.array(p.getLinkState(self.robot, j, computeForwardKinematics=True,
@@ -205,6 +242,10 @@ class Walker:
         """Build the world, plan the gait, stand the robot at its start; the first observation."""
         sc = self.scenario
         self._build_world()
+        self._payload_link = self.links.get(PAYLOAD if PAYLOAD not in self.model.tree.links
+                                            else f"lnhd_{PAYLOAD}")
+        for solve in self._solvers.values():
+            getattr(solve, "reset", lambda: None)()
         self.rng = np.random.default_rng(self.seed)
         g = self.geometry
         # trunk centre above the ankles with the knees bent: hip-ankle 0.875 of the leg
@@ -244,7 +285,8 @@ class Walker:
             raise SimulationError("the run is over: reset() to start another")
         command = np.array([swing_x, swing_y], dtype=float)
         command = np.where(np.isfinite(command), command, 0.0)
-        self.command = [float(v) for v in np.clip(command, -MAX_SHIFT, MAX_SHIFT)]
+        bound = self.max_shift
+        self.command = [min(max(float(v), -b), b) for v, b in zip(command, bound)]
         cop_sum, cop_n = np.zeros(2), 0
         forces = {s: 0.0 for s in SIDES}
         for _ in range(self.substeps):
@@ -275,17 +317,17 @@ class Walker:
     # the pieces of a tick, in the order ``step`` runs them
     def _follow_command(self) -> None:
         """The hip shifts follow their command through the lag, rate-limited (one physics step)."""
-        step_limit = RATE_LIMIT * self.dt
         follow = self.dt / self.lag
         for i in (0, 1):
+            step_limit = self._rate_limit[i] * self.dt
             move = (self.command[i] - self.shift[i]) * follow
             self.shift[i] += max(-step_limit, min(step_limit, move))
 
     def _drive_joints(self) -> None:
         q = self._targets(self.k, self.shift)
-        self._p.setJointMotorControlArray(self.robot, self.all_ids, self._p.POSITION_CONTROL,
-                                          targetPositions=q, forces=[MOTOR_FORCE] * 12,
-                                          physicsClientId=self._client)
+        self._p.setJointMotorControlArray(self.robot, self._motor_ids, self._p.POSITION_CONTROL,
+                                          targetPositions=q + self._held_q,
+                                          forces=self._motor_forces, physicsClientId=self._client)
 
     def _apply_pushes(self, t: float) -> None:
         p, cid = self._p, self._client
@@ -302,14 +344,13 @@ class Walker:
         link touches the ground."""
         contacts = self._p.getContactPoints(self.robot, self.ground, physicsClientId=self._client)
         cop, _ = zmp_tools.contact_cop(contacts)
+        foot_side = self._foot_side
         for c in contacts:
-            link = c[3]
-            if link == self.foot_links["left"]:
-                forces["left"] += c[9] / self.substeps
-            elif link == self.foot_links["right"]:
-                forces["right"] += c[9] / self.substeps
+            side = foot_side.get(c[3])
+            if side is not None:
+                forces[side] += c[9] / self.substeps
             elif not self.record.fell:
-                self._fall(f"{self._link_name(link)} touched the ground")
+                self._fall(f"{self._link_name(c[3])} touched the ground")
         return cop
 
     def _measure_zmp(self, cop_sum: np.ndarray, cop_n: int, ref: np.ndarray):
@@ -337,7 +378,7 @@ class Walker:
             return
         if abs(roll) > FALL_TILT or abs(pitch) > FALL_TILT:
             self._fall(f"trunk tilted {math.degrees(max(abs(roll), abs(pitch))):.0f} degrees")
-        elif pos[2] - self.plan.ground_z(pos[0]) < FALL_HEIGHT:
+        elif pos[2] - self.plan.ground_z(pos[0]) < FALL_HEIGHT * self.trunk_height:
             self._fall("trunk fell below its height limit")
 
     def _log(self, t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support) -> None:
@@ -361,15 +402,14 @@ class Walker:
         self.record.fall_reason = reason
 
     def _support_polygon(self, forces) -> np.ndarray:
-        p, cid, g = self._p, self._client, self.geometry
+        p, cid = self._p, self._client
         corners = []
         for side in SIDES:
             if forces[side] > zmp_tools.SUPPORT_FORCE:
                 state = p.getLinkState(self.robot, self.foot_links[side], physicsClientId=cid)
                 m = p.getMatrixFromQuaternion(state[5])
                 rot = (m[0:3], m[3:6], m[6:9])
-                corners += zmp_tools.sole_corners(state[4], rot, g.foot_size, g.foot_centre_x,
-                                                  g.sole)
+                corners += zmp_tools.sole_corners(state[4], rot, self._sole_points[side])
         return zmp_tools.convex_hull(corners)
 
     # ------------------------------------------------------------------ results

@@ -61,14 +61,8 @@ def inside(polygon, point) -> bool:
     return all(_cross(polygon[i], polygon[(i + 1) % n], point) >= -1e-12 for i in range(n))
 
 
-def sole_corners(position, rotation, size, centre_x: float, sole: float) -> list[tuple[float, float]]:
-    """World (x, y) of the four sole corners of a foot whose ankle is at ``position``;
-    ``rotation`` is the foot's 3x3 rotation as nested sequences."""
-    length, width = size
-    corners = []
-    for sx in (-1, 1):
-        for sy in (-1, 1):
-            local = (centre_x + sx * length / 2, sy * width / 2, -sole)
-            corners.append(tuple(position[i] + sum(rotation[i][j] * local[j] for j in range(3))
-                                 for i in range(2)))
-    return corners
+def sole_corners(position, rotation, points) -> list[tuple[float, float]]:
+    """World (x, y) of a sole's corner ``points`` (in the foot's frame) for a foot whose
+    origin is at ``position``; ``rotation`` is the foot's 3x3 rotation as nested sequences."""
+    return [tuple(position[i] + sum(rotation[i][j] * local[j] for j in range(3))
+                  for i in range(2)) for local in points]
