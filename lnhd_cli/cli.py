@@ -364,6 +364,33 @@ def convert(
     write_output(output, converted)
 
 
+# ----------------------------------------------------------------------------- robot
+@app.command()
+@_reports_errors
+def robot(
+    path: str = typer.Argument(..., metavar="URDF|ROBOT.yaml", help="A URDF, or a robot file "
+                               "naming one (docs/formats.md, \"Robot files\")."),
+    as_json: bool = typer.Option(False, "--json", help="Print the findings as JSON."),
+):
+    """Show the biped found in a URDF: trunk, legs and joint roles, feet, mass, COM.
+
+    Prints what the walker will use (the trunk, each leg's joints with their roles and
+    how they are solved, the foot's sole, the total mass, the standing COM height, the
+    held joints) and what it could not decide. A URDF that is not such a biped is exit 2
+    with one line saying what is missing or ambiguous.
+
+    Example: lnhd robot robots/urdf/biped.urdf --json
+    """
+    from lnhd_cli.robot.legs import describe, describe_text
+
+    if path == "-":
+        raise InputError("a robot file names files relative to itself: give its path, not '-'")
+    if not Path(path).is_file():
+        raise InputError(f"robot: no such file: {path}")
+    info = describe(path)
+    typer.echo(json.dumps(info, indent=2) if as_json else describe_text(info), nl=as_json)
+
+
 # ----------------------------------------------------------------------------- simulate
 def _scenario(path: Optional[str]):
     from lnhd_cli.artifacts import read_text
@@ -373,7 +400,18 @@ def _scenario(path: Optional[str]):
         return load_scenario(None)
     text, name = read_text(path)
     base = Path.cwd() if path == "-" else Path(path).resolve().parent
-    return load_scenario(text, name, base)
+    return load_scenario(text, name, base, check_robot=True)
+
+
+def _start_for(scene, rule_bases: list, given: bool) -> list:
+    """The rule bases to walk: the given ones as they are; the shipped start scaled to the
+    scenario's robot (docs/biped.md, "A start for another robot")."""
+    if given:
+        return rule_bases
+    from lnhd_cli.knowledge.start import scaled_for_robot
+    from lnhd_cli.robot.legs import load_robot
+
+    return scaled_for_robot(rule_bases, load_robot(scene.robot))
 
 
 @app.command()
@@ -421,10 +459,13 @@ def simulate(
     check_outputs({"--record-dd": record_dd, "--record-id": record_id}, folder=out,
                   folder_files=["trajectory.csv", "metrics.json", "zmp.png", "manifest.json"])
     _single_stdin(rules + ([scenario] if scenario else []))
+    given = bool(rules)
     rules = _default_rules(rules) if controller == "fuzzy" else rules
     rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
-    control = make_controller(controller, rule_bases)
     scene = _scenario(scenario)
+    if rule_bases:
+        rule_bases = _start_for(scene, rule_bases, given)
+    control = make_controller(controller, rule_bases, scale=_robot_scale(scene))
     out_dir = check_out_dir(out)
     with console.progress("walking", scene.duration * scene.control_rate) as advance:
         walker, ticks = walk(scene, control, seed=seed, advance=advance)
@@ -443,6 +484,12 @@ def simulate(
     console.message(summary(metrics))
     if fail_on_fall and metrics["fell"]:
         raise WorkError(f"the robot fell at {metrics['fall_time_s']:.2f} s: {metrics['fall_reason']}")
+
+
+def _robot_scale(scene) -> tuple[float, float]:
+    from lnhd_cli.robot.legs import load_robot
+
+    return load_robot(scene.robot).scale
 
 
 def _default_rules(rules: Optional[List[str]]) -> List[str]:
@@ -501,14 +548,22 @@ def train(
 
     check_outputs(folder=out, folder_dirs=["rules"],
                   folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json"])
+    given = bool(rules or more_rules)
     rules = _default_rules((rules or []) + (more_rules or []))
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
         raise InputError("--evaluation goes with --feedback fuzzy")
+    own_evaluation = evaluation is not None
     evaluation = evaluation or str(shipped_path("rules/evaluation.yaml"))
     rule_bases = [_load_rules(path)[0] for path in rules]
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
+    rule_bases = _start_for(scene, rule_bases, given)
+    if evaluation_base is not None and not own_evaluation:
+        from lnhd_cli.knowledge.start import scaled_evaluation
+        from lnhd_cli.robot.legs import load_robot
+
+        evaluation_base = scaled_evaluation(evaluation_base, load_robot(scene.robot))
     evaluations = {"training": scene}
     eval_labels = source_labels(["training"] + list(eval_scenario or []))[1:]
     for label, path in zip(eval_labels, eval_scenario or []):

@@ -157,6 +157,15 @@ class FuzzyNumber:
             return FuzzyNumber("sigmoid", (-p[0], -p[1]))
         raise FuzzyNumberError(f"a {self.kind} number cannot be mirrored")
 
+    def scaled(self, factor: float) -> "FuzzyNumber":
+        """The shape stretched by ``factor`` > 0 about 0 (x -> factor x): a term in other units."""
+        p = self.params
+        if self.kind in ("tri", "trap", "interval", "crisp", "singleton", "gauss"):
+            return FuzzyNumber(self.kind, tuple(v * factor for v in p))
+        if self.kind == "gbell":
+            return FuzzyNumber("gbell", (p[0] * factor, p[1], p[2] * factor))
+        return FuzzyNumber("sigmoid", (p[0] / factor, p[1] * factor))
+
     def moved_to(self, centre: float, lo: float = -math.inf, hi: float = math.inf) -> "FuzzyNumber":
         """The same shape moved so that its :meth:`centre` inside [lo, hi] is ``centre``.
 

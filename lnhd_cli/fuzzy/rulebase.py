@@ -145,6 +145,12 @@ class Variable(_Strict):
         return Variable(name=self.name, range=self.range, unit=self.unit, terms=terms,
                         mirror=self.mirror)
 
+    def scaled(self, factor: float) -> "Variable":
+        """The variable with its range and terms stretched by ``factor`` > 0 about 0."""
+        return Variable(name=self.name, range=(self.range[0] * factor, self.range[1] * factor),
+                        unit=self.unit, terms={k: t.scaled(factor) for k, t in self.terms.items()},
+                        mirror=self.mirror)
+
 
 class Rule(_Strict):
     """IF antecedent (variable -> term, AND-ed) THEN output is consequent, with a DOB."""
@@ -251,6 +257,15 @@ class RuleBase(_Strict):
         data = {name: getattr(self, name) for name in type(self).model_fields}
         data.update(changes)
         return RuleBase(**data)
+
+    def scaled(self, factors: Mapping[str, float], note: str = "") -> "RuleBase":
+        """A copy whose variables named in ``factors`` have their ranges and terms stretched
+        by that factor (rules, DOBs and the rest unchanged); ``note`` joins the description."""
+        inputs = {n: v.scaled(factors[n]) if n in factors else v for n, v in self.inputs.items()}
+        output = self.output.scaled(factors[self.output.name]) if self.output.name in factors \
+            else self.output
+        description = f"{self.description} {note}".strip() if note else self.description
+        return self.replace(inputs=inputs, output=output, description=description)
 
     # ----- writing ----------------------------------------------------------
     def to_file_dict(self) -> dict:

@@ -31,6 +31,34 @@ FUSION = {"op": "wavg", "alpha": 0.5}
 SOURCES = ("expert", "data", "both")  # which knowledge a start is built from
 
 
+# the balance channels and outputs in metres, by plane: what a start for another robot scales
+SAGITTAL_METRES = ("X", "DX", "swing")
+FRONTAL_METRES = ("Y", "DY", "sway")
+
+
+def scaled_for_robot(rule_bases: list[RuleBase], robot) -> list[RuleBase]:
+    """The rule bases with their ranges in metres scaled to ``robot``'s sole: sagittal ones by
+    its length, frontal ones by its width, over the shipped biped's (unchanged for it)."""
+    sx, sy = robot.scale
+    if (sx, sy) == (1.0, 1.0):
+        return list(rule_bases)
+    factors = {**{n: sx for n in SAGITTAL_METRES}, **{n: sy for n in FRONTAL_METRES}}
+    note = (f"Ranges in metres scaled for {robot.name}: x{sx:.4g} sagittal, x{sy:.4g} frontal "
+            "(its sole over the shipped biped's).")
+    return [base.scaled(factors, note) for base in rule_bases]
+
+
+def scaled_evaluation(evaluation: RuleBase, robot) -> RuleBase:
+    """The evaluation rule base (one input, the ZMP error's magnitude in m) scaled to
+    ``robot``'s sole by the geometric mean of the two planes' factors."""
+    sx, sy = robot.scale
+    if (sx, sy) == (1.0, 1.0):
+        return evaluation
+    factor = (sx * sy) ** 0.5
+    return evaluation.scaled({evaluation.input_names[0]: factor},
+                             f"Ranges scaled for {robot.name}: x{factor:.4g}.")
+
+
 def start_paths() -> list[str]:
     """The shipped default start, one file per rule base."""
     return [str(shipped_path(f"rules/start/{name}.yaml")) for name in EXPERT_SOURCES]

@@ -83,8 +83,10 @@ class DemoController:
         return float(shift[0]), float(shift[1])
 
 
-def make_controller(kind: str, rules: list[RuleBase] | None = None):
-    """The controller ``kind`` (fuzzy, none, demo); only ``fuzzy`` takes rule bases."""
+def make_controller(kind: str, rules: list[RuleBase] | None = None,
+                    scale: tuple[float, float] = (1.0, 1.0)):
+    """The controller ``kind`` (fuzzy, none, demo); only ``fuzzy`` takes rule bases; the
+    demonstrator's bounds (m) scale with the robot's sole (``Robot.scale``)."""
     if kind not in CONTROLLERS:
         raise InputError(f"unknown controller '{kind}': use fuzzy, none or demo")
     if kind != "fuzzy" and rules:
@@ -92,5 +94,7 @@ def make_controller(kind: str, rules: list[RuleBase] | None = None):
     if kind == "none":
         return NoController()
     if kind == "demo":
-        return DemoController()
+        if tuple(scale) == (1.0, 1.0):
+            return DemoController()
+        return DemoController(limit=(0.01 * scale[0], 0.008 * scale[1]))
     return FuzzyController(rules or [])
