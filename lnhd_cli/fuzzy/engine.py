@@ -309,7 +309,8 @@ class Engine:
     # ------------------------------------------------------------------ one sample
     def _build_single_sample(self):
         """Pure-Python tables for one input vector: numpy's per-call cost dominates there."""
-        if self._fast is None or self.aggregation != "max" or self.and_norm != "min":
+        centroid = self._fast is not None and self.aggregation == "max"
+        if not (centroid or self.defuzzifier == "wavg") or self.and_norm != "min":
             return None
         if any(term.kind not in ("tri", "trap") or term.is_point for _, term in self._columns):
             return None
@@ -331,19 +332,20 @@ class Engine:
                     free |= 1 << r
             per_input.append((entries, free))
         tables = [(list(c), 1.0 if len(c) % 2 else -1.0, *self._subset_tables.table(k))
-                  for k, c in enumerate(self._subsets)]
+                  for k, c in enumerate(self._subsets)] if centroid else None
         rule_cols = self.rule_inputs.tolist()
-        return per_input, tables, rule_cols, self.rule_weight.tolist(), self.rule_output.tolist()
+        return (per_input, tables, rule_cols, self.rule_weight.tolist(), self.rule_output.tolist(),
+                self.lows.tolist(), self.highs.tolist())
 
     def evaluate_one(self, *values: float) -> float:
         """One input vector -> one output, the same value as ``self([values])[0]``."""
         if self._one is None:
             return float(self(np.array([values], dtype=float))[0])
-        per_input, tables, rule_cols, weights, rule_term = self._one
+        per_input, tables, rule_cols, weights, rule_term, lows, highs = self._one
         mu = {}
         candidates = -1
         for i, (entries, free) in enumerate(per_input):
-            x = min(max(values[i], self.lows[i]), self.highs[i])
+            x = min(max(float(values[i]), lows[i]), highs[i])
             if x != x:
                 return math.nan
             hits = free
@@ -355,6 +357,8 @@ class Engine:
                     mu[col] = m if m < 1.0 else 1.0
                     hits |= mask
             candidates &= hits
+        if tables is None:  # wavg
+            return self._one_wavg(candidates, mu, rule_cols, weights)
         levels = [0.0] * len(self.output_terms)
         ones = self._ones_column
         r = 0
@@ -376,15 +380,44 @@ class Engine:
             r += 1
         area = moment = 0.0
         for members, sign, m, cum_m, cum_ym, cum_y in tables:
-            h = min(levels[t] for t in members)
+            h = levels[members[0]]
+            for t in members[1:]:
+                if levels[t] < h:
+                    h = levels[t]
             if h <= 0.0:
                 continue
-            h = min(h, 1.0)
+            if h > 1.0:
+                h = 1.0
             j = bisect_left(m, h)
             n = len(m)
             area += sign * (cum_m[j] + h * (n - j))
             moment += sign * (cum_ym[j] + h * (cum_y[n] - cum_y[j]))
         return moment / area if area > _EMPTY_AREA else math.nan
+
+
+    def _one_wavg(self, candidates: int, mu: dict, rule_cols, weights) -> float:
+        """The wavg output of one sample from its candidate rules: the strengths in plain
+        floats, the weighted mean by the same numpy calls as :meth:`_infer` (the same bits)."""
+        strengths = [0.0] * self.n_rules
+        ones = self._ones_column
+        r = 0
+        while candidates:
+            if candidates & 1:
+                strength = 1.0
+                for col in rule_cols[r]:
+                    if col != ones:
+                        m = mu.get(col, 0.0)
+                        if m < strength:
+                            strength = m
+                strength *= weights[r]
+                strengths[r] = strength if strength >= _NEGLIGIBLE else 0.0
+            candidates >>= 1
+            r += 1
+        s = np.array([strengths])
+        total = s.sum(axis=1)
+        if not total[0] > 0:
+            return math.nan
+        return float(((s @ self.rule_centre) / total)[0])
 
 
 def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:

@@ -150,8 +150,9 @@ class Sweep:
     def points(self) -> list[dict]:
         """Every point of the grid as a plain-data job, in a fixed order."""
         g, jobs, seen = self.spec.sweep, [], set()
-        robots = {s.robot: Path(s.robot).read_text() for s in
-                  [*self.train.values(), *self.evaluate.values()]}
+        robots = {}
+        for scene in [*self.train.values(), *self.evaluate.values()]:
+            robots.update(_robot_files(scene.robot))
         evaluate = {name: s.model_dump() for name, s in self.evaluate.items()}
         for train in (self.train if self.trials else [None]):  # unused without learning
             for sources in g.sources:
@@ -319,11 +320,27 @@ def _walk_point(job: dict, result: dict, scratch: Path) -> None:
     result["kept_trial"] = trainer.kept_trial_
 
 
+def _robot_files(robot: str) -> dict[str, str]:
+    """The texts a scenario's robot is made of: its URDF, or a robot file and its URDF."""
+    from lnhd_cli.robot.legs import robot_texts
+
+    try:
+        return robot_texts(robot)
+    except LnhdError:  # the point that walks it fails with the error; the URDF text travels
+        return {robot: Path(robot).read_text()}
+
+
 def _robots_here(robots: dict[str, str], scratch: Path) -> dict[str, str]:
-    """Each robot path of the job -> a path on this machine with that URDF text (the same
-    path where the file is there and unchanged; otherwise a copy in ``scratch``)."""
+    """Each robot path of the job -> a path on this machine with that text (the same path
+    where the file is there and unchanged; otherwise a copy in ``scratch``). A robot file
+    is copied, naming its URDF's copy, where its URDF is copied."""
+    from lnhd_cli.robot.legs import is_urdf_text
+
     here = {}
-    for index, (path, text) in enumerate(sorted(robots.items())):
+    files = sorted(robots.items(), key=lambda item: not is_urdf_text(item[1]))  # URDFs first
+    for index, (path, text) in enumerate(files):
+        if not is_urdf_text(text):
+            text = _naming_urdf(text, path, here)
         try:
             same = Path(path).read_text() == text
         except OSError:
@@ -336,6 +353,16 @@ def _robots_here(robots: dict[str, str], scratch: Path) -> dict[str, str]:
             path_here = path
         here[path] = path_here
     return here
+
+
+def _naming_urdf(text: str, path: str, here: dict[str, str]) -> str:
+    """A robot file's text, its ``urdf:`` naming the URDF's copy where that was copied."""
+    data, _ = yamlio.load_with_marks(text, file=path)
+    urdf = Path(data["urdf"])
+    urdf = str(urdf if urdf.is_absolute() else Path(path).resolve().parent / urdf)
+    if here.get(urdf, urdf) == urdf:
+        return text
+    return yamlio.dump({**data, "urdf": here[urdf]})
 
 
 def _kept(metrics: dict[str, dict]) -> dict[str, dict]:

@@ -10,6 +10,7 @@ the robot stands until the end of the scenario.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -48,8 +49,10 @@ class GaitPlan:
         return np.asarray(x) * math.tan(self.slope)
 
 
+@functools.lru_cache(maxsize=8)
 def preview_gains(dt: float, zc: float, steps: int, q: float = 1.0, r: float = 1e-6):
-    """Gains of the ZMP preview controller (Katayama's augmented form, as in Kajita 2003)."""
+    """Gains of the ZMP preview controller (Katayama's augmented form, as in Kajita 2003);
+    remembered: every walk of a scenario needs the same (treat them as read-only)."""
     from scipy.linalg import solve_discrete_are
 
     A = np.array([[1, dt, dt * dt / 2], [0, 1, dt], [0, 0, 1]])
@@ -135,8 +138,29 @@ def _smooth(s):
     return 0.5 - 0.5 * np.cos(np.pi * np.clip(s, 0.0, 1.0))
 
 
+_PLANS: dict[tuple, tuple[BipedGeometry, GaitPlan]] = {}
+MAX_PLANS = 8
+
+
 def plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) -> GaitPlan:
-    """The gait of ``scenario`` for a robot whose COM stands ``com_height`` m above the ground."""
+    """The gait of ``scenario`` for a robot whose COM stands ``com_height`` m above the ground;
+    remembered (read-only arrays): training and sweeps walk one scenario many times."""
+    key = (scenario.gait.model_dump_json(), scenario.duration, scenario.physics.timestep,
+           scenario.physics.slope_deg, float(com_height), id(geometry))
+    known = _PLANS.get(key)
+    if known is not None and known[0] is geometry:
+        return known[1]
+    plan = _plan_gait(scenario, geometry, com_height)
+    for array in (plan.time, plan.zmp_ref, plan.com, *plan.feet.values(), plan.support,
+                  plan.phase, plan.foot, plan.touchdowns):
+        array.flags.writeable = False
+    if len(_PLANS) >= MAX_PLANS:
+        _PLANS.clear()
+    _PLANS[key] = (geometry, plan)
+    return plan
+
+
+def _plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) -> GaitPlan:
     gait, dt = scenario.gait, scenario.physics.timestep
     slope = math.radians(scenario.physics.slope_deg)
     k_total = int(round(scenario.duration / dt)) + 1

@@ -1,5 +1,5 @@
 """Leg inverse kinematics for any six-joint leg: Kajita's closed form where it applies
-(:func:`lnhd_cli.robot.model.leg_ik`), else Newton's method on the URDF's own chain.
+(:func:`lnhd_cli.robot.model.kajita_leg`), else Newton's method on the URDF's own chain.
 
 A solver is called as ``solve(trunk_pos, trunk_rot, ankle_pos, foot_rot)`` (world frame,
 rotations as nested 3x3 sequences, ``foot_rot`` the foot's rotation relative to its rest
@@ -11,12 +11,11 @@ twice per physics step, where numpy's per-call cost would dominate.
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
 
-from lnhd_cli.robot.model import MAX_REACH, leg_ik
+from lnhd_cli.robot.model import MAX_REACH, kajita_leg
 
 TOLERANCE = 1e-9  # m and rad: the Newton steps stop below this error
 MAX_ITERATIONS = 30
@@ -31,8 +30,8 @@ def solvers(robot) -> dict:
         if robot.closed_form[side] is None:
             signs = [1.0 if max(j.axis) > 0 else -1.0 for j in
                      (robot.tree.joints[n] for n in leg.joints)]
-            out[side] = (functools.partial(leg_ik, robot.geometry, side) if min(signs) > 0
-                         else _signed(functools.partial(leg_ik, robot.geometry, side), signs))
+            solve = kajita_leg(robot.geometry, side)
+            out[side] = solve if min(signs) > 0 else _signed(solve, signs)
         else:
             out[side] = NumericalLeg(robot, side)
     return out

@@ -8,8 +8,8 @@ joints both chains share hang above the legs and are held with the trunk. A leg 
 revolute joints whose roles follow from their axes in the trunk frame: the first three
 are the hip's yaw (z), roll (x) and pitch (y) in any order, the fourth the knee (y), the
 last two the ankle's pitch (y) and roll (x) in either order. Left is the foot on the
-trunk's +y side. Where any of that is ambiguous a robot file (docs/formats.md, "Robot
-files") names the feet, the joints' roles and the held positions.
+trunk's +y side. Where any of that is ambiguous a robot file names the feet, the joints'
+roles and the held positions (docs/formats.md, "Robot files").
 """
 
 from __future__ import annotations
@@ -120,6 +120,12 @@ def is_urdf_text(text: str) -> bool:
     return text.lstrip().startswith("<")
 
 
+def is_urdf(path: str, text: str) -> bool:
+    """Is the robot at ``path`` a URDF (else a robot file)? By its suffix, else its text."""
+    suffix = Path(path).suffix.lower()
+    return suffix in (".urdf", ".xml") or (suffix not in (".yaml", ".yml") and is_urdf_text(text))
+
+
 _CACHE: dict[tuple, Robot] = {}
 
 
@@ -136,7 +142,7 @@ def _read(path: str, file: str | None = None, at: tuple = ()) -> str:
 def _sources(path: str) -> tuple[str, RobotFile | None, dict, str, str]:
     """(the file's text, its robot file or None, marks, the URDF's path and text)."""
     text = _read(path)
-    if is_urdf_text(text):
+    if is_urdf(path, text):
         return text, None, {}, path, text
     spec, marks = _robot_file(text, path)
     urdf = Path(spec.urdf)

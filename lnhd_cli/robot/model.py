@@ -88,39 +88,69 @@ def leg_ik(geometry: BipedGeometry, side: str, trunk_pos, trunk_rot, ankle_pos, 
 
     Positions in the world frame; rotations as 3x3 matrices. Targets out of reach
     are brought to 99.9 percent of the leg's length (the knee never locks straight).
-    Plain floats, not numpy: it runs twice per physics step, where numpy's per-call
-    cost would dominate.
     """
-    a, b = geometry.thigh, geometry.shin
-    tr, fr = trunk_rot, foot_rot
-    ho = geometry.hip_offset[side]
-    hip = [float(trunk_pos[i]) + tr[i][0] * ho[0] + tr[i][1] * ho[1] + tr[i][2] * ho[2]
-           for i in range(3)]
-    d = [hip[i] - float(ankle_pos[i]) for i in range(3)]
-    r = [fr[0][i] * d[0] + fr[1][i] * d[1] + fr[2][i] * d[2] for i in range(3)]  # foot frame
-    c = math.sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])
+    return kajita_leg(geometry, side)(trunk_pos, trunk_rot, ankle_pos, foot_rot)
+
+
+def kajita_leg(geometry: BipedGeometry, side: str):
+    """:func:`leg_ik` for one leg, its lengths bound: ``solve(trunk_pos, trunk_rot, ankle_pos,
+    foot_rot)``. Plain floats in straight-line code, not numpy: it runs twice per physics
+    step, where numpy's per-call cost would dominate. The rotations' entries are read once
+    per pair of rotation objects (the walker passes the same two all walk long): give new
+    objects for new rotations, do not change them in place."""
+    a, b = float(geometry.thigh), float(geometry.shin)
+    h0, h1, h2 = (float(v) for v in geometry.hip_offset[side])
     reach = MAX_REACH * (a + b)
-    if c > reach:
-        r = [v * (reach / c) for v in r]
-        c = reach
-    knee = math.acos(max(-1.0, min(1.0, (c * c - a * a - b * b) / (2 * a * b))))
-    alpha = math.asin(max(-1.0, min(1.0, a * math.sin(math.pi - knee) / c)))
-    ankle_roll = math.atan2(r[1], r[2])
-    if ankle_roll > math.pi / 2:
-        ankle_roll -= math.pi
-    elif ankle_roll < -math.pi / 2:
-        ankle_roll += math.pi
-    ankle_pitch = -math.atan2(r[0], math.copysign(math.hypot(r[1], r[2]), r[2])) - alpha
-    # hip rotation = trunk^T foot Rx(-ankle_roll) Ry(-ankle_pitch - knee), only the entries used
-    m = [[tr[0][i] * fr[0][j] + tr[1][i] * fr[1][j] + tr[2][i] * fr[2][j] for j in range(3)]
-         for i in range(3)]
-    cr, sr = math.cos(-ankle_roll), math.sin(-ankle_roll)
-    n1 = [m[i][1] * cr + m[i][2] * sr for i in range(3)]  # column 1 after the roll
-    n2 = [-m[i][1] * sr + m[i][2] * cr for i in range(3)]  # column 2 after the roll
-    cp, sp = math.cos(-ankle_pitch - knee), math.sin(-ankle_pitch - knee)
-    rot20 = m[2][0] * cp - n2[2] * sp
-    rot22 = m[2][0] * sp + n2[2] * cp
-    hip_yaw = math.atan2(-n1[0], n1[1])
-    hip_roll = math.atan2(n1[2], -n1[0] * math.sin(hip_yaw) + n1[1] * math.cos(hip_yaw))
-    hip_pitch = math.atan2(-rot20, rot22)
-    return [hip_yaw, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll]
+    ab2 = 2 * a * b
+    sqrt, acos, asin, atan2, sin, cos = math.sqrt, math.acos, math.asin, math.atan2, math.sin, math.cos
+    pi, half_pi = math.pi, math.pi / 2
+
+    rotations = {}  # (trunk_rot, foot_rot) objects -> their entries (the walker's are constant)
+
+    def entries(trunk_rot, foot_rot):
+        (t00, t01, t02), (t10, t11, t12), (t20, t21, t22) = trunk_rot
+        (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = foot_rot
+        # hip rotation = trunk^T foot Rx(-ankle_roll) Ry(-ankle_pitch - knee): trunk^T foot's
+        # entries used
+        m = (t00 * f01 + t10 * f11 + t20 * f21, t00 * f02 + t10 * f12 + t20 * f22,
+             t01 * f01 + t11 * f11 + t21 * f21, t01 * f02 + t11 * f12 + t21 * f22,
+             t02 * f00 + t12 * f10 + t22 * f20, t02 * f01 + t12 * f11 + t22 * f21,
+             t02 * f02 + t12 * f12 + t22 * f22)
+        return (t00, t01, t02, t10, t11, t12, t20, t21, t22, f00, f01, f02, f10, f11, f12, f20,
+                f21, f22) + m
+
+    def solve(trunk_pos, trunk_rot, ankle_pos, foot_rot) -> list[float]:
+        known = rotations.get("last")
+        if known is None or known[0] is not trunk_rot or known[1] is not foot_rot:
+            known = rotations["last"] = (trunk_rot, foot_rot, entries(trunk_rot, foot_rot))
+        (t00, t01, t02, t10, t11, t12, t20, t21, t22, f00, f01, f02, f10, f11, f12, f20, f21, f22,
+         m01, m02, m11, m12, m20, m21, m22) = known[2]
+        d0 = float(trunk_pos[0]) + t00 * h0 + t01 * h1 + t02 * h2 - float(ankle_pos[0])
+        d1 = float(trunk_pos[1]) + t10 * h0 + t11 * h1 + t12 * h2 - float(ankle_pos[1])
+        d2 = float(trunk_pos[2]) + t20 * h0 + t21 * h1 + t22 * h2 - float(ankle_pos[2])
+        r0 = f00 * d0 + f10 * d1 + f20 * d2  # hip from the ankle, in the foot frame
+        r1 = f01 * d0 + f11 * d1 + f21 * d2
+        r2 = f02 * d0 + f12 * d1 + f22 * d2
+        c = sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+        if c > reach:
+            r0, r1, r2 = r0 * (reach / c), r1 * (reach / c), r2 * (reach / c)
+            c = reach
+        knee = acos(max(-1.0, min(1.0, (c * c - a * a - b * b) / ab2)))
+        alpha = asin(max(-1.0, min(1.0, a * sin(pi - knee) / c)))
+        ankle_roll = atan2(r1, r2)
+        if ankle_roll > half_pi:
+            ankle_roll -= pi
+        elif ankle_roll < -half_pi:
+            ankle_roll += pi
+        ankle_pitch = -atan2(r0, math.copysign(math.hypot(r1, r2), r2)) - alpha
+        cr, sr = cos(-ankle_roll), sin(-ankle_roll)
+        n10, n11, n12 = m01 * cr + m02 * sr, m11 * cr + m12 * sr, m21 * cr + m22 * sr
+        n22 = -m21 * sr + m22 * cr
+        cp, sp = cos(-ankle_pitch - knee), sin(-ankle_pitch - knee)
+        rot20 = m20 * cp - n22 * sp
+        rot22 = m20 * sp + n22 * cp
+        hip_yaw = atan2(-n10, n11)
+        hip_roll = atan2(n12, -n10 * sin(hip_yaw) + n11 * cos(hip_yaw))
+        return [hip_yaw, hip_roll, atan2(-rot20, rot22), knee, ankle_pitch, ankle_roll]
+
+    return solve

@@ -18,8 +18,10 @@ contact force) the error of the last tick is held and the trajectory says NaN.
 
 from __future__ import annotations
 
+import atexit
 import math
 import os
+import shutil
 import tempfile
 import time as wallclock
 from dataclasses import dataclass, field
@@ -44,6 +46,8 @@ FALL_HEIGHT = 0.5  # of the standing trunk height: the trunk centre below this h
 _UPRIGHT = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
 FOOT_FRICTION = 1.0
 
+MAX_IDLE_CLIENTS = 2  # pybullet connections kept for the next walkers of this process
+_IDLE_CLIENTS: list[int] = []
 PAYLOAD = "payload"  # the payload link's name (lnhd_payload if the robot has a payload link)
 
 TRAJECTORY_COLUMNS = [
@@ -99,6 +103,33 @@ def _with_payload(model, mass: float, offset) -> str:
     return text.replace("</robot>", link + "</robot>")
 
 
+_LOADABLE: dict[str, str] = {}  # URDF text -> a file of this process holding it
+_LOADABLE_HOME: list = []  # [the process that made the folder, the folder]
+MAX_LOADABLE = 16
+
+
+def _loadable(text: str) -> str:
+    """A file holding the URDF ``text`` for loadURDF: written once per process and text (a
+    walk writing and removing its own costs more than its world's set-up), removed at exit
+    (a forked worker makes its own folder and leaves its parent's alone)."""
+    if not _LOADABLE_HOME or _LOADABLE_HOME[0] != os.getpid() or len(_LOADABLE) >= MAX_LOADABLE:
+        if _LOADABLE_HOME and _LOADABLE_HOME[0] == os.getpid():
+            shutil.rmtree(_LOADABLE_HOME[1], ignore_errors=True)
+        _LOADABLE.clear()
+        _LOADABLE_HOME[:] = [os.getpid(), tempfile.mkdtemp(prefix="lnhd-robots-")]
+        atexit.register(_remove_loadable, *_LOADABLE_HOME)
+    if text not in _LOADABLE:
+        path = os.path.join(_LOADABLE_HOME[1], f"robot{len(_LOADABLE)}.urdf")
+        Path(path).write_text(text, encoding="utf-8")
+        _LOADABLE[text] = path
+    return _LOADABLE[text]
+
+
+def _remove_loadable(pid: int, folder: str) -> None:
+    if os.getpid() == pid:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
 def _absolute_meshes(text: str, folder: Path) -> str:
     import re
 
@@ -120,6 +151,7 @@ class Walker:
         self.geometry = self.model.geometry
         check_gait(scenario, self.model)
         self._solvers = solvers(self.model)
+        self._solve_left, self._solve_right = self._solvers["left"], self._solvers["right"]
         scale = self.model.scale  # shift bounds in proportion to the sole, per plane
         self.max_shift = (MAX_SHIFT * scale[0], MAX_SHIFT * scale[1])
         self._rate_limit = (RATE_LIMIT * scale[0], RATE_LIMIT * scale[1])
@@ -128,18 +160,18 @@ class Walker:
         self.tick = self.substeps * self.dt
         self._p = pybullet()
         self._client = None
-        self._urdf_file = None
         self.plan: GaitPlan | None = None
 
     # ------------------------------------------------------------------ world
     def close(self):
-        """Disconnect from pybullet and remove the temporary URDF (safe to call twice)."""
+        """Leave the pybullet world (kept for the next walker: a world is built anew at every
+        reset, and connecting costs more than a short walk's set-up; safe to call twice)."""
         if self._client is not None:
-            self._p.disconnect(physicsClientId=self._client)
+            if len(_IDLE_CLIENTS) < MAX_IDLE_CLIENTS:
+                _IDLE_CLIENTS.append(self._client)
+            else:
+                self._p.disconnect(physicsClientId=self._client)
             self._client = None
-        if self._urdf_file and os.path.exists(self._urdf_file):
-            os.unlink(self._urdf_file)
-            self._urdf_file = None
 
     def __del__(self):
         try:
@@ -150,7 +182,7 @@ class Walker:
     def _build_world(self):
         p, sc = self._p, self.scenario
         if self._client is None:
-            self._client = p.connect(p.DIRECT)
+            self._client = _IDLE_CLIENTS.pop() if _IDLE_CLIENTS else p.connect(p.DIRECT)
         cid = self._client
         p.resetSimulation(physicsClientId=cid)
         p.setPhysicsEngineParameter(fixedTimeStep=self.dt, deterministicOverlappingPairs=1,
@@ -161,13 +193,9 @@ class Walker:
         self.ground = p.createMultiBody(0, plane, baseOrientation=p.getQuaternionFromEuler(
             [0, -slope, 0]), physicsClientId=cid)
         p.changeDynamics(self.ground, -1, lateralFriction=sc.physics.friction, physicsClientId=cid)
-        if self._urdf_file is None:
-            handle, self._urdf_file = tempfile.mkstemp(suffix=".urdf", prefix="lnhd-biped-")
-            os.close(handle)
-        Path(self._urdf_file).write_text(_with_payload(self.model, sc.payload.mass,
-                                                       sc.payload.offset))
+        urdf = _loadable(_with_payload(self.model, sc.payload.mass, sc.payload.offset))
         try:
-            self.robot = p.loadURDF(self._urdf_file, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
+            self.robot = p.loadURDF(urdf, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
                                     physicsClientId=cid)
         except p.error as exc:
             raise ScenarioError(f"robot {sc.robot}: pybullet cannot load it ({exc})") from None
@@ -198,20 +226,9 @@ class Walker:
         for link in self._foot_side:
             p.changeDynamics(self.robot, link, lateralFriction=FOOT_FRICTION, physicsClientId=cid)
 
-    def _targets(self, k: int, shift: np.ndarray) -> np.ndarray:
-        plan = self.plan
-        k = min(k, len(plan.time) - 1)
-        com = self._com_path[k]
-        x = com[0] - self._com_offset_x + shift[0]
-        y = com[1] - self._com_offset_y + shift[1]
-        trunk = (x, y, self.trunk_height + x * self._slope_tan)
-        feet = {"left": self._feet_path["left"][k], "right": self._feet_path["right"][k]}
-        return self._ik(trunk, feet, self._foot_rot)
-
     def _ik(self, trunk, feet, foot_rot) -> list[float]:
-        solve = self._solvers
-        return (solve["left"](trunk, _UPRIGHT, feet["left"], foot_rot)
-                + solve["right"](trunk, _UPRIGHT, feet["right"], foot_rot))
+        return (self._solve_left(trunk, _UPRIGHT, feet["left"], foot_rot)
+                + self._solve_right(trunk, _UPRIGHT, feet["right"], foot_rot))
 
     def _pose(self, base) -> None:
         """Put the robot at rest: trunk at ``base``, feet flat at their start."""
@@ -259,9 +276,14 @@ class Walker:
         self.plan = plan_gait(sc, g, float(self.com_offset[2] + self.trunk_height))
         self._slope_tan = math.tan(self.plan.slope)
         self._foot_rot = rot_y(-self.plan.slope).tolist()
-        # plain lists for the per-step hot path
+        # plain lists and floats for the per-step hot path
         self._com_path = self.plan.com.tolist()
-        self._feet_path = {s: self.plan.feet[s].tolist() for s in SIDES}
+        self._feet_left, self._feet_right = (self.plan.feet[s].tolist() for s in SIDES)
+        self._last_k = len(self.plan.time) - 1
+        self._trunk_z = float(self.trunk_height)
+        self._fall_z = FALL_HEIGHT * self._trunk_z
+        self._follow = self.dt / self.lag
+        self._step_limits = [(i, self._rate_limit[i] * self.dt) for i in (0, 1)]
         self._com_offset_x, self._com_offset_y = float(self.com_offset[0]), float(self.com_offset[1])
         self.shift = [0.0, 0.0]
         self.command = [0.0, 0.0]
@@ -283,30 +305,32 @@ class Walker:
             raise SimulationError("step() before reset()")
         if self.done:
             raise SimulationError("the run is over: reset() to start another")
-        command = np.array([swing_x, swing_y], dtype=float)
-        command = np.where(np.isfinite(command), command, 0.0)
-        bound = self.max_shift
-        self.command = [min(max(float(v), -b), b) for v, b in zip(command, bound)]
-        cop_sum, cop_n = np.zeros(2), 0
+        self.command = [min(max(v, -b), b) if math.isfinite(v) else 0.0
+                        for v, b in zip((float(swing_x), float(swing_y)), self.max_shift)]
+        cop_x = cop_y = 0.0
+        cop_n = 0
         forces = {s: 0.0 for s in SIDES}
+        p, cid, pushes = self._p, self._client, self.scenario.pushes
         for _ in range(self.substeps):
             self._follow_command()
             self._drive_joints()
-            self._apply_pushes(self.k * self.dt)
-            self._p.stepSimulation(physicsClientId=self._client)
+            if pushes:
+                self._apply_pushes(self.k * self.dt)
+            p.stepSimulation(physicsClientId=cid)
             self.k += 1
             cop = self._read_contacts(forces)
             if cop is not None:
-                cop_sum += cop
+                cop_x += cop[0]
+                cop_y += cop[1]
                 cop_n += 1
-        k_ref = min(self.k, len(self.plan.time) - 1)
+        k_ref = min(self.k, self._last_k)
         t = self.k * self.dt
-        zmp, defined = self._measure_zmp(cop_sum, cop_n, self.plan.zmp_ref[k_ref])
+        zmp, defined = self._measure_zmp(cop_x, cop_y, cop_n, self.plan.zmp_ref[k_ref])
         in_support = bool(defined and zmp_tools.inside(self._support_polygon(forces), (zmp[0], zmp[1])))
         pos, roll, pitch = self._trunk()
         self._check_fall(pos, roll, pitch)
         self._log(t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support)
-        self.done = self.record.fell or self.k >= len(self.plan.time) - 1
+        self.done = self.record.fell or self.k >= self._last_k
         if self.done:
             self.record.wall_time = wallclock.perf_counter() - self._started
         plan = self.plan
@@ -317,14 +341,21 @@ class Walker:
     # the pieces of a tick, in the order ``step`` runs them
     def _follow_command(self) -> None:
         """The hip shifts follow their command through the lag, rate-limited (one physics step)."""
-        follow = self.dt / self.lag
-        for i in (0, 1):
-            step_limit = self._rate_limit[i] * self.dt
-            move = (self.command[i] - self.shift[i]) * follow
-            self.shift[i] += max(-step_limit, min(step_limit, move))
+        follow, shift, command = self._follow, self.shift, self.command
+        for i, step_limit in self._step_limits:
+            move = (command[i] - shift[i]) * follow
+            shift[i] += max(-step_limit, min(step_limit, move))
 
     def _drive_joints(self) -> None:
-        q = self._targets(self.k, self.shift)
+        """The IK targets of physics step ``k`` with the hip shifts, sent to the motors."""
+        k = min(self.k, self._last_k)
+        com = self._com_path[k]
+        x = com[0] - self._com_offset_x + self.shift[0]
+        y = com[1] - self._com_offset_y + self.shift[1]
+        trunk = (x, y, self._trunk_z + x * self._slope_tan)
+        foot_rot = self._foot_rot
+        q = (self._solve_left(trunk, _UPRIGHT, self._feet_left[k], foot_rot)
+             + self._solve_right(trunk, _UPRIGHT, self._feet_right[k], foot_rot))
         self._p.setJointMotorControlArray(self.robot, self._motor_ids, self._p.POSITION_CONTROL,
                                           targetPositions=q + self._held_q,
                                           forces=self._motor_forces, physicsClientId=self._client)
@@ -339,24 +370,32 @@ class Walker:
                 p.applyExternalForce(self.robot, link, push.force, where, p.WORLD_FRAME,
                                      physicsClientId=cid)
 
-    def _read_contacts(self, forces: dict) -> np.ndarray | None:
-        """This physics step's centre of pressure; adds the feet's forces; a fall if another
-        link touches the ground."""
+    def _read_contacts(self, forces: dict) -> tuple[float, float] | None:
+        """This physics step's centre of pressure (None under ``MIN_FORCE``, as
+        :func:`zmp.contact_cop`); adds the feet's forces; a fall if another link touches."""
         contacts = self._p.getContactPoints(self.robot, self.ground, physicsClientId=self._client)
-        cop, _ = zmp_tools.contact_cop(contacts)
-        foot_side = self._foot_side
+        foot_side, substeps = self._foot_side, self.substeps
+        total = mx = my = 0.0
         for c in contacts:
+            fz = c[9]
+            if fz > 0.0:
+                position = c[6]  # on the ground body
+                total += fz
+                mx += fz * position[0]
+                my += fz * position[1]
             side = foot_side.get(c[3])
             if side is not None:
-                forces[side] += c[9] / self.substeps
+                forces[side] += fz / substeps
             elif not self.record.fell:
                 self._fall(f"{self._link_name(c[3])} touched the ground")
-        return cop
+        if total < zmp_tools.MIN_FORCE:
+            return None
+        return mx / total, my / total
 
-    def _measure_zmp(self, cop_sum: np.ndarray, cop_n: int, ref: np.ndarray):
+    def _measure_zmp(self, cop_x: float, cop_y: float, cop_n: int, ref: np.ndarray):
         """The tick's mean COP with sensor noise, and the error (held where undefined)."""
         defined = cop_n > 0
-        zmp = cop_sum / cop_n if defined else np.full(2, np.nan)
+        zmp = np.array([cop_x / cop_n, cop_y / cop_n]) if defined else np.full(2, np.nan)
         if defined and self.scenario.sensor_noise.zmp_std > 0:
             zmp = zmp + self.rng.normal(0.0, self.scenario.sensor_noise.zmp_std, 2)
         self.last_error = self.error.copy()
@@ -378,7 +417,7 @@ class Walker:
             return
         if abs(roll) > FALL_TILT or abs(pitch) > FALL_TILT:
             self._fall(f"trunk tilted {math.degrees(max(abs(roll), abs(pitch))):.0f} degrees")
-        elif pos[2] - self.plan.ground_z(pos[0]) < FALL_HEIGHT * self.trunk_height:
+        elif pos[2] - pos[0] * self._slope_tan < self._fall_z:
             self._fall("trunk fell below its height limit")
 
     def _log(self, t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support) -> None:
@@ -401,15 +440,18 @@ class Walker:
         self.record.fall_time = self.k * self.dt
         self.record.fall_reason = reason
 
-    def _support_polygon(self, forces) -> np.ndarray:
-        p, cid = self._p, self._client
+    def _support_polygon(self, forces) -> list[tuple[float, float]]:
+        """The convex hull of the soles of the feet pressing on the ground (world x, y)."""
+        p = self._p
+        sides = [side for side in SIDES if forces[side] > zmp_tools.SUPPORT_FORCE]
+        if not sides:
+            return []
+        states = p.getLinkStates(self.robot, [self.foot_links[side] for side in sides],
+                                 physicsClientId=self._client)
         corners = []
-        for side in SIDES:
-            if forces[side] > zmp_tools.SUPPORT_FORCE:
-                state = p.getLinkState(self.robot, self.foot_links[side], physicsClientId=cid)
-                m = p.getMatrixFromQuaternion(state[5])
-                rot = (m[0:3], m[3:6], m[6:9])
-                corners += zmp_tools.sole_corners(state[4], rot, self._sole_points[side])
+        for side, state in zip(sides, states):
+            corners += zmp_tools.sole_corners(state[4], p.getMatrixFromQuaternion(state[5]),
+                                              self._sole_points[side])
         return zmp_tools.convex_hull(corners)
 
     # ------------------------------------------------------------------ results

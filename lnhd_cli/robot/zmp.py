@@ -36,33 +36,41 @@ def convex_hull(points) -> list[tuple[float, float]]:
     pts = sorted({(float(x), float(y)) for x, y in points})
     if len(pts) <= 2:
         return pts
-
-    def half(seq):
-        out = []
-        for p in seq:
-            while len(out) >= 2 and _cross(out[-2], out[-1], p) <= 0:
-                out.pop()
-            out.append(p)
-        return out
-
-    lower, upper = half(pts), half(pts[::-1])
-    return lower[:-1] + upper[:-1]
+    return _half_hull(pts)[:-1] + _half_hull(pts[::-1])[:-1]
 
 
-def _cross(o, a, b):
-    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+def _half_hull(seq) -> list[tuple[float, float]]:
+    out = []
+    for p in seq:
+        px, py = p
+        while len(out) >= 2:
+            (ox, oy), (ax, ay) = out[-2], out[-1]
+            if not (ax - ox) * (py - oy) - (ay - oy) * (px - ox) <= 0:  # o, a, p turn left
+                break
+            out.pop()
+        out.append(p)
+    return out
 
 
 def inside(polygon, point) -> bool:
     """Is ``point`` inside (or on) the counter-clockwise convex ``polygon``?"""
     if len(polygon) < 3:
         return False
-    n = len(polygon)
-    return all(_cross(polygon[i], polygon[(i + 1) % n], point) >= -1e-12 for i in range(n))
+    bx, by = point
+    ox, oy = polygon[-1]
+    for ax, ay in polygon:  # every edge (o, a), the last one first: point left of it
+        if not (ax - ox) * (by - oy) - (ay - oy) * (bx - ox) >= -1e-12:
+            return False
+        ox, oy = ax, ay
+    return True
 
 
-def sole_corners(position, rotation, points) -> list[tuple[float, float]]:
+def sole_corners(position, matrix, points) -> list[tuple[float, float]]:
     """World (x, y) of a sole's corner ``points`` (in the foot's frame) for a foot whose
-    origin is at ``position``; ``rotation`` is the foot's 3x3 rotation as nested sequences."""
-    return [tuple(position[i] + sum(rotation[i][j] * local[j] for j in range(3))
-                  for i in range(2)) for local in points]
+    origin is at ``position``; ``matrix`` is the foot's rotation, row-major, 9 numbers (as
+    pybullet's getMatrixFromQuaternion gives it)."""
+    r00, r01, r02, r10, r11, r12 = matrix[:6]
+    x, y = position[0], position[1]
+    # 0.0 + ...: the sums exactly as sum() makes them
+    return [(x + (0.0 + r00 * a + r01 * b + r02 * c), y + (0.0 + r10 * a + r11 * b + r12 * c))
+            for a, b, c in points]
