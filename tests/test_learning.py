@@ -39,14 +39,16 @@ def test_rule_shares_are_the_derivative_of_wavg_in_each_centre():
         assert np.allclose((after - base) / step, shares[:, r], atol=1e-6)
 
 
-def test_a_learned_rule_base_moves_or_splits_terms_and_loads_back_unchanged(run, tmp_path):
-    actor = RuleBaseActor(START[2])  # ZE is shared by four rules, PS and NS by one each
+def test_a_learned_rule_base_names_its_moved_terms_by_place_and_loads_back_unchanged(run, tmp_path):
+    actor = RuleBaseActor(START[2])  # NS ZE PS at -4, 0, 4 mm; ZE is shared by four rules
     centres = actor.centres_.copy()
-    centres[[1, 2]] += [0.0011, -0.0007]  # Double (ZE, shared) and Early (PS, alone)
+    # Double (ZE) up 1.1 mm, Early (PS) down 0.7 mm, Mid (ZE) and End (ZE) both to +15 mm
+    centres[[1, 2, 3, 5]] += [0.0011, -0.0007, 0.015, 0.015]
     base = actor.rule_base(centres, meta={"note": "test"}, source="learned")
     consequents = [r.consequent for r in base.rules]
-    assert consequents == ["ZE", "ZE_2", "PS", "ZE", "NS", "ZE"]
-    assert Engine(base).term_centres.tolist() == pytest.approx([-0.004, 0.0, 0.0033, 0.0011])
+    assert consequents == ["ZE", "ZE_hi", "PS", "beyond_PB", "NS", "beyond_PB"]
+    assert base.output.term_names == ["NS", "ZE", "ZE_hi", "PS", "beyond_PB"]
+    assert Engine(base).term_centres.tolist() == pytest.approx([-0.004, 0.0, 0.0011, 0.0033, 0.015])
     path = tmp_path / "learned.yaml"
     path.write_text(base.to_yaml())
     assert load_rule_base(path.read_text()).to_yaml() == base.to_yaml()

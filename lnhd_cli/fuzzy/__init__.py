@@ -6,9 +6,10 @@ from lnhd_cli.fuzzy.rulebase import (Inference, Rule, RuleBase, Variable, condit
                                      load_rule_base, rule_base_json_schema)
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.check import check_report, conflicts, format_report
+from lnhd_cli.fuzzy.relabel import relabel
 
 __all__ = [
     "Engine", "FuzzyNumber", "Inference", "Rule", "RuleBase", "Variable",
     "check_report", "condition_text", "conflicts", "format_number", "format_report",
-    "load_rule_base", "parse_fuzzy_number", "possibility", "rule_base_json_schema",
+    "load_rule_base", "parse_fuzzy_number", "possibility", "relabel", "rule_base_json_schema",
 ]

@@ -8,10 +8,10 @@ times its DOB. The engine gives dF/dc_r = s_r / sum s (``Engine.rule_shares``),
 so no fuzzy logic is written twice.
 
 A learned rule base is written back in the same format: where a rule's centre
-has moved, its consequent term moves (or, when other rules share that term,
-the rule gets a term of its own, named ``TERM_k`` after the rule's number k).
-Centres are kept on a grid of ``QUANTUM`` of the output range, so the file
-states them exactly and walks exactly as the learner walked them.
+has moved, its consequent term moves with it, and :func:`~lnhd_cli.fuzzy.relabel.relabel`
+names every consequent by its place on the start's output scale (rules on one
+value share a term). Centres are kept on a grid of ``QUANTUM`` of the output
+range, so the file states them exactly and walks exactly as the learner walked them.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from lnhd_cli.fuzzy.engine import Engine
+from lnhd_cli.fuzzy.relabel import relabel
 from lnhd_cli.fuzzy.rulebase import Inference, RuleBase
 
 QUANTUM = 1e-6  # of the output range, rounded down to a power of ten: a learned centre's grid
@@ -63,17 +64,14 @@ class RuleBaseActor:
         lo, hi = out.range
         terms = dict(out.terms)
         rules = []
-        users: dict[str, list[int]] = {}
-        for r, rule in enumerate(base.rules):
-            users.setdefault(rule.consequent, []).append(r)
         for r, rule in enumerate(base.rules):
             term = rule.consequent
             centre = float(centres[r])
             if centre == float(self.initial_centres[r]):
                 rules.append(rule)
                 continue
-            name = term if len(users[term]) == 1 else f"{term}_{r + 1}"
-            while name != term and name in out.terms:  # never reuse a name the expert chose
+            name = f"{term}_{r + 1}"  # a term of its own until relabel names it
+            while name in terms:
                 name += "_"
             moved = out.terms[term].moved_to(centre, lo, hi)
             terms[name] = type(moved)(moved.kind, tuple(self._round(v) for v in moved.params))
@@ -84,7 +82,7 @@ class RuleBaseActor:
             changes["meta"] = meta
         if source is not None:
             changes["source"] = source
-        return base.replace(**changes)
+        return relabel(base.replace(**changes), self.template)
 
     def _round(self, value: float) -> float:
         return float(np.round(np.round(value / self.quantum) * self.quantum, 12))
