@@ -325,6 +325,37 @@ def fuse(
         write_json(report, done)
 
 
+# ----------------------------------------------------------------------------- diff
+@app.command()
+@_reports_errors
+def diff(
+    before: str = typer.Argument(..., help="Rule base A, before ('-' for stdin)."),
+    after: str = typer.Argument(..., help="Rule base B, after ('-' for stdin)."),
+    as_json: bool = typer.Option(False, "--json", help="Print the comparison as JSON."),
+    output: str = typer.Option("-", "-o", "--output", help="Where to write ('-' for stdout)."),
+):
+    """Compare two rule bases over the same inputs, rule by rule.
+
+    Per rule (paired by antecedent): the consequent in A and in B, as the term's
+    name and value (its centre, in the output's unit at the scale the header
+    states), and the DOB in A and in B; rules only in A are removed, only in B
+    added. Rule bases with other inputs (names, ranges or terms), another kind
+    or another output variable or unit are exit 2.
+
+    Example: lnhd diff rules/sagittal_phase_expert.yaml rules/start/sagittal_phase.yaml
+    """
+    from lnhd_cli.artifacts import check_outputs, write_output
+    from lnhd_cli.knowledge.diff import diff_markdown, diff_rule_bases, diff_summary
+
+    check_outputs({"-o": output})
+    _single_stdin([before, after])
+    a, b = _load_rules(before)[0], _load_rules(after)[0]
+    labels = tuple("<stdin>" if path == "-" else path for path in (before, after))
+    done = diff_rule_bases(a, b, labels)
+    console.message(diff_summary(done))
+    write_output(output, json.dumps(done, indent=2) + "\n" if as_json else diff_markdown(done))
+
+
 # ----------------------------------------------------------------------------- convert
 @app.command()
 @_reports_errors

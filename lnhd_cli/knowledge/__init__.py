@@ -1,4 +1,5 @@
-"""Knowledge: sensor logs, rule extraction (NFRB), inversion (IR -> DR) and fusion (UFRB)."""
+"""Knowledge: sensor logs, rule extraction (NFRB), inversion (IR -> DR), fusion (UFRB) and
+rule-by-rule comparison (``lnhd diff``)."""
 
 from lnhd_cli.knowledge.logs import Log, read_log, read_log_in_frame
 from lnhd_cli.knowledge.extract import RuleExtractor, extract_log
@@ -6,9 +7,10 @@ from lnhd_cli.knowledge.infer import InferredTable, infer_table
 from lnhd_cli.knowledge.invert import invert
 from lnhd_cli.knowledge.fusion import OPERATORS, FusionOperator, get_operator
 from lnhd_cli.knowledge.fuse import fuse, source_labels
+from lnhd_cli.knowledge.diff import diff_markdown, diff_rule_bases
 
 __all__ = [
-    "FusionOperator", "InferredTable", "Log", "OPERATORS", "RuleExtractor", "extract_log",
-    "fuse", "get_operator", "infer_table", "invert", "read_log", "read_log_in_frame",
-    "source_labels",
+    "FusionOperator", "InferredTable", "Log", "OPERATORS", "RuleExtractor", "diff_markdown",
+    "diff_rule_bases", "extract_log", "fuse", "get_operator", "infer_table", "invert", "read_log",
+    "read_log_in_frame", "source_labels",
 ]

@@ -37,8 +37,9 @@ def source_labels(paths: list[str]) -> list[str]:
     return [f"{i + 1}:{s}" for i, s in enumerate(stems)]
 
 
-def check_same_variables(bases: list[RuleBase], labels: list[str]) -> None:
-    """A :class:`MismatchError` naming the variable or term where two sources differ."""
+def check_same_variables(bases: list[RuleBase], labels: list[str], *, outputs: bool = True) -> None:
+    """A :class:`MismatchError` naming the variable or term where two sources differ
+    (``outputs=False``: only the output's name is compared, not its terms and range)."""
     first, label = bases[0], labels[0]
     for other, other_label in zip(bases[1:], labels[1:]):
         if other.kind != first.kind:
@@ -49,7 +50,7 @@ def check_same_variables(bases: list[RuleBase], labels: list[str]) -> None:
         if other.output.name != first.output.name:
             raise MismatchError(f"outputs differ: {label} has {first.output.name}; "
                                 f"{other_label} has {other.output.name}")
-        for name, var in first.variables.items():
+        for name, var in (first.variables if outputs else first.inputs).items():
             theirs = other.variables[name]
             if var.term_names != theirs.term_names:
                 raise MismatchError(f"terms of {name} differ: {label} has "
