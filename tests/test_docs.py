@@ -79,7 +79,9 @@ def pipeline_report_is_complete(out):
     report = (out / "report.md").read_text()
     for needle in ("## Goals", "## ZMP RMS error on scenarios never used in training or tuning",
                    "| error map UFRB |", "| after RL, fuzzy feedback |", "## Walks to a fixed target",
-                   "## The learned gait-phase rules", "zmp_fuzzy_rl.png"):
+                   "## The learned gait-phase rules", "zmp_fuzzy_rl.png", "### sagittal-phase\n\n"
+                   "A: LNHD start; B: after fuzzy RL. Values of swing in 1e-3 m",
+                   "| rule (A / B) | IF | THEN in A | THEN in B |"):
         assert needle in report
     for name in ("zmp_before.png", "zmp_numeric_rl.png", "zmp_fuzzy_rl.png", "learning_curves.png",
                  "phase_rules.png", "metrics.json", "manifest.json", "ufrb_sagittal_phase.yaml",

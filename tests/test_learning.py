@@ -170,8 +170,19 @@ def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did
     names = ["sagittal", "frontal", "sagittal_phase", "frontal_phase"]
     for name in [f"rules/{n}.yaml" for n in names] + [
             "learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png",
-            "manifest.json", "checkpoint.json"]:
+            "manifest.json", "checkpoint.json", "rules_diff.md"]:
         assert (out / name).exists(), name
+    # the learning report holds, per learned rule base, the table lnhd diff prints
+    report = (out / "rules_diff.md").read_text()
+    assert report.startswith("# Learned rule bases against their start\n")
+    for name in ("sagittal_phase", "frontal_phase"):
+        table = run("--quiet", "diff", ROOT / f"rules/start/{name}.yaml", out / f"rules/{name}.yaml")
+        assert table.exit_code == 0, table.stderr
+        section = report.split(f"## rules/{name}.yaml\n\n", 1)[1]
+        assert section.startswith(f"A: start; B: rules/{name}.yaml. Values of ")
+        lines = table.stdout.splitlines()[1:]
+        assert section.splitlines()[1:len(lines) + 1] == lines
+    assert "## rules/sagittal.yaml" not in report  # kept as given: nothing learned there
     assert (out / "learning_curve.csv").read_text().splitlines()[0] == \
         "trial,explored,zmp_rms_x_m,zmp_rms_y_m,mean_reward,fell,steps,sigma_m"
     metrics = json.loads((out / "metrics.json").read_text())

@@ -145,3 +145,14 @@ class _Values:
 
 def _dob(side: dict | None) -> str:
     return "-" if side is None else f"{side['dob']:.3g}"
+
+
+def learning_diff(parts: list[tuple[str, RuleBase, RuleBase]]) -> str:
+    """A Markdown page: per learned rule base (title, start, learned), the diff's table."""
+    lines = ["# Learned rule bases against their start", "",
+             "Per rule: the consequent in the start (A) and after learning (B), its value "
+             "(the term's centre) and DOB; `lnhd diff START LEARNED` prints the same.", ""]
+    for title, start, learned in parts:
+        lines += [f"## {title}", "", diff_markdown(diff_rule_bases(start, learned,
+                                                                   ("start", title)))]
+    return "\n".join(lines)

@@ -263,6 +263,25 @@ def phase_rule_table(start: list, learned: list[list]) -> list[dict]:
     return rows
 
 
+def phase_rule_diffs(start: list, learned: list) -> dict[str, dict]:
+    """Per phase rule base: ``lnhd diff`` of the start against one run's learned rules."""
+    from lnhd_cli.knowledge.diff import diff_rule_bases
+
+    return {base.name.split("+")[0]: diff_rule_bases(base, after, ("LNHD start", "after fuzzy RL"))
+            for base, after in zip(start, learned) if "phase" in base.inputs}
+
+
+def phase_rule_diff_lines(diffs: dict[str, dict]) -> list[str]:
+    """The report's tables of :func:`phase_rule_diffs`."""
+    from lnhd_cli.knowledge.diff import diff_markdown
+
+    lines = ["", "Seed 0's learned phase rules against the start, as `lnhd diff START LEARNED` "
+             "prints them (term names: docs/learning.md, \"Names of learned terms\"):", ""]
+    for name, diff in diffs.items():
+        lines += [f"### {name}", "", diff_markdown(diff).rstrip("\n"), ""]
+    return lines[:-1]
+
+
 # ----------------------------------------------------------------------------- the run
 def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = False,
                  workers: int = 2, advance=None, message=print) -> dict:
@@ -356,7 +375,8 @@ def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = F
                "target_factor": TARGET_FACTOR, "baselines_on_training": {
                    k: v[TRAINING] for k, v in baselines.items()},
                "unseen": unseen_tables, "seen_in_tuning": seen_tables, "walks_to_target": reach,
-               "phase_rules": phase_table, "shown_scenario": shown}
+               "phase_rules": phase_table, "shown_scenario": shown,
+               "phase_rule_diffs": phase_rule_diffs(start, by_feedback["fuzzy"][0]["learned_bases"])}
     metrics["goals"] = goals(unseen_tables, seen_tables, reach)
     write_json(out / "metrics.json", metrics)
     atomic_write(out / "report.md", report(metrics))
@@ -442,6 +462,7 @@ def report(m: dict) -> str:
     for r in m["phase_rules"]:
         lines.append(f"| {r['rule_base']} | {r['when']} | {r['start_mm']:+.1f} | "
                      f"{', '.join(f'{v:+.1f}' for v in r['learned_mm'])} |")
+    lines += phase_rule_diff_lines(m["phase_rule_diffs"])
     lines += ["", "![phase rules](phase_rules.png)", "",
               "## Learning curves (training scenario)", "", "![learning curves](learning_curves.png)", ""]
     return "\n".join(lines)

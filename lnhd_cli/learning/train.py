@@ -20,6 +20,7 @@ import numpy as np
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase
+from lnhd_cli.knowledge.diff import learning_diff
 from lnhd_cli.learning.actor import RuleBaseActor
 from lnhd_cli.learning.agent import Agent, LearnerSettings, record_walk
 from lnhd_cli.robot.channels import Wiring
@@ -32,7 +33,8 @@ CURVE_COLUMNS = ["trial", "explored", "zmp_rms_x_m", "zmp_rms_y_m", "mean_reward
 INITS = ("rules", "random")
 LEARNS = ("phase", "all")
 KEEPS = ("best", "last")
-TRAINING_FILES = ("learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png")
+TRAINING_FILES = ("learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png",
+                  "rules_diff.md")
 
 
 def score(metrics: dict) -> float:
@@ -231,10 +233,14 @@ class Trainer:
 def write_training(out: Path, trainer: Trainer, rule_files: list[str],
                    scenarios: dict[str, Scenario]) -> tuple[dict, dict]:
     """A fitted trainer's artifacts in ``out``: every rule base (as ``rule_files``, in the
-    order given), the learning curve, the critic, metrics with the initial and trained
-    rules walked on ``scenarios``, and the plot. Returns (before, after) metrics."""
+    order given), the learned ones' diff against their start, the learning curve, the
+    critic, metrics with the initial and trained rules walked on ``scenarios``, and the
+    plot. Returns (before, after) metrics."""
     for name, base in zip(rule_files, trainer.learned_rule_bases_):
         atomic_write(out / name, base.to_yaml())
+    atomic_write(out / "rules_diff.md", learning_diff([
+        (rule_files[i], trainer.rule_bases[i], trainer.learned_rule_bases_[i])
+        for i in trainer.learned_indices_]))
     atomic_write(out / "learning_curve.csv", curve_csv(trainer.curve_))
     write_json(out / "critic.json", trainer.agent_.critic.state())
     before = evaluate(trainer.initial_rule_bases_, scenarios)
