@@ -59,6 +59,21 @@ def test_diff_json_from_stdin_into_a_file(run, tmp_path):
     assert done["rules"][4]["before"] is None and done["rules"][4]["if"] == {}
 
 
+def test_diff_without_a_unit_says_so(run, tmp_path):
+    (tmp_path / "b.yaml").write_text(AFTER)
+    result = run("diff", "-", tmp_path / "b.yaml", input=BEFORE)
+    assert result.exit_code == 0, result.stderr
+    assert result.stdout.splitlines()[0] == (
+        f"A: <stdin>; B: {tmp_path / 'b.yaml'}. Values of u in units of 1e-3 (no unit stated); "
+        "range [-10.00, 10.00] in both.")
+    wide = BEFORE.replace("[-0.01, 0.01]", "[-2, 2]")
+    (tmp_path / "a.yaml").write_text(wide)
+    result = run("--quiet", "diff", tmp_path / "a.yaml", "-", input=wide.replace("WITH 0.9", ""))
+    assert result.stdout.splitlines()[0].endswith(
+        "Values of u in the files' numbers; range [-2.000, 2.000] in both.")
+    assert "| 2 / 2 | X is Z | ZE (+0.000) | ZE (+0.000) | DOB | 0.9 | 1 |" in result.stdout
+
+
 def test_diff_of_a_rule_base_with_itself_is_all_same(run):
     path = ROOT / "rules/start/sagittal.yaml"
     result = run("diff", path, path, "--json")

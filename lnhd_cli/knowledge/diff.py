@@ -65,9 +65,8 @@ def _consequent(base: RuleBase, index: int | None) -> dict | None:
     if index is None:
         return None
     rule = base.rules[index]
-    lo, hi = base.output.range
-    return {"term": rule.consequent, "value": base.output.terms[rule.consequent].centre(lo, hi),
-            "dob": rule.dob}
+    at = base.output.term_names.index(rule.consequent)
+    return {"term": rule.consequent, "value": base.output.centres()[at], "dob": rule.dob}
 
 
 def display_scale(*ranges: tuple[float, float]) -> float:
@@ -112,13 +111,13 @@ class _Values:
         factor = "" if self.scale == 1.0 else f"1e{round(math.log10(self.scale)):d}"
         unit = output["unit"]
         if unit is None:
-            self.unit = f"units of {factor} (no unit stated)" if factor else "no stated unit"
+            self.unit = f"units of {factor} (no unit stated)" if factor else "the files' numbers"
         else:
             self.unit = f"{factor} {unit}".strip()
 
     def signed(self, value: float, *, visible: bool = False) -> str:
         """``visible``: with more decimals where the usual ones would show a change as 0."""
-        shown = value / self.scale
+        shown = value / self.scale + 0.0  # no -0.00
         digits = self.digits
         if visible and shown != 0:
             digits = max(digits, -math.floor(math.log10(abs(shown))))
