@@ -4,9 +4,11 @@
 A solver is called as ``solve(trunk_pos, trunk_rot, ankle_pos, foot_rot)`` (world frame,
 rotations as nested 3x3 sequences, ``foot_rot`` the foot's rotation relative to its rest
 pose) and returns the six joint angles in the leg's chain order, trunk first. The
-numerical solver starts from its last answer (the gait's targets move little between
-physics steps, so two or three Newton steps converge to 1e-9), in plain floats: it runs
-twice per physics step, where numpy's per-call cost would dominate.
+numerical solver starts from the parabola through its last three answers (the gait's
+targets move smoothly between physics steps) and takes chord steps, Newton steps with
+the last Jacobian while it still cuts the error twentyfold, to 1e-8 m and rad; about
+2.5 forward kinematics a call. Plain floats: it runs twice per physics step, where
+numpy's per-call cost would dominate.
 """
 
 from __future__ import annotations
@@ -17,9 +19,10 @@ import numpy as np
 
 from lnhd_cli.robot.model import MAX_REACH, kajita_leg
 
-TOLERANCE = 1e-9  # m and rad: the Newton steps stop below this error
+TOLERANCE = 1e-8  # m and rad: the Newton steps stop below this error
 MAX_ITERATIONS = 30
 MAX_STEP = 0.4  # rad: no joint moves further in one Newton step (a far start stays stable)
+CHORD_GAIN = 0.05  # a step with the last Jacobian must cut the error this much, else a new one
 START_KNEE = 0.6  # rad of knee bend the solver starts from, in the direction a knee bends
 
 
@@ -43,6 +46,10 @@ def _signed(solve, signs):
     def signed(*args):
         return [s * q for s, q in zip(signs, solve(*args))]
     return signed
+
+
+def _dot(a, b) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 def _matmul(a, b):
@@ -74,24 +81,25 @@ class NumericalLeg:
             parent = (joint_frame_r, position + rotation @ p0)  # the child frame at q = 0
         foot_r, foot_p = frames[leg.foot]
         last_r, last_p = parent
-        self.end = ((last_r.T @ foot_r).tolist(), (last_r.T @ (foot_p - last_p)).tolist())
+        end_r = last_r.T @ foot_r  # the foot link in the last joint's child (identity: None)
+        self.end = (None if np.allclose(end_r, np.eye(3), atol=1e-15) else end_r.tolist(),
+                    (last_r.T @ (foot_p - last_p)).tolist())
         self.rest = foot_r.tolist()  # the foot's rotation in the trunk frame at the zero pose
         self.limits = [(j.lower if j.lower is not None else -math.inf,
                         j.upper if j.upper is not None else math.inf) for j in joints]
         self.hip = [float(v) for v in robot.geometry.hip_offset[side]]
         self.reach = MAX_REACH * (robot.geometry.thigh + robot.geometry.shin)
         self.start = self._start(leg)
-        self.q = list(self.start)
+        self.reset()
 
     def _start(self, leg) -> list[float]:
         """Zero but the knee, bent by START_KNEE the way that moves the foot back (a knee's
         way), within the joint's limits."""
         knee = leg.roles.index("knee")
         q = [0.0] * 6
-        _, _, frames = self._fk(q, [0.0, 0.0, 0.0], [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]])
-        foot = self._fk(q, [0.0, 0.0, 0.0], [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]])[0]
-        p, z = frames[knee]
-        moves_x = z[1] * (foot[2] - p[2]) - z[2] * (foot[1] - p[1])  # (z x r)_x: d foot_x / d q
+        foot, _, frames = self._fk(q, [0.0, 0.0, 0.0], [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]])
+        _, py, pz, _, z1, z2 = frames[knee]
+        moves_x = z1 * (foot[2] - pz) - z2 * (foot[1] - py)  # (z x r)_x: d foot_x / d q
         bend = -START_KNEE if moves_x > 0 else START_KNEE
         lo, hi = self.limits[knee]
         if not lo <= bend <= hi:
@@ -100,54 +108,97 @@ class NumericalLeg:
         return q
 
     def reset(self) -> None:
-        """Forget the last answer (a new walk starts from the same guess)."""
-        self.q = list(self.start)
+        """Forget the last answers (a new walk starts from the same guess)."""
+        self.q, self.history, self.solved = list(self.start), [], False  # answers before q
+        self.inverse = None  # the last Jacobian's inverse, kept while it converges
+        self._target = None  # (foot rotation given, the foot link's target rotation)
 
     def _fk(self, q, trunk_pos, trunk_rot):
-        """(foot position, foot rotation, per joint (position, world axis))."""
-        r = [list(row) for row in trunk_rot]
-        p = [float(v) for v in trunk_pos]
+        """(foot position, foot rotation, per joint (position, world axis)), in scalars: six
+        joints of 3x3 products are what the solver spends its time on."""
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = trunk_rot
+        px, py, pz = float(trunk_pos[0]), float(trunk_pos[1]), float(trunk_pos[2])
         frames = []
+        cos, sin = math.cos, math.sin
         for (r0, p0, axis, k), angle in zip(self.links, q):
-            p = [p[i] + r[i][0] * p0[0] + r[i][1] * p0[1] + r[i][2] * p0[2] for i in range(3)]
+            a, b, c = p0
+            px, py, pz = (px + r00 * a + r01 * b + r02 * c, py + r10 * a + r11 * b + r12 * c,
+                          pz + r20 * a + r21 * b + r22 * c)
             if r0 is not None:
-                r = _matmul(r, r0)
-            z = [r[i][0] * axis[0] + r[i][1] * axis[1] + r[i][2] * axis[2] for i in range(3)]
-            frames.append((p, z))
-            c, s = math.cos(angle), math.sin(angle)
-            if k is not None:  # about a frame axis: two columns turn
-                s *= axis[k]
-                a, b = (k + 1) % 3, (k + 2) % 3
-                for row in r:
-                    ra, rb = row[a], row[b]
-                    row[a], row[b] = ra * c + rb * s, rb * c - ra * s
-            else:
+                (s00, s01, s02), (s10, s11, s12), (s20, s21, s22) = r0
+                r00, r01, r02 = (r00 * s00 + r01 * s10 + r02 * s20, r00 * s01 + r01 * s11 + r02 * s21,
+                                 r00 * s02 + r01 * s12 + r02 * s22)
+                r10, r11, r12 = (r10 * s00 + r11 * s10 + r12 * s20, r10 * s01 + r11 * s11 + r12 * s21,
+                                 r10 * s02 + r11 * s12 + r12 * s22)
+                r20, r21, r22 = (r20 * s00 + r21 * s10 + r22 * s20, r20 * s01 + r21 * s11 + r22 * s21,
+                                 r20 * s02 + r21 * s12 + r22 * s22)
+            ct, st = cos(angle), sin(angle)
+            if k == 0:  # about the frame's x (either way): columns y and z turn
+                sign = axis[0]
+                frames.append((px, py, pz, r00 * sign, r10 * sign, r20 * sign))
+                st *= sign
+                r01, r02 = r01 * ct + r02 * st, r02 * ct - r01 * st
+                r11, r12 = r11 * ct + r12 * st, r12 * ct - r11 * st
+                r21, r22 = r21 * ct + r22 * st, r22 * ct - r21 * st
+            elif k == 1:  # about y: columns z and x
+                sign = axis[1]
+                frames.append((px, py, pz, r01 * sign, r11 * sign, r21 * sign))
+                st *= sign
+                r02, r00 = r02 * ct + r00 * st, r00 * ct - r02 * st
+                r12, r10 = r12 * ct + r10 * st, r10 * ct - r12 * st
+                r22, r20 = r22 * ct + r20 * st, r20 * ct - r22 * st
+            elif k == 2:  # about z: columns x and y
+                sign = axis[2]
+                frames.append((px, py, pz, r02 * sign, r12 * sign, r22 * sign))
+                st *= sign
+                r00, r01 = r00 * ct + r01 * st, r01 * ct - r00 * st
+                r10, r11 = r10 * ct + r11 * st, r11 * ct - r10 * st
+                r20, r21 = r20 * ct + r21 * st, r21 * ct - r20 * st
+            else:  # any other axis (Rodrigues)
                 x, y, w = axis
-                t = 1.0 - c
-                turn = [[c + x * x * t, x * y * t - w * s, x * w * t + y * s],
-                        [y * x * t + w * s, c + y * y * t, y * w * t - x * s],
-                        [w * x * t - y * s, w * y * t + x * s, c + w * w * t]]
-                r = _matmul(r, turn)
-        end_r, end_p = self.end
-        p = [p[i] + r[i][0] * end_p[0] + r[i][1] * end_p[1] + r[i][2] * end_p[2] for i in range(3)]
-        return p, _matmul(r, end_r), frames
+                frames.append((px, py, pz, r00 * x + r01 * y + r02 * w,
+                               r10 * x + r11 * y + r12 * w, r20 * x + r21 * y + r22 * w))
+                t = 1.0 - ct
+                (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = _matmul(
+                    ((r00, r01, r02), (r10, r11, r12), (r20, r21, r22)),
+                    ((ct + x * x * t, x * y * t - w * st, x * w * t + y * st),
+                     (y * x * t + w * st, ct + y * y * t, y * w * t - x * st),
+                     (w * x * t - y * st, w * y * t + x * st, ct + w * w * t)))
+        end_r, (a, b, c) = self.end
+        foot = (px + r00 * a + r01 * b + r02 * c, py + r10 * a + r11 * b + r12 * c,
+                pz + r20 * a + r21 * b + r22 * c)
+        rotation = ((r00, r01, r02), (r10, r11, r12), (r20, r21, r22))
+        return foot, rotation if end_r is None else _matmul(rotation, end_r), frames
 
     def __call__(self, trunk_pos, trunk_rot, ankle_pos, foot_rot) -> list[float]:
-        target_r = _matmul(foot_rot, self.rest)
+        if self._target is None or self._target[0] is not foot_rot:  # the walker's is constant
+            self._target = (foot_rot, _matmul(foot_rot, self.rest))
+        target_r = self._target[1]
         target = self._within_reach(trunk_pos, trunk_rot, ankle_pos)
         q = self.q
+        if len(self.history) == 2:  # the targets move smoothly: the parabola through the last 3
+            q = [min(max(3 * (a - b) + c, lo), hi)
+                 for a, b, c, (lo, hi) in zip(q, *self.history, self.limits)]
+        last = math.inf
         for _ in range(MAX_ITERATIONS):
-            p, r, frames = self._fk(q, trunk_pos, trunk_rot)
-            error = [target[0] - p[0], target[1] - p[1], target[2] - p[2]]
-            # rotation error: half the skew part of target_r r^T (sin of the angle, times the axis)
-            m = [[sum(target_r[i][k] * r[j][k] for k in range(3)) for j in range(3)]
-                 for i in range(3)]
-            error += [0.5 * (m[2][1] - m[1][2]), 0.5 * (m[0][2] - m[2][0]),
-                      0.5 * (m[1][0] - m[0][1])]
-            if max(abs(e) for e in error) < TOLERANCE:
+            p, (r0, r1, r2), frames = self._fk(q, trunk_pos, trunk_rot)
+            # rotation error: half the skew part of m = target_r r^T (sin of the angle, times
+            # the axis); m[i][j] = target row i . r row j
+            t0, t1, t2 = target_r
+            error = [target[0] - p[0], target[1] - p[1], target[2] - p[2],
+                     0.5 * (_dot(t2, r1) - _dot(t1, r2)), 0.5 * (_dot(t0, r2) - _dot(t2, r0)),
+                     0.5 * (_dot(t1, r0) - _dot(t0, r1))]
+            size = max(abs(error[0]), abs(error[1]), abs(error[2]), abs(error[3]),
+                       abs(error[4]), abs(error[5]))
+            if size < TOLERANCE:
                 break
-            q = self._newton_step(q, p, frames, error)
-        self.q = q
+            if self.inverse is None or size > CHORD_GAIN * last:  # the old Jacobian no longer does
+                self.inverse = self._inverse_jacobian(p, frames)
+            last = size
+            q = self._step(q, error)
+        if self.solved:
+            self.history = [self.q, *self.history][:2]
+        self.q, self.solved = q, True
         return list(q)
 
     def _within_reach(self, trunk_pos, trunk_rot, ankle_pos) -> list[float]:
@@ -160,18 +211,25 @@ class NumericalLeg:
             return [float(v) for v in ankle_pos]
         return [hip[i] + d[i] * (self.reach / length) for i in range(3)]
 
-    def _newton_step(self, q, p, frames, error) -> list[float]:
-        jacobian = np.empty((6, 6))
-        for j, (pj, z) in enumerate(frames):
-            r = (p[0] - pj[0], p[1] - pj[1], p[2] - pj[2])
-            jacobian[:, j] = (z[1] * r[2] - z[2] * r[1], z[2] * r[0] - z[0] * r[2],
-                              z[0] * r[1] - z[1] * r[0], z[0], z[1], z[2])
+    @staticmethod
+    def _inverse_jacobian(p, frames) -> list[list[float]]:
+        """The inverse of the geometric Jacobian at the joints' ``frames`` (least squares where
+        it is singular), as nested lists."""
+        fx, fy, fz = p
+        jacobian = np.array([(z1 * (fz - jz) - z2 * (fy - jy), z2 * (fx - jx) - z0 * (fz - jz),
+                              z0 * (fy - jy) - z1 * (fx - jx), z0, z1, z2)
+                             for jx, jy, jz, z0, z1, z2 in frames]).T
         try:
-            step = np.linalg.solve(jacobian, error)
-        except np.linalg.LinAlgError:  # singular: the least-squares step
-            step = np.linalg.lstsq(jacobian, np.asarray(error), rcond=None)[0]
-        largest = float(np.abs(step).max())
-        if largest > MAX_STEP:
-            step = step * (MAX_STEP / largest)
-        return [min(max(v + float(s), lo), hi)
-                for v, s, (lo, hi) in zip(q, step.tolist(), self.limits)]
+            return np.linalg.inv(jacobian).tolist()
+        except np.linalg.LinAlgError:
+            return np.linalg.pinv(jacobian).tolist()
+
+    def _step(self, q, error) -> list[float]:
+        """q + J^-1 error (the last inverse: Newton's chord method), at most MAX_STEP per joint,
+        within the limits."""
+        e0, e1, e2, e3, e4, e5 = error
+        step = [a * e0 + b * e1 + c * e2 + d * e3 + f * e4 + g * e5
+                for a, b, c, d, f, g in self.inverse]
+        largest = max(abs(v) for v in step)
+        scale = MAX_STEP / largest if largest > MAX_STEP else 1.0
+        return [min(max(v + s * scale, lo), hi) for v, s, (lo, hi) in zip(q, step, self.limits)]

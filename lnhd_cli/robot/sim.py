@@ -309,7 +309,7 @@ class Walker:
                         for v, b in zip((float(swing_x), float(swing_y)), self.max_shift)]
         cop_x = cop_y = 0.0
         cop_n = 0
-        forces = {s: 0.0 for s in SIDES}
+        forces = {"left": 0.0, "right": 0.0}
         p, cid, pushes = self._p, self._client, self.scenario.pushes
         for _ in range(self.substeps):
             self._follow_command()
@@ -357,7 +357,7 @@ class Walker:
         q = (self._solve_left(trunk, _UPRIGHT, self._feet_left[k], foot_rot)
              + self._solve_right(trunk, _UPRIGHT, self._feet_right[k], foot_rot))
         self._p.setJointMotorControlArray(self.robot, self._motor_ids, self._p.POSITION_CONTROL,
-                                          targetPositions=q + self._held_q,
+                                          targetPositions=q + self._held_q if self._held_q else q,
                                           forces=self._motor_forces, physicsClientId=self._client)
 
     def _apply_pushes(self, t: float) -> None:
