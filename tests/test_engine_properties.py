@@ -85,6 +85,8 @@ def test_a_batch_equals_its_rows_one_by_one(rb, seed):
     one = np.array([engine.evaluate_one(*row) for row in x])
     assert np.allclose(batch, single, equal_nan=True, atol=1e-12)
     assert np.allclose(batch, one, equal_nan=True, atol=1e-9)
+    if rb.inference.defuzzifier == "wavg":  # the single-sample path ends in the same numpy calls
+        assert np.array_equal(single, one, equal_nan=True)
 
 
 @settings(max_examples=150, deadline=None)

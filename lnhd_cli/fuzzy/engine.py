@@ -360,24 +360,10 @@ class Engine:
         if tables is None:  # wavg
             return self._one_wavg(candidates, mu, rule_cols, weights)
         levels = [0.0] * len(self.output_terms)
-        ones = self._ones_column
-        r = 0
-        while candidates:
-            if candidates & 1:
-                strength = 1.0
-                for col in rule_cols[r]:
-                    if col != ones:
-                        m = mu.get(col, 0.0)
-                        if m < strength:
-                            strength = m
-                strength *= weights[r]
-                if strength < _NEGLIGIBLE:
-                    strength = 0.0
-                t = rule_term[r]
-                if strength > levels[t]:
-                    levels[t] = strength
-            candidates >>= 1
-            r += 1
+        for r, strength in self._fired(candidates, mu, rule_cols, weights):
+            t = rule_term[r]
+            if strength > levels[t]:
+                levels[t] = strength
         area = moment = 0.0
         for members, sign, m, cum_m, cum_ym, cum_y in tables:
             h = levels[members[0]]
@@ -395,24 +381,29 @@ class Engine:
         return moment / area if area > _EMPTY_AREA else math.nan
 
 
+    def _fired(self, candidates: int, mu: dict, rule_cols, weights):
+        """(rule, strength) of the ``candidates`` (a bit per rule), lowest first: the AND (min)
+        of the memberships ``mu`` times the weight, dust below ``_NEGLIGIBLE`` made 0."""
+        ones = self._ones_column
+        while candidates:
+            low = candidates & -candidates
+            candidates ^= low
+            r = low.bit_length() - 1
+            strength = 1.0
+            for col in rule_cols[r]:
+                if col != ones:
+                    m = mu.get(col, 0.0)
+                    if m < strength:
+                        strength = m
+            strength *= weights[r]
+            yield r, (strength if strength >= _NEGLIGIBLE else 0.0)
+
     def _one_wavg(self, candidates: int, mu: dict, rule_cols, weights) -> float:
         """The wavg output of one sample from its candidate rules: the strengths in plain
         floats, the weighted mean by the same numpy calls as :meth:`_infer` (the same bits)."""
         strengths = [0.0] * self.n_rules
-        ones = self._ones_column
-        r = 0
-        while candidates:
-            if candidates & 1:
-                strength = 1.0
-                for col in rule_cols[r]:
-                    if col != ones:
-                        m = mu.get(col, 0.0)
-                        if m < strength:
-                            strength = m
-                strength *= weights[r]
-                strengths[r] = strength if strength >= _NEGLIGIBLE else 0.0
-            candidates >>= 1
-            r += 1
+        for r, strength in self._fired(candidates, mu, rule_cols, weights):
+            strengths[r] = strength
         s = np.array([strengths])
         total = s.sum(axis=1)
         if not total[0] > 0:
