@@ -9,9 +9,11 @@ inside the commands that need them.
 from __future__ import annotations
 
 import functools
-import sys
 import json
+import re
+import sys
 import traceback
+import typing
 from pathlib import Path
 from typing import List, Optional
 
@@ -23,22 +25,139 @@ from lnhd_cli.errors import InputError, LnhdError, WorkError
 
 
 class _OneLineUsageErrors(TyperGroup):
-    """Usage errors (unknown option, missing argument, bad value) as one stderr line, exit 2."""
+    """Usage errors (unknown option, missing argument, bad value) as one stderr line, exit 2;
+    every command gets the conventions of :func:`_conventions` (number rule, metavars,
+    ``--quiet``/``--debug`` after the command name)."""
 
     def main(self, *args, standalone_mode: bool = True, **kwargs):
+        console.guard_streams()
         usage_error = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "UsageError")
         try:
             code = super().main(*args, standalone_mode=False, **kwargs)
         except usage_error as exc:
             if type(exc).__name__ == "NoArgsIsHelpError":  # bare `lnhd`: the help, as --help
-                typer.echo(exc.format_message())
-                code = 0
+                code = _echo_or_exit_1(exc.format_message())
             else:
                 typer.echo(f"error: {' '.join(exc.format_message().split())}", err=True)
                 code = exc.exit_code
+        except OSError as exc:  # --help or --version on a full or closed stdout
+            typer.echo(f"error: cannot write standard output: {exc.strerror or exc}", err=True)
+            code = 1
         if not standalone_mode:
             return code
         sys.exit(code if isinstance(code, int) else 0)
+
+    def get_command(self, ctx, cmd_name):
+        command = super().get_command(ctx, cmd_name)
+        if command is not None and not getattr(command, "_lnhd_conventions", False):
+            _conventions(command, self)
+        return command
+
+
+def _echo_or_exit_1(text: str) -> int:
+    try:
+        typer.echo(text)
+    except OSError as exc:
+        typer.echo(f"error: cannot write standard output: {exc.strerror or exc}", err=True)
+        return 1
+    return 0
+
+
+# what a value looks like in --help, by parameter name (then by type: NUMBER, INTEGER, TEXT)
+_METAVARS = {
+    "output": "FILE", "report": "FILE", "schema": "FILE", "rules": "FILE", "scenario": "FILE",
+    "eval_scenario": "FILE", "evaluation": "FILE", "record_dd": "FILE", "record_id": "FILE",
+    "out": "DIR", "weights": "W1,W2,...", "control": "INPUT", "output_variable": "NAME",
+    "op": "OP", "kind": "DD|ID", "method": "direct|heuristic", "aggregate": "sum|mean|max",
+    "fill": "nearest", "to": "yaml|fll|fis", "controller": "fuzzy|none|demo",
+    "feedback": "fuzzy|numeric", "init": "rules|random", "learn": "phase|all",
+    "keep": "best|last", "backend": "local|ray",
+}
+_ARGUMENT_METAVARS = {"data": "LOG", "inputs": "CSV"}
+_WHOLE = re.compile(r"\s*[-+]?[0-9]+\s*")
+
+
+def _conventions(command, group) -> None:
+    """What every command shares, set on its parameters in one place: numbers follow the
+    one number rule (``0.2_5``, ``1_0``, ``１`` are refused: Python's float() and int() take
+    them), help shows FILE, NUMBER and the like instead of Python types, and the global
+    ``--quiet``/``--debug`` are accepted after the command name too."""
+    for param in command.params:
+        annotation = getattr(getattr(param, "type_descriptor", None), "annotation", None)
+        kind = typing.get_args(annotation)[0] if typing.get_args(annotation) else annotation
+        argument = param.param_type_name == "argument"
+        whole = {int: True, float: False}.get(kind)
+        if whole is not None or argument:
+            param.__class__ = _adapted(type(param), whole, argument)
+        if argument:
+            name = param.metavar or _ARGUMENT_METAVARS.get(param.name, param.name.upper())
+            param.metavar = re.sub(r"[\[\].]", "", name)
+        elif param.metavar is None and not getattr(param, "is_flag", False):
+            param.metavar = _METAVARS.get(param.name) or {int: "INTEGER", float: "NUMBER"}.get(kind, "TEXT")
+    names = {p.name for p in command.params}
+    for flag in group.params:
+        if flag.name in ("quiet", "debug") and flag.name not in names:
+            command.params.append(_global_flag_copy(flag))
+    command._lnhd_conventions = True
+
+
+_ADAPTED: dict = {}
+
+
+def _adapted(base: type, whole: bool | None, argument: bool) -> type:
+    """A subclass of the parameter class ``base``: with ``whole`` not None it checks each
+    value's text by the number rule before typer converts it (nan and inf spellings pass:
+    the commands say why not); an ``argument`` shows as ``NAME``, ``NAME...`` or
+    ``[NAME]...`` in help, without a Python type."""
+    key = (base, whole, argument)
+    if key in _ADAPTED:
+        return _ADAPTED[key]
+    methods = {}
+    if whole is not None:
+        def process_value(self, ctx, value):
+            for text in (value if isinstance(value, (list, tuple)) else [value]):
+                if isinstance(text, str) and not _number_text(text, whole):
+                    what = "a whole number" if whole else "a number"
+                    raise typer.BadParameter(f"'{text.strip()}' is not {what}", ctx=ctx, param=self)
+            return base.process_value(self, ctx, value)
+
+        methods["process_value"] = process_value
+    if argument:
+        def shown(self) -> str:
+            return self.metavar + ("..." if self.nargs != 1 else "")
+
+        def usage(self) -> str:
+            return (self.metavar if self.required else f"[{self.metavar}]") + (
+                "..." if self.nargs != 1 else "")
+
+        methods.update(display_type_rich=lambda self, ctx: "", _rich_display_name=shown,
+                       _usage_display_name=usage, make_metavar=lambda self, *a, **k: usage(self))
+    _ADAPTED[key] = type(f"Lnhd{base.__name__}", (base,), methods)
+    return _ADAPTED[key]
+
+
+def _number_text(text: str, whole: bool) -> bool:
+    from lnhd_cli.fuzzy.numbers import looks_like_number
+
+    if whole:
+        return bool(_WHOLE.fullmatch(text))
+    return looks_like_number(text) or text.strip().lower() in ("nan", "+nan", "-nan")
+
+
+def _global_flag_copy(flag):
+    """The group's ``--quiet`` or ``--debug``, as a flag of a command (``lnhd check -q ...``)."""
+    import copy
+
+    copied = copy.copy(flag)
+    copied.expose_value = False
+    copied.is_eager = True
+
+    def turn_on(ctx, param, value):
+        if value:
+            console.set_quiet(True) if flag.name == "quiet" else _state.update(debug=True)
+
+    copied.callback = turn_on
+    return copied
 
 
 app = typer.Typer(

@@ -1,12 +1,15 @@
 """Messages and progress on stderr.
 
 Messages (summaries, warnings) are printed unless --quiet, also to a redirected stderr
-(a summary in a log file is useful); progress bars only on a terminal.
+(a summary in a log file is useful); progress bars only on a terminal. With stderr
+closed they are dropped: they never go to stdout, which carries data only.
 """
 
 from __future__ import annotations
 
+import os
 import sys
+import time
 from contextlib import contextmanager
 
 _state = {"quiet": False}
@@ -17,28 +20,62 @@ def set_quiet(quiet: bool) -> None:
     _state["quiet"] = quiet
 
 
+def guard_streams() -> None:
+    """Reopen closed standard descriptors (a shell's ``<&-``, ``>&-``, ``2>&-``) on /dev/null.
+
+    Otherwise the next file the command opens takes the free number, and what is meant
+    for stderr lands in an output. Python has set ``sys.stdin``/``sys.stdout``/``sys.stderr``
+    to None for them, which stays so: data for a closed stdout and reading a closed stdin
+    are refused (lnhd_cli.artifacts), messages for a closed stderr are dropped.
+    """
+    for fd, flags in ((0, os.O_RDONLY), (1, os.O_WRONLY), (2, os.O_WRONLY)):
+        try:
+            os.fstat(fd)
+        except OSError:
+            null = os.open(os.devnull, flags)
+            if null != fd:
+                os.dup2(null, fd)
+                os.close(null)
+
+
+def _line(text: str) -> None:
+    stream = sys.stderr
+    if stream is not None:  # print(file=None) would write to stdout
+        print(text, file=stream)
+
+
 def message(text: str) -> None:
     """An informational line on stderr (suppressed by --quiet)."""
     if not _state["quiet"]:
-        print(text, file=sys.stderr)
+        _line(text)
 
 
 def warn(text: str) -> None:
     """A warning line on stderr: shown unless --quiet."""
     if not _state["quiet"]:
-        print(f"warning: {text}", file=sys.stderr)
+        _line(f"warning: {text}")
 
 
 def interactive() -> bool:
     """Is a person watching stderr (a terminal, and not --quiet)?"""
-    return not _state["quiet"] and sys.stderr.isatty()
+    return not _state["quiet"] and sys.stderr is not None and sys.stderr.isatty()
 
 
 @contextmanager
-def progress(description: str, total: float):
-    """Yields ``advance(amount)``; a rich bar on a terminal, nothing otherwise."""
+def progress(description: str, total: float, *, lines: bool = False):
+    """Yields ``advance(amount)``; a rich bar on a terminal, else nothing, or with ``lines``
+    (for steps of minutes) one message per finished step with the time so far."""
     if not interactive():
-        yield lambda amount=1: None
+        if not lines or _state["quiet"]:
+            yield lambda amount=1: None
+            return
+        started, done = time.monotonic(), [0.0]
+
+        def advance(amount=1):
+            done[0] += amount
+            message(f"{description}: {done[0]:g} of {total:g} done ({elapsed(started)})")
+
+        yield advance
         return
     from rich.console import Console
     from rich.progress import BarColumn, Progress, TimeRemainingColumn, TextColumn
@@ -49,3 +86,9 @@ def progress(description: str, total: float):
     with bar:
         task = bar.add_task(description, total=total)
         yield lambda amount=1: bar.advance(task, amount)
+
+
+def elapsed(started: float) -> str:
+    """Minutes and seconds since ``started`` (a ``time.monotonic()`` reading): ``2 min 05 s``."""
+    seconds = int(time.monotonic() - started)
+    return f"{seconds // 60} min {seconds % 60:02d} s" if seconds >= 60 else f"{seconds} s"

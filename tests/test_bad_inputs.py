@@ -447,7 +447,7 @@ BAD_LOGS = [
      "as DD against an inverted rule base with --kind DD)"),
     ("unclosed quote", 'X,DX,swing\n0,0,0\n0,0,"0\n', "bad.csv:3: bad CSV: a quoted cell is not closed"),
     ("text after quote", 'X,DX,swing\n0,"0"x,0\n', "bad.csv:2: bad CSV: ',' expected after '\"'"),
-    ("quoted newline in a cell", 'X,DX,swing\n0,"0\n1",0\n', "bad.csv:2:2: column DX: '0\\n1' is not a fuzzy number (e.g. tri(a, b, c))"),
+    ("quoted newline in a cell", 'X,DX,swing\n0,"0\n1",0\n', "bad.csv:2:2: column DX: '0\\n1' is not a number"),
     ("header unclosed quote", 'X,"DX,swing\n0,0,0\n', "bad.csv:1: the header has an unclosed quote"),
     ("header empty name", "X,,swing\n0,0,0\n", "bad.csv:1: the header has an empty column name"),
     ("header duplicate", "X,DX,X,swing\n0,0,0,0\n", "bad.csv:1:3: column 'X' appears twice"),
@@ -561,15 +561,15 @@ def test_options_wrong_together_name_the_option(run, work):
 
 
 USAGE_ERRORS = [
-    (["infer"], "Missing argument 'rules'."),
+    (["infer"], "Missing argument 'RULES'."),
     (["simulate", "--out"], "Option '--out' requires an argument."),
     (["check", "sag.yaml", "--colour"], "No such option: --colour"),
     (["bogus"], "No such command 'bogus'."),
     (["train", "--rules", "sag.yaml", "--trials", "many", "--out", "run"],
-     "Invalid value for '--trials': Input should be a valid integer, unable to parse string as an integer"),
+     "Invalid value for '--trials': 'many' is not a whole number"),
     (["fuse", "sag.yaml", "sag.yaml", "--alpha", "half"],
-     "Invalid value for '--alpha': Input should be a valid number, unable to parse string as a number"),
-    (["simulate", "--seed", "1.5", "--out", "run"], "Invalid value for '--seed': Input should be a valid integer, unable to parse string as an integer"),
+     "Invalid value for '--alpha': 'half' is not a number"),
+    (["simulate", "--seed", "1.5", "--out", "run"], "Invalid value for '--seed': '1.5' is not a whole number"),
 ]
 
 

@@ -27,7 +27,9 @@ GAUSS_REACH = 8.0  # sigmas: a Gaussian's support for possibility (membership < 
 GBELL_FLOOR = 1e-6  # a generalized bell's support ends where its membership falls below this
 SMOOTH_GRID = 4000  # intervals of the grid on which possibility searches smooth shapes
 
-_NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+# ASCII digits only: Python's float() and re's \d also take other scripts' digits ('١', '１')
+# and float() takes separators ('1_0'), which docs/formats.md does not allow
+_NUMBER = r"[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?"
 _CALL = re.compile(r"^\s*([A-Za-z_]\w*)\s*\((.*)\)\s*$", re.S)
 _INTERVAL = re.compile(r"^\s*\[(.*)\]\s*$", re.S)
 _CRISP = re.compile(rf"^\s*{_NUMBER}\s*$")
@@ -54,6 +56,13 @@ def read_number(text: str) -> float | None:
     elif stripped.lower().lstrip("+-") not in ("inf", "infinity"):
         raise FuzzyNumberError(f"'{stripped}' is not a number")
     raise FuzzyNumberError(f"'{stripped}' is not a finite number")
+
+
+def looks_like_number(text: str) -> bool:
+    """Whether ``text`` is meant as a number: decimal notation (finite or not) or an
+    ``inf`` spelling, as opposed to a word, an interval or a fuzzy number."""
+    stripped = text.strip()
+    return bool(_CRISP.match(stripped)) or stripped.lower().lstrip("+-") in ("inf", "infinity")
 
 
 def format_number(value: float) -> str:

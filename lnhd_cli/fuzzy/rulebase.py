@@ -15,7 +15,6 @@ column for every error; :meth:`RuleBase.to_yaml` writes the canonical form
 from __future__ import annotations
 
 import itertools
-import math
 import re
 from typing import Any, Iterator, Literal, Mapping
 
@@ -23,7 +22,7 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator,
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number
+from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number, read_number
 
 FORMAT_VERSION = 1
 AND_NORMS = ("min", "prod", "lukasiewicz")
@@ -364,10 +363,10 @@ def parse_rule_text(text: str, output: str) -> Rule:
     dob = 1.0
     if match.group("with") is not None:
         try:
-            dob = float(match.group("with"))
-        except ValueError:
-            raise RuleBaseError(f"degree of belief '{match.group('with')}' is not a number") from None
-        if not math.isfinite(dob):
+            dob = read_number(match.group("with"))  # the one number rule (no '0.2_5', no '０.５')
+        except FuzzyNumberError as exc:
+            raise RuleBaseError(f"degree of belief {exc.message}") from None
+        if dob is None:
             raise RuleBaseError(f"degree of belief '{match.group('with')}' is not a finite number")
     return Rule(antecedent=antecedent, consequent=then.group(2), dob=dob)
 

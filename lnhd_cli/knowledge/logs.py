@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lnhd_cli.errors import DataError, FuzzyNumberError
-from lnhd_cli.fuzzy.numbers import (FuzzyNumber, TermBank, interval_possibility, parse_fuzzy_number,
-                                    possibility, read_number)
+from lnhd_cli.fuzzy.numbers import (FuzzyNumber, TermBank, interval_possibility, looks_like_number,
+                                    parse_fuzzy_number, possibility, read_number)
 from lnhd_cli.fuzzy.rulebase import MIRRORED_INPUTS, RuleBase, Variable
 
 _NUMERIC_CHARS = {ord(c): None for c in "0123456789eE+-., \t\r\n"}
@@ -179,10 +179,10 @@ def _check_meta(meta: dict[str, str], file: str) -> None:
             raise DataError(f"metadata kind: {shown}", file=file, line=lines.get("kind"), column=1)
     if "reliability" in meta:
         try:
-            value = float(meta["reliability"])
-        except ValueError:
-            value = float("nan")
-        if not 0.0 <= value <= 1.0:
+            value = read_number(meta["reliability"])  # the one number rule: no '0.2_5', no '０.５'
+        except FuzzyNumberError:
+            value = None
+        if value is None or not 0.0 <= value <= 1.0:
             raise DataError(f"metadata reliability: '{meta['reliability']}' is not a number "
                             "in [0, 1]", file=file, line=lines.get("reliability"), column=1)
 
@@ -327,16 +327,15 @@ def read_log(text: str, file: str, rule_base: RuleBase, *, kind: str | None = No
 
 
 def _parse_cell(text: str, var: Variable, file: str, line: int, position: int):
-    if text[0] in "+-.0123456789" or text.lower() in ("inf", "infinity"):
+    # a cell that starts like a number (a digit of any script, a sign, a dot) can only be one:
+    # the one number rule says whether it is (no '1_0', no '１')
+    if text[0] in "+-." or text[0].isdecimal() or looks_like_number(text):
         try:
             value = read_number(text)
-        except FuzzyNumberError:
-            value = None  # not a plain number: an interval, a fuzzy number or an error below
-        else:
-            return (np.nan, np.nan) if value is None else (value, value)
-        if text.lower().lstrip("+-") in ("inf", "infinity") or _looks_numeric(text):
-            raise DataError(f"column {var.name}: '{text}' is not a finite number", file=file,
-                            line=line, column=position + 1)
+        except FuzzyNumberError as exc:
+            raise DataError(f"column {var.name}: {exc.message}", file=file, line=line,
+                            column=position + 1) from None
+        return (np.nan, np.nan) if value is None else (value, value)
     try:
         datum = parse_fuzzy_number(text, data=True)
     except FuzzyNumberError as exc:
@@ -353,14 +352,6 @@ def _parse_cell(text: str, var: Variable, file: str, line: int, position: int):
     if datum.kind == "interval":
         return (datum.params[0], datum.params[1])
     return datum
-
-
-def _looks_numeric(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _finish(file, meta, columns, rows, ignored) -> Log:
