@@ -4,13 +4,16 @@ Only plain data is read: mappings, sequences, strings, numbers, ``true``/``false
 and ``null``. Refused with the line and column: aliases and anchors (a few
 hundred bytes of nested aliases expand to gigabytes), tags other than the
 standard ones (``!!str`` and friends), nesting deeper than ``MAX_DEPTH``, files
-over ``MAX_BYTES``, merge keys (``<<``), numbers that are not finite (``.inf``,
-``.nan``, ``1e400``) and duplicate keys (which PyYAML would silently merge).
-Loading keeps the line and column of every mapping key and sequence item, so a
-validation error deep in a document can name where it is. Only ``true``/``false``
-read as booleans (a term called ``NO`` or ``ON`` stays a name), dates stay text,
-and ``1e-3`` is a number as in YAML 1.2. Models are validated strictly: a number
-field takes a number, not ``true`` nor a quoted string.
+over ``MAX_BYTES`` (counted in bytes), merge keys (``<<``), numbers that are not
+finite (``.inf``, ``.nan``, ``1e400``) and duplicate keys (which PyYAML would
+silently merge), also keys that differ in YAML but not once read as text (``1``
+and ``'1'``). Loading keeps the line and column of every mapping key and sequence
+item, so a validation error deep in a document can name where it is. Scalars are
+resolved by YAML 1.2's core schema on libyaml's parser (PyYAML resolves YAML
+1.1's): only ``true``/``false`` are booleans (a term called ``NO`` or ``ON`` stays
+a name), dates stay text, ``1e-3`` is a number, ``0101`` is 101 and ``1_000``,
+``1:30``, ``0b101`` are text. Models are validated strictly: a number field takes
+a number, not ``true`` nor a quoted string.
 """
 
 from __future__ import annotations
@@ -89,24 +92,53 @@ else:  # pragma: no cover
             yaml.resolver.Resolver.__init__(self)
 
 
-_FLOAT = re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*\.[0-9_]*|\.[0-9][0-9_]*|[0-9][0-9_]*(?=[eE]))
-    (?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$""", re.X)
+# YAML 1.2's core schema (yaml.org/spec/1.2.2, 10.3.2), not PyYAML's YAML 1.1: no yes/no/on/off
+# booleans, no dates, no '1_000', '1:30' (base 60), '0b101' or '0101' as octal ('0101' is
+# 101, '0o145' is octal, '0x65' hex); '1e-3' is a float. First match wins, ints before floats.
+_CORE = [
+    ("null", r"(?:~|null|Null|NULL|)", "~nN"),
+    ("bool", r"(?:true|True|TRUE|false|False|FALSE)", "tTfF"),
+    ("int", r"(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)", "-+0123456789"),
+    ("float", r"(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+              r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))", "-+.0123456789"),
+]
+_CORE_RE = {tag: re.compile(f"^{pattern}$") for tag, pattern, _ in _CORE}
+_Loader.yaml_implicit_resolvers = {}
+for _tag, _pattern, _first in _CORE:
+    _Loader.add_implicit_resolver(_STANDARD + _tag, _CORE_RE[_tag], list(_first) + (
+        [""] if _tag == "null" else []))
+# '<<' still resolves as a merge key, so that it is refused by name rather than read as text
+_Loader.add_implicit_resolver(_STANDARD + "merge", re.compile(r"^(?:<<)$"), ["<"])
 
-# YAML 1.1 reads yes/no/on/off as booleans and 2024-01-01 as a date; in lnhd files they
-# are names and text. Floats as YAML 1.2: 1e-3 is a number.
-_Loader.yaml_implicit_resolvers = {
-    key: [(tag, regexp) for tag, regexp in value
-          if tag not in (_STANDARD + "bool", _STANDARD + "float", _STANDARD + "timestamp",
-                         _STANDARD + "value")]
-    for key, value in yaml.SafeLoader.yaml_implicit_resolvers.copy().items()
-}
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
-for _first, _resolvers in _Loader.yaml_implicit_resolvers.items():
-    if _first in "-+.0123456789":
-        _resolvers.insert(0, (_STANDARD + "float", _FLOAT))  # before int: 1e3 is a float
-for _first in "-+.0123456789":
-    _Loader.yaml_implicit_resolvers.setdefault(_first, [(_STANDARD + "float", _FLOAT)])
+
+def _core_scalar(tag: str):
+    """A constructor reading a scalar by the core schema's ``tag`` rule, also when the tag is
+    written out (``!!int 1_0`` is refused, not read as PyYAML's 10)."""
+    expected = {"int": "a whole number", "float": "a number", "bool": "true or false",
+                "null": "null"}[tag]
+
+    def construct(loader, node):
+        text = loader.construct_scalar(node)
+        if not _CORE_RE[tag].match(text):
+            raise yaml.constructor.ConstructorError(None, None, f"'{text}' is not {expected}",
+                                                    node.start_mark)
+        if tag == "null":
+            return None
+        if tag == "bool":
+            return text.lower() == "true"
+        if tag == "int":
+            base = {"0o": 8, "0x": 16}.get(text[:2])
+            return int(text[2:], base) if base else int(text, 10)  # '010' is ten
+        lowered = text.lower()
+        if lowered.endswith(".inf"):
+            return -math.inf if text.startswith("-") else math.inf
+        return math.nan if lowered == ".nan" else float(text)
+
+    return construct
+
+
+for _tag in ("null", "bool", "int", "float"):
+    _Loader.add_constructor(_STANDARD + _tag, _core_scalar(_tag))
 
 
 def _line_column(text: str, index: int) -> tuple[int, int]:
@@ -120,7 +152,8 @@ def load_with_marks(text: str, *, file: str, error: type[InputError] = InputErro
 
     An empty document (nothing but blanks and comments) is an error, or None with ``allow_empty``.
     """
-    if len(text) > MAX_BYTES:
+    # the limit counts bytes: a character may take up to four in UTF-8
+    if len(text) > MAX_BYTES or (4 * len(text) > MAX_BYTES and len(text.encode("utf-8")) > MAX_BYTES):
         raise error(f"larger than {MAX_BYTES // (1024 * 1024)} MB: not a file lnhd reads",
                     file=file)
     loader = _Loader(text)
@@ -160,6 +193,7 @@ def _construct(loader, node, path, marks, file, error):
     marks.setdefault(path, (node.start_mark.line + 1, node.start_mark.column + 1))
     if isinstance(node, yaml.MappingNode):
         result = {}
+        written: dict[str, tuple[str, int]] = {}  # a key as text (JSON's view) -> as written, line
         for key_node, value_node in node.value:
             where = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
             if key_node.tag == _STANDARD + "merge":
@@ -169,8 +203,16 @@ def _construct(loader, node, path, marks, file, error):
                 raise error("a mapping key must be a plain value", file=file,
                             line=where[0], column=where[1])
             key = _scalar(loader, key_node, file, error)
-            if key in result:
-                raise error(f"duplicate key '{key}'", file=file, line=where[0], column=where[1])
+            # 1 and '1' are two keys in YAML but one once the data is read as text (validation
+            # goes through JSON, where every key is text): one would silently replace the other
+            as_text, as_written = _key_text(key), _written(key_node)
+            if as_text in written or key in result:  # Python too takes 1, 1.0 and true as one
+                before, line = written.get(as_text) or next(
+                    w for k, w in zip(result, written.values()) if k == key)
+                again = "" if before == as_written else f" (line {line} has it as {before})"
+                raise error(f"duplicate key {as_written}{again}", file=file, line=where[0],
+                            column=where[1])
+            written[as_text] = (as_written, where[0])
             marks[path + (key,)] = where
             result[key] = _construct(loader, value_node, path + (key,), marks, file, error)
         return result
@@ -178,6 +220,16 @@ def _construct(loader, node, path, marks, file, error):
         return [_construct(loader, item, path + (i,), marks, file, error)
                 for i, item in enumerate(node.value)]
     return _scalar(loader, node, file, error)
+
+
+def _key_text(key) -> str:
+    """A key as JSON writes it (every JSON key is text)."""
+    return key if isinstance(key, str) else json.dumps(key)
+
+
+def _written(node) -> str:
+    """A key as the file writes it: quoted when it is quoted there or plain text."""
+    return f"'{node.value}'" if node.style in ("'", '"') or node.tag == _STANDARD + "str" else node.value
 
 
 def _scalar(loader, node, file, error):
@@ -271,6 +323,13 @@ def _message(err: dict) -> str:
 
 class _Dumper(yaml.SafeDumper):
     pass
+
+
+# text that either schema would read as something else is written quoted: the core schema's
+# rules (a name '0o17' or '1e3' stays text for lnhd) on top of YAML 1.1's (for other tools)
+_Dumper.yaml_implicit_resolvers = {k: list(v) for k, v in yaml.SafeDumper.yaml_implicit_resolvers.items()}
+for _tag, _pattern, _first in _CORE:
+    _Dumper.add_implicit_resolver(_STANDARD + _tag, _CORE_RE[_tag], list(_first))
 
 
 def _represent_list(dumper, data):

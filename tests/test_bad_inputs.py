@@ -268,6 +268,59 @@ def test_a_yaml_file_over_the_size_limit_is_refused_unread(run, work):
                    files={"bad.yaml": big})
 
 
+YAML_1_2 = [  # YAML 1.2's core schema, not PyYAML's 1.1: these are text, so not numbers
+    ("underscore", "1_01", "expected a whole number, got '1_01'"),
+    ("base 60", "1:41", "expected a whole number, got '1:41'"),
+    ("binary", "0b1100101", "expected a whole number, got '0b1100101'"),
+    ("hex float", "0x1p3", "expected a whole number, got '0x1p3'"),
+    ("full-width", "\uff11\uff10\uff11", "expected a whole number, got '\uff11\uff10\uff11'"),
+    ("float tag", "!!float 1_01", "'1_01' is not a number"),
+    ("int tag", "!!int 0b1", "'0b1' is not a whole number"),
+]
+
+
+def test_yaml_scalars_follow_yaml_1_2_core_schema(run, work):
+    head = "lnhd: 1\nname: t\nkind: DR\ninputs:\n  X: {range: [-1, 1], terms: [N, Z, P]}\n" \
+           "outputs:\n  u: {range: [-1, 1], terms: [N, Z, P]}\ninference:\n  resolution: "
+    _expect_all(run, work, [(["check", "bad.yaml"], f"bad.yaml:9:{3 if 'tag' not in name else 15}: "
+                             + (f"inference.resolution: {message}" if "tag" not in name else message),
+                             {"bad.yaml": head + value + "\n"}) for name, value, message in YAML_1_2])
+    for written, read in (("0101", 101), ("0o145", 101), ("0x65", 101), ("+101", 101)):
+        (work / "ok.yaml").write_text(head + written + "\n")
+        result = run("convert", "ok.yaml")
+        assert result.exit_code == 0 and f"  resolution: {read}\n" in result.stdout, written
+
+
+COLLIDING_KEYS = [
+    ("int and text", "  1: {range: [-1, 1], terms: [N, P]}\n  '1': {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key '1' (line 5 has it as 1)"),
+    ("float and int", "  1.0: {range: [-1, 1], terms: [N, P]}\n  1: {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key 1 (line 5 has it as 1.0)"),
+    ("octal-looking", "  0101: {range: [-1, 1], terms: [N, P]}\n  101: {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key 101 (line 5 has it as 0101)"),
+    ("bool and text", "  true: {range: [-1, 1], terms: [N, P]}\n  \"true\": {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key 'true' (line 5 has it as true)"),
+    ("null and tilde", "  null: {range: [-1, 1], terms: [N, P]}\n  ~: {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key ~ (line 5 has it as null)"),
+]
+
+
+def test_keys_that_are_one_once_read_as_text_are_duplicates(run, work):
+    head = "lnhd: 1\nname: t\nkind: DR\ninputs:\n"
+    tail = "outputs:\n  u: {range: [-1, 1], terms: [N, P]}\n"
+    _expect_all(run, work, [(["check", "bad.yaml"], f"bad.yaml:{where}", {"bad.yaml": head + keys + tail})
+                            for _, keys, where in COLLIDING_KEYS])
+
+
+def test_the_yaml_size_limit_counts_bytes_not_characters(run, work):
+    from lnhd_cli.yamlio import MAX_BYTES
+
+    wide = "lnhd: 1\n" + ("# " + "\u00e9" * 40 + "\n") * (MAX_BYTES // 82 + 1)  # 82 bytes, 42 characters
+    assert len(wide) < MAX_BYTES < len(wide.encode("utf-8"))
+    _expect_exit_2(run, work, ["check", "bad.yaml"], "bad.yaml: larger than 8 MB: not a file lnhd reads",
+                   files={"bad.yaml": wide})
+
+
 # ============================================================================ 3. numbers
 RULE_HEAD = ("lnhd: 1\nname: t\nkind: DR\ninputs:\n  X: {range: [-1, 1], terms: [N, Z, P]}\n"
              "outputs:\n  u: {range: [-1, 1], terms: [N, Z, P]}\n")
@@ -416,6 +469,52 @@ BAD_OPTION_NUMBERS = [
 
 def test_numbers_in_options_must_be_finite_and_in_range(run, work):
     _expect_all(run, work, BAD_OPTION_NUMBERS)
+
+
+# digits docs/formats.md does not allow, which Python's float() and int() take
+FOREIGN_NUMBERS = ["0.2_5", "1_0", "\uff10.\uff15", "\u0660.\u0665", "\u0966.\u096b", "1e\uff13"]
+
+
+def test_numbers_with_separators_or_other_scripts_digits_are_refused_everywhere(run, work):
+    cases = []
+    for text in FOREIGN_NUMBERS:
+        cases += [
+            (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--alpha", text],
+             f"Invalid value for '--alpha': '{text}' is not a number"),
+            (["fuse", "sag.yaml", "sag.yaml", "--reliability", "1", "--reliability", text],
+             f"Invalid value for '--reliability': '{text}' is not a number"),
+            (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--trials", text, "--out", "run"],
+             f"Invalid value for '--trials': '{text}' is not a whole number"),
+            (["simulate", "--controller", "none", "--seed", text, "--out", "run"],
+             f"Invalid value for '--seed': '{text}' is not a whole number"),
+            # a log of numbers (numpy's reader declines it) and a mixed one (row by row)
+            (["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml"],
+             f"bad.csv:3:1: column X: '{text}' is not a number", {"bad.csv": f"X,DX,swing\n0,0,0\n{text},0,0\n"}),
+            (["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml"],
+             f"bad.csv:3:1: column X: '{text}' is not a number", {"bad.csv": f"X,DX,swing\n0,0,PS\n{text},0,PS\n"}),
+            (["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml"],
+             f"bad.csv:2:1: column X: interval: '{text}' is not a number",
+             {"bad.csv": f'X,DX,swing\n"[0, {text}]",0,PS\n'}),
+            (["infer", "sag.yaml", "bad.csv", "-o", "o.csv"], f"bad.csv:3:2: column DX: '{text}' is not a number",
+             {"bad.csv": f"X,DX\n0,0\n0,{text}\n"}),
+            (["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml"],
+             f"bad.csv:1:1: metadata reliability: '{text}' is not a number in [0, 1]",
+             {"bad.csv": f"# reliability: {text}\nX,DX,swing\n0,0,0\n"}),
+            (["check", "bad.yaml"], f"bad.yaml:9:5: degree of belief '{text}' is not a number",
+             {"bad.yaml": RULE_HEAD + f"rules:\n  - IF X is N THEN u is P WITH {text}\n"}),
+            (["check", "bad.yaml"], f"bad.yaml:5:31: term N of X: tri: '{text}' is not a number",
+             {"bad.yaml": RULE_HEAD.replace("terms: [N, Z, P]}\nout", f"terms: {{N: 'tri(-1, {text}, 1)'}}}}\nout", 1)}),
+        ]
+    _expect_all(run, work, cases)
+
+
+def test_a_seed_with_a_leading_zero_is_decimal_in_the_manifest(run, work):
+    result = run("-q", "simulate", "--controller", "none", "--scenario", "short.yaml", "--seed", "010",
+                 "--out", "a")
+    assert result.exit_code == 0 and json.loads((work / "a/manifest.json").read_text())["seed"] == 10
+    (work / "s.yaml").write_text(SHORT_SCENARIO + "seed: 010\n")  # YAML 1.1 would read 8
+    result = run("-q", "simulate", "--controller", "none", "--scenario", "s.yaml", "--out", "b")
+    assert result.exit_code == 0 and json.loads((work / "b/manifest.json").read_text())["seed"] == 10
 
 
 # ============================================================================ 4. CSV
