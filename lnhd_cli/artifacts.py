@@ -35,7 +35,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from lnhd_cli.errors import InputError, WorkError
+from lnhd_cli.errors import InputError, WorkError, shown_name
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
 _FD_PATH = re.compile(r"^/(?:dev/fd|proc/self/fd)/(\d+)$")
@@ -64,27 +64,51 @@ def decode_text(raw: bytes, name: str) -> str:
     return text
 
 
-def read_text(path: str) -> tuple[str, str]:
-    """Text of ``path`` (``-`` is standard input) and the name to use in messages."""
+MAX_INPUT_BYTES = 256 * 1024 * 1024  # the largest input read (a log of millions of rows fits)
+
+
+def read_text(path: str, limit: int = MAX_INPUT_BYTES) -> tuple[str, str]:
+    """Text of ``path`` (``-`` is standard input) and the name to use in messages.
+
+    At most ``limit`` bytes: one more is read to tell, never the whole of an endless
+    source (``/dev/zero``, ``yes |``), and more is an :class:`InputError`.
+    """
     if path == "-":
+        if sys.stdin is None:  # the shell closed it (<&-)
+            raise InputError("standard input is closed: nothing to read", file="<stdin>")
         stream = getattr(sys.stdin, "buffer", None)
-        raw = stream.read() if stream is not None else sys.stdin.read().encode("utf-8")
-        return decode_text(raw, "<stdin>"), "<stdin>"
+        raw = stream.read(limit + 1) if stream is not None else sys.stdin.read(limit + 1).encode("utf-8")
+        return decode_text(_within(raw, limit, "<stdin>"), "<stdin>"), "<stdin>"
     if not path:
         raise InputError("an input file name is empty")
+    name = shown_name(path)
     if _fd_alias(path) in (1, 2):  # reading one's own stdout (a pipe) would wait forever
-        raise InputError(f"{path} is an output, not an input", file=path)
+        raise InputError(f"{name} is an output, not an input", file=path)
     try:
-        raw = Path(path).read_bytes()
+        with open(path, "rb") as handle:
+            raw = handle.read(limit + 1)
     except FileNotFoundError:
-        raise InputError(f"no such file: {path}", file=path) from None
+        raise InputError(f"no such file: {name}", file=path) from None
     except IsADirectoryError:
-        raise InputError(f"is a directory, not a file: {path}", file=path) from None
+        raise InputError(f"is a directory, not a file: {name}", file=path) from None
     except NotADirectoryError:
-        raise InputError(f"no such file (a parent is not a folder): {path}", file=path) from None
+        raise InputError(f"no such file (a parent is not a folder): {name}", file=path) from None
     except PermissionError:
-        raise InputError(f"permission denied: {path}", file=path) from None
-    return decode_text(raw, path), path
+        raise InputError(f"permission denied: {name}", file=path) from None
+    except OSError as exc:  # a socket, a device that cannot be read, ...
+        raise InputError(f"cannot read {name}: {exc.strerror or exc}", file=path) from None
+    return decode_text(_within(raw, limit, path), path), path
+
+
+def _within(raw: bytes, limit: int, name: str) -> bytes:
+    if len(raw) > limit:
+        raise InputError(f"larger than {_megabytes(limit)}: not a file lnhd reads", file=name)
+    return raw
+
+
+def _megabytes(limit: int) -> str:
+    mb = 1024 * 1024
+    return f"{limit // mb} MB" if limit % mb == 0 else f"{limit} bytes"
 
 
 # ----------------------------------------------------------------------------- outputs
@@ -107,20 +131,21 @@ def classify_output(path: str | os.PathLike, option: str = "output") -> tuple[st
     Kinds: ``stdout``; ``fd`` (a /dev/fd/N name: written to that descriptor); ``stream``
     (FIFO or character device, written in place); ``file`` (written atomically).
     """
-    if isinstance(path, str) and path == "-":
-        return STDOUT, None
     text = os.fspath(path)
+    shown = shown_name(text) if text else text
+    fd = 1 if isinstance(path, str) and path == "-" else _fd_alias(text)
+    if fd in (1, 2):
+        if (sys.stdout if fd == 1 else sys.stderr) is None:  # the shell closed it (>&-)
+            raise InputError(f"{option} {shown}: standard {'output' if fd == 1 else 'error'} "
+                             "is closed")
+        return (STDOUT if fd == 1 else STDERR), None
     if not text:
         raise InputError(f"{option}: the file name is empty")
-    fd = _fd_alias(text)
-    if fd == 1:
-        return STDOUT, None
-    if fd == 2:
-        return STDERR, None
     if fd is not None:
+        _check_descriptor(fd, option, shown)
         return FD, str(fd)
     if text.endswith("/") or os.path.basename(text) in (".", ".."):
-        raise InputError(f"{option} {text}: names a folder, not a file")
+        raise InputError(f"{option} {shown}: names a folder, not a file")
     real = os.path.realpath(text)  # symbolic links: write through to their target
     try:
         info = os.stat(real)
@@ -129,18 +154,65 @@ def classify_output(path: str | os.PathLike, option: str = "output") -> tuple[st
     except NotADirectoryError:
         info = None  # the parent walk below says which part is not a folder
     except OSError as exc:
-        raise InputError(f"{option} {text}: cannot use it ({exc.strerror})") from None
+        raise InputError(f"{option} {shown}: cannot use it ({exc.strerror})") from None
     if info is not None:
         if stat.S_ISDIR(info.st_mode):
-            raise InputError(f"{option} {text}: is a folder, not a file")
+            raise InputError(f"{option} {shown}: is a folder, not a file")
         if stat.S_ISFIFO(info.st_mode) or stat.S_ISCHR(info.st_mode):
             if not os.access(real, os.W_OK):
-                raise InputError(f"{option} {text}: permission denied")
+                raise InputError(f"{option} {shown}: permission denied")
             return STREAM, real
         if not stat.S_ISREG(info.st_mode):
-            raise InputError(f"{option} {text}: is not a regular file, FIFO or character device")
-    _check_parent(real if os.path.islink(text) else text, text, option)
+            raise InputError(f"{option} {shown}: is not a regular file, FIFO or character device")
+    _check_filesystem(real, shown, option)
+    _check_parent(real if os.path.islink(text) else text, shown, option)
     return FILE, real
+
+
+def _check_descriptor(fd: int, option: str, shown: str) -> None:
+    """A /dev/fd/N output: N must be open for writing (the shell's ``3>file``)."""
+    import fcntl
+
+    try:
+        flags = fcntl.fcntl(fd, fcntl.F_GETFL)
+    except OSError:
+        raise InputError(f"{option} {shown}: descriptor {fd} is not open") from None
+    if flags & os.O_ACCMODE == os.O_RDONLY:
+        raise InputError(f"{option} {shown}: descriptor {fd} is open for reading only")
+
+
+# the kernel's own filesystems: their files are interfaces, a new file cannot be made there
+_PSEUDO_FILESYSTEMS = {"proc", "sysfs", "cgroup", "cgroup2", "debugfs", "tracefs", "securityfs",
+                       "configfs", "pstore", "bpf", "efivarfs", "fusectl", "binfmt_misc", "devpts",
+                       "mqueue", "nsfs", "rpc_pipefs", "autofs"}
+
+
+def _check_filesystem(real: str, shown: str, option: str) -> None:
+    """Refuse a file on /proc, /sys and the like (a write there fails, or does something else)."""
+    mount, kind = _mount_of(real)
+    if kind in _PSEUDO_FILESYSTEMS:
+        raise InputError(f"{option} {shown}: {mount} is the kernel's {kind} filesystem, "
+                         "not a place for files")
+
+
+def _mount_of(real: str) -> tuple[str | None, str | None]:
+    """The mount point holding the absolute path ``real`` and its filesystem type (Linux's
+    /proc/self/mountinfo; (None, None) where there is none)."""
+    try:
+        with open("/proc/self/mountinfo", encoding="utf-8", errors="replace") as handle:
+            lines = handle.read().splitlines()
+    except OSError:
+        return None, None
+    best, kind = None, None
+    for line in lines:
+        fields = line.split(" ")
+        if "-" not in fields or len(fields) < 5:
+            continue
+        mount = re.sub(r"\\([0-7]{3})", lambda m: chr(int(m.group(1), 8)), fields[4])
+        inside = real == mount or real.startswith(mount.rstrip("/") + "/")
+        if inside and (best is None or len(mount) >= len(best)):  # later mounts hide earlier ones
+            best, kind = mount, fields[fields.index("-") + 1]
+    return best, kind
 
 
 def _check_parent(where: str, text: str, option: str) -> None:
@@ -152,27 +224,31 @@ def _check_parent(where: str, text: str, option: str) -> None:
             break
         parent = up
     if not os.path.isdir(parent):
-        raise InputError(f"{option} {text}: {parent} is not a folder")
+        raise InputError(f"{option} {text}: {shown_name(parent)} is not a folder")
     if not os.access(parent, os.W_OK | os.X_OK):
-        raise InputError(f"{option} {text}: cannot create files in {parent} (permission denied)")
+        raise InputError(f"{option} {text}: cannot create files in {shown_name(parent)} "
+                         "(permission denied)")
 
 
 def check_outputs(files: dict[str, str | None] | None = None, *, folder: str | None = None,
                   folder_option: str = "--out", folder_files: tuple[str, ...] | list[str] = (),
-                  folder_dirs: tuple[str, ...] | list[str] = ()) -> Path | None:
+                  folder_dirs: tuple[str, ...] | list[str] = (), stdout: bool = False) -> Path | None:
     """Check every output of a command before any work starts; returns the folder's path.
 
     ``files`` maps an option to its target (None: not asked for); ``folder`` is an
     ``--out`` folder whose files ``folder_files`` (and subfolders ``folder_dirs``) the
-    command writes. Refuses a target
-    that cannot be written, two outputs on one file, and two outputs on standard output.
-    Creates nothing.
+    command writes; ``stdout``: the command writes its result to standard output.
+    Refuses a target that cannot be written, two outputs on one file, and two outputs
+    on standard output. Creates nothing.
     """
     seen: dict[str, str] = {}
     stdout_by = None
+    if stdout and sys.stdout is None:
+        raise InputError("standard output is closed: the result goes there")
 
-    def claim(kind: str, where: str | None, option: str, shown: str) -> None:
+    def claim(kind: str, where: str | None, option: str, target: str) -> None:
         nonlocal stdout_by
+        shown = shown_name(target)
         if kind == STDOUT:
             if stdout_by is not None:
                 raise InputError(f"{option} {shown}: standard output already carries {stdout_by}")
@@ -204,14 +280,15 @@ def check_out_dir(out: str, option: str = "--out") -> Path:
         raise InputError(f"{option} needs a folder, not '-'")
     if not out:
         raise InputError(f"{option}: the folder name is empty")
-    real = os.path.realpath(out)
+    real, shown = os.path.realpath(out), shown_name(out)
+    _check_filesystem(real, shown, option)
     if os.path.exists(real):
         if not os.path.isdir(real):
-            raise InputError(f"{option} {out}: exists and is not a folder")
+            raise InputError(f"{option} {shown}: exists and is not a folder")
         if not os.access(real, os.W_OK | os.X_OK):
-            raise InputError(f"{option} {out}: cannot create files in it (permission denied)")
+            raise InputError(f"{option} {shown}: cannot create files in it (permission denied)")
     else:
-        _check_parent(real if os.path.islink(out) else out.rstrip("/") or "/", out, option)
+        _check_parent(real if os.path.islink(out) else out.rstrip("/") or "/", shown, option)
     return Path(out)
 
 
@@ -233,7 +310,9 @@ def atomic_write(path: str | Path, data: str | bytes) -> None:
     except BrokenPipeError:
         raise
     except OSError as exc:
-        raise WorkError(f"cannot write {os.fspath(path)}: {exc.strerror or exc}") from None
+        shown = {STDOUT: "standard output", STDERR: "standard error"}.get(kind) or shown_name(
+            os.fspath(path))
+        raise WorkError(f"cannot write {shown}: {exc.strerror or exc}") from None
 
 
 def _write(kind: str, where: str | None, raw: bytes) -> None:

@@ -196,8 +196,7 @@ def _reports_errors(fn):
         except typer.Exit:
             raise
         except LnhdError as exc:
-            if _state["debug"]:
-                traceback.print_exc()
+            _traceback()
             typer.echo(f"error: {exc.located(_option_of(exc.field))}", err=True)
             raise typer.Exit(exc.exit_code) from None
         except KeyboardInterrupt:
@@ -212,13 +211,18 @@ def _reports_errors(fn):
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             raise typer.Exit(0) from None
         except Exception as exc:  # a bug: say so plainly, details with --debug
-            if _state["debug"]:
-                traceback.print_exc()
-            typer.echo(f"error: internal error: {type(exc).__name__}: {exc} "
+            _traceback()
+            text = " ".join(str(exc).split())  # one line whatever the exception says
+            typer.echo(f"error: internal error: {type(exc).__name__}: {text} "
                        "(run with --debug for the traceback)", err=True)
             raise typer.Exit(1) from None
 
     return wrapper
+
+
+def _traceback() -> None:
+    if _state["debug"] and sys.stderr is not None:  # with stderr closed it would go to stdout
+        traceback.print_exc()
 
 
 def _option_of(field: str | None) -> str | None:
@@ -236,8 +240,9 @@ def _option_of(field: str | None) -> str | None:
 def _load_rules(path: str):
     from lnhd_cli.artifacts import read_text
     from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.yamlio import MAX_BYTES
 
-    text, name = read_text(path)
+    text, name = read_text(path, limit=MAX_BYTES)
     return load_rule_base(text, name), text
 
 
@@ -257,10 +262,13 @@ def schema(
 
     Example: lnhd schema --controller > lnhd-balance.schema.json
     """
+    from lnhd_cli.artifacts import check_outputs, write_output
     from lnhd_cli.fuzzy.rulebase import rule_base_json_schema
     from lnhd_cli.robot.channels import balance_json_schema
 
-    typer.echo(json.dumps(balance_json_schema() if controller else rule_base_json_schema(), indent=2))
+    check_outputs(stdout=True)
+    write_output("-", json.dumps(balance_json_schema() if controller else rule_base_json_schema(),
+                                 indent=2) + "\n")
 
 
 # ----------------------------------------------------------------------------- check
@@ -279,9 +287,11 @@ def check(
 
     Example: lnhd check --controller rules/start/sagittal.yaml rules/start/sagittal_phase.yaml
     """
+    from lnhd_cli.artifacts import check_outputs, write_output
     from lnhd_cli.fuzzy.check import check_report, format_report
     from lnhd_cli.robot.channels import check_balance_rule_base
 
+    check_outputs(stdout=True)
     _single_stdin(rules)
     reports = []
     for path in rules:
@@ -290,9 +300,9 @@ def check(
             check_balance_rule_base(rule_base)
         reports.append(check_report(rule_base, "<stdin>" if path == "-" else path))
     if as_json:
-        typer.echo(json.dumps(reports if len(reports) > 1 else reports[0], indent=2))
+        write_output("-", json.dumps(reports if len(reports) > 1 else reports[0], indent=2) + "\n")
     else:
-        typer.echo("\n".join(format_report(r) for r in reports))
+        write_output("-", "\n".join(format_report(r) for r in reports) + "\n")
 
 
 # ----------------------------------------------------------------------------- infer
@@ -465,6 +475,7 @@ def convert(
     Example: lnhd convert rules/sagittal_expert.yaml -o sagittal.fis
     """
     from lnhd_cli.artifacts import check_outputs, read_text, write_output
+    from lnhd_cli.yamlio import MAX_BYTES
     from lnhd_cli.fuzzy.interchange import (FORMATS, detect_format, format_of_path,
                                             read_rule_base, write_rule_base)
 
@@ -475,7 +486,7 @@ def convert(
                          f"{'|'.join(FORMATS)}")
     if target not in FORMATS:
         raise InputError(f"--to {to}: use {', '.join(FORMATS)}")
-    text, name = read_text(source)
+    text, name = read_text(source, limit=MAX_BYTES)
     loaded = read_rule_base(text, name, detect_format(source, text), output=output_variable)
     converted, warnings = write_rule_base(loaded, target)
     for line in loaded.warnings + warnings:
@@ -487,10 +498,11 @@ def convert(
 def _scenario(path: Optional[str]):
     from lnhd_cli.artifacts import read_text
     from lnhd_cli.robot.scenario import load_scenario
+    from lnhd_cli.yamlio import MAX_BYTES
 
     if path is None:
         return load_scenario(None)
-    text, name = read_text(path)
+    text, name = read_text(path, limit=MAX_BYTES)
     base = Path.cwd() if path == "-" else Path(path).resolve().parent
     return load_scenario(text, name, base)
 

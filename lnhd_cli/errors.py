@@ -6,6 +6,22 @@
 
 from __future__ import annotations
 
+import re
+
+_PLAIN_NAME = re.compile(r"[\w./+@%=,:~<>-]+")
+_ESCAPES = {ord("\\"): "\\\\", ord("'"): "\\'", ord("\n"): "\\n", ord("\r"): "\\r", ord("\t"): "\\t"}
+
+
+def shown_name(name: str) -> str:
+    """A file name as messages show it: as typed when it is plain, else quoted with its
+    line breaks and other control characters escaped (``'a\\nb.yaml'``), so that every
+    error stays one line and a name with spaces is not read as two words."""
+    if _PLAIN_NAME.fullmatch(name):
+        return name
+    escaped = name.translate(_ESCAPES)
+    escaped = "".join(c if c.isprintable() or c == " " else f"\\x{ord(c):02x}" for c in escaped)
+    return f"'{escaped}'"
+
 
 class LnhdError(Exception):
     """Base of every error lnhd raises on purpose."""
@@ -29,7 +45,7 @@ class LnhdError(Exception):
         about a field reads ``NAME message``, NAME ``field_name`` if given, else the field."""
         where = ""
         if self.file is not None:
-            where = self.file
+            where = shown_name(self.file)
             if self.line is not None:
                 where += f":{self.line}"
                 if self.column is not None:

@@ -131,6 +131,14 @@ BAD_FILE_TARGETS = [
     ("afile/deeper/x.csv", "{opt} afile/deeper/x.csv: afile is not a folder"),
     ("loop", "{opt} loop: cannot use it (Too many levels of symbolic links)"),
     ("todir", "{opt} todir: is a folder, not a file"),
+    # the kernel's filesystems and descriptors that are not open: bad paths, refused before work
+    ("/proc/x.csv", "{opt} /proc/x.csv: /proc is the kernel's proc filesystem, not a place for files"),
+    ("/proc/self/comm", "{opt} /proc/self/comm: /proc is the kernel's proc filesystem, not a place for files"),
+    ("/sys/x.csv", "{opt} /sys/x.csv: /sys is the kernel's sysfs filesystem, not a place for files"),
+    ("/dev/fd/987", "{opt} /dev/fd/987: descriptor 987 is not open"),
+    # names that would break the one-line error are quoted, their line breaks escaped
+    ("new\nline/", "{opt} 'new\\nline/': names a folder, not a file"),
+    ("afile/a b.csv", "{opt} 'afile/a b.csv': afile is not a folder"),
 ]
 
 
@@ -154,6 +162,9 @@ BAD_FOLDERS = [
     ("afile", "--out afile: exists and is not a folder"),
     ("afile/run", "--out afile/run: afile is not a folder"),
     ("afile/a/b", "--out afile/a/b: afile is not a folder"),
+    ("/proc/run", "--out /proc/run: /proc is the kernel's proc filesystem, not a place for files"),
+    ("/sys/kernel/run", "--out /sys/kernel/run: /sys is the kernel's sysfs filesystem, not a place for files"),
+    ("afile/x\ny", "--out 'afile/x\\ny': afile is not a folder"),
 ]
 
 
@@ -194,6 +205,20 @@ CLASHING_OUTPUTS = [
 def test_two_outputs_on_one_place_are_refused(run, work):
     os.symlink("afile", work / "lnk")
     _expect_all(run, work, CLASHING_OUTPUTS)
+
+
+ODD_NAMES = [  # one rule for every name in a message: plain names as typed, others quoted
+    (["check", "a\nb.yaml"], "'a\\nb.yaml': no such file: 'a\\nb.yaml'", {}),
+    (["check", "my rules.yaml"], "'my rules.yaml':1:1: the file is empty", {"my rules.yaml": ""}),
+    (["check", "tab\tname.yaml"], "'tab\\tname.yaml':2:1: duplicate key 'lnhd'", {"tab\tname.yaml": "lnhd: 1\nlnhd: 1\n"}),
+    (["extract", "x\ny.csv", "--schema", "sag.yaml"], "'x\\ny.csv':1: no header line with column names",
+     {"x\ny.csv": ""}),
+    (["check", "adir"], "adir: is a directory, not a file: adir", {}),
+]
+
+
+def test_file_names_that_would_break_the_line_are_quoted(run, work):
+    _expect_all(run, work, ODD_NAMES)
 
 
 # ============================================================================ 2. YAML that is not plain data
@@ -266,6 +291,30 @@ def test_a_yaml_file_over_the_size_limit_is_refused_unread(run, work):
     big = "lnhd: 1\n" + "# padding\n" * (MAX_BYTES // 10 + 1)
     _expect_exit_2(run, work, ["check", "bad.yaml"], "bad.yaml: larger than 8 MB: not a file lnhd reads",
                    files={"bad.yaml": big})
+
+
+ENDLESS = "/dev/zero"  # an endless source: read up to the limit and one byte more, no further
+
+
+@pytest.mark.skipif(not os.path.exists(ENDLESS), reason="needs /dev/zero")
+def test_an_endless_input_is_refused_at_the_size_limit(run, work):
+    _expect_all(run, work, [
+        (["check", ENDLESS], f"{ENDLESS}: larger than 8 MB: not a file lnhd reads"),
+        (["convert", ENDLESS, "--to", "fis"], f"{ENDLESS}: larger than 8 MB: not a file lnhd reads"),
+        (["simulate", "--controller", "none", "--scenario", ENDLESS, "--out", "run"],
+         f"{ENDLESS}: larger than 8 MB: not a file lnhd reads"),
+        (["infer", ENDLESS, "probe.csv"], f"{ENDLESS}: larger than 8 MB: not a file lnhd reads"),
+    ])
+
+
+def test_every_reader_stops_one_byte_past_its_limit():
+    from lnhd_cli.artifacts import read_text
+    from lnhd_cli.errors import InputError
+
+    with pytest.raises(InputError) as info:
+        read_text(ENDLESS, limit=1000)
+    assert info.value.located() == f"{ENDLESS}: larger than 1000 bytes: not a file lnhd reads"
+    assert "\nX,DX\n" in read_text(str(ROOT / "data/sagittal_probe.csv"), limit=10_000)[0]
 
 
 YAML_1_2 = [  # YAML 1.2's core schema, not PyYAML's 1.1: these are text, so not numbers

@@ -133,6 +133,41 @@ def test_summaries_go_to_a_redirected_stderr_and_quiet_silences_them(run):
     assert quiet.exit_code == 0 and quiet.stderr == ""
 
 
+CLOSED_OR_FULL = [  # (shell redirections, arguments, exit code, stderr, what stdout starts with)
+    ("<&-", "check -", 2, "error: <stdin>: standard input is closed: nothing to read\n", ""),
+    (">&-", "check {rules}", 2, "error: standard output is closed: the result goes there\n", ""),
+    (">&-", "infer {rules} {probe}", 2, "error: -o -: standard output is closed\n", ""),
+    (">&-", "extract {dd} --schema {rules} -o /dev/null", 0, None, ""),  # stdout not used: fine
+    (">/dev/full", "check {rules}", 1, "error: cannot write standard output: No space left on device\n", ""),
+    (">/dev/full", "--help", 1, "error: cannot write standard output: No space left on device\n", ""),
+    # stderr closed: the messages are dropped, never written into the data on stdout
+    ("2>&-", "extract {dd} --schema {rules}", 0, None, "lnhd: 1\nname: sagittal-balance-nfrb\n"),
+    ("2>&-", "fuse {rules} {rules}", 0, None, "lnhd: 1\nname: sagittal-balance+sagittal-balance\n"),
+    ("2>&-", "convert {rules} --to fis", 0, None, "% lnhd: "),
+    ("2>&-", "--debug check no-such.yaml", 2, None, ""),
+]
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_closed_or_full_standard_streams_are_one_line_errors_and_data_stays_apart(tmp_path):
+    names = {"rules": SAGITTAL, "probe": ROOT / "data/sagittal_probe.csv",
+             "dd": ROOT / "data/sagittal_dd_synthetic.csv"}
+    wrong = []
+    for redirect, args, code, stderr, stdout in CLOSED_OR_FULL:
+        line = f"{sys.executable} -m lnhd_cli {args.format(**names)}"
+        if redirect.startswith("2"):  # stdout to a file we read: the shell's 2>&- keeps it
+            line, out = f"{line} {redirect} >out.txt", "out.txt"
+        else:
+            line, out = f"{line} {redirect}", None
+        done = subprocess.run(line, shell=True, executable="/bin/bash", cwd=tmp_path,
+                              capture_output=True, text=True, timeout=60)
+        seen = (tmp_path / out).read_text() if out else done.stdout
+        if done.returncode != code or (stderr is not None and done.stderr != stderr) \
+                or not seen.startswith(stdout) or (not stdout and seen) or "Traceback" in seen:
+            wrong.append(f"{redirect} {args}: exit {done.returncode}, stderr {done.stderr!r}, stdout {seen[:80]!r}")
+    assert wrong == []
+
+
 def test_a_reader_that_stops_early_ends_the_command_with_exit_0(tmp_path):
     rows = "X,DX\n" + "0.01,0.002\n" * 20000  # far more than a pipe holds
     (tmp_path / "in.csv").write_text(rows)
