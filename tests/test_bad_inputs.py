@@ -443,12 +443,43 @@ SCENARIO_NUMBERS = [
     ("unknown field", "colour: red\n", "1:1: colour: unknown field"),
     ("double support", "gait: {step_time: 0.5, double_support: 0.6}\n",
      "1:1: gait: double_support must be shorter than step_time"),
+    # physical bounds: beyond them the simulation's figures overflow to NaN
+    ("payload offset huge", "payload: {mass: 0.1, offset: [1e300, 0, 0]}\n",
+     "1:31: payload.offset.0: Input should be less than or equal to 1"),
+    ("push force huge", "pushes: [{at: 1, duration: 0.1, force: [0, -1e300, 0]}]\n",
+     "1:44: pushes.0.force.1: Input should be greater than or equal to -1000"),
+    ("push at huge", "pushes: [{at: 1e300, duration: 0.1, force: [1, 0, 0]}]\n",
+     "1:11: pushes.0.at: Input should be less than or equal to 600"),
+    # a control tick is a whole number of physics steps, or the rate is not what is asked for
+    ("control rate 100 Hz", "control_rate: 100\n", "1:1: control_rate: 100 Hz is not a whole number of "
+     "physics steps (240 Hz): use one of 10, 12, 15, 16, 20, 24, 30, 40, 48, 60, 80, 120, 240"),
+    ("control rate above physics", "physics: {timestep: 0.004}\ncontrol_rate: 1000\n",
+     "2:1: control_rate: 1000 Hz is not a whole number of physics steps (250 Hz): use one of 10, 25, 50, 125, 250"),
+    ("control rate default", "physics: {timestep: 0.003}\n", "1:1: control_rate: 60 Hz is not a whole number of "
+     "physics steps (333.333333 Hz): no rate from 10 to 1000 Hz does: make physics.timestep 1/N s"),
 ]
 
 
 def test_numbers_in_scenarios_must_be_finite_and_in_range(run, work):
     _expect_all(run, work, [(["simulate", "--controller", "none", "--scenario", "bad.yaml", "--out", "run"],
                              f"bad.yaml:{where}", {"bad.yaml": text}) for _, text, where in SCENARIO_NUMBERS])
+
+
+ROBOT_FILES = [  # errors in the file `robot:` names point at that line
+    ("not XML", "sag.yaml", "2:1: robot: cannot read {work}/sag.yaml: syntax error: line 1, column 0"),
+    ("a folder", "adir", "2:1: robot: cannot read {work}/adir: [Errno 21] Is a directory: '{work}/adir'"),
+    ("missing", "nothing.urdf", "2:1: robot: no such file: {work}/nothing.urdf"),
+    ("no joints", "bare.urdf", "2:1: robot {work}/bare.urdf lacks the joints left_hip_yaw, left_hip_roll, "
+     "left_hip_pitch, left_knee, left_ankle_pitch, left_ankle_roll, right_hip_yaw, right_hip_roll, "
+     "right_hip_pitch, right_knee, right_ankle_pitch, right_ankle_roll"),
+]
+
+
+def test_errors_in_the_robot_file_name_the_scenario_line(run, work):
+    (work / "bare.urdf").write_text('<robot name="bare"><link name="trunk"/></robot>\n')
+    _expect_all(run, work, [(["simulate", "--controller", "none", "--scenario", "bad.yaml", "--out", "run"],
+                             f"bad.yaml:{where.format(work=work)}", {"bad.yaml": f"lnhd: 1\nrobot: {robot}\n"})
+                            for _, robot, where in ROBOT_FILES])
 
 
 BAD_CELLS = ["inf", "-inf", "+Infinity", "1e400", "-1e999"]

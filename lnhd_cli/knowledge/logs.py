@@ -127,6 +127,7 @@ def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, 
     """
     if text.startswith("\ufeff"):
         text = text[1:]
+    text = _lf_line_breaks(text)
     meta = Metadata()
     offset, line_no = 0, 1
     while True:
@@ -161,6 +162,14 @@ def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, 
         seen.add(name)
     body = "" if end < 0 else text[end + 1:]
     return meta, header, body, line_no + 1
+
+
+def _lf_line_breaks(text: str) -> str:
+    """Lines may end in LF, CRLF or a CR alone (old Mac software): a lone CR becomes LF, as
+    numpy's and the csv module's readers take it, so that line numbers count it too."""
+    if "\r" not in text or text.count("\r") == text.count("\r\n"):
+        return text
+    return re.sub(r"\r(?!\n)", "\n", text)
 
 
 def read_metadata(text: str, file: str) -> dict[str, str]:

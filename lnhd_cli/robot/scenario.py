@@ -4,11 +4,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from typing import Annotated
+
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from lnhd_cli import yamlio
-from lnhd_cli.errors import ScenarioError
-from lnhd_cli.robot.model import pushable_links
+from lnhd_cli.errors import ScenarioError, shown_name
+from lnhd_cli.fuzzy.numbers import format_number
+from lnhd_cli.robot.model import pushable_links, read_geometry
 from lnhd_cli.shipped import shipped_root
 
 DEFAULT_ROBOT = shipped_root() / "robots" / "urdf" / "biped.urdf"
@@ -42,19 +45,27 @@ class Physics(_Strict):
     slope_deg: float = Field(0.0, ge=-10.0, le=10.0)
 
 
+# physical bounds (docs/formats.md, "Scenarios"): beyond them the biped is not the subject,
+# and the simulation's numbers overflow (an offset of 1e300 m gives NaN in every figure)
+MAX_OFFSET = 1.0  # m, a payload's distance from the trunk's origin along each axis
+MAX_FORCE = 1000.0  # N, each component of a push (the biped weighs 40 N)
+Offset = Annotated[float, Field(ge=-MAX_OFFSET, le=MAX_OFFSET)]
+Force = Annotated[float, Field(ge=-MAX_FORCE, le=MAX_FORCE)]
+
+
 class Payload(_Strict):
     """A mass (kg) fixed to the trunk at ``offset`` (m, trunk frame), unknown to the gait planner."""
 
     mass: float = Field(0.0, ge=0.0, le=3.0)
-    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    offset: tuple[Offset, Offset, Offset] = (0.0, 0.0, 0.0)
 
 
 class Push(_Strict):
     """An external force (N, world frame) on a link from ``at`` for ``duration`` s."""
 
-    at: float = Field(ge=0.0)
+    at: float = Field(ge=0.0, le=600.0)
     duration: float = Field(gt=0.0, le=5.0)
-    force: tuple[float, float, float]
+    force: tuple[Force, Force, Force]
     link: str = "trunk"
 
 
@@ -76,7 +87,8 @@ class Scenario(_Strict):
     pushes: list[Push] = []
     sensor_noise: SensorNoise = SensorNoise()
     seed: int = Field(0, ge=0)
-    control_rate: int = Field(60, ge=10, le=1000, description="balance controller ticks per second")
+    control_rate: int = Field(60, ge=10, le=1000, validate_default=True,
+                              description="balance controller ticks per second")
 
     @field_validator("lnhd")
     @classmethod
@@ -85,9 +97,30 @@ class Scenario(_Strict):
             raise ValueError("only format version 1 is known")
         return value
 
+    @field_validator("control_rate")
+    @classmethod
+    def _whole_physics_steps(cls, value, info):
+        """A control tick is a whole number of physics steps: any other rate would be run
+        at the nearest one that is (100 Hz at 120 Hz on 240 Hz physics), without a word."""
+        physics = info.data.get("physics")
+        if physics is not None and not ticks_whole_steps(value, physics.timestep):
+            rates = [r for r in range(10, 1001) if ticks_whole_steps(r, physics.timestep)]
+            physics_rate = format_number(round(1.0 / physics.timestep, 6))
+            fits = (f"use one of {', '.join(map(str, rates))}" if rates else
+                    "no rate from 10 to 1000 Hz does: make physics.timestep 1/N s")
+            raise ValueError(f"{value} Hz is not a whole number of physics steps "
+                             f"({physics_rate} Hz): {fits}")
+        return value
+
     def with_changes(self, **changes) -> "Scenario":
         """A validated copy with some top-level fields replaced."""
         return Scenario.model_validate({**self.model_dump(), **changes})
+
+
+def ticks_whole_steps(rate: int, timestep: float) -> bool:
+    """Whether a control tick of 1/``rate`` s is a whole number of physics steps."""
+    steps = round(1.0 / (rate * timestep))
+    return steps >= 1 and abs(steps * rate * timestep - 1.0) <= 1e-6
 
 
 def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | None = None) -> Scenario:
@@ -104,10 +137,17 @@ def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | N
     robot = Path(scenario.robot)
     if not robot.is_absolute() and "robot" in data:
         robot = (base_dir or Path.cwd()) / robot
+    line, column = yamlio.locate(marks, ("robot",)) if "robot" in data else (None, None)
     if not robot.exists():
-        line, column = yamlio.locate(marks, ("robot",))
-        raise ScenarioError(f"robot: no such file: {robot}", file=file, line=line, column=column)
-    links = pushable_links(robot)
+        raise ScenarioError(f"robot: no such file: {shown_name(str(robot))}", file=file, line=line,
+                            column=column)
+    try:  # the whole robot is checked here, before any work: errors point at `robot:`
+        read_geometry(robot)
+        links = pushable_links(robot)
+    except ScenarioError as exc:
+        if exc.file is not None:
+            raise
+        raise ScenarioError(exc.message, file=file, line=line, column=column) from None
     for index, push in enumerate(scenario.pushes):
         if push.link not in links:
             line, column = yamlio.locate(marks, ("pushes", index, "link"))
