@@ -117,6 +117,19 @@ def test_a_quoted_newline_stays_one_row_through_infer(run):
     assert rows[0][3] == "swing" and float(rows[2][3]) > 0
 
 
+def test_lines_ending_in_cr_alone_read_as_lines(run):
+    log = "# kind: DD\n# reliability: 0.5\nX,DX,swing\n0.01,0.005,0.002\n-0.02,0,PS\n"
+    lf = run("extract", "-", "--schema", SAGITTAL, input=log)
+    cr = run("extract", "-", "--schema", SAGITTAL, input=log.replace("\n", "\r"))
+    assert lf.exit_code == cr.exit_code == 0 and cr.stdout == lf.stdout
+    probe = "X,DX\n0,0\n0.03,-0.006\n"
+    lf = run("infer", SAGITTAL, "-", input=probe)
+    for ending in ("\r", "\r\n"):
+        assert run("infer", SAGITTAL, "-", input=probe.replace("\n", ending)).stdout == lf.stdout
+    bad = run("infer", SAGITTAL, "-", input="X,DX\r0,0\r0,zz\r")  # a CR counts as a line
+    assert (bad.exit_code, bad.stderr) == (2, "error: <stdin>:3:2: column DX: 'zz' is not a number\n")
+
+
 def test_yaml_1_2_numbers_and_plain_words(run, tmp_path):
     text = SAGITTAL.read_text().replace("WITH 1", "WITH 1e-0", 1)
     result = run("check", "-", "--json", input=text)
@@ -260,3 +273,20 @@ def test_random_mutations_of_the_shipped_files_exit_0_or_2_and_write_nothing_on_
         monkeypatch.chdir(path.parent)  # a scenario on stdin resolves its robot path from here
         result = run("--quiet", "simulate", "--controller", "demo", "--scenario", "-", "--out", out, input=text)
         _assert_clean(result, [out], f"simulate {text!r}")
+
+
+# ----------------------------------------------------------------------------- silent choices, now stated
+def test_hip_shift_commands_that_are_not_finite_are_held_at_0_and_counted():
+    from lnhd_cli.robot.scenario import Scenario
+    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
+
+    walker = Walker(Scenario(duration=0.2))
+    try:
+        walker.reset()
+        for command in ((float("nan"), 0.0), (float("inf"), float("-inf")), (0.001, 0.0)):
+            walker.step(*command)
+        metrics = walker.metrics()
+    finally:
+        walker.close()
+    assert metrics["commands_not_finite"] == 3
+    assert walker.record.rows[0][TRAJECTORY_COLUMNS.index("swing_x")] == 0.0  # the NaN held at 0

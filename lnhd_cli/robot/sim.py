@@ -226,6 +226,7 @@ class Walker:
         self.command = [0.0, 0.0]
         self._pose(np.array([*(self.plan.com[0] - self.com_offset[:2]), self.trunk_height + 0.002]))
         self.k = 0
+        self.commands_not_finite = 0
         self.record = RunRecord()
         self.error = np.zeros(2)
         self.last_error = np.zeros(2)
@@ -243,7 +244,10 @@ class Walker:
         if self.done:
             raise SimulationError("the run is over: reset() to start another")
         command = np.array([swing_x, swing_y], dtype=float)
-        command = np.where(np.isfinite(command), command, 0.0)
+        finite = np.isfinite(command)
+        if not finite.all():  # held at 0, and counted in the metrics (a controller's NaN is news)
+            self.commands_not_finite += int((~finite).sum())
+            command = np.where(finite, command, 0.0)
         self.command = [float(v) for v in np.clip(command, -MAX_SHIFT, MAX_SHIFT)]
         cop_sum, cop_n = np.zeros(2), 0
         forces = {s: 0.0 for s in SIDES}
@@ -403,6 +407,7 @@ class Walker:
             "steps_taken": int(np.sum(self.plan.touchdowns <= end_time)),
             "simulated_time_s": float(simulated),
             "control_rate_hz": float(1.0 / self.tick),
+            "commands_not_finite": self.commands_not_finite,
             "wall_time_s": float(wall),
             "real_time_factor": float(simulated / wall) if wall > 0 else None,
         }

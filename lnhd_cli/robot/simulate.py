@@ -98,7 +98,9 @@ def summary(metrics: dict) -> str:
     else:
         zmp = (f"ZMP RMS error {1000 * metrics['zmp_rms_x_m']:.1f} mm sagittal, "
                f"{1000 * metrics['zmp_rms_y_m']:.1f} mm frontal; ")
+    bad = metrics.get("commands_not_finite", 0)
+    held = f"; {bad} hip-shift commands not finite (held at 0)" if bad else ""
     return (zmp +
             f"{metrics['steps_taken']}/{metrics['steps_planned']} steps, "
-            f"{metrics['distance_walked_m']:.3f} m; {fell}; "
+            f"{metrics['distance_walked_m']:.3f} m; {fell}{held}; "
             f"{metrics['real_time_factor'] or 0:.1f}x real time")
