@@ -33,6 +33,7 @@ import re
 import stat
 import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 from lnhd_cli.errors import InputError, WorkError, shown_name
@@ -298,6 +299,21 @@ def _umask_mode() -> int:
     return 0o666 & ~mask
 
 
+_RECORDINGS: list[list[Path]] = []
+
+
+@contextmanager
+def recording_writes():
+    """Yields a list that collects the (resolved) path of every file :func:`atomic_write`
+    writes in this process inside the block: what a run wrote, for its manifest."""
+    written: list[Path] = []
+    _RECORDINGS.append(written)
+    try:
+        yield written
+    finally:
+        _RECORDINGS.remove(written)
+
+
 def atomic_write(path: str | Path, data: str | bytes) -> None:
     """Write one output by its kind (see the module docstring): atomically for files.
 
@@ -307,6 +323,9 @@ def atomic_write(path: str | Path, data: str | bytes) -> None:
     kind, where = classify_output(path)
     try:
         _write(kind, where, raw)
+        for written in _RECORDINGS:
+            if kind == FILE:
+                written.append(Path(where))
     except BrokenPipeError:
         raise
     except OSError as exc:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import json
+import os
 import re
 import sys
 import traceback
@@ -206,8 +207,6 @@ def _reports_errors(fn):
             # The reader of stdout went away (| head): stop quietly with exit 0. Not 141: an
             # output that fits the pipe's buffer is written before the reader leaves, so the
             # code would depend on timing; 0 is what every such run can report.
-            import os
-
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             raise typer.Exit(0) from None
         except Exception as exc:  # a bug: say so plainly, details with --debug
@@ -421,8 +420,9 @@ def fuse(
     weights: Optional[str] = typer.Option(None, "--weights", help="owa / wavg: comma-separated "
                                           "weights, one per rule base."),
     median_a: float = typer.Option(0.5, "--median-a", help="median: the a of med(x, y, a)."),
-    reliability: Optional[List[float]] = typer.Option(None, "--reliability", help="One per rule "
-                                                      "base, in order; multiplies its DOBs."),
+    reliability: Optional[List[float]] = typer.Option(None, "--reliability", help="Repeat once per "
+                                                      "rule base, in order (--reliability 1 "
+                                                      "--reliability 0.7); multiplies its DOBs."),
     fill: Optional[str] = typer.Option(None, "--fill", help="'nearest' fills gaps from the "
                                        "nearest covered cells."),
     output: str = typer.Option("-", "-o", "--output", help="UFRB YAML ('-' for stdout)."),
@@ -610,7 +610,7 @@ def train(
                              "exploration (the start included); last: the rules of the last walk."),
     target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
                                                    "walk without exploration has at most this ZMP "
-                                                   "RMS error (m) in both planes."),
+                                                   "RMS error (mm) in both planes."),
     out: str = typer.Option(..., "--out", help="Folder for rules/, the learning curve, critic, "
                             "metrics, plot, manifest and checkpoint."),
     resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
@@ -632,6 +632,7 @@ def train(
 
     check_outputs(folder=out, folder_dirs=["rules"],
                   folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json"])
+    options.finite(target_zmp_rms, "--target-zmp-rms", low=0.0, low_open=True)  # mm, as printed
     rules = _default_rules((rules or []) + (more_rules or []))
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
@@ -646,7 +647,7 @@ def train(
         evaluations[label] = _scenario(path)  # unique names: a stem may repeat or be "training"
     trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
                       learn=learn, seed=seed, trials=trials, keep=keep,
-                      target=None if target_zmp_rms is None else (target_zmp_rms, target_zmp_rms))
+                      target=None if target_zmp_rms is None else (target_zmp_rms / 1000,) * 2)
     trainer.validate()
     out_dir = check_out_dir(out)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
@@ -692,11 +693,12 @@ def pipeline(
     compare walks to a target from the drafts and from random starts, and measure
     everything on scenarios never used in training or tuning.
 
-    Example: lnhd pipeline --quick --out runs/quick
+    Example: lnhd pipeline --quick --out runs/pipeline-quick
     """
     import sys as _sys
+    import time
 
-    from lnhd_cli.artifacts import check_out_dir, write_manifest
+    from lnhd_cli.artifacts import check_out_dir, recording_writes, write_manifest
     from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES
     from lnhd_cli.learning.pipeline import (DRAFTS, SEEN, TRAINING, UNSEEN, run_pipeline,
                                             scenario_path)
@@ -709,11 +711,17 @@ def pipeline(
     if workers < 1:
         raise InputError("--workers must be at least 1")
     out_dir = check_out_dir(out)
-    with console.progress("training runs", 5 * n_seeds) as advance:
-        metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, quick=quick,
-                               workers=workers, advance=advance, message=console.message)
-    outputs = sorted(str(p.relative_to(out_dir)) for p in out_dir.rglob("*")
-                     if p.is_file() and p.name != "manifest.json")
+    started = time.monotonic()  # minutes of work: a line per stage and run, with the time so far
+    console.message(f"pipeline: {5 * n_seeds} training runs of {n_trials} walks, {workers} at a "
+                    f"time, into {out_dir}")
+    with console.progress("training runs", 5 * n_seeds, lines=True) as advance, \
+            recording_writes() as written:
+        metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, quick=quick, workers=workers,
+                               advance=advance, message=lambda text: console.message(
+                                   f"{text} ({console.elapsed(started)})"))
+    real_out = Path(os.path.realpath(out_dir))  # only what this run wrote, not what was there
+    outputs = sorted({str(p.relative_to(real_out)) for p in written
+                      if p.is_relative_to(real_out) and p.name != "manifest.json"})
     inputs = {name: str(shipped_path(path)) for name, path in EXPERT_SOURCES.items()}
     inputs.update({Path(path).stem: str(shipped_path(path)) for path in DRAFTS})
     inputs["evaluation"] = str(shipped_path("rules/evaluation.yaml"))
@@ -723,7 +731,8 @@ def pipeline(
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs, outputs=outputs,
                    seed=None)
     met = sum(g["met"] for g in metrics["goals"])
-    console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met")
+    console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met "
+                    f"({console.elapsed(started)})")
 
 
 # ----------------------------------------------------------------------------- sweep

@@ -33,8 +33,9 @@ def example(help_text: str) -> str:
     return " ".join(line.strip() for line in paragraph.splitlines())
 
 
-def run_example(run, command_line: str, extra: list[str]):
-    """Run ``lnhd A | lnhd B > FILE`` stage by stage: each stage's stdout is the next one's stdin."""
+def run_example(run, command_line: str, extra: list[str], messages: list | None = None):
+    """Run ``lnhd A | lnhd B > FILE`` stage by stage: each stage's stdout is the next one's stdin
+    (``messages`` collects each stage's stderr)."""
     stages = [shlex.split(stage) for stage in command_line.split(" | ")]
     target = None
     if ">" in stages[-1]:
@@ -47,6 +48,8 @@ def run_example(run, command_line: str, extra: list[str]):
         args = words[1:] + (extra if words[1] in CHEAP else [])
         result = run(*args, input=stdin)
         assert result.exit_code == 0, f"{command_line}\n{result.stderr}"
+        if messages is not None:
+            messages.append(result.stderr)
         stdin = result.stdout
         outputs += [args[i + 1] for i, a in enumerate(args[:-1]) if a in ("-o", "--out")]
     if target is not None:
@@ -72,9 +75,18 @@ def test_the_main_help_has_an_example_that_runs(run, at_root_copy):
     run_example(run, example(result.stdout), [])
 
 
-def pipeline_report_is_complete(out):
+def stray_file_in_the_out_folder(folder, line):
+    """A file the pipeline did not write, already in its --out folder."""
+    words = shlex.split(line)
+    out = folder / words[words.index("--out") + 1]
+    out.mkdir(parents=True)
+    (out / "unrelated.txt").write_text("not the pipeline's\n")
+
+
+def pipeline_report_is_complete(out, messages):
     """The pipeline example doubles as the pipeline's test (one run of it in the suite)."""
     import json
+    import re
 
     report = (out / "report.md").read_text()
     for needle in ("## Goals", "## ZMP RMS error on scenarios never used in training or tuning",
@@ -88,8 +100,19 @@ def pipeline_report_is_complete(out):
     metrics = json.loads((out / "metrics.json").read_text())
     assert all(part["same_as_shipped"] for part in metrics["integration"].values())
     assert len(metrics["goals"]) == 4 and all(isinstance(g["met"], bool) for g in metrics["goals"])
+    # the manifest lists what this run wrote, and only that
+    listed = set(json.loads((out / "manifest.json").read_text())["outputs"])
+    made = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()}
+    assert listed == made - {"manifest.json", "unrelated.txt"}
+    # stderr is not a terminal here: a line per training run, with the time so far
+    lines = messages[-1].splitlines()
+    runs = [l for l in lines if l.startswith("training runs: ")]
+    assert len(runs) == 5 and all(re.fullmatch(r"training runs: \d of 5 done \(\d+ (min \d\d )?s\)", l)
+                                  for l in runs), lines
+    assert lines[0].startswith("pipeline: 5 training runs of 1 walks") and lines[-1].startswith("report: ")
 
 
+BEFORE = {"pipeline": stray_file_in_the_out_folder}
 AFTER = {"pipeline": pipeline_report_is_complete}
 
 
@@ -99,11 +122,14 @@ def test_every_command_help_example_runs(run, at_root_copy, command):
     assert result.exit_code == 0 and result.stderr == ""
     line = example(result.stdout)
     assert line.startswith(f"lnhd {command} ") or f"| lnhd {command} " in line, line
-    outputs = run_example(run, line, CHEAP.get(command, []))
+    if command in BEFORE:
+        BEFORE[command](at_root_copy, line)
+    messages = []
+    outputs = run_example(run, line, CHEAP.get(command, []), messages)
     for output in outputs:
         assert (at_root_copy / output).exists(), output
     if command in AFTER:
-        AFTER[command](at_root_copy / outputs[0])
+        AFTER[command](at_root_copy / outputs[0], messages)
 
 
 @pytest.mark.parametrize("package", ["lnhd_cli", "lnhd_cli.fuzzy", "lnhd_cli.knowledge",
