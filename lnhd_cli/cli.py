@@ -74,7 +74,7 @@ _METAVARS = {
     "feedback": "fuzzy|numeric", "init": "rules|random", "learn": "phase|all",
     "keep": "best|last", "backend": "local|ray",
 }
-_ARGUMENT_METAVARS = {"data": "LOG", "inputs": "CSV"}
+_ARGUMENT_METAVARS = {"data": "LOG", "inputs": "CSV", "folder": "DIR"}
 _WHOLE = re.compile(r"\s*[-+]?[0-9]+\s*")
 
 
@@ -165,6 +165,8 @@ app = typer.Typer(
     cls=_OneLineUsageErrors,
     add_completion=False, no_args_is_help=True, rich_markup_mode=None,
     help="lnhd: fuzzy rules from experts and sensor logs, fused, and learned on a PyBullet biped.\n\n"
+         "The examples name the shipped rules/, data/, robots/ and sweeps/: run them from the "
+         "repository, or from a folder that `lnhd examples DIR` filled.\n\n"
          "Example: lnhd check rules/sagittal_expert.yaml",
 )
 _state = {"debug": False}
@@ -671,6 +673,29 @@ def _mm(metrics: dict) -> str:
         return "undefined"
     fell = " (fell)" if metrics["fell"] else ""
     return f"{1000 * metrics['zmp_rms_x_m']:.1f}/{1000 * metrics['zmp_rms_y_m']:.1f} mm{fell}"
+
+
+# ----------------------------------------------------------------------------- examples
+@app.command()
+@_reports_errors
+def examples(
+    folder: str = typer.Argument(..., help="Folder to write rules/, data/, robots/ and sweeps/ "
+                                 "into (made if needed)."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace files there that differ "
+                                   "from the shipped ones (default: refuse, write nothing)."),
+):
+    """Write the shipped rules/, data/, robots/ and sweeps/ into a folder: the README's
+    examples run from there (an installed wheel carries them, but not in your folder).
+
+    Example: lnhd examples lnhd-examples
+    """
+    from lnhd_cli.shipped import SHIPPED, copy_examples
+
+    written, kept = copy_examples(folder, overwrite=overwrite, option="examples")
+    console.message(f"{written} file{'s' * (written != 1)} written into {folder} "
+                    f"({', '.join(f + '/' for f in SHIPPED)})"
+                    + (f", {kept} already there" if kept else "")
+                    + f"; run the README's examples from there: cd {folder}")
 
 
 # ----------------------------------------------------------------------------- pipeline

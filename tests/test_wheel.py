@@ -1,6 +1,13 @@
-"""The wheel carries rules/, data/, robots/ and sweeps/, and lnhd finds them there."""
+"""The wheel carries rules/, data/, robots/ and sweeps/, lnhd finds them there, and a user of the
+installed wheel can follow the README: `lnhd examples DIR` writes the shipped folders into DIR,
+and every example of the README runs from there.
+
+One wheel is built and installed (``pip install --target`` into an empty folder: its ``lnhd``
+script on PATH, the dependencies from this environment) for all the checks.
+"""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -35,6 +42,19 @@ def wheel(tmp_path_factory):
     return path
 
 
+@pytest.fixture(scope="module")
+def installed(wheel, tmp_path_factory):
+    """The wheel installed into an empty folder; the environment that runs its ``lnhd``."""
+    target = tmp_path_factory.mktemp("target")
+    done = subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "--no-index", "--quiet",
+                           "--target", str(target), str(wheel)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert (target / "bin" / "lnhd").exists()
+    env = {**os.environ, "PYTHONPATH": str(target), "MPLBACKEND": "Agg",
+           "PATH": f"{target / 'bin'}{os.pathsep}{os.environ['PATH']}"}
+    return target, env
+
+
 def test_the_wheel_carries_every_shipped_file(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     expected = {f"lnhd_cli/_shipped/{name}" for name in _shipped_files()}
@@ -43,11 +63,8 @@ def test_the_wheel_carries_every_shipped_file(wheel):
     assert not any(name.startswith(("rules/", "data/", "robots/", "sweeps/")) for name in names)
 
 
-def test_installed_from_the_wheel_lnhd_finds_its_files_from_any_folder(wheel, tmp_path):
-    site = tmp_path / "site"
-    zipfile.ZipFile(wheel).extractall(site)
-    empty = tmp_path / "empty"
-    empty.mkdir()
+def test_installed_from_the_wheel_lnhd_finds_its_files_from_any_folder(installed, tmp_path):
+    site, env = installed
     script = (
         "from lnhd_cli.shipped import shipped_path\n"
         "from lnhd_cli.robot.scenario import load_scenario, Scenario\n"
@@ -56,11 +73,77 @@ def test_installed_from_the_wheel_lnhd_finds_its_files_from_any_folder(wheel, tm
         "s = load_scenario(p.read_text(), str(p), p.parent)\n"
         "print(p); print(s.robot); print(Scenario().robot)\n"
         "load_rule_base(shipped_path('rules/sagittal_expert.yaml').read_text())\n")
-    env = {**os.environ, "PYTHONPATH": str(site)}
-    done = subprocess.run([sys.executable, "-c", script], cwd=empty, env=env, capture_output=True,
+    done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, env=env, capture_output=True,
                           text=True)
     assert done.returncode == 0, done.stderr
     scenario, robot, default_robot = done.stdout.splitlines()
-    installed = site / "lnhd_cli" / "_shipped"
-    assert scenario == str(installed / "robots" / "scenarios" / "payload.yaml")
-    assert robot == default_robot == str(installed / "robots" / "urdf" / "biped.urdf")
+    packaged = site / "lnhd_cli" / "_shipped"
+    assert scenario == str(packaged / "robots" / "scenarios" / "payload.yaml")
+    assert robot == default_robot == str(packaged / "robots" / "urdf" / "biped.urdf")
+
+
+# ----------------------------------------------------------------------------- the README, from DIR
+# The README's long examples as written train or sweep for minutes; these options, added to
+# the command (the last value of an option wins), keep the same commands to seconds.
+SHORT_SCENARIO = "lnhd: 1\nduration: 1.5\ngait: {steps: 1}\n"
+CHEAP = ("lnhd() { case \"$1\" in\n"
+         "  train) command lnhd \"$@\" --trials 1 --scenario short.yaml ;;\n"
+         "  pipeline) command lnhd \"$@\" --quick --seeds 1 --trials 1 --workers 1 ;;\n"
+         "  sweep) command lnhd \"$@\" --quick ;;\n"
+         "  *) command lnhd \"$@\" ;;\n"
+         "esac; }\nset -eo pipefail\n")
+SHIPPED_FOLDER = re.compile(r"(?<![\w/])(?:rules|data|robots|sweeps)/")
+
+
+def readme_examples() -> list[str]:
+    """The ``lnhd`` command lines of the README's indented code blocks, in order, continued lines
+    joined and comments dropped; the ones that need the repository (tests/) or Ray are left
+    out. Every line that names a shipped folder is among them."""
+    text = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"(?:^(?: {4}.*)?\n)+", re.sub(r"```.*?```", "", text, flags=re.S), re.M)
+    commands = []
+    for block in blocks:
+        joined = re.sub(r"\\\n\s*", "", "\n".join(line[4:] for line in block.splitlines()))
+        for line in joined.splitlines():
+            line = re.sub(r"\s+#.*$", "", line).strip()
+            if line.startswith("lnhd ") and "tests/" not in line and "--backend ray" not in line:
+                commands.append(line)
+    return commands
+
+
+def test_the_readme_examples_name_the_shipped_folders():
+    commands = readme_examples()
+    assert len(commands) >= 10 and sum(bool(SHIPPED_FOLDER.search(c)) for c in commands) >= 8
+    left_out = [line for line in (ROOT / "README.md").read_text().splitlines()
+                if SHIPPED_FOLDER.search(line) and line.startswith("    ") and " lnhd " in f" {line}"
+                and not any(line.strip().split("#")[0].strip().rstrip("\\").strip() in c for c in commands)]
+    assert all("--backend ray" in line or "tests/" in line for line in left_out), left_out
+
+
+def test_from_an_examples_folder_every_readme_example_runs(installed, tmp_path):
+    _, env = installed
+    folder = tmp_path / "examples"
+
+    def lnhd(*args, cwd=tmp_path):
+        return subprocess.run(["lnhd", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
+
+    done = lnhd("examples", str(folder))
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file()) == \
+        sorted(_shipped_files())
+    (folder / "short.yaml").write_text(SHORT_SCENARIO)
+    help_example = lnhd("--help").stdout.split("Example:", 1)[1].strip().split("\n")[0]
+    for line in [help_example] + readme_examples():
+        done = subprocess.run(["bash", "-c", CHEAP + line], cwd=folder, env=env, capture_output=True,
+                              text=True, timeout=300)
+        assert done.returncode == 0, f"{line}\n{done.stderr}"
+        assert "no such file" not in done.stderr, line
+    # run again, it writes nothing and says so; a changed file is kept unless asked
+    (folder / "rules" / "evaluation.yaml").write_text("mine\n")
+    done = lnhd("examples", "examples")
+    assert (done.returncode, done.stderr) == (
+        2, "error: examples examples: holds other versions of rules/evaluation.yaml (--overwrite replaces them)\n")
+    assert (folder / "rules" / "evaluation.yaml").read_text() == "mine\n"
+    done = lnhd("examples", "examples", "--overwrite")
+    assert done.returncode == 0 and done.stderr.startswith(f"1 file written into examples (")
+    assert (folder / "rules" / "evaluation.yaml").read_bytes() == (ROOT / "rules/evaluation.yaml").read_bytes()
