@@ -181,6 +181,32 @@ def test_closed_or_full_standard_streams_are_one_line_errors_and_data_stays_apar
     assert wrong == []
 
 
+def test_quiet_and_debug_may_follow_the_command_name(run):
+    dd = ROOT / "data/sagittal_dd_synthetic.csv"
+    for flag in ("--quiet", "-q"):
+        quiet = run("extract", dd, "--schema", SAGITTAL, "-o", "/dev/null", flag)
+        assert (quiet.exit_code, quiet.stderr) == (0, "")
+    debug = run("check", "no-such.yaml", "--debug")
+    assert debug.exit_code == 2 and debug.stderr.startswith("Traceback (most recent call last):")
+    assert debug.stderr.endswith("\nerror: no-such.yaml: no such file: no-such.yaml\n")
+
+
+def test_help_names_what_values_are_not_python_types(run):
+    from lnhd_cli.cli import app
+    import typer
+
+    for command in sorted(typer.main.get_command(app).commands):
+        text = run(command, "--help").stdout
+        assert not re.search(r"<(?:str|int|float|bool|list\[\w+\])>", text), (command, text)
+    fuse = " ".join(run("fuse", "--help").stdout.split())
+    for shown in (" fuse [OPTIONS] RULES... ", "Arguments: RULES... ", "--alpha NUMBER ",
+                  "--reliability NUMBER ", "-o, --output FILE ", "--weights W1,W2,... ",
+                  "(--reliability 1 --reliability 0.7)"):
+        assert shown in fuse, shown
+    assert "--trials INTEGER " in run("train", "--help").stdout
+    assert "--out DIR " in run("simulate", "--help").stdout
+
+
 def test_a_reader_that_stops_early_ends_the_command_with_exit_0(tmp_path):
     rows = "X,DX\n" + "0.01,0.002\n" * 20000  # far more than a pipe holds
     (tmp_path / "in.csv").write_text(rows)
