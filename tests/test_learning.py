@@ -39,14 +39,16 @@ def test_rule_shares_are_the_derivative_of_wavg_in_each_centre():
         assert np.allclose((after - base) / step, shares[:, r], atol=1e-6)
 
 
-def test_a_learned_rule_base_moves_or_splits_terms_and_loads_back_unchanged(run, tmp_path):
-    actor = RuleBaseActor(START[2])  # ZE is shared by four rules, PS and NS by one each
+def test_a_learned_rule_base_names_its_moved_terms_by_place_and_loads_back_unchanged(run, tmp_path):
+    actor = RuleBaseActor(START[2])  # NS ZE PS at -4, 0, 4 mm; ZE is shared by four rules
     centres = actor.centres_.copy()
-    centres[[1, 2]] += [0.0011, -0.0007]  # Double (ZE, shared) and Early (PS, alone)
+    # Double (ZE) up 1.1 mm, Early (PS) down 0.7 mm, Mid (ZE) and End (ZE) both to +15 mm
+    centres[[1, 2, 3, 5]] += [0.0011, -0.0007, 0.015, 0.015]
     base = actor.rule_base(centres, meta={"note": "test"}, source="learned")
     consequents = [r.consequent for r in base.rules]
-    assert consequents == ["ZE", "ZE_2", "PS", "ZE", "NS", "ZE"]
-    assert Engine(base).term_centres.tolist() == pytest.approx([-0.004, 0.0, 0.0033, 0.0011])
+    assert consequents == ["ZE", "ZE_hi", "PS", "beyond_PB", "NS", "beyond_PB"]
+    assert base.output.term_names == ["NS", "ZE", "ZE_hi", "PS", "beyond_PB"]
+    assert Engine(base).term_centres.tolist() == pytest.approx([-0.004, 0.0, 0.0011, 0.0033, 0.015])
     path = tmp_path / "learned.yaml"
     path.write_text(base.to_yaml())
     assert load_rule_base(path.read_text()).to_yaml() == base.to_yaml()
@@ -168,8 +170,19 @@ def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did
     names = ["sagittal", "frontal", "sagittal_phase", "frontal_phase"]
     for name in [f"rules/{n}.yaml" for n in names] + [
             "learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png",
-            "manifest.json", "checkpoint.json"]:
+            "manifest.json", "checkpoint.json", "rules_diff.md"]:
         assert (out / name).exists(), name
+    # the learning report holds, per learned rule base, the table lnhd diff prints
+    report = (out / "rules_diff.md").read_text()
+    assert report.startswith("# Learned rule bases against their start\n")
+    for name in ("sagittal_phase", "frontal_phase"):
+        table = run("--quiet", "diff", ROOT / f"rules/start/{name}.yaml", out / f"rules/{name}.yaml")
+        assert table.exit_code == 0, table.stderr
+        section = report.split(f"## rules/{name}.yaml\n\n", 1)[1]
+        assert section.startswith(f"A: start; B: rules/{name}.yaml. Values of ")
+        lines = table.stdout.splitlines()[1:]
+        assert section.splitlines()[1:len(lines) + 1] == lines
+    assert "## rules/sagittal.yaml" not in report  # kept as given: nothing learned there
     assert (out / "learning_curve.csv").read_text().splitlines()[0] == \
         "trial,explored,zmp_rms_x_m,zmp_rms_y_m,mean_reward,fell,steps,sigma_m"
     metrics = json.loads((out / "metrics.json").read_text())
