@@ -7,6 +7,8 @@ import math
 
 import pytest
 
+from conftest import ROOT
+
 from lnhd_cli.learning import sweep as sw
 from lnhd_cli.learning.pipeline import QUICK
 
@@ -166,7 +168,10 @@ def test_resume_needs_points(run, folder):
 
 
 def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
-    (folder / "broken.urdf").write_text('<robot name="broken"><link name="trunk"/></robot>\n')
+    # a URDF that passes the scenario's checks, which pybullet refuses when the point walks
+    urdf = (ROOT / "robots/urdf/biped.urdf").read_text()
+    (folder / "broken.urdf").write_text(urdf.replace('<parent link="left_hip_roll_link"/>',
+                                                     '<parent link="nowhere"/>', 1))
     (folder / "broken.yaml").write_text("lnhd: 1\nrobot: broken.urdf\nduration: 1.0\n")
     path = spec(folder, "lnhd: 1\nsweep: {sources: [expert]}\ntrials: 1\n"
                         "train: [short.yaml, broken.yaml]\nevaluate: [short.yaml]\n")
@@ -179,8 +184,7 @@ def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
     assert (good["train"], good["error"], good["walks"]) == ("short", "", "3")
     assert good["zmp_rms_x_after_mm"] != ""
     assert bad["train"] == "broken" and bad["zmp_rms_x_after_mm"] == ""
-    assert bad["error"].startswith(f"ScenarioError: robot {folder / 'broken.urdf'} lacks the "
-                                   "joints left_hip_yaw, ")
+    assert bad["error"].startswith(f"ScenarioError: robot {folder / 'broken.urdf'}: pybullet cannot load it")
     assert "## Failed points" in (out / "summary.md").read_text()
 
 
