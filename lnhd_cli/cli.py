@@ -95,9 +95,9 @@ def _conventions(command, group) -> None:
             param.metavar = re.sub(r"[\[\].]", "", name)
         elif param.metavar is None and not getattr(param, "is_flag", False):
             param.metavar = _METAVARS.get(param.name) or {int: "INTEGER", float: "NUMBER"}.get(kind, "TEXT")
-    names = {p.name for p in command.params}
+    taken = {opt for p in command.params for opt in p.opts}
     for flag in group.params:
-        if flag.name in ("quiet", "debug") and flag.name not in names:
+        if flag.name in ("quiet", "debug") and not taken & set(flag.opts):
             command.params.append(_global_flag_copy(flag))
     command._lnhd_conventions = True
 
