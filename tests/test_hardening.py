@@ -316,3 +316,20 @@ def test_hip_shift_commands_that_are_not_finite_are_held_at_0_and_counted():
         walker.close()
     assert metrics["commands_not_finite"] == 3
     assert walker.record.rows[0][TRAJECTORY_COLUMNS.index("swing_x")] == 0.0  # the NaN held at 0
+
+
+def test_progress_lines_where_stderr_is_not_a_terminal_and_none_with_quiet(capsys):
+    from lnhd_cli import console
+
+    for quiet in (False, True):
+        console.set_quiet(quiet)
+        try:
+            with console.progress("training runs", 2, lines=True) as advance:
+                advance()
+                advance()
+            with console.progress("walking", 2) as advance:  # ticks: no line each
+                advance()
+        finally:
+            console.set_quiet(False)
+        lines = [re.sub(r"\(.*\)$", "(TIME)", line) for line in capsys.readouterr().err.splitlines()]
+        assert lines == ([] if quiet else ["training runs: 1 of 2 done (TIME)", "training runs: 2 of 2 done (TIME)"])
