@@ -9,9 +9,12 @@ inside the commands that need them.
 from __future__ import annotations
 
 import functools
-import sys
 import json
+import os
+import re
+import sys
 import traceback
+import typing
 from pathlib import Path
 from typing import List, Optional
 
@@ -23,28 +26,147 @@ from lnhd_cli.errors import InputError, LnhdError, WorkError
 
 
 class _OneLineUsageErrors(TyperGroup):
-    """Usage errors (unknown option, missing argument, bad value) as one stderr line, exit 2."""
+    """Usage errors (unknown option, missing argument, bad value) as one stderr line, exit 2;
+    every command gets the conventions of :func:`_conventions` (number rule, metavars,
+    ``--quiet``/``--debug`` after the command name)."""
 
     def main(self, *args, standalone_mode: bool = True, **kwargs):
+        console.guard_streams()
         usage_error = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "UsageError")
         try:
             code = super().main(*args, standalone_mode=False, **kwargs)
         except usage_error as exc:
             if type(exc).__name__ == "NoArgsIsHelpError":  # bare `lnhd`: the help, as --help
-                typer.echo(exc.format_message())
-                code = 0
+                code = _echo_or_exit_1(exc.format_message())
             else:
                 typer.echo(f"error: {' '.join(exc.format_message().split())}", err=True)
                 code = exc.exit_code
+        except OSError as exc:  # --help or --version on a full or closed stdout
+            typer.echo(f"error: cannot write standard output: {exc.strerror or exc}", err=True)
+            code = 1
         if not standalone_mode:
             return code
         sys.exit(code if isinstance(code, int) else 0)
+
+    def get_command(self, ctx, cmd_name):
+        command = super().get_command(ctx, cmd_name)
+        if command is not None and not getattr(command, "_lnhd_conventions", False):
+            _conventions(command, self)
+        return command
+
+
+def _echo_or_exit_1(text: str) -> int:
+    try:
+        typer.echo(text)
+    except OSError as exc:
+        typer.echo(f"error: cannot write standard output: {exc.strerror or exc}", err=True)
+        return 1
+    return 0
+
+
+# what a value looks like in --help, by parameter name (then by type: NUMBER, INTEGER, TEXT)
+_METAVARS = {
+    "output": "FILE", "report": "FILE", "schema": "FILE", "rules": "FILE", "scenario": "FILE",
+    "eval_scenario": "FILE", "evaluation": "FILE", "record_dd": "FILE", "record_id": "FILE",
+    "out": "DIR", "weights": "W1,W2,...", "control": "INPUT", "output_variable": "NAME",
+    "op": "OP", "kind": "DD|ID", "method": "direct|heuristic", "aggregate": "sum|mean|max",
+    "fill": "nearest", "to": "yaml|fll|fis", "controller": "fuzzy|none|demo",
+    "feedback": "fuzzy|numeric", "init": "rules|random", "learn": "phase|all",
+    "keep": "best|last", "backend": "local|ray",
+}
+_ARGUMENT_METAVARS = {"data": "LOG", "inputs": "CSV", "folder": "DIR"}
+_WHOLE = re.compile(r"\s*[-+]?[0-9]+\s*")
+
+
+def _conventions(command, group) -> None:
+    """What every command shares, set on its parameters in one place: numbers follow the
+    one number rule (``0.2_5``, ``1_0``, ``１`` are refused: Python's float() and int() take
+    them), help shows FILE, NUMBER and the like instead of Python types, and the global
+    ``--quiet``/``--debug`` are accepted after the command name too."""
+    for param in command.params:
+        annotation = getattr(getattr(param, "type_descriptor", None), "annotation", None)
+        kind = typing.get_args(annotation)[0] if typing.get_args(annotation) else annotation
+        argument = param.param_type_name == "argument"
+        whole = {int: True, float: False}.get(kind)
+        if whole is not None or argument:
+            param.__class__ = _adapted(type(param), whole, argument)
+        if argument:
+            name = param.metavar or _ARGUMENT_METAVARS.get(param.name, param.name.upper())
+            param.metavar = re.sub(r"[\[\].]", "", name)
+        elif param.metavar is None and not getattr(param, "is_flag", False):
+            param.metavar = _METAVARS.get(param.name) or {int: "INTEGER", float: "NUMBER"}.get(kind, "TEXT")
+    taken = {opt for p in command.params for opt in p.opts}
+    for flag in group.params:
+        if flag.name in ("quiet", "debug") and not taken & set(flag.opts):
+            command.params.append(_global_flag_copy(flag))
+    command._lnhd_conventions = True
+
+
+_ADAPTED: dict = {}
+
+
+def _adapted(base: type, whole: bool | None, argument: bool) -> type:
+    """A subclass of the parameter class ``base``: with ``whole`` not None it checks each
+    value's text by the number rule before typer converts it (nan and inf spellings pass:
+    the commands say why not); an ``argument`` shows as ``NAME``, ``NAME...`` or
+    ``[NAME]...`` in help, without a Python type."""
+    key = (base, whole, argument)
+    if key in _ADAPTED:
+        return _ADAPTED[key]
+    methods = {}
+    if whole is not None:
+        def process_value(self, ctx, value):
+            for text in (value if isinstance(value, (list, tuple)) else [value]):
+                if isinstance(text, str) and not _number_text(text, whole):
+                    what = "a whole number" if whole else "a number"
+                    raise typer.BadParameter(f"'{text.strip()}' is not {what}", ctx=ctx, param=self)
+            return base.process_value(self, ctx, value)
+
+        methods["process_value"] = process_value
+    if argument:
+        def shown(self) -> str:
+            return self.metavar + ("..." if self.nargs != 1 else "")
+
+        def usage(self) -> str:
+            return (self.metavar if self.required else f"[{self.metavar}]") + (
+                "..." if self.nargs != 1 else "")
+
+        methods.update(display_type_rich=lambda self, ctx: "", _rich_display_name=shown,
+                       _usage_display_name=usage, make_metavar=lambda self, *a, **k: usage(self))
+    _ADAPTED[key] = type(f"Lnhd{base.__name__}", (base,), methods)
+    return _ADAPTED[key]
+
+
+def _number_text(text: str, whole: bool) -> bool:
+    from lnhd_cli.fuzzy.numbers import looks_like_number
+
+    if whole:
+        return bool(_WHOLE.fullmatch(text))
+    return looks_like_number(text) or text.strip().lower() in ("nan", "+nan", "-nan")
+
+
+def _global_flag_copy(flag):
+    """The group's ``--quiet`` or ``--debug``, as a flag of a command (``lnhd check -q ...``)."""
+    import copy
+
+    copied = copy.copy(flag)
+    copied.expose_value = False
+    copied.is_eager = True
+
+    def turn_on(ctx, param, value):
+        if value:
+            console.set_quiet(True) if flag.name == "quiet" else _state.update(debug=True)
+
+    copied.callback = turn_on
+    return copied
 
 
 app = typer.Typer(
     cls=_OneLineUsageErrors,
     add_completion=False, no_args_is_help=True, rich_markup_mode=None,
     help="lnhd: fuzzy rules from experts and sensor logs, fused, and learned on a PyBullet biped.\n\n"
+         "The examples name the shipped rules/, data/, robots/ and sweeps/: run them from the "
+         "repository, or from a folder that `lnhd examples DIR` filled.\n\n"
          "Example: lnhd check rules/sagittal_expert.yaml",
 )
 _state = {"debug": False}
@@ -77,8 +199,7 @@ def _reports_errors(fn):
         except typer.Exit:
             raise
         except LnhdError as exc:
-            if _state["debug"]:
-                traceback.print_exc()
+            _traceback()
             typer.echo(f"error: {exc.located(_option_of(exc.field))}", err=True)
             raise typer.Exit(exc.exit_code) from None
         except KeyboardInterrupt:
@@ -88,18 +209,21 @@ def _reports_errors(fn):
             # The reader of stdout went away (| head): stop quietly with exit 0. Not 141: an
             # output that fits the pipe's buffer is written before the reader leaves, so the
             # code would depend on timing; 0 is what every such run can report.
-            import os
-
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             raise typer.Exit(0) from None
         except Exception as exc:  # a bug: say so plainly, details with --debug
-            if _state["debug"]:
-                traceback.print_exc()
-            typer.echo(f"error: internal error: {type(exc).__name__}: {exc} "
+            _traceback()
+            text = " ".join(str(exc).split())  # one line whatever the exception says
+            typer.echo(f"error: internal error: {type(exc).__name__}: {text} "
                        "(run with --debug for the traceback)", err=True)
             raise typer.Exit(1) from None
 
     return wrapper
+
+
+def _traceback() -> None:
+    if _state["debug"] and sys.stderr is not None:  # with stderr closed it would go to stdout
+        traceback.print_exc()
 
 
 def _option_of(field: str | None) -> str | None:
@@ -117,8 +241,9 @@ def _option_of(field: str | None) -> str | None:
 def _load_rules(path: str):
     from lnhd_cli.artifacts import read_text
     from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.yamlio import MAX_BYTES
 
-    text, name = read_text(path)
+    text, name = read_text(path, limit=MAX_BYTES)
     return load_rule_base(text, name), text
 
 
@@ -138,10 +263,13 @@ def schema(
 
     Example: lnhd schema --controller > lnhd-balance.schema.json
     """
+    from lnhd_cli.artifacts import check_outputs, write_output
     from lnhd_cli.fuzzy.rulebase import rule_base_json_schema
     from lnhd_cli.robot.channels import balance_json_schema
 
-    typer.echo(json.dumps(balance_json_schema() if controller else rule_base_json_schema(), indent=2))
+    check_outputs(stdout=True)
+    write_output("-", json.dumps(balance_json_schema() if controller else rule_base_json_schema(),
+                                 indent=2) + "\n")
 
 
 # ----------------------------------------------------------------------------- check
@@ -160,9 +288,11 @@ def check(
 
     Example: lnhd check --controller rules/start/sagittal.yaml rules/start/sagittal_phase.yaml
     """
+    from lnhd_cli.artifacts import check_outputs, write_output
     from lnhd_cli.fuzzy.check import check_report, format_report
     from lnhd_cli.robot.channels import check_balance_rule_base
 
+    check_outputs(stdout=True)
     _single_stdin(rules)
     reports = []
     for path in rules:
@@ -171,9 +301,9 @@ def check(
             check_balance_rule_base(rule_base)
         reports.append(check_report(rule_base, "<stdin>" if path == "-" else path))
     if as_json:
-        typer.echo(json.dumps(reports if len(reports) > 1 else reports[0], indent=2))
+        write_output("-", json.dumps(reports if len(reports) > 1 else reports[0], indent=2) + "\n")
     else:
-        typer.echo("\n".join(format_report(r) for r in reports))
+        write_output("-", "\n".join(format_report(r) for r in reports) + "\n")
 
 
 # ----------------------------------------------------------------------------- infer
@@ -292,8 +422,9 @@ def fuse(
     weights: Optional[str] = typer.Option(None, "--weights", help="owa / wavg: comma-separated "
                                           "weights, one per rule base."),
     median_a: float = typer.Option(0.5, "--median-a", help="median: the a of med(x, y, a)."),
-    reliability: Optional[List[float]] = typer.Option(None, "--reliability", help="One per rule "
-                                                      "base, in order; multiplies its DOBs."),
+    reliability: Optional[List[float]] = typer.Option(None, "--reliability", help="Repeat once per "
+                                                      "rule base, in order (--reliability 1 "
+                                                      "--reliability 0.7); multiplies its DOBs."),
     fill: Optional[str] = typer.Option(None, "--fill", help="'nearest' fills gaps from the "
                                        "nearest covered cells."),
     output: str = typer.Option("-", "-o", "--output", help="UFRB YAML ('-' for stdout)."),
@@ -377,6 +508,7 @@ def convert(
     Example: lnhd convert rules/sagittal_expert.yaml -o sagittal.fis
     """
     from lnhd_cli.artifacts import check_outputs, read_text, write_output
+    from lnhd_cli.yamlio import MAX_BYTES
     from lnhd_cli.fuzzy.interchange import (FORMATS, detect_format, format_of_path,
                                             read_rule_base, write_rule_base)
 
@@ -387,7 +519,7 @@ def convert(
                          f"{'|'.join(FORMATS)}")
     if target not in FORMATS:
         raise InputError(f"--to {to}: use {', '.join(FORMATS)}")
-    text, name = read_text(source)
+    text, name = read_text(source, limit=MAX_BYTES)
     loaded = read_rule_base(text, name, detect_format(source, text), output=output_variable)
     converted, warnings = write_rule_base(loaded, target)
     for line in loaded.warnings + warnings:
@@ -399,10 +531,11 @@ def convert(
 def _scenario(path: Optional[str]):
     from lnhd_cli.artifacts import read_text
     from lnhd_cli.robot.scenario import load_scenario
+    from lnhd_cli.yamlio import MAX_BYTES
 
     if path is None:
         return load_scenario(None)
-    text, name = read_text(path)
+    text, name = read_text(path, limit=MAX_BYTES)
     base = Path.cwd() if path == "-" else Path(path).resolve().parent
     return load_scenario(text, name, base)
 
@@ -510,7 +643,7 @@ def train(
                              "exploration (the start included); last: the rules of the last walk."),
     target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
                                                    "walk without exploration has at most this ZMP "
-                                                   "RMS error (m) in both planes."),
+                                                   "RMS error (mm) in both planes."),
     out: str = typer.Option(..., "--out", help="Folder for rules/, the learning curve, critic, "
                             "metrics, plot, manifest and checkpoint."),
     resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
@@ -532,6 +665,7 @@ def train(
 
     check_outputs(folder=out, folder_dirs=["rules"],
                   folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json"])
+    options.finite(target_zmp_rms, "--target-zmp-rms", low=0.0, low_open=True)  # mm, as printed
     rules = _default_rules((rules or []) + (more_rules or []))
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
@@ -546,7 +680,7 @@ def train(
         evaluations[label] = _scenario(path)  # unique names: a stem may repeat or be "training"
     trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
                       learn=learn, seed=seed, trials=trials, keep=keep,
-                      target=None if target_zmp_rms is None else (target_zmp_rms, target_zmp_rms))
+                      target=None if target_zmp_rms is None else (target_zmp_rms / 1000,) * 2)
     trainer.validate()
     out_dir = check_out_dir(out)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
@@ -572,6 +706,29 @@ def _mm(metrics: dict) -> str:
     return f"{1000 * metrics['zmp_rms_x_m']:.1f}/{1000 * metrics['zmp_rms_y_m']:.1f} mm{fell}"
 
 
+# ----------------------------------------------------------------------------- examples
+@app.command()
+@_reports_errors
+def examples(
+    folder: str = typer.Argument(..., help="Folder to write rules/, data/, robots/ and sweeps/ "
+                                 "into (made if needed)."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace files there that differ "
+                                   "from the shipped ones (default: refuse, write nothing)."),
+):
+    """Write the shipped rules/, data/, robots/ and sweeps/ into a folder: the README's
+    examples run from there (an installed wheel carries them, but not in your folder).
+
+    Example: lnhd examples lnhd-examples
+    """
+    from lnhd_cli.shipped import SHIPPED, copy_examples
+
+    written, kept = copy_examples(folder, overwrite=overwrite, option="examples")
+    console.message(f"{written} file{'s' * (written != 1)} written into {folder} "
+                    f"({', '.join(f + '/' for f in SHIPPED)})"
+                    + (f", {kept} already there" if kept else "")
+                    + f"; run the README's examples from there: cd {folder}")
+
+
 # ----------------------------------------------------------------------------- pipeline
 @app.command()
 @_reports_errors
@@ -592,11 +749,12 @@ def pipeline(
     compare walks to a target from the drafts and from random starts, and measure
     everything on scenarios never used in training or tuning.
 
-    Example: lnhd pipeline --quick --out runs/quick
+    Example: lnhd pipeline --quick --out runs/pipeline-quick
     """
     import sys as _sys
+    import time
 
-    from lnhd_cli.artifacts import check_out_dir, write_manifest
+    from lnhd_cli.artifacts import check_out_dir, recording_writes, write_manifest
     from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES
     from lnhd_cli.learning.pipeline import (DRAFTS, SEEN, TRAINING, UNSEEN, run_pipeline,
                                             scenario_path)
@@ -609,11 +767,17 @@ def pipeline(
     if workers < 1:
         raise InputError("--workers must be at least 1")
     out_dir = check_out_dir(out)
-    with console.progress("training runs", 5 * n_seeds) as advance:
-        metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, quick=quick,
-                               workers=workers, advance=advance, message=console.message)
-    outputs = sorted(str(p.relative_to(out_dir)) for p in out_dir.rglob("*")
-                     if p.is_file() and p.name != "manifest.json")
+    started = time.monotonic()  # minutes of work: a line per stage and run, with the time so far
+    console.message(f"pipeline: {5 * n_seeds} training runs of {n_trials} walks, {workers} at a "
+                    f"time, into {out_dir}")
+    with console.progress("training runs", 5 * n_seeds, lines=True) as advance, \
+            recording_writes() as written:
+        metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, quick=quick, workers=workers,
+                               advance=advance, message=lambda text: console.message(
+                                   f"{text} ({console.elapsed(started)})"))
+    real_out = Path(os.path.realpath(out_dir))  # only what this run wrote, not what was there
+    outputs = sorted({str(p.relative_to(real_out)) for p in written
+                      if p.is_relative_to(real_out) and p.name != "manifest.json"})
     inputs = {name: str(shipped_path(path)) for name, path in EXPERT_SOURCES.items()}
     inputs.update({Path(path).stem: str(shipped_path(path)) for path in DRAFTS})
     inputs["evaluation"] = str(shipped_path("rules/evaluation.yaml"))
@@ -623,7 +787,8 @@ def pipeline(
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs, outputs=outputs,
                    seed=None)
     met = sum(g["met"] for g in metrics["goals"])
-    console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met")
+    console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met "
+                    f"({console.elapsed(started)})")
 
 
 # ----------------------------------------------------------------------------- sweep
