@@ -131,6 +131,14 @@ BAD_FILE_TARGETS = [
     ("afile/deeper/x.csv", "{opt} afile/deeper/x.csv: afile is not a folder"),
     ("loop", "{opt} loop: cannot use it (Too many levels of symbolic links)"),
     ("todir", "{opt} todir: is a folder, not a file"),
+    # the kernel's filesystems and descriptors that are not open: bad paths, refused before work
+    ("/proc/x.csv", "{opt} /proc/x.csv: /proc is the kernel's proc filesystem, not a place for files"),
+    ("/proc/self/comm", "{opt} /proc/self/comm: /proc is the kernel's proc filesystem, not a place for files"),
+    ("/sys/x.csv", "{opt} /sys/x.csv: /sys is the kernel's sysfs filesystem, not a place for files"),
+    ("/dev/fd/987", "{opt} /dev/fd/987: descriptor 987 is not open"),
+    # names that would break the one-line error are quoted, their line breaks escaped
+    ("new\nline/", "{opt} 'new\\nline/': names a folder, not a file"),
+    ("afile/a b.csv", "{opt} 'afile/a b.csv': afile is not a folder"),
 ]
 
 
@@ -154,6 +162,9 @@ BAD_FOLDERS = [
     ("afile", "--out afile: exists and is not a folder"),
     ("afile/run", "--out afile/run: afile is not a folder"),
     ("afile/a/b", "--out afile/a/b: afile is not a folder"),
+    ("/proc/run", "--out /proc/run: /proc is the kernel's proc filesystem, not a place for files"),
+    ("/sys/kernel/run", "--out /sys/kernel/run: /sys is the kernel's sysfs filesystem, not a place for files"),
+    ("afile/x\ny", "--out 'afile/x\\ny': afile is not a folder"),
 ]
 
 
@@ -194,6 +205,20 @@ CLASHING_OUTPUTS = [
 def test_two_outputs_on_one_place_are_refused(run, work):
     os.symlink("afile", work / "lnk")
     _expect_all(run, work, CLASHING_OUTPUTS)
+
+
+ODD_NAMES = [  # one rule for every name in a message: plain names as typed, others quoted
+    (["check", "a\nb.yaml"], "'a\\nb.yaml': no such file: 'a\\nb.yaml'", {}),
+    (["check", "my rules.yaml"], "'my rules.yaml':1:1: the file is empty", {"my rules.yaml": ""}),
+    (["check", "tab\tname.yaml"], "'tab\\tname.yaml':2:1: duplicate key 'lnhd'", {"tab\tname.yaml": "lnhd: 1\nlnhd: 1\n"}),
+    (["extract", "x\ny.csv", "--schema", "sag.yaml"], "'x\\ny.csv':1: no header line with column names",
+     {"x\ny.csv": ""}),
+    (["check", "adir"], "adir: is a directory, not a file: adir", {}),
+]
+
+
+def test_file_names_that_would_break_the_line_are_quoted(run, work):
+    _expect_all(run, work, ODD_NAMES)
 
 
 # ============================================================================ 2. YAML that is not plain data
@@ -266,6 +291,83 @@ def test_a_yaml_file_over_the_size_limit_is_refused_unread(run, work):
     big = "lnhd: 1\n" + "# padding\n" * (MAX_BYTES // 10 + 1)
     _expect_exit_2(run, work, ["check", "bad.yaml"], "bad.yaml: larger than 8 MB: not a file lnhd reads",
                    files={"bad.yaml": big})
+
+
+ENDLESS = "/dev/zero"  # an endless source: read up to the limit and one byte more, no further
+
+
+@pytest.mark.skipif(not os.path.exists(ENDLESS), reason="needs /dev/zero")
+def test_an_endless_input_is_refused_at_the_size_limit(run, work):
+    _expect_all(run, work, [
+        (["check", ENDLESS], f"{ENDLESS}: larger than 8 MB: not a file lnhd reads"),
+        (["convert", ENDLESS, "--to", "fis"], f"{ENDLESS}: larger than 8 MB: not a file lnhd reads"),
+        (["simulate", "--controller", "none", "--scenario", ENDLESS, "--out", "run"],
+         f"{ENDLESS}: larger than 8 MB: not a file lnhd reads"),
+        (["infer", ENDLESS, "probe.csv"], f"{ENDLESS}: larger than 8 MB: not a file lnhd reads"),
+    ])
+
+
+def test_every_reader_stops_one_byte_past_its_limit():
+    from lnhd_cli.artifacts import read_text
+    from lnhd_cli.errors import InputError
+
+    with pytest.raises(InputError) as info:
+        read_text(ENDLESS, limit=1000)
+    assert info.value.located() == f"{ENDLESS}: larger than 1000 bytes: not a file lnhd reads"
+    assert "\nX,DX\n" in read_text(str(ROOT / "data/sagittal_probe.csv"), limit=10_000)[0]
+
+
+YAML_1_2 = [  # YAML 1.2's core schema, not PyYAML's 1.1: these are text, so not numbers
+    ("underscore", "1_01", "expected a whole number, got '1_01'"),
+    ("base 60", "1:41", "expected a whole number, got '1:41'"),
+    ("binary", "0b1100101", "expected a whole number, got '0b1100101'"),
+    ("hex float", "0x1p3", "expected a whole number, got '0x1p3'"),
+    ("full-width", "\uff11\uff10\uff11", "expected a whole number, got '\uff11\uff10\uff11'"),
+    ("float tag", "!!float 1_01", "'1_01' is not a number"),
+    ("int tag", "!!int 0b1", "'0b1' is not a whole number"),
+]
+
+
+def test_yaml_scalars_follow_yaml_1_2_core_schema(run, work):
+    head = "lnhd: 1\nname: t\nkind: DR\ninputs:\n  X: {range: [-1, 1], terms: [N, Z, P]}\n" \
+           "outputs:\n  u: {range: [-1, 1], terms: [N, Z, P]}\ninference:\n  resolution: "
+    _expect_all(run, work, [(["check", "bad.yaml"], f"bad.yaml:9:{3 if 'tag' not in name else 15}: "
+                             + (f"inference.resolution: {message}" if "tag" not in name else message),
+                             {"bad.yaml": head + value + "\n"}) for name, value, message in YAML_1_2])
+    for written, read in (("0101", 101), ("0o145", 101), ("0x65", 101), ("+101", 101)):
+        (work / "ok.yaml").write_text(head + written + "\n")
+        result = run("convert", "ok.yaml")
+        assert result.exit_code == 0 and f"  resolution: {read}\n" in result.stdout, written
+
+
+COLLIDING_KEYS = [
+    ("int and text", "  1: {range: [-1, 1], terms: [N, P]}\n  '1': {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key '1' (line 5 has it as 1)"),
+    ("float and int", "  1.0: {range: [-1, 1], terms: [N, P]}\n  1: {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key 1 (line 5 has it as 1.0)"),
+    ("octal-looking", "  0101: {range: [-1, 1], terms: [N, P]}\n  101: {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key 101 (line 5 has it as 0101)"),
+    ("bool and text", "  true: {range: [-1, 1], terms: [N, P]}\n  \"true\": {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key 'true' (line 5 has it as true)"),
+    ("null and tilde", "  null: {range: [-1, 1], terms: [N, P]}\n  ~: {range: [0, 1], terms: [N, P]}\n",
+     "6:3: duplicate key ~ (line 5 has it as null)"),
+]
+
+
+def test_keys_that_are_one_once_read_as_text_are_duplicates(run, work):
+    head = "lnhd: 1\nname: t\nkind: DR\ninputs:\n"
+    tail = "outputs:\n  u: {range: [-1, 1], terms: [N, P]}\n"
+    _expect_all(run, work, [(["check", "bad.yaml"], f"bad.yaml:{where}", {"bad.yaml": head + keys + tail})
+                            for _, keys, where in COLLIDING_KEYS])
+
+
+def test_the_yaml_size_limit_counts_bytes_not_characters(run, work):
+    from lnhd_cli.yamlio import MAX_BYTES
+
+    wide = "lnhd: 1\n" + ("# " + "\u00e9" * 40 + "\n") * (MAX_BYTES // 82 + 1)  # 82 bytes, 42 characters
+    assert len(wide) < MAX_BYTES < len(wide.encode("utf-8"))
+    _expect_exit_2(run, work, ["check", "bad.yaml"], "bad.yaml: larger than 8 MB: not a file lnhd reads",
+                   files={"bad.yaml": wide})
 
 
 # ============================================================================ 3. numbers
@@ -341,12 +443,46 @@ SCENARIO_NUMBERS = [
     ("unknown field", "colour: red\n", "1:1: colour: unknown field"),
     ("double support", "gait: {step_time: 0.5, double_support: 0.6}\n",
      "1:1: gait: double_support must be shorter than step_time"),
+    # physical bounds: beyond them the simulation's figures overflow to NaN
+    ("payload offset huge", "payload: {mass: 0.1, offset: [1e300, 0, 0]}\n",
+     "1:31: payload.offset.0: Input should be less than or equal to 1"),
+    ("push force huge", "pushes: [{at: 1, duration: 0.1, force: [0, -1e300, 0]}]\n",
+     "1:44: pushes.0.force.1: Input should be greater than or equal to -1000"),
+    ("push at huge", "pushes: [{at: 1e300, duration: 0.1, force: [1, 0, 0]}]\n",
+     "1:11: pushes.0.at: Input should be less than or equal to 600"),
+    # a control tick is a whole number of physics steps, or the rate is not what is asked for
+    ("control rate 100 Hz", "control_rate: 100\n", "1:1: control_rate: 100 Hz is not a whole number of "
+     "physics steps (240 Hz): use one of 10, 12, 15, 16, 20, 24, 30, 40, 48, 60, 80, 120, 240"),
+    ("control rate above physics", "physics: {timestep: 0.004}\ncontrol_rate: 1000\n",
+     "2:1: control_rate: 1000 Hz is not a whole number of physics steps (250 Hz): use one of 10, 25, 50, 125, 250"),
+    ("control rate default", "physics: {timestep: 0.003}\n", "1:1: control_rate: 60 Hz is not a whole number of "
+     "physics steps (333.333333 Hz): no rate from 10 to 1000 Hz does: make physics.timestep 1/N s"),
 ]
 
 
 def test_numbers_in_scenarios_must_be_finite_and_in_range(run, work):
     _expect_all(run, work, [(["simulate", "--controller", "none", "--scenario", "bad.yaml", "--out", "run"],
                              f"bad.yaml:{where}", {"bad.yaml": text}) for _, text, where in SCENARIO_NUMBERS])
+
+
+ROBOT_FILES = [  # errors in the URDF `robot:` names point at that line; a robot file's at its own
+    ("not XML", "junk.urdf", "bad.yaml:2:1: robot: cannot read {work}/junk.urdf: syntax error: line 1, "
+     "column 0"),
+    ("a folder", "adir", "bad.yaml:2:1: robot: cannot read {work}/adir: [Errno 21] Is a directory: "
+     "'{work}/adir'"),
+    ("missing", "nothing.urdf", "bad.yaml:2:1: robot: no such file: {work}/nothing.urdf"),
+    ("no shapes", "bare.urdf", "bad.yaml:2:1: robot {work}/bare.urdf: no link has a collision shape: "
+     "nothing would touch the ground"),
+    ("not a robot file", "sag.yaml", "{work}/sag.yaml:1:1: urdf: required field is missing"),
+]
+
+
+def test_errors_in_the_robot_file_name_the_scenario_line(run, work):
+    (work / "bare.urdf").write_text('<robot name="bare"><link name="trunk"/></robot>\n')
+    (work / "junk.urdf").write_text("not xml\n")
+    _expect_all(run, work, [(["simulate", "--controller", "none", "--scenario", "bad.yaml", "--out", "run"],
+                             where.format(work=work), {"bad.yaml": f"lnhd: 1\nrobot: {robot}\n"})
+                            for _, robot, where in ROBOT_FILES])
 
 
 BAD_CELLS = ["inf", "-inf", "+Infinity", "1e400", "-1e999"]
@@ -404,11 +540,11 @@ BAD_OPTION_NUMBERS = [
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--trials", "0", "--out", "run"],
      "--trials must be at least 1"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "nan", "--out", "run"],
-     "--target-zmp-rms must be a positive number of metres"),
+     "--target-zmp-rms nan: must be a finite number"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "-inf", "--out", "run"],
-     "--target-zmp-rms must be a positive number of metres"),
+     "--target-zmp-rms -inf: must be a finite number"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "0", "--out", "run"],
-     "--target-zmp-rms must be a positive number of metres"),
+     "--target-zmp-rms 0: must be in (0, inf]"),
     (["pipeline", "--workers", "0", "--out", "run"], "--workers must be at least 1"),
     (["pipeline", "--seeds", "0", "--out", "run"], "--seeds and --trials must be at least 1"),
 ]
@@ -416,6 +552,60 @@ BAD_OPTION_NUMBERS = [
 
 def test_numbers_in_options_must_be_finite_and_in_range(run, work):
     _expect_all(run, work, BAD_OPTION_NUMBERS)
+
+
+# digits docs/formats.md does not allow, which Python's float() and int() take
+FOREIGN_NUMBERS = ["0.2_5", "1_0", "\uff10.\uff15", "\u0660.\u0665", "\u0966.\u096b", "1e\uff13"]
+
+
+def test_numbers_with_separators_or_other_scripts_digits_are_refused_everywhere(run, work):
+    cases = []
+    for text in FOREIGN_NUMBERS:
+        cases += [
+            (["fuse", "sag.yaml", "sag.yaml", "--op", "wavg", "--alpha", text],
+             f"Invalid value for '--alpha': '{text}' is not a number"),
+            (["fuse", "sag.yaml", "sag.yaml", "--reliability", "1", "--reliability", text],
+             f"Invalid value for '--reliability': '{text}' is not a number"),
+            (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--trials", text, "--out", "run"],
+             f"Invalid value for '--trials': '{text}' is not a whole number"),
+            (["simulate", "--controller", "none", "--seed", text, "--out", "run"],
+             f"Invalid value for '--seed': '{text}' is not a whole number"),
+            (["extract", "dd.csv", "--schema", "sag.yaml", "--method", "heuristic", "--threshold", text],
+             f"Invalid value for '--threshold': '{text}' is not a number"),
+            (["fuse", "sag.yaml", "sag.yaml", "--op", "owa", "--weights", f"1,{text}"],
+             f"--weights 1,{text}: '{text}' is not a number"),
+            (["pipeline", "--workers", text, "--out", "run"],
+             f"Invalid value for '--workers': '{text}' is not a whole number"),
+            (["simulate", "--controller", "none", "--scenario", "bad.yaml", "--out", "run"],
+             f"bad.yaml:1:1: duration: expected a number, got '{text}'", {"bad.yaml": f"duration: {text}\n"}),
+            # a log of numbers (numpy's reader declines it) and a mixed one (row by row)
+            (["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml"],
+             f"bad.csv:3:1: column X: '{text}' is not a number", {"bad.csv": f"X,DX,swing\n0,0,0\n{text},0,0\n"}),
+            (["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml"],
+             f"bad.csv:3:1: column X: '{text}' is not a number", {"bad.csv": f"X,DX,swing\n0,0,PS\n{text},0,PS\n"}),
+            (["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml"],
+             f"bad.csv:2:1: column X: interval: '{text}' is not a number",
+             {"bad.csv": f'X,DX,swing\n"[0, {text}]",0,PS\n'}),
+            (["infer", "sag.yaml", "bad.csv", "-o", "o.csv"], f"bad.csv:3:2: column DX: '{text}' is not a number",
+             {"bad.csv": f"X,DX\n0,0\n0,{text}\n"}),
+            (["extract", "bad.csv", "--schema", "sag.yaml", "-o", "n.yaml"],
+             f"bad.csv:1:1: metadata reliability: '{text}' is not a number in [0, 1]",
+             {"bad.csv": f"# reliability: {text}\nX,DX,swing\n0,0,0\n"}),
+            (["check", "bad.yaml"], f"bad.yaml:9:5: degree of belief '{text}' is not a number",
+             {"bad.yaml": RULE_HEAD + f"rules:\n  - IF X is N THEN u is P WITH {text}\n"}),
+            (["check", "bad.yaml"], f"bad.yaml:5:31: term N of X: tri: '{text}' is not a number",
+             {"bad.yaml": RULE_HEAD.replace("terms: [N, Z, P]}\nout", f"terms: {{N: 'tri(-1, {text}, 1)'}}}}\nout", 1)}),
+        ]
+    _expect_all(run, work, cases)
+
+
+def test_a_seed_with_a_leading_zero_is_decimal_in_the_manifest(run, work):
+    result = run("-q", "simulate", "--controller", "none", "--scenario", "short.yaml", "--seed", "010",
+                 "--out", "a")
+    assert result.exit_code == 0 and json.loads((work / "a/manifest.json").read_text())["seed"] == 10
+    (work / "s.yaml").write_text(SHORT_SCENARIO + "seed: 010\n")  # YAML 1.1 would read 8
+    result = run("-q", "simulate", "--controller", "none", "--scenario", "s.yaml", "--out", "b")
+    assert result.exit_code == 0 and json.loads((work / "b/manifest.json").read_text())["seed"] == 10
 
 
 # ============================================================================ 4. CSV
@@ -447,7 +637,7 @@ BAD_LOGS = [
      "as DD against an inverted rule base with --kind DD)"),
     ("unclosed quote", 'X,DX,swing\n0,0,0\n0,0,"0\n', "bad.csv:3: bad CSV: a quoted cell is not closed"),
     ("text after quote", 'X,DX,swing\n0,"0"x,0\n', "bad.csv:2: bad CSV: ',' expected after '\"'"),
-    ("quoted newline in a cell", 'X,DX,swing\n0,"0\n1",0\n', "bad.csv:2:2: column DX: '0\\n1' is not a fuzzy number (e.g. tri(a, b, c))"),
+    ("quoted newline in a cell", 'X,DX,swing\n0,"0\n1",0\n', "bad.csv:2:2: column DX: '0\\n1' is not a number"),
     ("header unclosed quote", 'X,"DX,swing\n0,0,0\n', "bad.csv:1: the header has an unclosed quote"),
     ("header empty name", "X,,swing\n0,0,0\n", "bad.csv:1: the header has an empty column name"),
     ("header duplicate", "X,DX,X,swing\n0,0,0,0\n", "bad.csv:1:3: column 'X' appears twice"),
@@ -561,15 +751,15 @@ def test_options_wrong_together_name_the_option(run, work):
 
 
 USAGE_ERRORS = [
-    (["infer"], "Missing argument 'rules'."),
+    (["infer"], "Missing argument 'RULES'."),
     (["simulate", "--out"], "Option '--out' requires an argument."),
     (["check", "sag.yaml", "--colour"], "No such option: --colour"),
     (["bogus"], "No such command 'bogus'."),
     (["train", "--rules", "sag.yaml", "--trials", "many", "--out", "run"],
-     "Invalid value for '--trials': Input should be a valid integer, unable to parse string as an integer"),
+     "Invalid value for '--trials': 'many' is not a whole number"),
     (["fuse", "sag.yaml", "sag.yaml", "--alpha", "half"],
-     "Invalid value for '--alpha': Input should be a valid number, unable to parse string as a number"),
-    (["simulate", "--seed", "1.5", "--out", "run"], "Invalid value for '--seed': Input should be a valid integer, unable to parse string as an integer"),
+     "Invalid value for '--alpha': 'half' is not a number"),
+    (["simulate", "--seed", "1.5", "--out", "run"], "Invalid value for '--seed': '1.5' is not a whole number"),
 ]
 
 

@@ -93,7 +93,8 @@ def test_a_urdf_that_is_no_biped_is_exit_2_with_one_line(run, tmp_path, name):
     scenario = tmp_path / "walk.yaml"
     scenario.write_text(f"robot: {path}\nduration: 1.0\n")
     result = run("simulate", "--scenario", scenario, "--out", tmp_path / "out")
-    assert (result.exit_code, result.stderr) == (2, f"error: robot {path}: {BAD[name]}\n")
+    assert (result.exit_code, result.stderr) == (2, f"error: {scenario}:1:1: robot {path}: "
+                                                    f"{BAD[name]}\n")
     assert not (tmp_path / "out").exists()
 
 

@@ -133,7 +133,7 @@ def _read(path: str, file: str | None = None, at: tuple = ()) -> str:
     try:
         return Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        reason = getattr(exc, "strerror", None) or str(exc)
+        reason = str(exc)
         if file is None:
             raise ScenarioError(f"robot: cannot read {path}: {reason}") from None
         raise ScenarioError(f"{'.'.join(at)}: cannot read {path}: {reason}", file=file) from None

@@ -289,6 +289,7 @@ class Walker:
         self.command = [0.0, 0.0]
         self._pose(np.array([*(self.plan.com[0] - self.com_offset[:2]), self.trunk_height + 0.002]))
         self.k = 0
+        self.commands_not_finite = 0
         self.record = RunRecord()
         self.error = np.zeros(2)
         self.last_error = np.zeros(2)
@@ -305,8 +306,12 @@ class Walker:
             raise SimulationError("step() before reset()")
         if self.done:
             raise SimulationError("the run is over: reset() to start another")
+        command = (float(swing_x), float(swing_y))
+        if not (math.isfinite(command[0]) and math.isfinite(command[1])):
+            # held at 0, and counted in the metrics (a controller's NaN is news)
+            self.commands_not_finite += sum(not math.isfinite(v) for v in command)
         self.command = [min(max(v, -b), b) if math.isfinite(v) else 0.0
-                        for v, b in zip((float(swing_x), float(swing_y)), self.max_shift)]
+                        for v, b in zip(command, self.max_shift)]
         cop_x = cop_y = 0.0
         cop_n = 0
         forces = {"left": 0.0, "right": 0.0}
@@ -485,6 +490,7 @@ class Walker:
             "steps_taken": int(np.sum(self.plan.touchdowns <= end_time)),
             "simulated_time_s": float(simulated),
             "control_rate_hz": float(1.0 / self.tick),
+            "commands_not_finite": self.commands_not_finite,
             "wall_time_s": float(wall),
             "real_time_factor": float(simulated / wall) if wall > 0 else None,
         }
