@@ -20,6 +20,7 @@ from typer.core import TyperGroup
 
 from lnhd_cli import __version__, console, options
 from lnhd_cli.errors import InputError, LnhdError, WorkError
+from lnhd_cli.robot.channels import CHANNELS, log_columns
 
 
 class _OneLineUsageErrors(TyperGroup):
@@ -151,8 +152,8 @@ def check(
     rules: List[str] = typer.Argument(..., help="Rule-base YAML files ('-' for stdin)."),
     as_json: bool = typer.Option(False, "--json", help="Print the reports as JSON on stdout."),
     controller: bool = typer.Option(False, "--controller", help="Also check each file as a "
-                                    "balance rule base: inputs are observation channels (X, DX, "
-                                    "Y, DY, phase, foot), the output swing or sway."),
+                                    "balance rule base: inputs are observation channels ("
+                                    f"{', '.join(CHANNELS)}), the output swing or sway."),
 ):
     """Validate rule bases; report completeness (uncovered cells) and consistency.
 
@@ -392,9 +393,9 @@ def simulate(
     out: str = typer.Option(..., "--out", help="Folder for trajectory.csv, metrics.json, "
                             "zmp.png, manifest.json."),
     record_dd: Optional[str] = typer.Option(None, "--record-dd", help="Write the ticks as a DD "
-                                            "log (X, DX, swing, Y, DY, sway, phase, foot)."),
+                                            f"log ({', '.join(log_columns('DD'))})."),
     record_id: Optional[str] = typer.Option(None, "--record-id", help="Write the ticks as an ID "
-                                            "log (X, swing, X_next, Y, sway, Y_next, phase, foot)."),
+                                            f"log ({', '.join(log_columns('ID'))})."),
     fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 if the robot falls."),
 ):
     """Walk the URDF biped in PyBullet with a balance controller; write the artifacts.

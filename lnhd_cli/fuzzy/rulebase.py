@@ -32,7 +32,6 @@ AGGREGATIONS = ("max", "probsum", "sum")
 DEFUZZIFIERS = ("centroid", "bisector", "mom", "som", "lom", "wavg")
 WEIGHTINGS = ("multiply", "ignore")
 MIRRORS = ("foot",)
-MIRRORED_INPUTS = ("Y", "DY")  # the frontal inputs a `mirror: foot` output reflects
 
 
 class _Strict(BaseModel):

@@ -23,7 +23,7 @@ import numpy as np
 from lnhd_cli.errors import DataError, FuzzyNumberError
 from lnhd_cli.fuzzy.numbers import (FuzzyNumber, TermBank, interval_possibility, parse_fuzzy_number,
                                     possibility, read_number)
-from lnhd_cli.fuzzy.rulebase import MIRRORED_INPUTS, RuleBase, Variable
+from lnhd_cli.fuzzy.rulebase import RuleBase, Variable
 
 _NUMERIC_CHARS = {ord(c): None for c in "0123456789eE+-., \t\r\n"}
 _EMPTY_FIELD = re.compile(r"(?:(?<=,)|^)[ \t]*(?=,|\r?$)", re.M)
@@ -377,7 +377,9 @@ FOOT_COLUMN = "foot"  # the support-foot column a mirrored rule base's log must 
 def read_log_in_frame(text: str, file: str, rule_base: RuleBase, *, kind: str | None = None) -> Log:
     """:func:`read_log`, then, for a rule base whose output says ``mirror: foot``, rows of
     steps on the right foot (``foot`` < 0) reflected into the left-foot frame the rules
-    are written in: the frontal inputs (Y, DY) and the output change sign."""
+    are written in: the channels a mirror reflects (Y, DY) and the output change sign."""
+    from lnhd_cli.robot.channels import CHANNELS
+
     out = rule_base.output
     if out.mirror is None:
         return read_log(text, file, rule_base, kind=kind)
@@ -394,7 +396,7 @@ def read_log_in_frame(text: str, file: str, rule_base: RuleBase, *, kind: str | 
         raise DataError(f"column {FOOT_COLUMN}: the support foot must be a number (1 left, "
                         f"-1 right), not {side.fuzzy[row]}", file=file)
     right = side.low < 0
-    for name in [n for n in MIRRORED_INPUTS if n in rule_base.inputs] + [out.name]:
+    for name in [n for n in CHANNELS.mirrored if n in rule_base.inputs] + [out.name]:
         column = log.columns[name]
         low, high = column.low.copy(), column.high.copy()
         low[right], high[right] = -column.high[right], -column.low[right]

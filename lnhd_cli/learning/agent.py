@@ -37,7 +37,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from lnhd_cli.learning.actor import RuleBaseActor
-from lnhd_cli.robot.channels import Wiring, channel_vector
+from lnhd_cli.robot.channels import CHANNELS, Wiring
 from lnhd_cli.robot.gait import SETTLE
 
 
@@ -89,7 +89,7 @@ def record_walk(ticks, actors: list[RuleBaseActor], wirings: list[Wiring], centr
                 feedback, metrics: dict) -> WalkRecord:
     """A :class:`WalkRecord` from the (observation, command) ticks of ``walk``."""
     observations = [obs for obs, _ in ticks]
-    channels = np.array([channel_vector(o) for o in observations[:-1]])
+    channels = CHANNELS.of_walk(observations)[:-1]
     after = observations[1:]
     error = np.array([o.zmp_error for o in after])
     counted = np.array([o.zmp_defined and o.time >= SETTLE for o in after])

@@ -17,7 +17,7 @@ import numpy as np
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import RuleBase
-from lnhd_cli.robot.channels import Wiring, channel_vector
+from lnhd_cli.robot.channels import CHANNELS, Wiring
 
 CONTROLLERS = ("fuzzy", "none", "demo")
 
@@ -44,12 +44,13 @@ class FuzzyController:
             raise InputError("the fuzzy controller needs at least one balance rule base")
         self.rule_bases = list(rule_bases)
         self.parts = [(Engine(base), Wiring.of(base)) for base in self.rule_bases]
+        self._channels = CHANNELS.reader()
 
     def reset(self):
-        pass
+        self._channels = CHANNELS.reader()  # channels that keep state start the walk afresh
 
     def __call__(self, obs) -> tuple[float, float]:
-        channels = channel_vector(obs)
+        channels = self._channels(obs)
         shift = [0.0, 0.0]
         for engine, wiring in self.parts:
             inputs, sign = wiring.inputs(channels)

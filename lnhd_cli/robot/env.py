@@ -1,9 +1,9 @@
 """The biped as a ``gymnasium.Env``: one episode is one walk of the scenario.
 
 - action: the two hip shifts (sagittal, frontal) in metres, within ``±MAX_SHIFT``;
-- observation (float32): the balance channels in ``CHANNEL_NAMES`` order (X, DX,
-  Y, DY in m, clipped to ±``OBS_LIMIT``; phase; foot), see
-  :mod:`lnhd_cli.robot.channels`; ``OBSERVATION_INDEX`` maps a name to its place;
+- observation (float32): the registered channels (:data:`~lnhd_cli.robot.channels.CHANNELS`)
+  in their order, clipped to their bounds (shipped: X, DX, Y, DY in m within
+  ±``OBS_LIMIT``; phase; foot); ``OBSERVATION_INDEX`` maps a name to its place;
 - reward: ``numeric``: +1 while the ZMP is inside the support polygon, 0 when it
   is outside, -1 at a fall; ``fuzzy``: the evaluation rule base on the ZMP
   error's magnitude (m), defuzzified into [-1, 1], and -1 at a fall;
@@ -25,12 +25,10 @@ except ImportError as exc:  # pragma: no cover - gymnasium is a dependency
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import RuleBase
-from lnhd_cli.robot.channels import CHANNEL_NAMES, STANDING_PHASE, channel_vector
+from lnhd_cli.robot.channels import CHANNELS, OBS_LIMIT  # noqa: F401 (OBS_LIMIT: re-exported)
 from lnhd_cli.robot.scenario import Scenario
 from lnhd_cli.robot.sim import MAX_SHIFT, Walker
 
-OBS_LIMIT = 0.2  # m, bound of the observed ZMP errors and their changes
-OBSERVATION_INDEX = {name: i for i, name in enumerate(CHANNEL_NAMES)}
 FEEDBACKS = ("numeric", "fuzzy")
 SLOPE_STEP = 1e-6  # m, central difference of the evaluation (exact between its kinks)
 
@@ -92,13 +90,14 @@ class BipedBalanceEnv(gym.Env):
         self.scenario = scenario or Scenario()
         self.feedback = FeedbackSignal(feedback, evaluation)
         self.action_space = spaces.Box(-MAX_SHIFT, MAX_SHIFT, shape=(2,), dtype=np.float32)
-        low = np.array([-OBS_LIMIT] * 4 + [STANDING_PHASE, -1.0], dtype=np.float32)
-        high = np.array([OBS_LIMIT] * 4 + [1.0, 1.0], dtype=np.float32)
+        low, high = CHANNELS.bounds()
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
+        self.observation_index = {name: i for i, name in enumerate(CHANNELS)}
         self.walker: Walker | None = None
+        self._channels = CHANNELS.reader()
 
     def _observe(self, obs) -> np.ndarray:
-        vector = channel_vector(obs)
+        vector = self._channels(obs)
         return np.clip(vector, self.observation_space.low, self.observation_space.high).astype(np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -109,6 +108,7 @@ class BipedBalanceEnv(gym.Env):
             self.walker.close()
         walk_seed = int(self.np_random.integers(0, 2**31 - 1))
         self.walker = Walker(self.scenario, seed=walk_seed)
+        self._channels = CHANNELS.reader()  # channels that keep state start the walk afresh
         self.last = self.walker.reset()
         return self._observe(self.last), {"time": 0.0}
 
@@ -126,3 +126,9 @@ class BipedBalanceEnv(gym.Env):
         if self.walker is not None:
             self.walker.close()
             self.walker = None
+
+
+def __getattr__(name: str):
+    if name == "OBSERVATION_INDEX":  # read when asked: a channel may be registered after import
+        return {channel: i for i, channel in enumerate(CHANNELS)}
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -9,15 +9,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.fuzzy.numbers import format_number
+from lnhd_cli.robot.channels import CHANNELS, log_columns, log_layout
 from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
 from lnhd_cli.robot.scenario import Scenario
-
-# the balance channels and the hip shifts; phase and foot let logs feed gait-phase rules
-DD_COLUMNS = ["X", "DX", "swing", "Y", "DY", "sway", "phase", "foot"]
-ID_COLUMNS = ["X", "swing", "X_next", "Y", "sway", "Y_next", "phase", "foot"]
 
 
 def walk(scenario: Scenario, controller, *, seed: int | None = None, advance=None):
@@ -51,20 +47,15 @@ def csv_text(columns: list[str], rows, meta: dict[str, str] | None = None) -> st
     return "\n".join(lines) + "\n"
 
 
-def dd_rows(ticks):
-    """DD_COLUMNS for every tick whose ZMP was measured."""
-    for obs, command in ticks[:-1]:
-        if obs.zmp_defined:
-            yield (obs.zmp_error[0], obs.zmp_error_change[0], command[0],
-                   obs.zmp_error[1], obs.zmp_error_change[1], command[1], obs.phase, obs.foot)
-
-
-def id_rows(ticks):
-    """ID_COLUMNS: state and control, then the next tick's state."""
-    for (obs, command), (after, _) in zip(ticks[:-1], ticks[1:]):
-        if obs.zmp_defined and after.zmp_defined:
-            yield (obs.zmp_error[0], command[0], after.zmp_error[0],
-                   obs.zmp_error[1], command[1], after.zmp_error[1], obs.phase, obs.foot)
+def log_rows(ticks, kind: str):
+    """The rows of a DD or ID log (columns ``log_columns(kind)``) of a walk's ticks: every
+    tick whose ZMP was measured (ID: and the next tick's too)."""
+    channels = CHANNELS.of_walk([obs for obs, _ in ticks])
+    layout = log_layout(kind)
+    for k, (obs, command) in enumerate(ticks[:-1]):
+        if obs.zmp_defined and (kind == "DD" or ticks[k + 1][0].zmp_defined):
+            yield tuple(channels[k, i] if what == "channel" else command[i]
+                        if what == "command" else channels[k + 1, i] for _, what, i in layout)
 
 
 def write_run(out: Path, walker: Walker, label: str, title: str) -> dict:
@@ -81,12 +72,10 @@ def write_run(out: Path, walker: Walker, label: str, title: str) -> dict:
 
 def record_logs(ticks, *, dd: str | None, id_: str | None, source: str) -> None:
     """Write the walk's ticks as a DD and/or an ID sensor log (``-``: standard output)."""
-    if dd:
-        atomic_write(dd, csv_text(DD_COLUMNS, dd_rows(ticks),
-                                  {"kind": "DD", "source": source, "reliability": "1.0"}))
-    if id_:
-        atomic_write(id_, csv_text(ID_COLUMNS, id_rows(ticks),
-                                   {"kind": "ID", "source": source, "reliability": "1.0"}))
+    for kind, target in (("DD", dd), ("ID", id_)):
+        if target:
+            atomic_write(target, csv_text(log_columns(kind), log_rows(ticks, kind),
+                                          {"kind": kind, "source": source, "reliability": "1.0"}))
 
 
 def summary(metrics: dict) -> str:
