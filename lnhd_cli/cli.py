@@ -20,6 +20,7 @@ from typer.core import TyperGroup
 
 from lnhd_cli import __version__, console, options
 from lnhd_cli.errors import InputError, LnhdError, WorkError
+from lnhd_cli.learning.learner import DEFAULT_LEARNER, LEARNERS
 from lnhd_cli.robot.channels import CHANNELS, log_columns
 
 
@@ -478,12 +479,17 @@ def train(
                                                       "(several allowed; the training one always)."),
     keep: str = typer.Option("best", "--keep", help="best: the rules of the best walk without "
                              "exploration (the start included); last: the rules of the last walk."),
-    target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
+    target: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
                                                    "walk without exploration has at most this ZMP "
                                                    "RMS error (m) in both planes."),
     out: str = typer.Option(..., "--out", help="Folder for rules/, the learning curve, critic, "
                             "metrics, plot, manifest and checkpoint."),
     resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
+    learner: str = typer.Option(DEFAULT_LEARNER, "--learner", help="The learner: "
+                                f"{', '.join(LEARNERS)} (docs/learning.md, \"Learners\")."),
+    settings: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE", help="A "
+                                                 "setting of the learner (repeat for several), "
+                                                 "for example --set sigma0=0.003."),
 ):
     """Improve balance rules by fuzzy reinforcement learning (GARIC-style actor-critic).
 
@@ -497,11 +503,16 @@ def train(
 
     from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
     from lnhd_cli.knowledge.fuse import source_labels
-    from lnhd_cli.learning.train import TRAINING_FILES, Trainer, write_training
+    from lnhd_cli.learning.learner import parse_settings
+    from lnhd_cli.learning.train import TRAINING_FILES, TrainingOptions, build_trainer, write_training
     from lnhd_cli.shipped import shipped_path
 
     check_outputs(folder=out, folder_dirs=["rules"],
                   folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json"])
+    options = TrainingOptions(feedback=feedback, init=init, learn=learn, seed=seed, trials=trials,
+                              keep=keep, target=None if target is None else (target, target),
+                              learner=learner, settings=parse_settings(settings or []))
+    options.check()
     rules = _default_rules((rules or []) + (more_rules or []))
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
@@ -514,9 +525,7 @@ def train(
     eval_labels = source_labels(["training"] + list(eval_scenario or []))[1:]
     for label, path in zip(eval_labels, eval_scenario or []):
         evaluations[label] = _scenario(path)  # unique names: a stem may repeat or be "training"
-    trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
-                      learn=learn, seed=seed, trials=trials, keep=keep,
-                      target=None if target_zmp_rms is None else (target_zmp_rms, target_zmp_rms))
+    trainer = build_trainer(rule_bases, scene, options, evaluation=evaluation_base)
     trainer.validate()
     out_dir = check_out_dir(out)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:

@@ -544,15 +544,15 @@ BAD_COMBINATIONS = [
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "numeric",
       "--evaluation", "eval.yaml", "--out", "run"], "--evaluation goes with --feedback fuzzy"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "praise", "--out", "run"],
-     "--feedback: unknown value 'praise': use numeric or fuzzy"),
+     "--feedback must be numeric or fuzzy, not 'praise'"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--init", "zero", "--out", "run"],
-     "--init: unknown value 'zero': use rules or random"),
+     "--init must be rules or random, not 'zero'"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--keep", "first", "--out", "run"],
-     "--keep: unknown value 'first': use best or last"),
+     "--keep must be best or last, not 'first'"),
     (["train", "--rules", "sag.yaml", "--out", "run"], "--learn phase: no rule base reads the phase channel; "
-     "give one (for example rules/sagittal_phase_expert.yaml) or use --learn all"),
+     "give one (for example rules/sagittal_phase_expert.yaml) or set it to all"),
     (["train", "--rules", "sag.yaml", "--learn", "some", "--out", "run"],
-     "--learn: unknown value 'some': use phase or all"),
+     "--learn must be phase or all, not 'some'"),
 ]
 
 
@@ -578,7 +578,7 @@ def test_usage_errors_are_one_line(run, work):
 
 
 # ============================================================================ 6. state
-DAMAGED = "run/checkpoint.json: --resume: not a checkpoint of lnhd train (damaged or foreign)"
+DAMAGED = "run/checkpoint.json: not a checkpoint of lnhd train (damaged or foreign)"
 CHECKPOINTS = [
     ("empty", "", DAMAGED),
     ("blank", "\n  \n", DAMAGED),
@@ -590,8 +590,8 @@ CHECKPOINTS = [
     ("not UTF-8", b"\xff\xfe{}", DAMAGED),
     ("another run", json.dumps({"fingerprint": "x", "curve": [], "agent": {}, "rng": {}, "best": {},
                                 "last_walked": []}),
-     "run/checkpoint.json: --resume: the checkpoint was made by another configuration (rules, "
-     "scenario, feedback, init, learn, seed or settings differ)"),
+     "run/checkpoint.json: made by another configuration: the rules, scenario, feedback, init, "
+     "learn, seed, keep, target, learner or its settings differ"),
 ]
 
 
@@ -607,4 +607,4 @@ def test_a_damaged_checkpoint_is_exit_2_naming_the_file(run, work):
 def test_resume_without_a_checkpoint_creates_nothing(run, work):
     _expect_exit_2(run, work, ["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--learn", "all",
                                "--out", "run", "--resume"],
-                   "--resume: no checkpoint at run/checkpoint.json")
+                   "run/checkpoint.json: no checkpoint to resume from")

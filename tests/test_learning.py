@@ -153,7 +153,7 @@ def test_learn_phase_needs_a_rule_base_that_reads_the_phase(run, tmp_path):
     result = run("train", "--rules", ROOT / "rules/start/sagittal.yaml", "--out", tmp_path / "t")
     assert result.exit_code == 2
     assert result.stderr == ("error: --learn phase: no rule base reads the phase channel; give one "
-                             "(for example rules/sagittal_phase_expert.yaml) or use --learn all\n")
+                             "(for example rules/sagittal_phase_expert.yaml) or set it to all\n")
     assert not (tmp_path / "t").exists()
 
 

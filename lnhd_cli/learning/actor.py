@@ -94,3 +94,22 @@ class RuleBaseActor:
         lo, hi = self.template.output.range
         return self.quantize(rng.uniform(lo, hi, size=self.n_rules))
 
+
+
+def start_actors(rule_bases: list[RuleBase], init: str, rng: np.random.Generator) -> list[RuleBaseActor]:
+    """One actor per rule base a learner adjusts, at its start: the rules' own centres
+    (``init`` "rules") or centres drawn uniformly on the output range ("random"), in order."""
+    actors = [RuleBaseActor(base) for base in rule_bases]
+    if init == "random":
+        for actor in actors:
+            actor.centres_ = actor.randomized(rng)
+    return actors
+
+
+def with_centres(task, actors: list[RuleBaseActor], centres: list[np.ndarray]) -> list[RuleBase]:
+    """Every rule base of ``task`` (a :class:`~lnhd_cli.learning.learner.Task`), the learned
+    ones (one actor each, in order) with the given consequent centres."""
+    bases = list(task.rule_bases)
+    for index, actor, part in zip(task.learned, actors, centres):
+        bases[index] = actor.rule_base(part)
+    return bases

@@ -32,34 +32,36 @@ Everything random comes from the numpy Generator handed to the agent.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
+from typing import Annotated, Optional
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
 
-from lnhd_cli.learning.actor import RuleBaseActor
-from lnhd_cli.robot.channels import CHANNELS, Wiring
-from lnhd_cli.robot.gait import SETTLE
+from lnhd_cli.learning.actor import RuleBaseActor, start_actors, with_centres
+from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk, mean_reinforcement
+from lnhd_cli.robot.channels import Wiring
+
+Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 
 
-@dataclass
-class LearnerSettings:
-    """The agent's hyperparameters (``lnhd train`` uses these defaults)."""
+class LearnerSettings(Settings):
+    """The agent's hyperparameters (``lnhd train`` uses these defaults; ``--set`` changes them)."""
 
-    sigma0: float = 0.002  # m, SAM's exploration of a rule centre at r_hat = 0
-    sigma_min: float = 0.0005  # m
-    explore_every: int = 2  # every second walk explores; the others walk the rules as they are
-    step: float = 0.5  # fraction of the way to the critic's predicted best centres
-    max_step: float = 0.004  # m, most a centre moves in one update
-    response_time: float = 0.5  # s, length of the identified impulse response
-    ridge: float = 1e-2  # lambda, relative to the mean diagonal
-    smoothness: float = 1.0  # weight of the response's second difference, relative likewise
-    error_floor: float = 0.002  # m: smaller errors weigh as this much (the weights ~ 1/|e|)
-    sam_rate: float = 0.002  # m per unit of reinforcement score, SAM's step
-    baseline_rate: float = 0.3  # how fast the critic's baselines follow the scores
+    sigma0: Positive = 0.002  # m, SAM's exploration of a rule centre at r_hat = 0
+    sigma_min: Positive = 0.0005  # m
+    explore_every: Annotated[int, Field(ge=1)] = 2  # every second walk explores; the others walk the rules as they are
+    step: Fraction = 0.5  # fraction of the way to the critic's predicted best centres
+    max_step: Positive = 0.004  # m, most a centre moves in one update
+    response_time: Annotated[float, Field(gt=0.0, le=10.0)] = 0.5  # s, length of the identified impulse response
+    ridge: Positive = 1e-2  # lambda, relative to the mean diagonal
+    smoothness: NonNegative = 1.0  # weight of the response's second difference, relative likewise
+    error_floor: Positive = 0.002  # m: smaller errors weigh as this much (the weights ~ 1/|e|)
+    sam_rate: NonNegative = 0.002  # m per unit of reinforcement score, SAM's step
+    baseline_rate: Fraction = 0.3  # how fast the critic's baselines follow the scores
     anchor_best: bool = True  # after a walk worse than the best, step from the best rules
-
-    def state(self) -> dict:
-        return asdict(self)
 
 
 @dataclass
@@ -73,6 +75,10 @@ class WalkRecord:
     command: np.ndarray  # (T, 2) the learned rule bases' summed output per plane, m
     shares: list  # per actor: (T, n_rules) dF/dc_r in the plane's world sign
     fell: bool
+    lost: int = 0  # ticks a fall took from the walk (each a reinforcement of -1)
+
+    def mean_reward(self) -> float | None:
+        return mean_reinforcement(self.reward, self.counted, self.lost)
 
     def to_state(self) -> dict:
         return {k: (v.tolist() if isinstance(v, np.ndarray) else
@@ -81,34 +87,28 @@ class WalkRecord:
 
     @classmethod
     def from_state(cls, state: dict) -> "WalkRecord":
-        return cls(**{k: (bool(v) if k == "fell" else [np.array(s) for s in v] if k == "shares"
+        return cls(**{k: (bool(v) if k == "fell" else int(v) if k == "lost"
+                          else [np.array(s) for s in v] if k == "shares"
                           else np.array(v)) for k, v in state.items()})
 
 
-def record_walk(ticks, actors: list[RuleBaseActor], wirings: list[Wiring], centres: list,
-                feedback, metrics: dict) -> WalkRecord:
-    """A :class:`WalkRecord` from the (observation, command) ticks of ``walk``."""
-    observations = [obs for obs, _ in ticks]
-    channels = CHANNELS.of_walk(observations)[:-1]
-    after = observations[1:]
-    error = np.array([o.zmp_error for o in after])
-    counted = np.array([o.zmp_defined and o.time >= SETTLE for o in after])
-    in_support = np.array([o.in_support for o in after])
-    reward, slope = feedback.walk(error, in_support)
-    if metrics["fell"]:
-        reward[-1] = -1.0
-    command = np.zeros((len(after), 2))
+def record_walk(walk: TrainingWalk, actors: list[RuleBaseActor], wirings: list[Wiring],
+                centres: list) -> WalkRecord:
+    """A :class:`WalkRecord` of a training walk: its reinforcement, and the learned rule
+    bases' command and rule shares at every tick, from the channels they read."""
+    command = np.zeros((len(walk.error), 2))
     shares = []
     for actor, wiring, c in zip(actors, wirings, centres):
         inputs, signs = [], []
-        for row in channels:
+        for row in walk.channels:
             values, sign = wiring.inputs(row)
             inputs.append(values)
             signs.append(sign)
         share = actor.engine.rule_shares(np.array(inputs)) * np.array(signs)[:, None]
         command[:, wiring.plane] += share @ c
         shares.append(share)
-    return WalkRecord(error, counted, reward, slope, command, shares, bool(metrics["fell"]))
+    return WalkRecord(walk.error, walk.counted, walk.reward, walk.slope, command, shares, walk.fell,
+                      walk.lost)
 
 
 class ResponseModel:
@@ -184,7 +184,8 @@ class Critic:
         return advantage
 
     def walk_advantage(self, record: WalkRecord) -> float:
-        mean = float(record.reward[record.counted].mean()) if record.counted.any() else -1.0
+        mean = record.mean_reward()
+        mean = -1.0 if mean is None else mean
         if math.isnan(self.walk_baseline):
             self.walk_baseline = mean
         advantage = mean - self.walk_baseline
@@ -278,3 +279,125 @@ class Agent:
         self.sigma = float(state["sigma"])
         self.critic.load(state["critic"])
         self.previous = None if state["previous"] is None else WalkRecord.from_state(state["previous"])
+
+
+# ----------------------------------------------------------------------------- the learner
+class GaricLearner:
+    """The learner of docs/learning.md behind the learner interface (``--learner garic``).
+
+    Every ``explore_every``-th walk but the last explores (SAM); after a walk without
+    exploration that is worse than the best one so far, the next update steps from the
+    best walk's centres (``anchor_best``).
+    """
+
+    Settings = LearnerSettings
+
+    def __init__(self, task: Task, settings: LearnerSettings, rng: np.random.Generator):
+        self.task, self.settings = task, settings
+        actors = start_actors([task.rule_bases[i] for i in task.learned], task.init, rng)
+        self.agent = Agent(actors, [Wiring.of(a.template) for a in actors], rng, settings,
+                           task.control_tick)
+        self.initial_rule_bases = self._rule_bases(self.agent.centres)
+        self.best: tuple[float, np.ndarray] | None = None  # score and centres of the best walk
+        self._walked: tuple[np.ndarray, np.ndarray | None] | None = None  # the proposed walk
+
+    def _rule_bases(self, centres: np.ndarray) -> list:
+        return with_centres(self.task, self.agent.actors, self.agent.split(centres))
+
+    def propose(self, trial: int, trials: int) -> Proposal:
+        agent = self.agent
+        explored = trial % self.settings.explore_every == 0 and trial < trials
+        delta = agent.explore() if explored else None
+        walked = agent.centres + delta if explored else agent.centres.copy()
+        self._walked = (walked, delta)
+        return Proposal(self._rule_bases(walked), explored, agent.sigma if explored else 0.0)
+
+    def learn(self, walk: TrainingWalk) -> None:
+        walked, delta = self._walked
+        if delta is None:
+            if self.best is None or walk.score < self.best[0]:
+                self.best = (walk.score, walked.copy())
+            elif self.settings.anchor_best:
+                # worse than the best rules so far: learn on from those, not from here
+                self.agent.centres = self.best[1].copy()
+        agent = self.agent
+        self.agent.update(record_walk(walk, agent.actors, agent.wirings, agent.split(walked)),
+                          walked, delta)
+
+    def critic(self) -> dict:
+        return self.agent.critic.state()
+
+    def state(self) -> dict:
+        best = None if self.best is None else {"score": self.best[0],
+                                               "centres": self.best[1].tolist()}
+        return {**self.agent.state(), "best": best}
+
+    def load(self, state: dict) -> None:
+        """Restore :meth:`state`; a ValueError if it is not one this learner wrote."""
+        checked = _AgentState.model_validate(state, strict=True)
+        checked.check_shapes(self.agent)
+        self.agent.load(checked.model_dump())
+        best = checked.best
+        self.best = None if best is None else (best.score, np.array(best.centres, dtype=float))
+
+
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class _State(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class _ResponseState(_State):
+    gram: list[list[Finite]]
+    moment: list[Finite]
+    pairs: Annotated[int, Field(ge=0)]
+
+
+class _CriticState(_State):
+    responses: Annotated[list[_ResponseState], Field(min_length=2, max_length=2)]
+    rule_baseline: list[Optional[Finite]]
+    walk_baseline: Optional[Finite]
+
+
+class _RecordState(_State):
+    error: list[Annotated[list[Finite], Field(min_length=2, max_length=2)]]
+    counted: list[bool]
+    reward: list[Finite]
+    slope: list[Finite]
+    command: list[Annotated[list[Finite], Field(min_length=2, max_length=2)]]
+    shares: list[list[list[Finite]]]
+    fell: bool
+    lost: Annotated[int, Field(ge=0)] = 0
+
+
+class _BestState(_State):
+    score: float
+    centres: list[Finite]
+
+
+class _AgentState(_State):
+    """What :meth:`GaricLearner.state` writes, checked before anything is restored."""
+
+    centres: list[Finite]
+    sigma: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+    critic: _CriticState
+    previous: Optional[_RecordState]
+    best: Optional[_BestState]
+
+    def check_shapes(self, agent: "Agent") -> None:
+        n, taps = len(agent.centres), agent.critic.responses[0].taps
+        ok = (len(self.centres) == n and len(self.critic.rule_baseline) == n
+              and (self.best is None or len(self.best.centres) == n)
+              and all(len(r.moment) == taps and len(r.gram) == taps
+                      and all(len(row) == taps for row in r.gram) for r in self.critic.responses))
+        record = self.previous
+        if ok and record is not None:
+            ticks = len(record.error)
+            ok = (all(len(getattr(record, k)) == ticks for k in ("counted", "reward", "slope",
+                                                                   "command"))
+                  and len(record.shares) == len(agent.sizes)
+                  and all(len(share) == ticks and all(len(row) == size for row in share)
+                          for share, size in zip(record.shares, agent.sizes)))
+        if not ok:
+            raise ValueError("the learner's state has arrays of other sizes than its rules")

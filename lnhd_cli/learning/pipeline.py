@@ -93,14 +93,14 @@ def integrate(out: Path) -> tuple[list, dict]:
 # ----------------------------------------------------------------------------- 3-4. jobs
 def _job(args: dict) -> dict:
     """One training run in a process of its own, then its evaluation walks; plain data."""
-    from lnhd_cli.learning.train import Trainer, evaluate
+    from lnhd_cli.learning.train import TrainingOptions, build_trainer, evaluate
 
     rules = [load_rule_base(text) for text in args["rules"]]
     evaluation = load_rule_base(args["evaluation"])
     scenario = Scenario.model_validate(args["scenario"])
-    trainer = Trainer(rules, scenario, feedback=args["feedback"], evaluation=evaluation,
-                      init=args["init"], learn=args["learn"], seed=args["seed"],
-                      trials=args["trials"], target=args["target"]).fit()
+    options = TrainingOptions(feedback=args["feedback"], init=args["init"], learn=args["learn"],
+                              seed=args["seed"], trials=args["trials"], target=args["target"])
+    trainer = build_trainer(rules, scenario, options, evaluation=evaluation).fit()
     result = {key: args[key] for key in ("start", "feedback", "seed")}
     result.update(curve=trainer.curve_, kept_trial=trainer.kept_trial_,
                   learned=[rb.to_yaml() for rb in trainer.learned_rule_bases_])

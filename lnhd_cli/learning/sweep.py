@@ -13,6 +13,7 @@ A sweep file (YAML) names the grid and the scenarios::
     train: robots/scenarios/payload.yaml      # one file or a list (a dimension of the grid)
     evaluate: [robots/scenarios/heldout_shove.yaml]
     learn: phase                 # optional: phase | all
+    learner: {sigma0: 0.003}     # optional: the learner's settings (docs/learning.md)
     experts: {sagittal: rules/sagittal_expert.yaml, ...}   # optional: the shipped ones
     demonstration: data/biped_demo_dd.csv     # optional: the shipped DD log
     evaluation: rules/evaluation.yaml         # optional: fuzzy feedback's rules
@@ -54,6 +55,7 @@ from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.errors import InputError, LnhdError, SweepError
 from lnhd_cli.knowledge.fusion import get_operator
 from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, SOURCES
+from lnhd_cli.learning.agent import LearnerSettings
 from lnhd_cli.robot.scenario import Scenario
 from lnhd_cli.shipped import shipped_path
 
@@ -118,6 +120,7 @@ class SweepFile(_Strict):
     train: str | Annotated[list[str], Field(min_length=1)] | None = None
     evaluate: list[str] = Field(min_length=1)
     learn: Literal["phase", "all"] = "phase"
+    learner: LearnerSettings | None = None  # the learner's settings that differ from its defaults
     experts: dict[str, str] | None = Field(None, min_length=1)
     demonstration: str | None = None
     evaluation: str | None = None
@@ -174,6 +177,9 @@ class Sweep:
                                        "train_scenario": self.train[train].model_dump()
                                        if self.trials else None,
                                        "evaluate": evaluate, "robots": robots}
+                                if self.spec.learner is not None:
+                                    job["learner"] = self.spec.learner.model_dump(
+                                        exclude_unset=True)
                                 job["id"] = point_id(grid)
                                 job["fingerprint"] = hashlib.sha256(
                                     json.dumps(job, sort_keys=True).encode()).hexdigest()
@@ -294,7 +300,7 @@ def run_point(job: dict) -> dict:
 
 def _walk_point(job: dict, result: dict, scratch: Path) -> None:
     from lnhd_cli.fuzzy.rulebase import load_rule_base
-    from lnhd_cli.learning.train import Trainer, evaluate
+    from lnhd_cli.learning.train import TrainingOptions, build_trainer, evaluate
 
     robots = _robots_here(job["robots"], scratch)
 
@@ -309,9 +315,9 @@ def _walk_point(job: dict, result: dict, scratch: Path) -> None:
         return
     grid = job["grid"]
     evaluation = load_rule_base(job["evaluation"]) if job["evaluation"] else None
-    trainer = Trainer(rules, scene(job["train_scenario"]), feedback=grid["feedback"],
-                      evaluation=evaluation, learn=job["learn"], seed=grid["seed"],
-                      trials=job["trials"])
+    options = TrainingOptions(feedback=grid["feedback"], learn=job["learn"], seed=grid["seed"],
+                              trials=job["trials"], settings=job.get("learner"))
+    trainer = build_trainer(rules, scene(job["train_scenario"]), options, evaluation=evaluation)
     trainer.fit()
     result["walks"] += len(trainer.curve_)
     result["after"] = _kept(evaluate(trainer.learned_rule_bases_, scenes))

@@ -1,11 +1,12 @@
 """``lnhd train``: walks of fuzzy reinforcement learning on the biped.
 
-A trial is one walk of the training scenario with the current rules (with
-SAM's held exploration on every ``explore_every``-th walk), followed by one
-update of the critic and the actors (:mod:`lnhd_cli.learning.agent`). After
-every trial the whole learning state is written atomically to
-``checkpoint.json``; ``resume`` continues from it to the same result as an
-uninterrupted run.
+A trial is one walk of the training scenario with the rule bases the learner
+proposes (:mod:`lnhd_cli.learning.learner`; the default learner,
+:mod:`lnhd_cli.learning.agent`, explores on every ``explore_every``-th walk),
+whose record the learner then takes. After every trial the whole learning state
+is written atomically to ``checkpoint.json``; ``resume`` continues from it to
+the same result as an uninterrupted run. Callbacks (:class:`Callback`, as
+Stable-Baselines3's) see the start, every walk and the end of training.
 """
 
 from __future__ import annotations
@@ -13,19 +14,25 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Mapping
 
 import numpy as np
 
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase
-from lnhd_cli.learning.actor import RuleBaseActor
-from lnhd_cli.learning.agent import Agent, LearnerSettings, record_walk
-from lnhd_cli.robot.channels import Wiring
+from lnhd_cli.learning.learner import (DEFAULT_LEARNER, Proposal, Settings, Task, TrainingWalk,
+                                       learner_class, learner_settings, score)
+from lnhd_cli.robot.channels import CHANNELS, Wiring
 from lnhd_cli.robot.controllers import FuzzyController
 from lnhd_cli.robot.env import FEEDBACKS, FeedbackSignal
+from lnhd_cli.robot.gait import SETTLE
 from lnhd_cli.robot.scenario import Scenario
+
+__all__ = ["Trainer", "TrainingOptions", "build_trainer", "Callback", "ProgressCallback",
+           "CheckpointCallback", "score", "reached", "write_training", "evaluate"]
 
 CURVE_COLUMNS = ["trial", "explored", "zmp_rms_x_m", "zmp_rms_y_m", "mean_reward", "fell", "steps",
                  "sigma_m"]
@@ -33,13 +40,7 @@ INITS = ("rules", "random")
 LEARNS = ("phase", "all")
 KEEPS = ("best", "last")
 TRAINING_FILES = ("learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png")
-
-
-def score(metrics: dict) -> float:
-    """Lower is better: the mean of the two planes' ZMP RMS error; a fall is worst."""
-    if metrics["fell"] or metrics["zmp_rms_x_m"] is None:
-        return math.inf
-    return 0.5 * (metrics["zmp_rms_x_m"] + metrics["zmp_rms_y_m"])
+DAMAGED = "not a checkpoint of lnhd train (damaged or foreign)"
 
 
 def reached(metrics: dict, target: tuple[float, float] | None) -> bool:
@@ -52,19 +53,120 @@ def reads_phase(base: RuleBase) -> bool:
     return "phase" in base.inputs
 
 
+# ----------------------------------------------------------------------------- callbacks
+class Callback:
+    """Hooks of a training run, as Stable-Baselines3's callbacks: override what you need.
+    ``on_walk`` returning False stops training after that walk."""
+
+    def on_training_start(self, trainer: "Trainer") -> None:
+        pass
+
+    def on_walk(self, trainer: "Trainer", walk: TrainingWalk) -> bool:
+        return True
+
+    def on_training_end(self, trainer: "Trainer") -> None:
+        pass
+
+
+class CheckpointCallback(Callback):
+    """Writes the whole learning state to ``path`` (atomically) after every walk."""
+
+    def __init__(self, path: Path):
+        self.path = path
+
+    def on_walk(self, trainer: "Trainer", walk: TrainingWalk) -> bool:
+        write_json(self.path, trainer.checkpoint())
+        return True
+
+
+class ProgressCallback(Callback):
+    """Calls ``advance(n)`` for the walks done: those a resumed run found, then one per walk."""
+
+    def __init__(self, advance):
+        self.advance = advance
+
+    def on_training_start(self, trainer: "Trainer") -> None:
+        if trainer.curve_:
+            self.advance(len(trainer.curve_))
+
+    def on_walk(self, trainer: "Trainer", walk: TrainingWalk) -> bool:
+        self.advance(1)
+        return True
+
+
+# ----------------------------------------------------------------------------- settings
+def check_options(options) -> None:
+    """The checks of a training run's choices that need neither rules nor a walk (``options``:
+    a :class:`TrainingOptions` or a :class:`Trainer`): errors name the field."""
+    o = options
+    for field, value, allowed in (("feedback", o.feedback, FEEDBACKS), ("init", o.init, INITS),
+                                  ("learn", o.learn, LEARNS), ("keep", o.keep, KEEPS)):
+        if value not in allowed:
+            raise InputError(f"must be {' or '.join(allowed)}, not '{value}'", field=field)
+    if not isinstance(o.trials, int) or o.trials < 1:
+        raise InputError("must be at least 1", field="trials")
+    if o.seed < 0:
+        raise InputError("must be 0 or more", field="seed")
+    if o.target is not None and not all(math.isfinite(t) and t > 0 for t in o.target):
+        raise InputError("must be a positive number of metres", field="target")
+    learner_settings(o.learner, o.settings)
+
+
+@dataclass(frozen=True)
+class TrainingOptions:
+    """Every choice of a training run besides its rule bases, scenario and evaluation rules,
+    as plain data (a job of the pipeline or a sweep carries it)."""
+
+    feedback: str = "fuzzy"
+    init: str = "rules"
+    learn: str = "phase"
+    seed: int = 0
+    trials: int = 25
+    keep: str = "best"
+    target: tuple[float, float] | None = None
+    learner: str = DEFAULT_LEARNER
+    settings: Mapping | None = None  # the learner's settings that differ from its defaults
+
+    def check(self) -> None:
+        """:func:`check_options`: what can be checked before any file is read."""
+        check_options(self)
+
+
+def build_trainer(rule_bases: list[RuleBase], scenario: Scenario,
+                  options: TrainingOptions | Mapping | None = None, *,
+                  evaluation: RuleBase | None = None) -> "Trainer":
+    """The one place a :class:`Trainer` is made from settings (``lnhd train``, the pipeline,
+    a sweep): ``options`` a :class:`TrainingOptions` or a mapping of its fields."""
+    if not isinstance(options, TrainingOptions):
+        options = TrainingOptions(**dict(options or {}))
+    return Trainer(rule_bases, scenario, evaluation=evaluation, **asdict(options))
+
+
+# ----------------------------------------------------------------------------- training
+@dataclass
+class _Kept:
+    """A walk's rule bases the trainer may write at the end: the best, or the last."""
+
+    trial: int
+    rule_bases: list[RuleBase]
+    score: float = math.nan
+
+
 class Trainer:
     """Hyperparameters in ``__init__``; :meth:`fit` trains; results in attributes ending in ``_``.
 
     ``learn``: ``phase`` adjusts the rule bases that read the gait phase and keeps
     the others as they are; ``all`` adjusts every rule base. ``init="random"``
     draws the adjusted rules' consequent centres uniformly (the baseline start).
+    ``learner`` names a registered learner (:data:`~lnhd_cli.learning.learner.LEARNERS`);
+    ``settings`` are its settings, or a mapping of those that differ from its defaults.
     """
 
     def __init__(self, rule_bases: list[RuleBase], scenario: Scenario, *, feedback: str = "fuzzy",
                  evaluation: RuleBase | None = None, init: str = "rules", learn: str = "phase",
                  seed: int = 0, trials: int = 25, keep: str = "best",
-                 target: tuple[float, float] | None = None,
-                 settings: LearnerSettings | None = None):
+                 target: tuple[float, float] | None = None, learner: str = DEFAULT_LEARNER,
+                 settings: Settings | Mapping | None = None):
         self.rule_bases = rule_bases
         self.scenario = scenario
         self.feedback = feedback
@@ -75,143 +177,145 @@ class Trainer:
         self.trials = trials
         self.keep = keep
         self.target = target  # (sagittal, frontal) ZMP RMS in m: stop once a walk is within both
-        self.settings = settings or LearnerSettings()
+        self.learner = learner
+        self.settings = settings
 
     # ------------------------------------------------------------------ set-up
     def validate(self) -> None:
         """Every check that needs no walk: run before anything is written."""
-        for name, value, allowed in (("--feedback", self.feedback, FEEDBACKS),
-                                     ("--init", self.init, INITS), ("--learn", self.learn, LEARNS),
-                                     ("--keep", self.keep, KEEPS)):
-            if value not in allowed:
-                raise InputError(f"{name}: unknown value '{value}': use {' or '.join(allowed)}")
-        if not isinstance(self.trials, int) or self.trials < 1:
-            raise InputError("must be at least 1", field="trials")
-        if self.seed < 0:
-            raise InputError("--seed must be 0 or more")
-        if self.target is not None and not all(math.isfinite(t) and t > 0 for t in self.target):
-            raise InputError("--target-zmp-rms must be a positive number of metres")
+        check_options(self)
         if not self.rule_bases:
-            raise InputError("train needs at least one balance rule base (--rules)")
+            raise InputError("must hold at least one balance rule base", field="rule_bases")
         for base in self.rule_bases:
             Wiring.of(base)
         FeedbackSignal(self.feedback, self.evaluation)
         if not self._learned():
-            raise InputError("--learn phase: no rule base reads the phase channel; give one "
-                             "(for example rules/sagittal_phase_expert.yaml) or use --learn all")
+            raise InputError("phase: no rule base reads the phase channel; give one (for example "
+                             "rules/sagittal_phase_expert.yaml) or set it to all", field="learn")
 
     def _learned(self) -> list[int]:
         """Indices of the rule bases ``learn`` adjusts."""
         return [i for i, b in enumerate(self.rule_bases) if self.learn == "all" or reads_phase(b)]
 
-    def _fingerprint(self) -> str:
+    def _fingerprint(self, settings: Settings) -> str:
         parts = [rb.to_yaml() for rb in self.rule_bases]
         parts += [self.scenario.model_dump_json(), self.feedback, self.init, self.learn,
-                  str(self.seed), self.keep, str(self.target), json.dumps(self.settings.state(), sort_keys=True),
+                  str(self.seed), self.keep, str(self.target), self.learner,
+                  json.dumps(settings.state(), sort_keys=True),
                   self.evaluation.to_yaml() if self.evaluation else ""]
         return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
-    def _build(self):
+    def _start(self) -> None:
+        """A fresh learning state: the Generator, the learner, an empty curve."""
         self.validate()
-        rng = np.random.default_rng(np.random.SeedSequence(self.seed))
-        walk_seed = int(rng.integers(0, 2**31 - 1))
-        learned = self._learned()
-        actors = [RuleBaseActor(self.rule_bases[i]) for i in learned]
-        if self.init == "random":
-            for actor in actors:
-                actor.centres_ = actor.randomized(rng)
-        agent = Agent(actors, [Wiring.of(a.template) for a in actors], rng, self.settings,
-                      1.0 / self.scenario.control_rate)
-        return rng, walk_seed, learned, agent
+        settings = learner_settings(self.learner, self.settings)
+        self.rng_ = np.random.default_rng(np.random.SeedSequence(self.seed))
+        self.walk_seed_ = int(self.rng_.integers(0, 2**31 - 1))
+        self.learned_indices_ = self._learned()
+        task = Task(tuple(self.rule_bases), tuple(self.learned_indices_), self.init,
+                    1.0 / self.scenario.control_rate)
+        self.learner_ = learner_class(self.learner)(task, settings, self.rng_)
+        self.initial_rule_bases_ = list(self.learner_.initial_rule_bases)
+        self.fingerprint_ = self._fingerprint(settings)
+        self.feedback_ = FeedbackSignal(self.feedback, self.evaluation)
+        self.curve_: list[dict] = []
+        self.best_: _Kept | None = None  # the best walk without exploration
+        self.last_: _Kept | None = None
 
-    def rule_bases_for(self, learned: list[int], agent: Agent, centres: np.ndarray,
-                       meta=None) -> list[RuleBase]:
-        """All rule bases, the learned ones with the given centres (flat, in actor order)."""
-        bases = list(self.rule_bases)
-        for index, actor, part in zip(learned, agent.actors, agent.split(centres)):
-            bases[index] = actor.rule_base(part, meta=meta, source="learned" if meta else None)
-        return bases
-
-    # ------------------------------------------------------------------ training
-    def fit(self, checkpoint: Path | None = None, resume: bool = False, advance=None) -> "Trainer":
-        """Walk and learn for ``trials`` walks (fewer when ``target`` is reached); sets
-        ``curve_``, ``learned_rule_bases_``, ``initial_rule_bases_``, ``kept_trial_``,
-        ``walks_to_target_`` and ``agent_``."""
-        from lnhd_cli.robot.simulate import walk
-
-        rng, walk_seed, learned, agent = self._build()
-        feedback = FeedbackSignal(self.feedback, self.evaluation)
-        self.initial_rule_bases_ = self.rule_bases_for(learned, agent, agent.centres)
-        fingerprint = self._fingerprint()
-        curve: list[dict] = []
-        best = None  # (score, trial, centres) of the best walk without exploration
+    def fit(self, checkpoint: Path | None = None, resume: bool = False, advance=None,
+            callbacks: list[Callback] = ()) -> "Trainer":
+        """Walk and learn for ``trials`` walks (fewer when ``target`` is reached or a callback
+        stops it); sets ``curve_``, ``learned_rule_bases_``, ``initial_rule_bases_``,
+        ``kept_trial_``, ``walks_to_target_`` and ``learner_``. ``checkpoint``: the file the
+        state is written to after every walk (and read from when ``resume``); ``advance(n)``:
+        progress."""
+        self._start()
         if resume:
-            state = self._read_checkpoint(checkpoint, fingerprint)
-            try:
-                agent.load(state["agent"])
-                rng.bit_generator.state = state["rng"]
-                curve = list(state["curve"])
-                best = (float(state["best"]["score"]), int(state["best"]["trial"]),
-                        np.array(state["best"]["centres"], dtype=float))
-                last_walked = np.array(state["last_walked"], dtype=float)
-                if best[2].shape != agent.centres.shape or last_walked.shape != agent.centres.shape:
-                    raise ValueError("centres of another shape")
-            except (KeyError, TypeError, ValueError, IndexError, AttributeError):
-                raise InputError("--resume: not a checkpoint of lnhd train (damaged or foreign)",
-                                 file=str(checkpoint)) from None
-            if advance:
-                advance(len(curve))
-        self.walks_to_target_ = next((r["trial"] for r in curve if not r["explored"]
+            self._restore(self._read_checkpoint(checkpoint), checkpoint)
+        hooks = list(callbacks) + ([CheckpointCallback(checkpoint)] if checkpoint else []) + (
+            [ProgressCallback(advance)] if advance else [])
+        self.walks_to_target_ = next((r["trial"] for r in self.curve_ if not r["explored"]
                                       and reached(r, self.target)), None)
-        for trial in range(len(curve), self.trials):
-            if self.walks_to_target_ is not None:
+        for hook in hooks:
+            hook.on_training_start(self)
+        while len(self.curve_) < self.trials and self.walks_to_target_ is None:
+            walk = self._walk()
+            if any([hook.on_walk(self, walk) is False for hook in hooks]):  # every hook runs
                 break
-            explored = (trial + 1) % self.settings.explore_every == 0 and trial < self.trials - 1
-            delta = agent.explore() if explored else None
-            walked = agent.centres + delta if explored else agent.centres.copy()
-            bases = self.rule_bases_for(learned, agent, walked)
-            walker, ticks = walk(self.scenario, FuzzyController(bases), seed=walk_seed)
-            metrics = walker.metrics()
-            record = record_walk(ticks, agent.actors, agent.wirings, agent.split(walked), feedback,
-                                 metrics)
-            row = {"trial": trial + 1, "explored": int(explored), "zmp_rms_x_m": metrics["zmp_rms_x_m"],
-                   "zmp_rms_y_m": metrics["zmp_rms_y_m"],
-                   "mean_reward": float(record.reward[record.counted].mean()) if record.counted.any() else None,
-                   "fell": int(metrics["fell"]), "steps": metrics["steps_taken"],
-                   "sigma_m": agent.sigma if explored else 0.0}
-            curve.append(row)
-            if not explored:
-                if reached(metrics, self.target):
-                    self.walks_to_target_ = trial + 1  # the loop stops after this walk
-                if best is None or score(metrics) < best[0]:
-                    best = (score(metrics), trial + 1, walked.copy())
-                elif self.settings.anchor_best:
-                    # worse than the best rules so far: learn on from those, not from here
-                    agent.centres = best[2].copy()
-            last_walked = walked
-            agent.update(record, walked, delta)
-            if checkpoint is not None:
-                write_json(checkpoint, {
-                    "fingerprint": fingerprint, "curve": curve, "agent": agent.state(),
-                    "rng": rng.bit_generator.state, "last_walked": last_walked.tolist(),
-                    "best": {"score": best[0], "trial": best[1], "centres": best[2].tolist()}})
-            if advance:
-                advance(1)
-        self.agent_ = agent
-        self.curve_ = curve
-        last = curve[-1]
-        kept = best if self.keep == "best" else (None, last["trial"], last_walked)
-        self.kept_trial_ = kept[1]
-        meta = {"trained_from": [b.name for b in self.rule_bases], "init": self.init,
-                "learn": self.learn, "feedback": self.feedback, "trials": len(curve),
-                "seed": self.seed, "kept": self.keep, "kept_trial": kept[1]}
-        self.learned_rule_bases_ = self.rule_bases_for(learned, agent, kept[2], meta=meta)
-        self.learned_indices_ = learned
+        for hook in hooks:
+            hook.on_training_end(self)
+        self._conclude()
         return self
 
-    def _read_checkpoint(self, checkpoint: Path | None, fingerprint: str) -> dict:
+    def _walk(self) -> TrainingWalk:
+        """One trial: the learner's proposal walked, recorded in the curve, kept if best,
+        and handed to the learner."""
+        from lnhd_cli.robot.simulate import walk
+
+        trial = len(self.curve_) + 1
+        proposal = self.learner_.propose(trial, self.trials)
+        walker, ticks = walk(self.scenario, FuzzyController(proposal.rule_bases),
+                             seed=self.walk_seed_)
+        record = observe(trial, proposal, walker, ticks, self.feedback_)
+        metrics = record.metrics
+        self.curve_.append({"trial": trial, "explored": int(proposal.explored),
+                            "zmp_rms_x_m": metrics["zmp_rms_x_m"],
+                            "zmp_rms_y_m": metrics["zmp_rms_y_m"],
+                            "mean_reward": record.mean_reward, "fell": int(metrics["fell"]),
+                            "steps": metrics["steps_taken"], "sigma_m": proposal.exploration})
+        if not proposal.explored:
+            if reached(metrics, self.target):
+                self.walks_to_target_ = trial  # the loop stops after this walk
+            if self.best_ is None or record.score < self.best_.score:
+                self.best_ = _Kept(trial, proposal.rule_bases, record.score)
+        self.last_ = _Kept(trial, proposal.rule_bases)
+        self.learner_.learn(record)
+        return record
+
+    def _conclude(self) -> None:
+        kept = self.best_ if self.keep == "best" and self.best_ is not None else self.last_
+        self.kept_trial_ = kept.trial
+        meta = {"trained_from": [b.name for b in self.rule_bases], "init": self.init,
+                "learn": self.learn, "feedback": self.feedback, "trials": len(self.curve_),
+                "seed": self.seed, "kept": self.keep, "kept_trial": kept.trial}
+        learned = set(self.learned_indices_)
+        self.learned_rule_bases_ = [base.replace(meta=meta, source="learned") if i in learned
+                                    else base for i, base in enumerate(kept.rule_bases)]
+
+    # ------------------------------------------------------------------ checkpoints
+    def checkpoint(self) -> dict:
+        """The whole learning state as JSON data (what ``resume`` restores)."""
+        def kept(k: _Kept | None, **more):
+            return None if k is None else {"trial": k.trial, "rules": [b.to_yaml() for b in
+                                                                       k.rule_bases], **more}
+
+        return {"fingerprint": self.fingerprint_, "curve": self.curve_,
+                "agent": self.learner_.state(), "rng": self.rng_.bit_generator.state,
+                "best": kept(self.best_, score=None if self.best_ is None else self.best_.score),
+                "last_walked": kept(self.last_)}
+
+    def _restore(self, state: dict, checkpoint: Path) -> None:
+        from lnhd_cli.fuzzy.rulebase import load_rule_base
+
+        def kept(data):
+            if data is None:
+                return None
+            bases = [load_rule_base(text) for text in data["rules"]]
+            if [b.name for b in bases] != [b.name for b in self.rule_bases]:
+                raise ValueError("rule bases of another run")
+            return _Kept(int(data["trial"]), bases, float(data.get("score") or math.nan))
+
+        try:
+            self.learner_.load(state["agent"])
+            self.rng_.bit_generator.state = state["rng"]
+            self.curve_ = list(state["curve"])
+            self.best_, self.last_ = kept(state["best"]), kept(state["last_walked"])
+        except (KeyError, TypeError, ValueError, IndexError, AttributeError, InputError):
+            raise InputError(DAMAGED, file=str(checkpoint)) from None
+
+    def _read_checkpoint(self, checkpoint: Path | None) -> dict:
         if checkpoint is None or not checkpoint.exists():
-            raise InputError(f"--resume: no checkpoint at {checkpoint}")
+            raise InputError("no checkpoint to resume from", file=str(checkpoint))
         try:
             state = json.loads(checkpoint.read_text())
             ok = isinstance(state, dict) and {"fingerprint", "curve", "agent", "rng", "best",
@@ -219,13 +323,27 @@ class Trainer:
         except (ValueError, UnicodeDecodeError):
             ok = False
         if not ok:
-            raise InputError("--resume: not a checkpoint of lnhd train (damaged or foreign)",
-                             file=str(checkpoint))
-        if state["fingerprint"] != fingerprint:
-            raise InputError("--resume: the checkpoint was made by another configuration "
-                             "(rules, scenario, feedback, init, learn, seed or settings differ)",
+            raise InputError(DAMAGED, file=str(checkpoint))
+        if state["fingerprint"] != self.fingerprint_:
+            raise InputError("made by another configuration: the rules, scenario, feedback, "
+                             "init, learn, seed, keep, target, learner or its settings differ",
                              file=str(checkpoint))
         return state
+
+
+def observe(trial: int, proposal: Proposal, walker, ticks, feedback: FeedbackSignal) -> TrainingWalk:
+    """The :class:`TrainingWalk` record of a walk's (observation, command) ticks."""
+    observations = [obs for obs, _ in ticks]
+    after = observations[1:]
+    error = np.array([o.zmp_error for o in after])
+    counted = np.array([o.zmp_defined and o.time >= SETTLE for o in after])
+    in_support = np.array([o.in_support for o in after])
+    reward, slope = feedback.walk(error, in_support)
+    metrics = walker.metrics()
+    if metrics["fell"]:
+        reward[-1] = -1.0
+    return TrainingWalk(trial, proposal, metrics, CHANNELS.of_walk(observations)[:-1], error,
+                        counted, reward, slope)
 
 
 def write_training(out: Path, trainer: Trainer, rule_files: list[str],
@@ -236,7 +354,7 @@ def write_training(out: Path, trainer: Trainer, rule_files: list[str],
     for name, base in zip(rule_files, trainer.learned_rule_bases_):
         atomic_write(out / name, base.to_yaml())
     atomic_write(out / "learning_curve.csv", curve_csv(trainer.curve_))
-    write_json(out / "critic.json", trainer.agent_.critic.state())
+    write_json(out / "critic.json", trainer.learner_.critic())
     before = evaluate(trainer.initial_rule_bases_, scenarios)
     after = evaluate(trainer.learned_rule_bases_, scenarios)
     t = trainer

@@ -89,7 +89,8 @@ def make_controller(kind: str, rules: list[RuleBase] | None = None):
     if kind not in CONTROLLERS:
         raise InputError(f"unknown controller '{kind}': use fuzzy, none or demo")
     if kind != "fuzzy" and rules:
-        raise InputError(f"--rules: the {kind} controller takes no rule bases")
+        raise InputError(f"are for the fuzzy controller; the {kind} controller takes none",
+                         field="rules")
     if kind == "none":
         return NoController()
     if kind == "demo":
