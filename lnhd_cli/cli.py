@@ -490,6 +490,9 @@ def train(
     settings: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE", help="A "
                                                  "setting of the learner (repeat for several), "
                                                  "for example --set sigma0=0.003."),
+    fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 (after writing "
+                                      "everything) if a training walk, or a walk of the "
+                                      "trained rules, fell."),
 ):
     """Improve balance rules by fuzzy reinforcement learning (GARIC-style actor-critic).
 
@@ -542,6 +545,24 @@ def train(
     for name in evaluations:
         console.message(f"{name}: ZMP RMS {_mm(before[name])} before, {_mm(after[name])} after "
                         "(sagittal/frontal)")
+    falls = _falls(trainer.curve_, after)
+    if falls and fail_on_fall:
+        raise WorkError(falls)
+    if falls:
+        console.message(falls)
+
+
+def _falls(curve: list[dict], after: dict[str, dict]) -> str:
+    """What fell during training and after it, in a sentence ('' if nothing did)."""
+    parts = []
+    fell = [row["trial"] for row in curve if row["fell"]]
+    if fell:
+        parts.append(f"{len(fell)} of {len(curve)} training walks fell (walk "
+                     f"{', '.join(map(str, fell[:5]))}{', ...' if len(fell) > 5 else ''})")
+    after_fell = [name for name, metrics in after.items() if metrics["fell"]]
+    if after_fell:
+        parts.append(f"the trained rules fell on {', '.join(after_fell)}")
+    return "; ".join(parts)
 
 
 def _mm(metrics: dict) -> str:

@@ -234,8 +234,8 @@ class Agent:
     def update(self, record: WalkRecord, walked: np.ndarray, delta: np.ndarray | None) -> None:
         """Learn from a walk of the centres ``walked`` (= centres + delta when exploring)."""
         s = self.settings
-        if record.fell:  # nothing to linearise about: go back to the centres before the walk
-            self.previous = None
+        if record.fell:
+            self._learn_from_fall(record, delta)
             return
         if self.previous is not None:
             mask = record.counted & self.previous.counted
@@ -248,11 +248,7 @@ class Agent:
         target = self.centres.copy()
         weights = -record.slope / np.maximum(np.hypot(*record.error.T), s.error_floor)
         weights = np.where(record.counted, np.maximum(weights, 0.0), 0.0)
-        for plane, model in enumerate(self.critic.responses):
-            rules = self.planes == plane
-            if not rules.any() or not model.identified:
-                continue
-            sensitivity = model.sensitivity(shares[:, rules])
+        for plane, rules, sensitivity in self._sensitivities(shares):
             influence[:, rules] = sensitivity
             if not weights.any():
                 continue
@@ -270,6 +266,32 @@ class Agent:
         self.sigma = float(min(max(s.sigma0 * math.exp(-walk_advantage), s.sigma_min), s.sigma0))
         self.centres = self.quantize(self.centres + np.clip(move, -s.max_step, s.max_step))
 
+    def _sensitivities(self, shares: np.ndarray):
+        """Per plane whose response is identified: (plane, its rules, the error's sensitivity
+        to their centres at every tick)."""
+        for plane, model in enumerate(self.critic.responses):
+            rules = self.planes == plane
+            if rules.any() and model.identified:
+                yield plane, rules, model.sensitivity(shares[:, rules])
+
+    def _learn_from_fall(self, record: WalkRecord, delta: np.ndarray | None) -> None:
+        """A fall: no linear response to identify or follow across it. The critic's baselines
+        take the fall's reinforcement; after an exploring walk SAM steps away from the
+        perturbation that fell (its step with the walk's advantage, negative after a fall);
+        sigma follows the walk's advantage."""
+        s = self.settings
+        self.previous = None
+        shares = np.concatenate(record.shares, axis=1)
+        influence = np.zeros_like(shares)
+        for _, rules, sensitivity in self._sensitivities(shares):
+            influence[:, rules] = sensitivity
+        self.critic.advantage(self.critic.scores(record, influence))
+        walk_advantage = self.critic.walk_advantage(record)
+        if delta is not None:
+            move = s.sam_rate * walk_advantage * delta / self.sigma
+            self.centres = self.quantize(self.centres + np.clip(move, -s.max_step, s.max_step))
+        self.sigma = float(min(max(s.sigma0 * math.exp(-walk_advantage), s.sigma_min), s.sigma0))
+
     def state(self) -> dict:
         return {"centres": self.centres.tolist(), "sigma": self.sigma, "critic": self.critic.state(),
                 "previous": None if self.previous is None else self.previous.to_state()}
@@ -285,9 +307,10 @@ class Agent:
 class GaricLearner:
     """The learner of docs/learning.md behind the learner interface (``--learner garic``).
 
-    Every ``explore_every``-th walk but the last explores (SAM); after a walk without
-    exploration that is worse than the best one so far, the next update steps from the
-    best walk's centres (``anchor_best``).
+    Every ``explore_every``-th walk but the last explores (SAM), and so does the walk after
+    a fall (never the same fallen rules again); after a walk without exploration that is
+    worse than the best one so far (a fall is), the next update steps from the best walk's
+    centres (``anchor_best``).
     """
 
     Settings = LearnerSettings
@@ -299,6 +322,7 @@ class GaricLearner:
                            task.control_tick)
         self.initial_rule_bases = self._rule_bases(self.agent.centres)
         self.best: tuple[float, np.ndarray] | None = None  # score and centres of the best walk
+        self.explore_next = False  # the last walk fell: the next one explores
         self._walked: tuple[np.ndarray, np.ndarray | None] | None = None  # the proposed walk
 
     def _rule_bases(self, centres: np.ndarray) -> list:
@@ -306,7 +330,8 @@ class GaricLearner:
 
     def propose(self, trial: int, trials: int) -> Proposal:
         agent = self.agent
-        explored = trial % self.settings.explore_every == 0 and trial < trials
+        explored = (self.explore_next or trial % self.settings.explore_every == 0) and trial < trials
+        self.explore_next = False
         delta = agent.explore() if explored else None
         walked = agent.centres + delta if explored else agent.centres.copy()
         self._walked = (walked, delta)
@@ -323,6 +348,7 @@ class GaricLearner:
         agent = self.agent
         self.agent.update(record_walk(walk, agent.actors, agent.wirings, agent.split(walked)),
                           walked, delta)
+        self.explore_next = walk.fell
 
     def critic(self) -> dict:
         return self.agent.critic.state()
@@ -330,7 +356,7 @@ class GaricLearner:
     def state(self) -> dict:
         best = None if self.best is None else {"score": self.best[0],
                                                "centres": self.best[1].tolist()}
-        return {**self.agent.state(), "best": best}
+        return {**self.agent.state(), "best": best, "explore_next": self.explore_next}
 
     def load(self, state: dict) -> None:
         """Restore :meth:`state`; a ValueError if it is not one this learner wrote."""
@@ -339,6 +365,7 @@ class GaricLearner:
         self.agent.load(checked.model_dump())
         best = checked.best
         self.best = None if best is None else (best.score, np.array(best.centres, dtype=float))
+        self.explore_next = checked.explore_next
 
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -372,7 +399,7 @@ class _RecordState(_State):
 
 
 class _BestState(_State):
-    score: float
+    score: Finite
     centres: list[Finite]
 
 
@@ -384,6 +411,7 @@ class _AgentState(_State):
     critic: _CriticState
     previous: Optional[_RecordState]
     best: Optional[_BestState]
+    explore_next: bool
 
     def check_shapes(self, agent: "Agent") -> None:
         n, taps = len(agent.centres), agent.critic.responses[0].taps

@@ -35,10 +35,16 @@ from pydantic import BaseModel, ConfigDict
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase
 
+FALL_SCORE = 1.0  # m: what a fallen walk scores at least; no walk that stands comes near it
+
+
 def score(metrics: dict) -> float:
-    """Lower is better: the mean of the two planes' ZMP RMS error; a fall is worst."""
+    """Lower is better: the mean of the two planes' ZMP RMS error (m). A walk that fell (or
+    measured no ZMP) scores ``FALL_SCORE`` times (1 + the share of its planned steps it did
+    not take): below every walk that stood, a later fall above an earlier one."""
     if metrics["fell"] or metrics["zmp_rms_x_m"] is None:
-        return math.inf
+        planned = max(metrics["steps_planned"], 1)
+        return FALL_SCORE * (1.0 + (planned - min(metrics["steps_taken"], planned)) / planned)
     return 0.5 * (metrics["zmp_rms_x_m"] + metrics["zmp_rms_y_m"])
 
 

@@ -332,7 +332,11 @@ class Trainer:
 
 
 def observe(trial: int, proposal: Proposal, walker, ticks, feedback: FeedbackSignal) -> TrainingWalk:
-    """The :class:`TrainingWalk` record of a walk's (observation, command) ticks."""
+    """The :class:`TrainingWalk` record of a walk's (observation, command) ticks.
+
+    A fall is scored: its tick counts with a reinforcement of -1, and so does every tick
+    the walk would still have had (``lost``): the robot lies on the ground until the end.
+    """
     observations = [obs for obs, _ in ticks]
     after = observations[1:]
     error = np.array([o.zmp_error for o in after])
@@ -340,10 +344,12 @@ def observe(trial: int, proposal: Proposal, walker, ticks, feedback: FeedbackSig
     in_support = np.array([o.in_support for o in after])
     reward, slope = feedback.walk(error, in_support)
     metrics = walker.metrics()
+    lost = 0
     if metrics["fell"]:
-        reward[-1] = -1.0
+        reward[-1], counted[-1] = -1.0, True
+        lost = max(0, math.ceil((len(walker.plan.time) - 1) / walker.substeps) - len(after))
     return TrainingWalk(trial, proposal, metrics, CHANNELS.of_walk(observations)[:-1], error,
-                        counted, reward, slope)
+                        counted, reward, slope, lost)
 
 
 def write_training(out: Path, trainer: Trainer, rule_files: list[str],
