@@ -315,8 +315,9 @@ def write_json(path: str | Path, data) -> None:
 
 
 def write_manifest(out_dir: str | Path, *, command: list[str], inputs: dict[str, str],
-                   outputs: list[str], seed: int | None) -> None:
-    """manifest.json: command line, versions, seed, SHA-256 of inputs and outputs.
+                   outputs: list[str], seed: int | None, walk_seed: int | None = None) -> None:
+    """manifest.json: command line, versions, seed, SHA-256 of inputs and outputs; with
+    ``walk_seed``, the seed of the walks' sensor noise (``lnhd train``'s scenario seed).
 
     ``inputs`` maps a role to a file path (or to ``"-"`` with text already hashed
     by the caller as ``"sha256:..."``); ``outputs`` are names inside ``out_dir``.
@@ -335,5 +336,7 @@ def write_manifest(out_dir: str | Path, *, command: list[str], inputs: dict[str,
         "inputs": hashed_inputs,
         "outputs": {name: sha256_file(out_dir / name) for name in sorted(outputs)},
     }
+    if walk_seed is not None:
+        manifest["walk_seed"] = walk_seed
     write_json(out_dir / "manifest.json", manifest)
 

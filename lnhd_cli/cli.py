@@ -497,7 +497,8 @@ def train(
     """Improve balance rules by fuzzy reinforcement learning (GARIC-style actor-critic).
 
     Writes OUT/rules/*.yaml (every rule base, trained or kept), which
-    `lnhd simulate --rules OUT/rules/*.yaml` walks exactly as the learner walked them.
+    `lnhd simulate --rules OUT/rules/*.yaml --scenario S.yaml` walks exactly as the learner
+    walked them on S.yaml. A walk that falls is scored and learned from; training goes on.
 
     Example: lnhd train --scenario robots/scenarios/payload.yaml --feedback fuzzy --trials 25
     --seed 0 --out runs/train
@@ -507,16 +508,18 @@ def train(
     from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
     from lnhd_cli.knowledge.fuse import source_labels
     from lnhd_cli.learning.learner import parse_settings
-    from lnhd_cli.learning.train import TRAINING_FILES, TrainingOptions, build_trainer, write_training
+    from lnhd_cli.learning.train import (TRAINING_FILES, TrainingOptions, build_trainer,
+                                         earlier_rule_files, rule_file_names, write_training)
     from lnhd_cli.shipped import shipped_path
 
+    rules = _default_rules((rules or []) + (more_rules or []))
+    names = rule_file_names(rules)
     check_outputs(folder=out, folder_dirs=["rules"],
-                  folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json"])
+                  folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json", *names])
     options = TrainingOptions(feedback=feedback, init=init, learn=learn, seed=seed, trials=trials,
                               keep=keep, target=None if target is None else (target, target),
                               learner=learner, settings=parse_settings(settings or []))
     options.check()
-    rules = _default_rules((rules or []) + (more_rules or []))
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
         raise InputError("--evaluation goes with --feedback fuzzy")
@@ -531,17 +534,17 @@ def train(
     trainer = build_trainer(rule_bases, scene, options, evaluation=evaluation_base)
     trainer.validate()
     out_dir = check_out_dir(out)
+    stale = earlier_rule_files(out_dir, names)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
         trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
-    names = [f"rules/{label.replace(':', '_')}.yaml" for label in source_labels(rules)]
-    before, after = write_training(out_dir, trainer, names, evaluations)
+    before, after = write_training(out_dir, trainer, names, evaluations, replaces=stale)
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation
     if scenario and scenario != "-":
         inputs["scenario"] = scenario
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
-                   outputs=names + list(TRAINING_FILES), seed=seed)
+                   outputs=names + list(TRAINING_FILES), seed=seed, walk_seed=trainer.walk_seed_)
     for name in evaluations:
         console.message(f"{name}: ZMP RMS {_mm(before[name])} before, {_mm(after[name])} after "
                         "(sagittal/frontal)")

@@ -169,6 +169,8 @@ CLASHING_OUTPUTS = [
      "--out busy/checkpoint.json: is a folder, not a file"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--out", "adir"],
      "--out adir/rules: exists and is not a folder"),
+    (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--out", "run"],  # no checkpoint left
+     "--out run/rules/fro.yaml: is a folder, not a file", {"run/rules/fro.yaml/x": ""}),
     (["extract", "dd.csv", "--schema", "sag.yaml", "--report", "-"],
      "--report -: standard output already carries -o"),
     (["extract", "dd.csv", "--schema", "sag.yaml", "--report", "/dev/stdout"],
@@ -556,6 +558,29 @@ BAD_COMBINATIONS = [
 ]
 
 
+LEARNER_SETTINGS = [  # checked before any file is read or written
+    (["--set", "sigma0=-1"], "--set sigma0: Input should be greater than 0"),
+    (["--set", "sigmaO=0.1"], "--set sigmaO: not a setting of the garic learner (its settings: "
+     "sigma0, sigma_min, explore_every, step, max_step, response_time, ridge, smoothness, "
+     "error_floor, sam_rate, baseline_rate, anchor_best)"),
+    (["--set", "explore_every=1.5"], "--set explore_every: expected a whole number, got 1.5"),
+    (["--set", "step=half"], "--set step: expected a number, got 'half'"),
+    (["--set", "step=inf"], "--set step: expected a number, got 'inf'"),
+    (["--set", "anchor_best=yes"], "--set anchor_best: expected true or false, got 'yes'"),
+    (["--set", "sigma0"], "--set sigma0: give KEY=VALUE"),
+    (["--set", "sigma0="], "--set sigma0: give a value after '='"),
+    (["--set", "step=0.2", "--set", "step=0.3"], "--set step: given twice"),
+    (["--learner", "fixed", "--set", "step=0.2"], "--set step: not a setting of the fixed "
+     "learner (its settings: none)"),
+    (["--learner", "magic"], "--learner must be garic or fixed, not 'magic'"),
+]
+
+
+def test_learner_settings_that_are_wrong_name_the_key(run, work):
+    _expect_all(run, work, [(["train", "--rules", "bad.yaml", *args, "--out", "run"], message)
+                            for args, message in LEARNER_SETTINGS])  # bad.yaml: never read
+
+
 def test_options_wrong_together_name_the_option(run, work):
     _expect_all(run, work, BAD_COMBINATIONS)
 
@@ -608,3 +633,39 @@ def test_resume_without_a_checkpoint_creates_nothing(run, work):
     _expect_exit_2(run, work, ["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--learn", "all",
                                "--out", "run", "--resume"],
                    "run/checkpoint.json: no checkpoint to resume from")
+
+
+def _corrupt(checkpoint: dict, path: tuple, value) -> str:
+    """The checkpoint's JSON with the field at ``path`` set to ``value`` (text: raw JSON)."""
+    import copy
+
+    data = copy.deepcopy(checkpoint)
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = "@RAW@" if isinstance(value, str) and value.startswith("raw:") else value
+    text = json.dumps(data)
+    return text.replace('"@RAW@"', value[4:]) if isinstance(value, str) and value.startswith("raw:") else text
+
+
+CORRUPTIONS = [  # a real checkpoint with one field made wrong: each was an internal error
+    (("curve",), "abc"), (("curve", 0, "trial"), "1"), (("curve", 0, "zmp_rms_x_m"), "raw:1e400"),
+    (("curve", 0, "fell"), True), (("curve", 0, "steps"), -3), (("curve", 0, "mean_reward"), "raw:NaN"),
+    (("agent", "sigma"), -1.0), (("agent", "sigma"), "raw:1e999"), (("agent", "centres"), [1, 2]),
+    (("agent", "critic", "responses", 0, "gram"), "x"), (("agent", "critic", "rule_baseline"), [None]),
+    (("agent", "explore_next"), "yes"), (("agent", "best"), {"score": 1.0, "centres": "abc"}),
+    (("rng", "state", "state"), 2**200), (("rng", "bit_generator"), "MT19937"), (("rng",), []),
+    (("best", "rules"), ["lnhd: 1\nname: [\n"]), (("best", "rules"), []), (("best", "trial"), 99),
+    (("best", "score"), "raw:Infinity"), (("last_walked",), None), (("last_walked", "trial"), 10**400),
+]
+
+
+def test_a_checkpoint_with_fields_of_wrong_types_or_values_is_exit_2_naming_the_file(run, work):
+    argv = ["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "numeric", "--learn",
+            "all", "--scenario", "short.yaml", "--trials", "1", "--out", "run"]
+    assert run(*argv).exit_code == 0
+    checkpoint = json.loads((work / "run/checkpoint.json").read_text())
+    assert checkpoint["agent"]["critic"]["rule_baseline"]  # the cases below change real fields
+    _expect_all(run, work, [(argv[:-4] + ["--trials", "2", "--out", "run", "--resume"], DAMAGED,
+                             {"run/checkpoint.json": _corrupt(checkpoint, path, value)})
+                            for path, value in CORRUPTIONS])

@@ -18,23 +18,21 @@ from lnhd_cli.robot.simulate import walk
 from conftest import ROOT, rule_base_text
 
 SHORT = Scenario(duration=2.0, gait={"steps": 2}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
-TAU = 2.0  # s, the test channel's leak
 
 
-class LeakyIntegral:
-    """A reader that keeps state over a walk: the leaky integral of X (m s)."""
+def _documented_channel() -> Channel:
+    """The worked example of docs/extending.md ("A new observation channel"), as written there:
+    a channel that keeps state over a walk (the leaky integral of X)."""
+    text = (ROOT / "docs/extending.md").read_text()
+    section = text.split("## A new observation channel", 1)[1].split("\n## ", 1)[0]
+    blocks = [b.split("```", 1)[0] for b in section.split("```python\n")[1:]]
+    namespace = {"Channel": Channel}
+    exec(blocks[0], namespace)
+    return eval(blocks[1].strip().rstrip(","), namespace)
 
-    def __init__(self):
-        self.value, self.time = 0.0, 0.0
 
-    def __call__(self, obs) -> float:
-        dt, self.time = obs.time - self.time, obs.time
-        self.value += dt * (obs.zmp_error[0] - self.value / TAU)
-        return self.value
-
-
-IX = Channel("IX", "m s", -0.05, 0.05, "leaky integral of X", start=LeakyIntegral,
-             plane="sagittal")
+IX = _documented_channel()
+TAU = 4.0  # s, its leak, as the docs say
 IX_RULES = rule_base_text({"IX": (-0.02, 0.02, ["N", "Z", "P"])},
                           ("swing", (-0.005, 0.005, ["N", "Z", "P"])),
                           ["IF IX is N THEN swing is N", "IF IX is Z THEN swing is Z",
@@ -74,7 +72,7 @@ def test_a_registered_stateful_channel_reaches_checks_logs_env_and_learner(run, 
         assert run("check", "--controller", path).exit_code == 0
         schema = json.loads(run("schema", "--controller").stdout)
         assert "IX" in schema["properties"]["inputs"]["propertyNames"]["enum"]
-        assert "IX: leaky integral of X, m s" in schema["properties"]["inputs"]["description"]
+        assert "IX: leaky integral of X over 4 s, m s" in schema["properties"]["inputs"]["description"]
         # two walks of one controller: the channel starts afresh at each walk's start
         controller = FuzzyController([base])
         walks = [CHANNELS.of_walk([obs for obs, _ in walk(SHORT, controller)[1]]) for _ in "ab"]

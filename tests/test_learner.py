@@ -132,3 +132,15 @@ def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path)
         path.write_text(text.replace("learner: {sigma0: 0.003, step: 0.25}", bad))
         result = run("sweep", path, "--out", tmp_path / "out")
         assert (result.exit_code, result.stderr) == (2, f"error: {path}:{where}: {message}\n")
+
+
+def test_the_learner_docs_show_is_the_shipped_one():
+    import inspect
+
+    from lnhd_cli.learning import learner
+
+    section = (ROOT / "docs/extending.md").read_text().split("## A new learner", 1)[1]
+    blocks = [b.split("```", 1)[0].strip() for b in section.split("```python\n")[1:]]
+    assert len(blocks) == 2 and blocks[0].startswith("class FixedRules")
+    source = inspect.getsource(learner)
+    assert all(block in source for block in blocks)

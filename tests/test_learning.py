@@ -160,7 +160,8 @@ def test_learn_phase_needs_a_rule_base_that_reads_the_phase(run, tmp_path):
 def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did(run, tmp_path):
     scenario = tmp_path / "short.yaml"
     scenario.write_text(f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 2.0\ngait: {{steps: 2}}\n"
-                        "payload: {mass: 0.3, offset: [0.03, 0, 0]}\n")
+                        "payload: {mass: 0.3, offset: [0.03, 0, 0]}\n"
+                        "sensor_noise: {zmp_std: 0.002}\nseed: 7\n")  # noisy: the seed matters
     out = tmp_path / "train"
     result = run("--quiet", "train", "--trials", "3", "--seed", "1", "--scenario", scenario,
                  "--eval-scenario", scenario, "--keep", "last", "--out", out)
@@ -184,3 +185,45 @@ def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did
     last = curve[-1].split(",")
     assert (again["zmp_rms_x_m"], again["zmp_rms_y_m"]) == (float(last[2]), float(last[3]))
     assert metrics["evaluation"]["short"]["trained"]["zmp_rms_x_m"] == again["zmp_rms_x_m"]
+    assert metrics["evaluation"]["training"]["trained"]["zmp_rms_y_m"] == again["zmp_rms_y_m"]
+    assert metrics["walk_seed"] == 7 == json.loads((out / "manifest.json").read_text())["walk_seed"]
+    assert (metrics["learner"], metrics["learner_settings"]) == ("garic", LearnerSettings().state())
+
+
+def test_a_walk_shorter_than_the_response_is_lagged_without_error():
+    model = ResponseModel(taps=30, ridge=1e-2, smoothness=1.0)
+    lagged = model.lagged(np.arange(1.0, 19.0))  # an 18-tick walk, a 30-tap response
+    assert lagged.shape == (18, 30) and lagged[17, 17] == 1.0 and not lagged[:, 18:].any()
+
+
+def test_train_replaces_its_own_earlier_rules_and_refuses_to_walk_over_foreign_ones(run, tmp_path):
+    from lnhd_cli.learning.train import rule_file_names
+
+    assert rule_file_names(["a/p:q.yaml", "b/p_q.yaml"]) == ["rules/1_p_q.yaml", "rules/2_p_q.yaml"]
+    assert rule_file_names(["a/x.yaml", "-", "b/y.yml"]) == ["rules/x.yaml", "rules/stdin.yaml",
+                                                            "rules/y.yaml"]
+    scenario = tmp_path / "short.yaml"
+    scenario.write_text("lnhd: 1\nduration: 1.0\ngait: {steps: 1}\n")
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    first = [tmp_path / "a/p:q.yaml", tmp_path / "b/p_q.yaml"]  # one file name, were it not numbered
+    for path, shipped in zip(first, ("sagittal_phase", "frontal_phase")):
+        path.write_text((ROOT / f"rules/start/{shipped}.yaml").read_text())
+    out = tmp_path / "out"
+    common = ["--quiet", "train", "--trials", "1", "--scenario", scenario, "--out", out]
+    assert run(*common, "--rules", first[0], "--rules", first[1]).exit_code == 0
+    assert sorted(p.name for p in (out / "rules").iterdir()) == ["1_p_q.yaml", "2_p_q.yaml"]
+    assert "frontal" in (out / "rules/2_p_q.yaml").read_text()  # neither written over the other
+    second = [ROOT / "rules/start/sagittal_phase.yaml", ROOT / "rules/start/frontal_phase.yaml"]
+    assert run(*common, "--rules", second[0], "--rules", second[1]).exit_code == 0
+    assert sorted(p.name for p in (out / "rules").iterdir()) == ["frontal_phase.yaml",
+                                                                 "sagittal_phase.yaml"]
+    (out / "rules/mine.yaml").write_text("lnhd: 1\n")
+    before = sorted((p.name, p.stat().st_mtime_ns) for p in out.rglob("*"))
+    refused = run(*common, "--rules", first[0], "--rules", first[1])
+    assert (refused.exit_code, refused.stderr) == (2, f"error: {out}/rules/mine.yaml: no earlier "
+                                                      "lnhd train into this folder wrote it, and a "
+                                                      "walk of the folder's rules/*.yaml would take "
+                                                      "it in: move it away or train into another "
+                                                      "folder\n")
+    assert sorted((p.name, p.stat().st_mtime_ns) for p in out.rglob("*")) == before

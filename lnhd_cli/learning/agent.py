@@ -52,10 +52,12 @@ class LearnerSettings(Settings):
 
     sigma0: Positive = 0.002  # m, SAM's exploration of a rule centre at r_hat = 0
     sigma_min: Positive = 0.0005  # m
-    explore_every: Annotated[int, Field(ge=1)] = 2  # every second walk explores; the others walk the rules as they are
+    # every second walk explores; the others walk the rules as they are
+    explore_every: Annotated[int, Field(ge=1)] = 2
     step: Fraction = 0.5  # fraction of the way to the critic's predicted best centres
     max_step: Positive = 0.004  # m, most a centre moves in one update
-    response_time: Annotated[float, Field(gt=0.0, le=10.0)] = 0.5  # s, length of the identified impulse response
+    # s, length of the identified impulse response
+    response_time: Annotated[float, Field(gt=0.0, le=10.0)] = 0.5
     ridge: Positive = 1e-2  # lambda, relative to the mean diagonal
     smoothness: NonNegative = 1.0  # weight of the response's second difference, relative likewise
     error_floor: Positive = 0.002  # m: smaller errors weigh as this much (the weights ~ 1/|e|)
@@ -123,7 +125,7 @@ class ResponseModel:
     def lagged(self, signal: np.ndarray) -> np.ndarray:
         """(T, taps): column j is the signal delayed by j ticks."""
         out = np.zeros((len(signal), self.taps))
-        for j in range(self.taps):
+        for j in range(min(self.taps, len(signal))):  # a walk shorter than the response: fewer
             out[j:, j] = signal[:len(signal) - j]
         return out
 

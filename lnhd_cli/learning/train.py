@@ -16,9 +16,10 @@ import json
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Mapping
+from typing import Annotated, Literal, Mapping, Optional
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
 
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.errors import InputError
@@ -210,10 +211,15 @@ class Trainer:
         self.validate()
         settings = learner_settings(self.learner, self.settings)
         self.rng_ = np.random.default_rng(np.random.SeedSequence(self.seed))
-        self.walk_seed_ = int(self.rng_.integers(0, 2**31 - 1))
+        # The training walks' sensor noise is the scenario's own (its seed), so `lnhd simulate`
+        # of the written rules walks what the learner walked. The stream's first number once
+        # seeded that noise; it is still drawn, so a seed's learning stays what it was.
+        self.rng_.integers(0, 2**31 - 1)
+        self.walk_seed_ = self.scenario.seed
         self.learned_indices_ = self._learned()
         task = Task(tuple(self.rule_bases), tuple(self.learned_indices_), self.init,
                     1.0 / self.scenario.control_rate)
+        self.settings_ = settings
         self.learner_ = learner_class(self.learner)(task, settings, self.rng_)
         self.initial_rule_bases_ = list(self.learner_.initial_rule_bases)
         self.fingerprint_ = self._fingerprint(settings)
@@ -254,8 +260,7 @@ class Trainer:
 
         trial = len(self.curve_) + 1
         proposal = self.learner_.propose(trial, self.trials)
-        walker, ticks = walk(self.scenario, FuzzyController(proposal.rule_bases),
-                             seed=self.walk_seed_)
+        walker, ticks = walk(self.scenario, FuzzyController(proposal.rule_bases))
         record = observe(trial, proposal, walker, ticks, self.feedback_)
         metrics = record.metrics
         self.curve_.append({"trial": trial, "explored": int(proposal.explored),
@@ -295,23 +300,31 @@ class Trainer:
                 "last_walked": kept(self.last_)}
 
     def _restore(self, state: dict, checkpoint: Path) -> None:
+        """The learning state of a checkpoint, every field checked before any is used."""
+        try:
+            checked = _Checkpoint.model_validate(state, strict=True)
+            checked.check()
+            best, last = self._kept(checked.best), self._kept(checked.last_walked)
+            if best is not None and checked.curve[best.trial - 1].explored:
+                raise ValueError("the best walk explored")
+            self.learner_.load(state["agent"])
+            self.rng_.bit_generator.state = checked.rng.model_dump()
+        except (ValueError, KeyError, TypeError, IndexError, InputError):
+            raise InputError(DAMAGED, file=str(checkpoint)) from None
+        self.curve_ = [row.model_dump() for row in checked.curve]
+        self.best_, self.last_ = best, last
+
+    def _kept(self, data: "_KeptState | None") -> _Kept | None:
+        """A kept walk's rule bases, which must be this run's rule bases (names, variables)."""
         from lnhd_cli.fuzzy.rulebase import load_rule_base
 
-        def kept(data):
-            if data is None:
-                return None
-            bases = [load_rule_base(text) for text in data["rules"]]
-            if [b.name for b in bases] != [b.name for b in self.rule_bases]:
-                raise ValueError("rule bases of another run")
-            return _Kept(int(data["trial"]), bases, float(data.get("score") or math.nan))
-
-        try:
-            self.learner_.load(state["agent"])
-            self.rng_.bit_generator.state = state["rng"]
-            self.curve_ = list(state["curve"])
-            self.best_, self.last_ = kept(state["best"]), kept(state["last_walked"])
-        except (KeyError, TypeError, ValueError, IndexError, AttributeError, InputError):
-            raise InputError(DAMAGED, file=str(checkpoint)) from None
+        if data is None:
+            return None
+        bases = [load_rule_base(text) for text in data.rules]
+        if [(b.name, b.input_names, b.output.name) for b in bases] != \
+                [(b.name, b.input_names, b.output.name) for b in self.rule_bases]:
+            raise ValueError("rule bases of another run")
+        return _Kept(data.trial, bases, math.nan if data.score is None else data.score)
 
     def _read_checkpoint(self, checkpoint: Path | None) -> dict:
         if checkpoint is None or not checkpoint.exists():
@@ -329,6 +342,69 @@ class Trainer:
                              "init, learn, seed, keep, target, learner or its settings differ",
                              file=str(checkpoint))
         return state
+
+
+# ----------------------------------------------------------------------------- checkpoint file
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Metres = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+Trial = Annotated[int, Field(ge=1, le=10**9)]
+Flag = Annotated[int, Field(ge=0, le=1)]  # 0 or 1 (strict: not true or false)
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class _CurveRow(_Strict):
+    trial: Trial
+    explored: Flag
+    zmp_rms_x_m: Optional[Metres]
+    zmp_rms_y_m: Optional[Metres]
+    mean_reward: Optional[Annotated[float, Field(ge=-1.0, le=1.0)]]
+    fell: Flag
+    steps: Annotated[int, Field(ge=0, le=10**6)]
+    sigma_m: Metres
+
+
+class _KeptState(_Strict):
+    trial: Trial
+    rules: list[str]
+    score: Optional[Finite] = None
+
+
+class _PCG64(_Strict):
+    state: Annotated[int, Field(ge=0, lt=2**128)]
+    inc: Annotated[int, Field(ge=0, lt=2**128)]
+
+
+class _RngState(_Strict):
+    bit_generator: Literal["PCG64"]
+    state: _PCG64
+    has_uint32: Flag
+    uinteger: Annotated[int, Field(ge=0, lt=2**32)]
+
+
+class _Checkpoint(_Strict):
+    """checkpoint.json as :meth:`Trainer.checkpoint` writes it (the learner checks ``agent``)."""
+
+    fingerprint: str
+    curve: list[_CurveRow]
+    agent: dict
+    rng: _RngState
+    best: Optional[_KeptState]
+    last_walked: Optional[_KeptState]
+
+    def check(self) -> None:
+        """The parts must agree: walks numbered 1, 2, ..., kept walks among them."""
+        if [row.trial for row in self.curve] != list(range(1, len(self.curve) + 1)):
+            raise ValueError("the walks are not numbered 1, 2, ...")
+        if (self.last_walked is None) != (not self.curve):
+            raise ValueError("no last walk")
+        for kept in (self.best, self.last_walked):
+            if kept is not None and kept.trial > len(self.curve):
+                raise ValueError("a kept walk that was not walked")
+        if self.last_walked is not None and self.last_walked.trial != len(self.curve):
+            raise ValueError("the last walk is not the last")
 
 
 def observe(trial: int, proposal: Proposal, walker, ticks, feedback: FeedbackSignal) -> TrainingWalk:
@@ -352,11 +428,53 @@ def observe(trial: int, proposal: Proposal, walker, ticks, feedback: FeedbackSig
                         counted, reward, slope, lost)
 
 
+def rule_file_names(paths: list[str]) -> list[str]:
+    """Where the trained rule bases go, one per rule file given: ``rules/STEM.yaml`` (``:`` in
+    a stem written ``_``; ``stdin`` for ``-``), all numbered ``rules/K_STEM.yaml`` when two
+    would share a name, so no rule base is written over another."""
+    stems = ["stdin" if p == "-" else Path(p).stem.replace(":", "_") for p in paths]
+    if len(set(stems)) != len(stems):
+        stems = [f"{k + 1}_{stem}" for k, stem in enumerate(stems)]
+    return [f"rules/{stem}.yaml" for stem in stems]
+
+
+def earlier_rule_files(out: Path, rule_files: list[str]) -> list[Path]:
+    """The rule files in ``out/rules/`` that an earlier run into ``out`` wrote (its manifest
+    lists them) and this run will not write: :func:`write_training` removes them, so
+    ``lnhd simulate --rules OUT/rules/*.yaml`` walks this run's rule bases only. A rule file
+    there that no earlier run wrote is refused (it is not ours to remove)."""
+    folder = out / "rules"
+    if not folder.is_dir():
+        return []
+    ours, stale = _earlier_outputs(out), []
+    for path in sorted(folder.glob("*.yaml")):  # what the shell's OUT/rules/*.yaml matches
+        name = f"rules/{path.name}"
+        if path.name.startswith(".") or not path.is_file() or name in rule_files:
+            continue
+        if name not in ours:
+            raise InputError("no earlier lnhd train into this folder wrote it, and a walk of "
+                             "the folder's rules/*.yaml would take it in: move it away or train "
+                             "into another folder", file=str(path))
+        stale.append(path)
+    return stale
+
+
+def _earlier_outputs(out: Path) -> set[str]:
+    """The outputs the lnhd manifest in ``out`` lists (none without a readable one)."""
+    try:
+        return {str(name) for name in json.loads((out / "manifest.json").read_text())["outputs"]}
+    except (OSError, ValueError, UnicodeDecodeError, KeyError, TypeError):
+        return set()
+
+
 def write_training(out: Path, trainer: Trainer, rule_files: list[str],
-                   scenarios: dict[str, Scenario]) -> tuple[dict, dict]:
+                   scenarios: dict[str, Scenario], replaces: list[Path] = ()) -> tuple[dict, dict]:
     """A fitted trainer's artifacts in ``out``: every rule base (as ``rule_files``, in the
-    order given), the learning curve, the critic, metrics with the initial and trained
-    rules walked on ``scenarios``, and the plot. Returns (before, after) metrics."""
+    order given; the earlier outputs ``replaces`` removed first), the learning curve, the
+    critic, metrics with the initial and trained rules walked on ``scenarios``, and the plot.
+    Returns (before, after) metrics."""
+    for path in replaces:
+        path.unlink(missing_ok=True)
     for name, base in zip(rule_files, trainer.learned_rule_bases_):
         atomic_write(out / name, base.to_yaml())
     atomic_write(out / "learning_curve.csv", curve_csv(trainer.curve_))
@@ -369,6 +487,8 @@ def write_training(out: Path, trainer: Trainer, rule_files: list[str],
         "trials": len(t.curve_), "kept": t.keep, "kept_trial": t.kept_trial_,
         "target_zmp_rms_m": target, "walks_to_target": t.walks_to_target_,
         "feedback": t.feedback, "init": t.init, "learn": t.learn, "seed": t.seed,
+        "walk_seed": t.walk_seed_, "learner": t.learner,
+        "learner_settings": t.settings_.state(),
         "learned_rule_bases": [rule_files[i] for i in t.learned_indices_],
         "evaluation": {name: {"initial": before[name], "trained": after[name]} for name in scenarios}})
     learning_curve_figure(out / "learning_curve.png", {f"{t.feedback}, init {t.init}": t.curve_},

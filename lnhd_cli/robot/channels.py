@@ -18,8 +18,8 @@ A channel is computed at every control tick from the walker's
 :class:`~lnhd_cli.robot.sim.Observation`. A channel that keeps state over a
 walk (a leaky integral, a filter) gives a ``start`` that makes a fresh reader at
 the start of every walk; the reader then sees every tick of that walk in order.
-Adding a channel is one :class:`Channel` in ``_SHIPPED`` below (docs/extending.md,
-"A new observation channel").
+Adding a channel is one :class:`Channel` in ``_SHIPPED`` below; docs/extending.md
+("A new observation channel") works one through.
 
 Outputs: ``swing`` is the sagittal hip shift, ``sway`` the frontal one (m).
 Several rule bases may drive one plane: their outputs add. An output declared
