@@ -107,7 +107,7 @@ def test_every_command_help_example_runs(run, at_root_copy, command):
 
 
 @pytest.mark.parametrize("package", ["lnhd_cli", "lnhd_cli.fuzzy", "lnhd_cli.knowledge",
-                                     "lnhd_cli.robot"])
+                                     "lnhd_cli.robot", "lnhd_cli.learning"])
 def test_every_public_name_imports_and_has_a_docstring(package):
     import importlib
 

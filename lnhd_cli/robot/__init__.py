@@ -16,6 +16,8 @@ _WHERE = {
     "NoController": "lnhd_cli.robot.controllers",
     "make_controller": "lnhd_cli.robot.controllers",
     "CHANNELS": "lnhd_cli.robot.channels",
+    "Channel": "lnhd_cli.robot.channels",
+    "ChannelRegistry": "lnhd_cli.robot.channels",
     "check_balance_rule_base": "lnhd_cli.robot.channels",
     "Scenario": "lnhd_cli.robot.scenario",
     "load_scenario": "lnhd_cli.robot.scenario",
