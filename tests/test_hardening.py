@@ -117,6 +117,19 @@ def test_a_quoted_newline_stays_one_row_through_infer(run):
     assert rows[0][3] == "swing" and float(rows[2][3]) > 0
 
 
+def test_lines_ending_in_cr_alone_read_as_lines(run):
+    log = "# kind: DD\n# reliability: 0.5\nX,DX,swing\n0.01,0.005,0.002\n-0.02,0,PS\n"
+    lf = run("extract", "-", "--schema", SAGITTAL, input=log)
+    cr = run("extract", "-", "--schema", SAGITTAL, input=log.replace("\n", "\r"))
+    assert lf.exit_code == cr.exit_code == 0 and cr.stdout == lf.stdout
+    probe = "X,DX\n0,0\n0.03,-0.006\n"
+    lf = run("infer", SAGITTAL, "-", input=probe)
+    for ending in ("\r", "\r\n"):
+        assert run("infer", SAGITTAL, "-", input=probe.replace("\n", ending)).stdout == lf.stdout
+    bad = run("infer", SAGITTAL, "-", input="X,DX\r0,0\r0,zz\r")  # a CR counts as a line
+    assert (bad.exit_code, bad.stderr) == (2, "error: <stdin>:3:2: column DX: 'zz' is not a number\n")
+
+
 def test_yaml_1_2_numbers_and_plain_words(run, tmp_path):
     text = SAGITTAL.read_text().replace("WITH 1", "WITH 1e-0", 1)
     result = run("check", "-", "--json", input=text)
@@ -131,6 +144,67 @@ def test_summaries_go_to_a_redirected_stderr_and_quiet_silences_them(run):
     assert loud.exit_code == 0 and "25 rules" in loud.stderr  # CliRunner's stderr is not a terminal
     quiet = run("--quiet", "extract", dd, "--schema", SAGITTAL, "-o", "/dev/null")
     assert quiet.exit_code == 0 and quiet.stderr == ""
+
+
+CLOSED_OR_FULL = [  # (shell redirections, arguments, exit code, stderr, what stdout starts with)
+    ("<&-", "check -", 2, "error: <stdin>: standard input is closed: nothing to read\n", ""),
+    (">&-", "check {rules}", 2, "error: standard output is closed: the result goes there\n", ""),
+    (">&-", "infer {rules} {probe}", 2, "error: -o -: standard output is closed\n", ""),
+    (">&-", "extract {dd} --schema {rules} -o /dev/null", 0, None, ""),  # stdout not used: fine
+    (">/dev/full", "check {rules}", 1, "error: cannot write standard output: No space left on device\n", ""),
+    (">/dev/full", "--help", 1, "error: cannot write standard output: No space left on device\n", ""),
+    # stderr closed: the messages are dropped, never written into the data on stdout
+    ("2>&-", "extract {dd} --schema {rules}", 0, None, "lnhd: 1\nname: sagittal-balance-nfrb\n"),
+    ("2>&-", "fuse {rules} {rules}", 0, None, "lnhd: 1\nname: sagittal-balance+sagittal-balance\n"),
+    ("2>&-", "convert {rules} --to fis", 0, None, "% lnhd: "),
+    ("2>&-", "--debug check no-such.yaml", 2, None, ""),
+]
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_closed_or_full_standard_streams_are_one_line_errors_and_data_stays_apart(tmp_path):
+    names = {"rules": SAGITTAL, "probe": ROOT / "data/sagittal_probe.csv",
+             "dd": ROOT / "data/sagittal_dd_synthetic.csv"}
+    wrong = []
+    for redirect, args, code, stderr, stdout in CLOSED_OR_FULL:
+        line = f"{sys.executable} -m lnhd_cli {args.format(**names)}"
+        if redirect.startswith("2"):  # stdout to a file we read: the shell's 2>&- keeps it
+            line, out = f"{line} {redirect} >out.txt", "out.txt"
+        else:
+            line, out = f"{line} {redirect}", None
+        done = subprocess.run(line, shell=True, executable="/bin/bash", cwd=tmp_path,
+                              capture_output=True, text=True, timeout=60)
+        seen = (tmp_path / out).read_text() if out else done.stdout
+        if done.returncode != code or (stderr is not None and done.stderr != stderr) \
+                or not seen.startswith(stdout) or (not stdout and seen) or "Traceback" in seen:
+            wrong.append(f"{redirect} {args}: exit {done.returncode}, stderr {done.stderr!r}, stdout {seen[:80]!r}")
+    assert wrong == []
+
+
+def test_quiet_and_debug_may_follow_the_command_name(run):
+    dd = ROOT / "data/sagittal_dd_synthetic.csv"
+    for flag in ("--quiet", "-q"):
+        quiet = run("extract", dd, "--schema", SAGITTAL, "-o", "/dev/null", flag)
+        assert (quiet.exit_code, quiet.stderr) == (0, "")
+    debug = run("check", "no-such.yaml", "--debug")
+    assert debug.exit_code == 2 and debug.stderr.startswith("Traceback (most recent call last):")
+    assert debug.stderr.endswith("\nerror: no-such.yaml: no such file: no-such.yaml\n")
+
+
+def test_help_names_what_values_are_not_python_types(run):
+    from lnhd_cli.cli import app
+    import typer
+
+    for command in sorted(typer.main.get_command(app).commands):
+        text = run(command, "--help").stdout
+        assert not re.search(r"<(?:str|int|float|bool|list\[\w+\])>", text), (command, text)
+    fuse = " ".join(run("fuse", "--help").stdout.split())
+    for shown in (" fuse [OPTIONS] RULES... ", "Arguments: RULES... ", "--alpha NUMBER ",
+                  "--reliability NUMBER ", "-o, --output FILE ", "--weights W1,W2,... ",
+                  "(--reliability 1 --reliability 0.7)"):
+        assert shown in fuse, shown
+    assert "--trials INTEGER " in run("train", "--help").stdout
+    assert "--out DIR " in run("simulate", "--help").stdout
 
 
 def test_a_reader_that_stops_early_ends_the_command_with_exit_0(tmp_path):
@@ -225,3 +299,37 @@ def test_random_mutations_of_the_shipped_files_exit_0_or_2_and_write_nothing_on_
         monkeypatch.chdir(path.parent)  # a scenario on stdin resolves its robot path from here
         result = run("--quiet", "simulate", "--controller", "demo", "--scenario", "-", "--out", out, input=text)
         _assert_clean(result, [out], f"simulate {text!r}")
+
+
+# ----------------------------------------------------------------------------- silent choices, now stated
+def test_hip_shift_commands_that_are_not_finite_are_held_at_0_and_counted():
+    from lnhd_cli.robot.scenario import Scenario
+    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
+
+    walker = Walker(Scenario(duration=0.2))
+    try:
+        walker.reset()
+        for command in ((float("nan"), 0.0), (float("inf"), float("-inf")), (0.001, 0.0)):
+            walker.step(*command)
+        metrics = walker.metrics()
+    finally:
+        walker.close()
+    assert metrics["commands_not_finite"] == 3
+    assert walker.record.rows[0][TRAJECTORY_COLUMNS.index("swing_x")] == 0.0  # the NaN held at 0
+
+
+def test_progress_lines_where_stderr_is_not_a_terminal_and_none_with_quiet(capsys):
+    from lnhd_cli import console
+
+    for quiet in (False, True):
+        console.set_quiet(quiet)
+        try:
+            with console.progress("training runs", 2, lines=True) as advance:
+                advance()
+                advance()
+            with console.progress("walking", 2) as advance:  # ticks: no line each
+                advance()
+        finally:
+            console.set_quiet(False)
+        lines = [re.sub(r"\(.*\)$", "(TIME)", line) for line in capsys.readouterr().err.splitlines()]
+        assert lines == ([] if quiet else ["training runs: 1 of 2 done (TIME)", "training runs: 2 of 2 done (TIME)"])
