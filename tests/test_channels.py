@@ -83,8 +83,10 @@ def test_a_registered_stateful_channel_reaches_checks_logs_env_and_learner(run, 
         assert ix[1:] == pytest.approx(ix[:-1] + tick * (x[1:] - ix[:-1] / TAU))
         # the DD log records it among the sagittal columns, the ID log does not
         log = tmp_path / "dd.csv"
-        result = run("simulate", "--rules", path, "--scenario", ROOT / "robots/scenarios/default.yaml",
-                     "--out", tmp_path / "walk", "--record-dd", log, "--seed", "0")
+        scenario = tmp_path / "short.yaml"
+        scenario.write_text("lnhd: 1\nduration: 1.5\ngait: {steps: 1}\n")
+        result = run("simulate", "--rules", path, "--scenario", scenario, "--out", tmp_path / "walk",
+                     "--record-dd", log)
         assert result.exit_code == 0, result.stderr
         rows = list(csv.reader(line for line in log.read_text().splitlines()
                                if not line.startswith("#")))

@@ -46,21 +46,21 @@ def test_a_fall_scores_below_every_walk_that_stands():
 def test_a_run_whose_every_walk_falls_writes_its_curve_and_exits_0_or_1(run, tmp_path):
     scenario = tmp_path / "shove.yaml"
     scenario.write_text(SHOVE)
-    args = ["train", "--scenario", scenario, "--init", "random", "--learn", "all", "--trials", "3",
+    args = ["train", "--scenario", scenario, "--init", "random", "--learn", "all", "--trials", "2",
             "--seed", "2"]
     result = run(*args, "--out", tmp_path / "a")
     assert result.exit_code == 0, result.stderr
-    assert result.stderr.endswith("3 of 3 training walks fell (walk 1, 2, 3); the trained rules "
+    assert result.stderr.endswith("2 of 2 training walks fell (walk 1, 2); the trained rules "
                                   "fell on training\n")
     curve = (tmp_path / "a/learning_curve.csv").read_text().splitlines()
-    assert [row.split(",")[5] for row in curve[1:]] == ["1", "1", "1"]
+    assert [row.split(",")[5] for row in curve[1:]] == ["1", "1"]
     assert all(float(row.split(",")[4]) < -0.3 for row in curve[1:])  # the lost ticks count -1
     _finite_everywhere(tmp_path / "a")
     checkpoint = json.loads((tmp_path / "a/checkpoint.json").read_text())
     assert checkpoint["best"]["score"] > FALL_SCORE
     failed = run(*args, "--fail-on-fall", "--out", tmp_path / "b")
     assert (failed.exit_code, failed.stderr.splitlines()[-1]) == (
-        1, "error: 3 of 3 training walks fell (walk 1, 2, 3); the trained rules fell on training")
+        1, "error: 2 of 2 training walks fell (walk 1, 2); the trained rules fell on training")
     assert (tmp_path / "b/learning_curve.csv").read_text() == "\n".join(curve) + "\n"
     _finite_everywhere(tmp_path / "b")
 

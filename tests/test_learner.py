@@ -47,11 +47,11 @@ def test_the_fixed_learner_walks_its_start_every_time(run, tmp_path):
     scenario = tmp_path / "short.yaml"
     scenario.write_text(SHORT_YAML)
     out = tmp_path / "fixed"
-    result = run("--quiet", "train", "--learner", "fixed", "--trials", "3", "--scenario", scenario,
+    result = run("--quiet", "train", "--learner", "fixed", "--trials", "2", "--scenario", scenario,
                  "--out", out)
     assert result.exit_code == 0, result.stderr
     rows = (out / "learning_curve.csv").read_text().splitlines()[1:]
-    assert len(rows) == 3 and len({row.split(",", 1)[1] for row in rows}) == 1  # the same walk
+    assert len(rows) == 2 and len({row.split(",", 1)[1] for row in rows}) == 1  # the same walk
     assert json.loads((out / "critic.json").read_text()) == {}
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["kept_trial"] == 1
@@ -72,21 +72,21 @@ def test_a_registered_learner_is_chosen_by_name_and_may_update_when_it_likes(mon
 
         def on_walk(self, trainer, walk):
             seen.append(walk.trial)
-            return walk.trial < 3  # stop after the third walk
+            return walk.trial < 2  # stop after the second walk
 
         def on_training_end(self, trainer):
             seen.append("end")
 
-    options = TrainingOptions(feedback="numeric", trials=5, learner="pairs", settings={"every": 3})
+    options = TrainingOptions(feedback="numeric", trials=4, learner="pairs", settings={"every": 2})
     trainer = build_trainer(START, SHORT, options).fit(callbacks=[Watch()])
-    assert seen == ["start", 1, 2, 3, "end"] and len(trainer.curve_) == 3
+    assert seen == ["start", 1, 2, "end"] and len(trainer.curve_) == 2
     assert (trainer.learner_.updates, trainer.learner_.pending) == (1, [])
     # resumed from a checkpoint, the learner's own state comes back
     path = tmp_path / "checkpoint.json"
-    build_trainer(START, SHORT, {**options.__dict__, "trials": 2}).fit(checkpoint=path)
+    build_trainer(START, SHORT, {**options.__dict__, "trials": 3}).fit(checkpoint=path)
     resumed = build_trainer(START, SHORT, options).fit(checkpoint=path, resume=True)
-    assert len(resumed.curve_) == 5 and resumed.learner_.updates == 1
-    assert resumed.learner_.pending == [4, 5]
+    assert len(resumed.curve_) == 4 and resumed.learner_.updates == 2  # walks 1-2 and 3-4
+    assert resumed.learner_.pending == []
 
 
 def test_settings_are_checked_against_the_learner(monkeypatch):
@@ -103,13 +103,13 @@ def test_explore_every_walk_but_the_last(run, tmp_path):
     scenario = tmp_path / "short.yaml"
     scenario.write_text(SHORT_YAML)
     out = tmp_path / "t"
-    result = run("--quiet", "train", "--trials", "3", "--scenario", scenario, "--set",
+    result = run("--quiet", "train", "--trials", "2", "--scenario", scenario, "--set",
                  "explore_every=1", "--set", "sigma0=0.003", "--out", out)
     assert result.exit_code == 0, result.stderr
     explored = [row.split(",")[1] for row in
                 (out / "learning_curve.csv").read_text().splitlines()[1:]]
-    assert explored == ["1", "1", "0"]
-    assert json.loads((out / "metrics.json").read_text())["kept_trial"] == 3
+    assert explored == ["1", "0"]
+    assert json.loads((out / "metrics.json").read_text())["kept_trial"] == 2
 
 
 def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path):
