@@ -23,6 +23,8 @@ from typer.core import TyperGroup
 
 from lnhd_cli import __version__, console, options
 from lnhd_cli.errors import InputError, LnhdError, WorkError
+from lnhd_cli.learning.learner import DEFAULT_LEARNER, LEARNERS
+from lnhd_cli.robot.channels import CHANNELS, log_columns
 
 
 class _OneLineUsageErrors(TyperGroup):
@@ -279,8 +281,8 @@ def check(
     rules: List[str] = typer.Argument(..., help="Rule-base YAML files ('-' for stdin)."),
     as_json: bool = typer.Option(False, "--json", help="Print the reports as JSON on stdout."),
     controller: bool = typer.Option(False, "--controller", help="Also check each file as a "
-                                    "balance rule base: inputs are observation channels (X, DX, "
-                                    "Y, DY, phase, foot), the output swing or sway."),
+                                    "balance rule base: inputs are observation channels ("
+                                    f"{', '.join(CHANNELS)}), the output swing or sway."),
 ):
     """Validate rule bases; report completeness (uncovered cells) and consistency.
 
@@ -556,9 +558,9 @@ def simulate(
     out: str = typer.Option(..., "--out", help="Folder for trajectory.csv, metrics.json, "
                             "zmp.png, manifest.json."),
     record_dd: Optional[str] = typer.Option(None, "--record-dd", help="Write the ticks as a DD "
-                                            "log (X, DX, swing, Y, DY, sway, phase, foot)."),
+                                            f"log ({', '.join(log_columns('DD'))})."),
     record_id: Optional[str] = typer.Option(None, "--record-id", help="Write the ticks as an ID "
-                                            "log (X, swing, X_next, Y, sway, Y_next, phase, foot)."),
+                                            f"log ({', '.join(log_columns('ID'))})."),
     fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 if the robot falls."),
 ):
     """Walk the URDF biped in PyBullet with a balance controller; write the artifacts.
@@ -641,17 +643,26 @@ def train(
                                                       "(several allowed; the training one always)."),
     keep: str = typer.Option("best", "--keep", help="best: the rules of the best walk without "
                              "exploration (the start included); last: the rules of the last walk."),
-    target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
+    target: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
                                                    "walk without exploration has at most this ZMP "
                                                    "RMS error (mm) in both planes."),
     out: str = typer.Option(..., "--out", help="Folder for rules/, the learning curve, critic, "
                             "metrics, plot, manifest and checkpoint."),
     resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
+    learner: str = typer.Option(DEFAULT_LEARNER, "--learner", help="The learner: "
+                                f"{', '.join(LEARNERS)} (docs/learning.md, \"Learners\")."),
+    settings: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE", help="A "
+                                                 "setting of the learner (repeat for several), "
+                                                 "for example --set sigma0=0.003."),
+    fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 (after writing "
+                                      "everything) if a training walk, or a walk of the "
+                                      "trained rules, fell."),
 ):
     """Improve balance rules by fuzzy reinforcement learning (GARIC-style actor-critic).
 
     Writes OUT/rules/*.yaml (every rule base, trained or kept), which
-    `lnhd simulate --rules OUT/rules/*.yaml` walks exactly as the learner walked them.
+    `lnhd simulate --rules OUT/rules/*.yaml --scenario S.yaml` walks exactly as the learner
+    walked them on S.yaml. A walk that falls is scored and learned from; training goes on.
 
     Example: lnhd train --scenario robots/scenarios/payload.yaml --feedback fuzzy --trials 25
     --seed 0 --out runs/train
@@ -660,13 +671,21 @@ def train(
 
     from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
     from lnhd_cli.knowledge.fuse import source_labels
-    from lnhd_cli.learning.train import TRAINING_FILES, Trainer, write_training
+    from lnhd_cli.learning.learner import parse_settings
+    from lnhd_cli.learning.train import (TRAINING_FILES, TrainingOptions, build_trainer,
+                                         earlier_rule_files, rule_file_names, write_training)
     from lnhd_cli.shipped import shipped_path
 
-    check_outputs(folder=out, folder_dirs=["rules"],
-                  folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json"])
-    options.finite(target_zmp_rms, "--target-zmp-rms", low=0.0, low_open=True)  # mm, as printed
     rules = _default_rules((rules or []) + (more_rules or []))
+    names = rule_file_names(rules)
+    check_outputs(folder=out, folder_dirs=["rules"],
+                  folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json", *names])
+    options.finite(target, "--target-zmp-rms", low=0.0, low_open=True)  # mm, as printed
+    training = TrainingOptions(
+        feedback=feedback, init=init, learn=learn, seed=seed, trials=trials, keep=keep,
+        target=None if target is None else (target / 1000,) * 2,  # the library keeps metres
+        learner=learner, settings=parse_settings(settings or []))
+    training.check()
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
         raise InputError("--evaluation goes with --feedback fuzzy")
@@ -678,25 +697,41 @@ def train(
     eval_labels = source_labels(["training"] + list(eval_scenario or []))[1:]
     for label, path in zip(eval_labels, eval_scenario or []):
         evaluations[label] = _scenario(path)  # unique names: a stem may repeat or be "training"
-    trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
-                      learn=learn, seed=seed, trials=trials, keep=keep,
-                      target=None if target_zmp_rms is None else (target_zmp_rms / 1000,) * 2)
+    trainer = build_trainer(rule_bases, scene, training, evaluation=evaluation_base)
     trainer.validate()
     out_dir = check_out_dir(out)
+    stale = earlier_rule_files(out_dir, names)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
         trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
-    names = [f"rules/{label.replace(':', '_')}.yaml" for label in source_labels(rules)]
-    before, after = write_training(out_dir, trainer, names, evaluations)
+    before, after = write_training(out_dir, trainer, names, evaluations, replaces=stale)
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation
     if scenario and scenario != "-":
         inputs["scenario"] = scenario
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
-                   outputs=names + list(TRAINING_FILES), seed=seed)
+                   outputs=names + list(TRAINING_FILES), seed=seed, walk_seed=trainer.walk_seed_)
     for name in evaluations:
         console.message(f"{name}: ZMP RMS {_mm(before[name])} before, {_mm(after[name])} after "
                         "(sagittal/frontal)")
+    falls = _falls(trainer.curve_, after)
+    if falls and fail_on_fall:
+        raise WorkError(falls)
+    if falls:
+        console.message(falls)
+
+
+def _falls(curve: list[dict], after: dict[str, dict]) -> str:
+    """What fell during training and after it, in a sentence ('' if nothing did)."""
+    parts = []
+    fell = [row["trial"] for row in curve if row["fell"]]
+    if fell:
+        parts.append(f"{len(fell)} of {len(curve)} training walks fell (walk "
+                     f"{', '.join(map(str, fell[:5]))}{', ...' if len(fell) > 5 else ''})")
+    after_fell = [name for name, metrics in after.items() if metrics["fell"]]
+    if after_fell:
+        parts.append(f"the trained rules fell on {', '.join(after_fell)}")
+    return "; ".join(parts)
 
 
 def _mm(metrics: dict) -> str:

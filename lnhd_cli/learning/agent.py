@@ -32,34 +32,38 @@ Everything random comes from the numpy Generator handed to the agent.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
+from typing import Annotated, Optional
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
 
-from lnhd_cli.learning.actor import RuleBaseActor
-from lnhd_cli.robot.channels import Wiring, channel_vector
-from lnhd_cli.robot.gait import SETTLE
+from lnhd_cli.learning.actor import RuleBaseActor, start_actors, with_centres
+from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk, mean_reinforcement
+from lnhd_cli.robot.channels import Wiring
+
+Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 
 
-@dataclass
-class LearnerSettings:
-    """The agent's hyperparameters (``lnhd train`` uses these defaults)."""
+class LearnerSettings(Settings):
+    """The agent's hyperparameters (``lnhd train`` uses these defaults; ``--set`` changes them)."""
 
-    sigma0: float = 0.002  # m, SAM's exploration of a rule centre at r_hat = 0
-    sigma_min: float = 0.0005  # m
-    explore_every: int = 2  # every second walk explores; the others walk the rules as they are
-    step: float = 0.5  # fraction of the way to the critic's predicted best centres
-    max_step: float = 0.004  # m, most a centre moves in one update
-    response_time: float = 0.5  # s, length of the identified impulse response
-    ridge: float = 1e-2  # lambda, relative to the mean diagonal
-    smoothness: float = 1.0  # weight of the response's second difference, relative likewise
-    error_floor: float = 0.002  # m: smaller errors weigh as this much (the weights ~ 1/|e|)
-    sam_rate: float = 0.002  # m per unit of reinforcement score, SAM's step
-    baseline_rate: float = 0.3  # how fast the critic's baselines follow the scores
+    sigma0: Positive = 0.002  # m, SAM's exploration of a rule centre at r_hat = 0
+    sigma_min: Positive = 0.0005  # m
+    # every second walk explores; the others walk the rules as they are
+    explore_every: Annotated[int, Field(ge=1)] = 2
+    step: Fraction = 0.5  # fraction of the way to the critic's predicted best centres
+    max_step: Positive = 0.004  # m, most a centre moves in one update
+    # s, length of the identified impulse response
+    response_time: Annotated[float, Field(gt=0.0, le=10.0)] = 0.5
+    ridge: Positive = 1e-2  # lambda, relative to the mean diagonal
+    smoothness: NonNegative = 1.0  # weight of the response's second difference, relative likewise
+    error_floor: Positive = 0.002  # m: smaller errors weigh as this much (the weights ~ 1/|e|)
+    sam_rate: NonNegative = 0.002  # m per unit of reinforcement score, SAM's step
+    baseline_rate: Fraction = 0.3  # how fast the critic's baselines follow the scores
     anchor_best: bool = True  # after a walk worse than the best, step from the best rules
-
-    def state(self) -> dict:
-        return asdict(self)
 
 
 @dataclass
@@ -73,6 +77,10 @@ class WalkRecord:
     command: np.ndarray  # (T, 2) the learned rule bases' summed output per plane, m
     shares: list  # per actor: (T, n_rules) dF/dc_r in the plane's world sign
     fell: bool
+    lost: int = 0  # ticks a fall took from the walk (each a reinforcement of -1)
+
+    def mean_reward(self) -> float | None:
+        return mean_reinforcement(self.reward, self.counted, self.lost)
 
     def to_state(self) -> dict:
         return {k: (v.tolist() if isinstance(v, np.ndarray) else
@@ -81,34 +89,28 @@ class WalkRecord:
 
     @classmethod
     def from_state(cls, state: dict) -> "WalkRecord":
-        return cls(**{k: (bool(v) if k == "fell" else [np.array(s) for s in v] if k == "shares"
+        return cls(**{k: (bool(v) if k == "fell" else int(v) if k == "lost"
+                          else [np.array(s) for s in v] if k == "shares"
                           else np.array(v)) for k, v in state.items()})
 
 
-def record_walk(ticks, actors: list[RuleBaseActor], wirings: list[Wiring], centres: list,
-                feedback, metrics: dict) -> WalkRecord:
-    """A :class:`WalkRecord` from the (observation, command) ticks of ``walk``."""
-    observations = [obs for obs, _ in ticks]
-    channels = np.array([channel_vector(o) for o in observations[:-1]])
-    after = observations[1:]
-    error = np.array([o.zmp_error for o in after])
-    counted = np.array([o.zmp_defined and o.time >= SETTLE for o in after])
-    in_support = np.array([o.in_support for o in after])
-    reward, slope = feedback.walk(error, in_support)
-    if metrics["fell"]:
-        reward[-1] = -1.0
-    command = np.zeros((len(after), 2))
+def record_walk(walk: TrainingWalk, actors: list[RuleBaseActor], wirings: list[Wiring],
+                centres: list) -> WalkRecord:
+    """A :class:`WalkRecord` of a training walk: its reinforcement, and the learned rule
+    bases' command and rule shares at every tick, from the channels they read."""
+    command = np.zeros((len(walk.error), 2))
     shares = []
     for actor, wiring, c in zip(actors, wirings, centres):
         inputs, signs = [], []
-        for row in channels:
+        for row in walk.channels:
             values, sign = wiring.inputs(row)
             inputs.append(values)
             signs.append(sign)
         share = actor.engine.rule_shares(np.array(inputs)) * np.array(signs)[:, None]
         command[:, wiring.plane] += share @ c
         shares.append(share)
-    return WalkRecord(error, counted, reward, slope, command, shares, bool(metrics["fell"]))
+    return WalkRecord(walk.error, walk.counted, walk.reward, walk.slope, command, shares, walk.fell,
+                      walk.lost)
 
 
 class ResponseModel:
@@ -123,7 +125,7 @@ class ResponseModel:
     def lagged(self, signal: np.ndarray) -> np.ndarray:
         """(T, taps): column j is the signal delayed by j ticks."""
         out = np.zeros((len(signal), self.taps))
-        for j in range(self.taps):
+        for j in range(min(self.taps, len(signal))):  # a walk shorter than the response: fewer
             out[j:, j] = signal[:len(signal) - j]
         return out
 
@@ -184,7 +186,8 @@ class Critic:
         return advantage
 
     def walk_advantage(self, record: WalkRecord) -> float:
-        mean = float(record.reward[record.counted].mean()) if record.counted.any() else -1.0
+        mean = record.mean_reward()
+        mean = -1.0 if mean is None else mean
         if math.isnan(self.walk_baseline):
             self.walk_baseline = mean
         advantage = mean - self.walk_baseline
@@ -233,8 +236,8 @@ class Agent:
     def update(self, record: WalkRecord, walked: np.ndarray, delta: np.ndarray | None) -> None:
         """Learn from a walk of the centres ``walked`` (= centres + delta when exploring)."""
         s = self.settings
-        if record.fell:  # nothing to linearise about: go back to the centres before the walk
-            self.previous = None
+        if record.fell:
+            self._learn_from_fall(record, delta)
             return
         if self.previous is not None:
             mask = record.counted & self.previous.counted
@@ -247,11 +250,7 @@ class Agent:
         target = self.centres.copy()
         weights = -record.slope / np.maximum(np.hypot(*record.error.T), s.error_floor)
         weights = np.where(record.counted, np.maximum(weights, 0.0), 0.0)
-        for plane, model in enumerate(self.critic.responses):
-            rules = self.planes == plane
-            if not rules.any() or not model.identified:
-                continue
-            sensitivity = model.sensitivity(shares[:, rules])
+        for plane, rules, sensitivity in self._sensitivities(shares):
             influence[:, rules] = sensitivity
             if not weights.any():
                 continue
@@ -269,6 +268,32 @@ class Agent:
         self.sigma = float(min(max(s.sigma0 * math.exp(-walk_advantage), s.sigma_min), s.sigma0))
         self.centres = self.quantize(self.centres + np.clip(move, -s.max_step, s.max_step))
 
+    def _sensitivities(self, shares: np.ndarray):
+        """Per plane whose response is identified: (plane, its rules, the error's sensitivity
+        to their centres at every tick)."""
+        for plane, model in enumerate(self.critic.responses):
+            rules = self.planes == plane
+            if rules.any() and model.identified:
+                yield plane, rules, model.sensitivity(shares[:, rules])
+
+    def _learn_from_fall(self, record: WalkRecord, delta: np.ndarray | None) -> None:
+        """A fall: no linear response to identify or follow across it. The critic's baselines
+        take the fall's reinforcement; after an exploring walk SAM steps away from the
+        perturbation that fell (its step with the walk's advantage, negative after a fall);
+        sigma follows the walk's advantage."""
+        s = self.settings
+        self.previous = None
+        shares = np.concatenate(record.shares, axis=1)
+        influence = np.zeros_like(shares)
+        for _, rules, sensitivity in self._sensitivities(shares):
+            influence[:, rules] = sensitivity
+        self.critic.advantage(self.critic.scores(record, influence))
+        walk_advantage = self.critic.walk_advantage(record)
+        if delta is not None:
+            move = s.sam_rate * walk_advantage * delta / self.sigma
+            self.centres = self.quantize(self.centres + np.clip(move, -s.max_step, s.max_step))
+        self.sigma = float(min(max(s.sigma0 * math.exp(-walk_advantage), s.sigma_min), s.sigma0))
+
     def state(self) -> dict:
         return {"centres": self.centres.tolist(), "sigma": self.sigma, "critic": self.critic.state(),
                 "previous": None if self.previous is None else self.previous.to_state()}
@@ -278,3 +303,131 @@ class Agent:
         self.sigma = float(state["sigma"])
         self.critic.load(state["critic"])
         self.previous = None if state["previous"] is None else WalkRecord.from_state(state["previous"])
+
+
+# ----------------------------------------------------------------------------- the learner
+class GaricLearner:
+    """The learner of docs/learning.md behind the learner interface (``--learner garic``).
+
+    Every ``explore_every``-th walk but the last explores (SAM), and so does the walk after
+    a fall (never the same fallen rules again); after a walk without exploration that is
+    worse than the best one so far (a fall is), the next update steps from the best walk's
+    centres (``anchor_best``).
+    """
+
+    Settings = LearnerSettings
+
+    def __init__(self, task: Task, settings: LearnerSettings, rng: np.random.Generator):
+        self.task, self.settings = task, settings
+        actors = start_actors([task.rule_bases[i] for i in task.learned], task.init, rng)
+        self.agent = Agent(actors, [Wiring.of(a.template) for a in actors], rng, settings,
+                           task.control_tick)
+        self.initial_rule_bases = self._rule_bases(self.agent.centres)
+        self.best: tuple[float, np.ndarray] | None = None  # score and centres of the best walk
+        self.explore_next = False  # the last walk fell: the next one explores
+        self._walked: tuple[np.ndarray, np.ndarray | None] | None = None  # the proposed walk
+
+    def _rule_bases(self, centres: np.ndarray) -> list:
+        return with_centres(self.task, self.agent.actors, self.agent.split(centres))
+
+    def propose(self, trial: int, trials: int) -> Proposal:
+        agent = self.agent
+        explored = (self.explore_next or trial % self.settings.explore_every == 0) and trial < trials
+        self.explore_next = False
+        delta = agent.explore() if explored else None
+        walked = agent.centres + delta if explored else agent.centres.copy()
+        self._walked = (walked, delta)
+        return Proposal(self._rule_bases(walked), explored, agent.sigma if explored else 0.0)
+
+    def learn(self, walk: TrainingWalk) -> None:
+        walked, delta = self._walked
+        if delta is None:
+            if self.best is None or walk.score < self.best[0]:
+                self.best = (walk.score, walked.copy())
+            elif self.settings.anchor_best:
+                # worse than the best rules so far: learn on from those, not from here
+                self.agent.centres = self.best[1].copy()
+        agent = self.agent
+        self.agent.update(record_walk(walk, agent.actors, agent.wirings, agent.split(walked)),
+                          walked, delta)
+        self.explore_next = walk.fell
+
+    def critic(self) -> dict:
+        return self.agent.critic.state()
+
+    def state(self) -> dict:
+        best = None if self.best is None else {"score": self.best[0],
+                                               "centres": self.best[1].tolist()}
+        return {**self.agent.state(), "best": best, "explore_next": self.explore_next}
+
+    def load(self, state: dict) -> None:
+        """Restore :meth:`state`; a ValueError if it is not one this learner wrote."""
+        checked = _AgentState.model_validate(state, strict=True)
+        checked.check_shapes(self.agent)
+        self.agent.load(checked.model_dump())
+        best = checked.best
+        self.best = None if best is None else (best.score, np.array(best.centres, dtype=float))
+        self.explore_next = checked.explore_next
+
+
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class _State(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class _ResponseState(_State):
+    gram: list[list[Finite]]
+    moment: list[Finite]
+    pairs: Annotated[int, Field(ge=0)]
+
+
+class _CriticState(_State):
+    responses: Annotated[list[_ResponseState], Field(min_length=2, max_length=2)]
+    rule_baseline: list[Optional[Finite]]
+    walk_baseline: Optional[Finite]
+
+
+class _RecordState(_State):
+    error: list[Annotated[list[Finite], Field(min_length=2, max_length=2)]]
+    counted: list[bool]
+    reward: list[Finite]
+    slope: list[Finite]
+    command: list[Annotated[list[Finite], Field(min_length=2, max_length=2)]]
+    shares: list[list[list[Finite]]]
+    fell: bool
+    lost: Annotated[int, Field(ge=0)] = 0
+
+
+class _BestState(_State):
+    score: Finite
+    centres: list[Finite]
+
+
+class _AgentState(_State):
+    """What :meth:`GaricLearner.state` writes, checked before anything is restored."""
+
+    centres: list[Finite]
+    sigma: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+    critic: _CriticState
+    previous: Optional[_RecordState]
+    best: Optional[_BestState]
+    explore_next: bool
+
+    def check_shapes(self, agent: "Agent") -> None:
+        n, taps = len(agent.centres), agent.critic.responses[0].taps
+        ok = (len(self.centres) == n and len(self.critic.rule_baseline) == n
+              and (self.best is None or len(self.best.centres) == n)
+              and all(len(r.moment) == taps and len(r.gram) == taps
+                      and all(len(row) == taps for row in r.gram) for r in self.critic.responses))
+        record = self.previous
+        if ok and record is not None:
+            ticks = len(record.error)
+            ok = (all(len(getattr(record, k)) == ticks for k in ("counted", "reward", "slope",
+                                                                   "command"))
+                  and len(record.shares) == len(agent.sizes)
+                  and all(len(share) == ticks and all(len(row) == size for row in share)
+                          for share, size in zip(record.shares, agent.sizes)))
+        if not ok:
+            raise ValueError("the learner's state has arrays of other sizes than its rules")
