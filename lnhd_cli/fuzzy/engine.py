@@ -45,6 +45,9 @@ _CHUNK_ELEMENTS = 4_000_000
 _NEGLIGIBLE = 1e-12  # firing strengths below this count as zero
 _EMPTY_AREA = 1e-300  # an output area at or below this is no output (NaN), not a division
 _AT_TOP = 1.0 - 1e-9  # mom/som/lom: grid points within this share of the top are "at the maximum"
+# bisector: a cumulated area within this share of half counts as half, so that a tie on a grid
+# point is decided the same way whatever the rounding (a scaled output set has the same bisector)
+_HALF = 0.5 * (1.0 - 1e-9)
 
 
 class _ClipTables:
@@ -253,7 +256,7 @@ class Engine:
             result = (agg @ y) / safe
         elif kind == "bisector":
             cumulated = np.cumsum(agg, axis=1)
-            index = np.argmax(cumulated >= 0.5 * area[:, None], axis=1)
+            index = np.argmax(cumulated >= _HALF * area[:, None], axis=1)
             result = y[index]
         else:
             top = agg.max(axis=1, keepdims=True)
