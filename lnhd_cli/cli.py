@@ -79,7 +79,7 @@ def _reports_errors(fn):
         except LnhdError as exc:
             if _state["debug"]:
                 traceback.print_exc()
-            typer.echo(f"error: {exc.located(_option_of(exc.field))}", err=True)
+            typer.echo(f"error: {exc.located(_option_of)}", err=True)
             raise typer.Exit(exc.exit_code) from None
         except KeyboardInterrupt:
             typer.echo("error: interrupted", err=True)
@@ -104,7 +104,8 @@ def _reports_errors(fn):
 
 def _option_of(field: str | None) -> str | None:
     """The command-line option of the running command whose parameter is ``field``
-    (its long name), so that the library's errors about its fields name the option."""
+    (its long name), so that the library's errors about its fields (and the fields
+    their messages mention) name the option."""
     if field is None:
         return None
     context = options.click_context()

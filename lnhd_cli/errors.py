@@ -6,6 +6,33 @@
 
 from __future__ import annotations
 
+from typing import Callable
+
+# Marks the name of another field inside a message (see :func:`mention`); a control character,
+# so it cannot come from a file or an option (both refuse control characters).
+_MENTION = "\x1f"
+
+
+def mention(field: str) -> str:
+    """Another field named inside a message: the library shows its name, the command line its
+    option, as for the error's own ``field``::
+
+        InputError(f"and {mention('weights')} both set wavg's weights", field="alpha")
+
+    reads ``alpha and weights both set ...`` from Python, ``--alpha and --weights ...`` on the
+    command line.
+    """
+    return f"{_MENTION}{field}{_MENTION}"
+
+
+def _named(text: str, name_of: Callable[[str], str | None]) -> str:
+    """``text`` with every :func:`mention` replaced by ``name_of(field)`` (or the field)."""
+    if _MENTION not in text:
+        return text
+    parts = text.split(_MENTION)
+    return "".join(part if k % 2 == 0 else (name_of(part) or part)
+                   for k, part in enumerate(parts))
+
 
 class LnhdError(Exception):
     """Base of every error lnhd raises on purpose."""
@@ -15,7 +42,8 @@ class LnhdError(Exception):
     def __init__(self, message: str, *, file: str | None = None, line: int | None = None,
                  column: int | None = None, path: tuple = (), field: str | None = None):
         super().__init__(message)
-        self.message = message
+        self._template = message  # with the marks of mention()
+        self.message = _named(message, lambda field: None)
         self.file = file
         self.line = line  # 1-based
         self.column = column  # 1-based
@@ -24,9 +52,15 @@ class LnhdError(Exception):
         # after its name, and the command line puts the option's name there (``--trials``)
         self.field = field
 
-    def located(self, field_name: str | None = None) -> str:
+    def located(self, field_name: str | Callable[[str], str | None] | None = None) -> str:
         """One line: ``file:line:column: message`` with whatever location is known; an error
-        about a field reads ``NAME message``, NAME ``field_name`` if given, else the field."""
+        about a field reads ``NAME message``, NAME ``field_name`` if given, else the field.
+
+        ``field_name`` may also map any field to its name (the command line: to its option),
+        for the error's field and the fields its message mentions.
+        """
+        name_of = field_name if callable(field_name) else (lambda field: None)
+        own = field_name if isinstance(field_name, str) else None
         where = ""
         if self.file is not None:
             where = self.file
@@ -36,9 +70,9 @@ class LnhdError(Exception):
                     where += f":{self.column}"
             where += ": "
         # one line whatever the message quotes (a CSV cell may hold a line break)
-        message = self.message.replace("\r", "\\r").replace("\n", "\\n")
+        message = _named(self._template, name_of).replace("\r", "\\r").replace("\n", "\\n")
         if self.field is not None:
-            message = f"{field_name or self.field} {message}"
+            message = f"{own or name_of(self.field) or self.field} {message}"
         return f"{where}{message}"
 
     def __str__(self) -> str:

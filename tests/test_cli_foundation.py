@@ -147,3 +147,16 @@ def test_library_errors_about_a_field_name_the_option_on_the_command_line():
     assert error.located("--trials") == "--trials must be at least 1"
     located = InputError("must be at least 1", file="spec.yaml", line=3, column=9, field="trials")
     assert located.located() == "spec.yaml:3:9: trials must be at least 1"
+
+
+def test_fields_a_message_mentions_are_named_as_the_error_s_own_field():
+    from lnhd_cli.errors import InputError, mention
+
+    error = InputError(f"and {mention('weights')} both set the weights", field="alpha")
+    assert error.message == "and weights both set the weights"  # without the marks
+    assert str(error) == "alpha and weights both set the weights"
+    options = {"alpha": "--alpha", "weights": "--weights"}.get
+    assert error.located(options) == "--alpha and --weights both set the weights"
+    assert error.located("--alpha") == "--alpha and weights both set the weights"
+    unnamed = InputError(f"{mention('resume')}: no state here", file="s.json")
+    assert unnamed.located(options) == "s.json: resume: no state here"
