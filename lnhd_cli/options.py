@@ -1,9 +1,12 @@
 """Checks of command-line option values, shared by every command.
 
 Each raises :class:`InputError` with one line that names the option, so that a
-command can check all its options before it reads a file or writes anything.
-Numbers follow the one number rule of :func:`lnhd_cli.fuzzy.numbers.read_number`:
-finite, ``nan`` is missing (and an option is never missing once given).
+command can check all its options before it reads a file or writes anything. The
+checks of values are :mod:`lnhd_cli.fields`' (an option's name serves as the field);
+this module adds what only the command line has: lists typed as text, options that
+the rest of the command line makes meaningless. Numbers follow the one number rule of
+:func:`lnhd_cli.fuzzy.numbers.read_number`: finite, ``nan`` is missing (and an option
+is never missing once given).
 :func:`given` tells an option typed on the command line from its default, for
 options that only make sense together.
 """
@@ -11,61 +14,15 @@ options that only make sense together.
 from __future__ import annotations
 
 import importlib
-import math
-from typing import Iterable, Sequence
 
 from lnhd_cli.errors import FuzzyNumberError, InputError
-from lnhd_cli.fuzzy.numbers import format_number, read_number
-
-
-def _shown(value) -> str:
-    if isinstance(value, float):
-        return format_number(value) if math.isfinite(value) else str(value)
-    return str(value)
-
-
-def finite(value: float | None, option: str, *, low: float | None = None,
-           high: float | None = None, low_open: bool = False, high_open: bool = False) -> float | None:
-    """``value`` unchanged if it is finite and inside the bounds (None passes: not given)."""
-    if value is None:
-        return None
-    if not math.isfinite(value):
-        raise InputError(f"{option} {_shown(value)}: must be a finite number")
-    too_low = low is not None and (value <= low if low_open else value < low)
-    too_high = high is not None and (value >= high if high_open else value > high)
-    if too_low or too_high:
-        left = "(" if low_open else "["
-        right = ")" if high_open else "]"
-        span = (f"{left}{_shown(float(low)) if low is not None else '-inf'}, "
-                f"{_shown(float(high)) if high is not None else 'inf'}{right}")
-        raise InputError(f"{option} {_shown(value)}: must be in {span}")
-    return value
-
-
-def at_least(value: int | None, option: str, minimum: int) -> int | None:
-    """An integer option that must be >= ``minimum`` (None passes)."""
-    if value is not None and value < minimum:
-        raise InputError(f"{option} {value}: must be at least {minimum}")
-    return value
+from lnhd_cli.fields import at_least, choice, each, finite  # noqa: F401 (the checks of values)
+from lnhd_cli.fuzzy.numbers import read_number
 
 
 def seed(value: int | None, option: str = "--seed") -> int | None:
     """A seed: a whole number >= 0 (numpy's Generators take no negative seeds)."""
     return at_least(value, option, 0)
-
-
-def choice(value: str | None, option: str, choices: Sequence[str]) -> str | None:
-    """``value`` in lower case if it is one of ``choices`` (case-insensitive; None passes)."""
-    if value is None:
-        return None
-    if value.lower() not in [c.lower() for c in choices]:
-        raise InputError(f"{option} {value}: use {_alternatives(choices)}")
-    return value.lower()
-
-
-def _alternatives(choices: Sequence[str]) -> str:
-    choices = list(choices)
-    return choices[0] if len(choices) == 1 else f"{', '.join(choices[:-1])} or {choices[-1]}"
 
 
 def number_list(text: str | None, option: str, *, count: int | None = None,
@@ -88,12 +45,6 @@ def number_list(text: str | None, option: str, *, count: int | None = None,
     for value in values:
         finite(value, option, low=low, high=high)
     return values
-
-
-def each(values: Iterable[float] | None, option: str, **bounds) -> None:
-    """:func:`finite` on every value of a repeated option."""
-    for value in values or ():
-        finite(value, option, **bounds)
 
 
 def refuse(option: str, reason: str, when: bool = True) -> None:
