@@ -280,25 +280,70 @@ def invert(
 
 
 # ----------------------------------------------------------------------------- fuse
+def _fusion_parameter_options(command):
+    """One option of ``lnhd fuse`` per parameter the fusion operators declare
+    (lnhd_cli/knowledge/fusion.py): ``--NAME``, its help from the declarations; a
+    number, or per-source weights typed as comma-separated numbers. None when not
+    typed, so that the operator's own default applies and an option it does not take
+    is refused."""
+    import inspect
+
+    from lnhd_cli.knowledge.fusion import declared_parameters
+
+    added = []
+    for name, users in declared_parameters().items():
+        per_source = users[0][1].per_source
+        meanings = "; ".join(
+            f"{op.name}: {p.meaning}" + ("" if p.default is None else f" (default {p.default:g})")
+            for op, p in users)
+        text = meanings + (". Comma-separated numbers." if per_source else ".")
+        added.append(inspect.Parameter(
+            name, inspect.Parameter.POSITIONAL_OR_KEYWORD,
+            annotation=Optional[str if per_source else float],
+            default=typer.Option(None, "--" + name.replace("_", "-"), help=text)))
+    signature = inspect.signature(command)
+    kept = [p for p in signature.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD]
+    at = [p.name for p in kept].index("op") + 1
+    command.__signature__ = signature.replace(parameters=kept[:at] + added + kept[at:])
+    return command
+
+
+def _fusion_messages(report: dict) -> list[str]:
+    """What ``lnhd fuse`` says of a fusion: each conflict and its choice, and the gaps."""
+    from lnhd_cli.fuzzy.rulebase import condition_text
+
+    lines = []
+    for clash in report["conflicts"]:
+        others = ", ".join(f"{c['then']} ({c['dob']:.3g})" for c in clash["candidates"])
+        lines.append(f"conflict where {condition_text(clash['if'])}: {others}; "
+                     f"kept {clash['chosen']}")
+    if report["gaps"]:
+        state = "filled" if report["filled"] else "left open (--fill nearest fills them)"
+        lines.append(f"{len(report['gaps'])} uncovered cells {state}")
+    return lines
+
+
+def _operator_names() -> str:
+    from lnhd_cli.knowledge.fusion import OPERATORS
+
+    return ", ".join(OPERATORS)
+
+
 @app.command()
 @_reports_errors
+@_fusion_parameter_options
 def fuse(
     rules: List[str] = typer.Argument(..., help="Two or more rule bases ('-' once for stdin); "
                                       "the first is the expert's for wavg's alpha."),
-    op: str = typer.Option("max", "--op", help="Fusion operator: min, prod, lukasiewicz, max, "
-                           "probsum, boundedsum, mean, geometric, harmonic, quadratic, median, "
-                           "wavg, owa."),
-    alpha: Optional[float] = typer.Option(None, "--alpha", help="wavg: weight of the first rule "
-                                          "base (1 trusts it only, 0 the second only)."),
-    weights: Optional[str] = typer.Option(None, "--weights", help="owa / wavg: comma-separated "
-                                          "weights, one per rule base."),
-    median_a: float = typer.Option(0.5, "--median-a", help="median: the a of med(x, y, a)."),
+    op: str = typer.Option("max", "--op", help=f"Fusion operator: {_operator_names()}; its "
+                           "parameters are the options below."),
     reliability: Optional[List[float]] = typer.Option(None, "--reliability", help="One per rule "
                                                       "base, in order; multiplies its DOBs."),
     fill: Optional[str] = typer.Option(None, "--fill", help="'nearest' fills gaps from the "
                                        "nearest covered cells."),
     output: str = typer.Option("-", "-o", "--output", help="UFRB YAML ('-' for stdout)."),
     report: Optional[str] = typer.Option(None, "--report", help="Write every decision as JSON."),
+    **parameters,
 ):
     """Fuse expert and data rule bases into one uniform rule base (UFRB).
 
@@ -306,20 +351,20 @@ def fuse(
     | lnhd fuse rules/sagittal_expert.yaml - --op wavg --alpha 0.5 > ufrb.yaml
     """
     from lnhd_cli.artifacts import check_outputs, write_json, write_output
-    from lnhd_cli.knowledge.fuse import (check_fuse_options, fuse as fuse_rules, report_lines,
-                                         source_labels)
+    from lnhd_cli.knowledge.fuse import check_fusion, fuse as fuse_rules, source_labels
+    from lnhd_cli.knowledge.fusion import declared_parameters
 
     check_outputs({"-o": output, "--report": report})
-    parsed_weights = check_fuse_options(
-        len(rules), op=op, alpha=alpha, weights=weights, median_a=median_a,
-        reliability=reliability, fill=fill, given={n for n in ("alpha", "weights", "median_a")
-                                                   if options.given(n)})
+    for name, users in declared_parameters().items():  # per-source weights are typed as text
+        if users[0][1].per_source:
+            parameters[name] = options.number_list(parameters[name], f"--{name.replace('_', '-')}")
+    check_fusion(len(rules), op=op, reliability=reliability, fill=fill, **parameters)
     _single_stdin(rules)
     bases = [_load_rules(path)[0] for path in rules]
     labels = source_labels(rules)
-    fused, done = fuse_rules(bases, labels, op=op, alpha=alpha, weights=parsed_weights,
-                             a=median_a, reliability=reliability, fill=fill)
-    for line in report_lines(done):
+    fused, done = fuse_rules(bases, labels, op=op, reliability=reliability, fill=fill,
+                             **parameters)
+    for line in _fusion_messages(done):
         console.message(line)
     write_output(output, fused.to_yaml())
     if report:

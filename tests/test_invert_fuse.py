@@ -139,7 +139,7 @@ def test_every_operator_keeps_its_class(vs, param):
         elif op.name == "owa":
             kwargs = {"weights": np.linspace(2, 1, len(v))}
         elif op.name == "median":
-            kwargs = {"a": param}
+            kwargs = {"median_a": param}
         result = float(op(v, **kwargs))
         if op.cls == CONJUNCTIVE:
             assert result <= v.min() + 1e-12, op.name
@@ -158,7 +158,7 @@ def test_operators_by_hand():
     assert get_operator("probsum")([0.5, 0.5]) == pytest.approx(0.75)
     assert get_operator("boundedsum")([0.7, 0.6]) == 1.0
     assert get_operator("harmonic")([0.5, 1.0]) == pytest.approx(2 / 3)
-    assert get_operator("median")([0.2, 0.9], a=0.5) == 0.5
+    assert get_operator("median")([0.2, 0.9], median_a=0.5) == 0.5
     assert get_operator("owa")([0.2, 0.9], weights=[0.75, 0.25]) == pytest.approx(0.725)
     with pytest.raises(InputError, match="unknown fusion operator 'avg'"):
         get_operator("avg")
@@ -200,7 +200,8 @@ def test_cli_errors_for_fuse_and_extract(run):
 
 
 def test_fuse_messages_are_sentences():
-    from lnhd_cli.knowledge.fuse import report_lines, source_labels
+    from lnhd_cli.cli import _fusion_messages as report_lines
+    from lnhd_cli.knowledge.fuse import source_labels
 
     _, report = fuse([EXPERT, DATA], ["expert", "data"], op="max")
     assert report_lines(report) == [

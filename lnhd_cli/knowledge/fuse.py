@@ -21,8 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
+from lnhd_cli import fields
 from lnhd_cli.errors import InputError, MismatchError
-from lnhd_cli.fuzzy.rulebase import Rule, RuleBase, condition_text
+from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
 from lnhd_cli.knowledge.fusion import OPERATORS, FusionOperator, get_operator
 
 FILL_METHODS = ("nearest",)
@@ -63,66 +64,50 @@ def check_same_variables(bases: list[RuleBase], labels: list[str]) -> None:
                 raise MismatchError(f"range of {name} differs between {label} and {other_label}")
 
 
-def check_fuse_options(n_sources: int, *, op: str, alpha: float | None = None,
-                       weights: str | None = None, median_a: float = 0.5,
-                       reliability: list[float] | None = None, fill: str | None = None,
-                       given: set[str] | frozenset[str] = frozenset()) -> list[float] | None:
-    """The command line's fusion options, checked together before any file is read.
+def check_fusion(n_sources: int, *, op: str, reliability: list[float] | None = None,
+                 fill: str | None = None, **params) -> tuple[FusionOperator, dict, list[float]]:
+    """Every parameter of a fusion of ``n_sources`` rule bases, checked before any is read.
 
-    Refuses an option the operator does not use (``--alpha`` but not wavg), options
-    that say the same thing twice (``--alpha`` and ``--weights``), counts that do not
-    match the rule bases, and numbers that are not finite or out of range. ``given``
-    names the options typed with a default (``median_a``). Returns the weights.
+    ``params`` are the operator's parameters by name (None: not given), checked against
+    its declaration (:meth:`FusionOperator.resolve`): a parameter the operator does not
+    take, two that say the same thing, counts that do not match the rule bases and
+    numbers out of their bounds are refused, naming the field. Returns the operator, its
+    parameters as it takes them and one reliability per rule base.
     """
-    from lnhd_cli import options
-
     if n_sources < 2:
         raise InputError("fuse needs at least two rule bases")
     try:
-        name = get_operator(op).name
+        operator = get_operator(op)
     except InputError:
-        raise InputError(f"--op {op}: unknown fusion operator; use one of "
-                         f"{', '.join(OPERATORS)}") from None
-    options.finite(alpha, "--alpha", low=0.0, high=1.0)
-    options.refuse("--alpha", f"is used only by --op wavg, not {name}",
-                   when=alpha is not None and name != "wavg")
-    options.refuse("--weights", f"is used only by --op wavg or owa, not {name}",
-                   when=weights is not None and name not in ("wavg", "owa"))
-    options.refuse("--alpha", "and --weights both set wavg's weights: give one of them",
-                   when=alpha is not None and weights is not None)
-    parsed = options.number_list(weights, "--weights", count=n_sources, low=0.0)
-    if parsed is not None and sum(parsed) <= 0:
-        raise InputError(f"--weights {weights}: the weights need a positive sum")
-    options.refuse("--op", f"wavg without --weights fuses exactly two rule bases (--alpha); give "
-                   f"--weights for {n_sources}", when=name == "wavg" and parsed is None
-                   and n_sources != 2)
-    options.refuse("--op", "owa needs --weights (one per rule base, the largest DOB's first)",
-                   when=name == "owa" and parsed is None)
-    options.finite(median_a, "--median-a", low=0.0, high=1.0)
-    options.refuse("--median-a", f"is used only by --op median, not {name}",
-                   when="median_a" in given and name != "median")
-    if reliability:
-        if len(reliability) != n_sources:
-            raise InputError(f"--reliability was given {len(reliability)} times for "
-                             f"{n_sources} rule bases: give one per rule base, in order")
-        options.each(reliability, "--reliability", low=0.0, high=1.0)
-    options.choice(fill, "--fill", ("nearest",))
-    return parsed
+        raise InputError(f"{op}: unknown fusion operator; use one of {', '.join(OPERATORS)}",
+                         field="op") from None
+    resolved = operator.resolve(n_sources, params)
+    if reliability is None:
+        reliability = [1.0] * n_sources
+    if len(reliability) != n_sources:
+        raise InputError(f"was given {len(reliability)} times for {n_sources} rule bases: give "
+                         "one per rule base, in order", field="reliability")
+    fields.each(reliability, "reliability", low=0.0, high=1.0)
+    fields.choice(fill, "fill", FILL_METHODS)
+    return operator, resolved, list(reliability)
 
 
 def fuse(bases: list[RuleBase], labels: list[str], *, op: str = "max",
-         alpha: float | None = None, weights: list[float] | None = None, a: float = 0.5,
-         reliability: list[float] | None = None, fill: str | None = None) -> tuple[RuleBase, dict]:
+         reliability: list[float] | None = None, fill: str | None = None,
+         **params) -> tuple[RuleBase, dict]:
     """Fuse two or more rule bases; returns the UFRB and a report of every decision.
 
     ``labels`` name the sources in the report (see :func:`source_labels`); ``op`` is a
-    fusion operator of :mod:`lnhd_cli.knowledge.fusion` with its parameter (``alpha`` or
-    ``weights`` for wavg, ``weights`` for owa, ``a`` for median); ``reliability`` holds
-    one factor per source for its DOBs; ``fill="nearest"`` fills the uncovered cells.
+    fusion operator of :mod:`lnhd_cli.knowledge.fusion` and ``params`` its parameters by
+    name (``alpha`` or ``weights`` for wavg, ``weights`` for owa, ``median_a`` for median;
+    :func:`check_fusion` checks them); ``reliability`` holds one factor per source for its
+    DOBs; ``fill="nearest"`` fills the uncovered cells.
     """
-    reliability = _check_sources(bases, labels, reliability, fill)
-    operator = get_operator(op)
-    params = _operator_params(operator, alpha=alpha, weights=weights, a=a)
+    operator, params, reliability = check_fusion(len(bases), op=op, reliability=reliability,
+                                                 fill=fill, **params)
+    if len(set(labels)) != len(labels):
+        raise InputError("source labels must be unique")
+    check_same_variables(bases, labels)
     names = bases[0].input_names
     table = _dobs_by_antecedent(bases, reliability, names)
     decisions = [_decide(key, table[key], operator, params, labels, names) for key in table]
@@ -148,36 +133,6 @@ def fuse(bases: list[RuleBase], labels: list[str], *, op: str = "max",
                           meta={"fused_from": labels, "op": operator.name,
                                 "conflicts": len(conflicts), "gaps": gaps, "filled": len(filled)})
     return fused, report
-
-
-def _check_sources(bases, labels, reliability, fill) -> list[float]:
-    """The sources and options checked; returns one reliability per source."""
-    if len(bases) < 2:
-        raise InputError("fuse needs at least two rule bases")
-    if len(set(labels)) != len(labels):
-        raise InputError("source labels must be unique")
-    reliability = [1.0] * len(bases) if reliability is None else list(reliability)
-    if len(reliability) != len(bases):
-        raise InputError(f"--reliability was given {len(reliability)} times for "
-                         f"{len(bases)} rule bases: give one per rule base, in order")
-    for value in reliability:
-        if not 0.0 <= value <= 1.0:
-            raise InputError(f"reliability {value} is outside [0, 1]")
-    if fill is not None and fill not in FILL_METHODS:
-        raise InputError(f"unknown --fill '{fill}': the only way to fill is 'nearest'")
-    check_same_variables(bases, labels)
-    return reliability
-
-
-def _operator_params(operator: FusionOperator, *, alpha, weights, a) -> dict:
-    """The parameters the operator takes, and only those."""
-    if operator.name == "wavg":
-        return {"alpha": alpha, "weights": weights}
-    if operator.name == "owa":
-        return {"weights": weights}
-    if operator.name == "median":
-        return {"a": a}
-    return {}
 
 
 def _dobs_by_antecedent(bases, reliability, names) -> dict[tuple, dict[str, np.ndarray]]:
@@ -234,10 +189,10 @@ def _decide(key, by_consequent, operator, params, labels, names) -> _Decision:
 
 def _fuse_present(operator, dobs, present, params):
     """The operator over the sources that have the rule (weights follow their sources)."""
-    p = dict(params)
-    if p.get("weights") is not None:
-        p["weights"] = np.asarray(p["weights"], dtype=float)[present]
-    return operator(dobs[present], **p)
+    per_source = {p.keyword for p in operator.parameters if p.per_source}
+    return operator.apply(dobs[present], {
+        k: np.asarray(v, dtype=float)[present] if k in per_source and v is not None else v
+        for k, v in params.items()})
 
 
 def _fill_nearest(rule_base: RuleBase, gaps: list[dict[str, str]]) -> list[Rule]:
@@ -264,16 +219,3 @@ def _fill_nearest(rule_base: RuleBase, gaps: list[dict[str, str]]) -> list[Rule]
                            meta={"filled": "nearest", "distance": int(distance.min()),
                                  "from": [dict(zip(names, cells[k])) for k in nearest]}))
     return filled
-
-
-def report_lines(report: dict) -> list[str]:
-    """The messages ``lnhd fuse`` prints: each conflict and its choice, and the gaps."""
-    lines = []
-    for clash in report["conflicts"]:
-        others = ", ".join(f"{c['then']} ({c['dob']:.3g})" for c in clash["candidates"])
-        lines.append(f"conflict where {condition_text(clash['if'])}: {others}; "
-                     f"kept {clash['chosen']}")
-    if report["gaps"]:
-        state = "filled" if report["filled"] else "left open (--fill nearest fills them)"
-        lines.append(f"{len(report['gaps'])} uncovered cells {state}")
-    return lines

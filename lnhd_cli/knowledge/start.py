@@ -49,9 +49,9 @@ class StartPart:
 
 
 def build_start(expert_paths: dict[str, str] | None = None, demonstration: str | None = None,
-                *, op: str = FUSION["op"], alpha: float | None = FUSION["alpha"]) -> list[StartPart]:
-    """Extract and fuse (by ``op``, ``alpha``) every part of the start from the shipped (or
-    given) files."""
+                **fusion) -> list[StartPart]:
+    """Extract and fuse every part of the start from the shipped (or given) files; ``fusion``
+    is the operator ``op`` and its parameters (default :data:`FUSION`)."""
     expert_paths = expert_paths or {k: str(shipped_path(v)) for k, v in EXPERT_SOURCES.items()}
     log_path = demonstration or str(shipped_path(DEMONSTRATION))
     with open(log_path, encoding="utf-8") as handle:
@@ -62,24 +62,24 @@ def build_start(expert_paths: dict[str, str] | None = None, demonstration: str |
             expert = load_rule_base(handle.read(), path)
         log = read_log_in_frame(log_text, log_path, expert)
         extractor = RuleExtractor().fit(log, expert)
-        fused, report = fuse_part(expert, extractor.rule_base_, op=op, alpha=alpha)
+        fused, report = fuse_part(expert, extractor.rule_base_, **(fusion or FUSION))
         parts.append(StartPart(name, expert, extractor.rule_base_, fused, extractor.report_, report))
     return parts
 
 
-def fuse_part(expert: RuleBase, nfrb: RuleBase, *, op: str, alpha: float | None
-              ) -> tuple[RuleBase, dict]:
-    """One part's UFRB: the expert's rules (first) fused with the NFRB (second)."""
-    return fuse([expert, nfrb], ["expert", "data"], op=op, alpha=alpha)
+def fuse_part(expert: RuleBase, nfrb: RuleBase, *, op: str, **params) -> tuple[RuleBase, dict]:
+    """One part's UFRB: the expert's rules (first) fused with the NFRB (second) by ``op``
+    with its parameters."""
+    return fuse([expert, nfrb], ["expert", "data"], op=op, **params)
 
 
-def start_rule_bases(parts: list[StartPart], sources: str, *, op: str = FUSION["op"],
-                     alpha: float | None = FUSION["alpha"]) -> list[RuleBase]:
-    """A start from ``parts``: the experts' rules alone, the NFRBs alone, or both fused."""
+def start_rule_bases(parts: list[StartPart], sources: str, **fusion) -> list[RuleBase]:
+    """A start from ``parts``: the experts' rules alone, the NFRBs alone, or both fused by
+    ``fusion`` (the operator ``op`` and its parameters; default :data:`FUSION`)."""
     if sources == "expert":
         return [part.expert for part in parts]
     if sources == "data":
         return [part.nfrb for part in parts]
     if sources == "both":
-        return [fuse_part(part.expert, part.nfrb, op=op, alpha=alpha)[0] for part in parts]
+        return [fuse_part(part.expert, part.nfrb, **(fusion or FUSION))[0] for part in parts]
     raise InputError(f"unknown sources '{sources}': use {', '.join(SOURCES)}")
