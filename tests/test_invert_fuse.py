@@ -211,3 +211,11 @@ def test_fuse_messages_are_sentences():
     assert report_lines(report)[-1] == "1 uncovered cells filled"
     assert source_labels(["a/x.yaml", "-", "b/y.yaml"]) == ["x", "stdin", "y"]
     assert source_labels(["a/x.yaml", "b/x.yaml"]) == ["1:x", "2:x"]
+
+
+def test_the_report_lists_the_parameters_in_effect_under_their_names():
+    assert fuse([EXPERT, DATA], ["e", "d"], op="median")[1]["params"] == {"median_a": 0.5}
+    assert fuse([EXPERT, DATA], ["e", "d"], op="wavg")[1]["params"] == {"alpha": 0.5}
+    assert fuse([EXPERT, DATA], ["e", "d"], op="wavg", weights=[1, 3])[1]["params"] == {
+        "weights": [1.0, 3.0]}
+    assert fuse([EXPERT, DATA], ["e", "d"], op="max")[1]["params"] == {}

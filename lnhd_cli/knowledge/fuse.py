@@ -189,7 +189,7 @@ def _decide(key, by_consequent, operator, params, labels, names) -> _Decision:
 
 def _fuse_present(operator, dobs, present, params):
     """The operator over the sources that have the rule (weights follow their sources)."""
-    per_source = {p.keyword for p in operator.parameters if p.per_source}
+    per_source = {p.name for p in operator.parameters if p.per_source}
     return operator.apply(dobs[present], {
         k: np.asarray(v, dtype=float)[present] if k in per_source and v is not None else v
         for k, v in params.items()})

@@ -52,11 +52,6 @@ class Parameter:
     required: bool = False
     two_sources: bool = False
     instead_of: str | None = None
-    argument: str | None = None  # the operator function's keyword, if not ``name``
-
-    @property
-    def keyword(self) -> str:
-        return self.argument or self.name
 
     def check(self, value, n_sources: int):
         """``value`` checked against the declaration: a float, or a list of floats."""
@@ -90,7 +85,7 @@ class FusionOperator:
     def resolve(self, n_sources: int, given: Mapping[str, object]) -> dict[str, object]:
         """The parameters for fusing ``n_sources`` sources, from those ``given`` by name
         (None: not given): each checked against its declaration, the defaults filled in.
-        Returns them by the function's keywords; an :class:`InputError` names the field."""
+        An :class:`InputError` names the field."""
         given = {k: v for k, v in given.items() if v is not None}
         for name in given:
             if self.parameter(name) is None:
@@ -110,7 +105,8 @@ class FusionOperator:
                                  f"for {n_sources}", field="op")
             if p.required and p.name not in values:
                 raise InputError(f"{self.name} needs {mention(p.name)} ({p.meaning})", field="op")
-        return {p.keyword: values.get(p.name, p.default) for p in self.parameters}
+        return {p.name: values.get(p.name, None if p.instead_of in values else p.default)
+                for p in self.parameters}
 
     def apply(self, values, params: Mapping[str, object]) -> np.ndarray:
         """Fuse with parameters as :meth:`resolve` returns them (nothing checked again)."""
@@ -143,8 +139,8 @@ def _harmonic(v):
     return np.where(np.isfinite(inverse), v.shape[0] / inverse, 0.0)
 
 
-def _median(v, a: float):
-    return np.median(np.concatenate([v, np.full((1,) + v.shape[1:], a)], axis=0), axis=0)
+def _median(v, median_a: float):
+    return np.median(np.concatenate([v, np.full((1,) + v.shape[1:], median_a)], axis=0), axis=0)
 
 
 def _normalized(weights, what: str) -> np.ndarray:
@@ -157,7 +153,6 @@ def _normalized(weights, what: str) -> np.ndarray:
 
 def _wavg(v, alpha: float | None, weights):
     if weights is None:
-        alpha = 0.5 if alpha is None else alpha
         weights = [alpha, 1.0 - alpha]
     return np.tensordot(_normalized(weights, "wavg"), v, axes=1)
 
@@ -185,10 +180,10 @@ OPERATORS: dict[str, FusionOperator] = {op.name: op for op in [
     FusionOperator("quadratic", COMPROMISE, "quadratic mean sqrt(mean(x^2))",
                    lambda v: np.sqrt((v ** 2).mean(axis=0))),
     FusionOperator("median", COMPROMISE, "median med(x, y, a) of the values and a", _median, (
-        Parameter("median_a", "the a of med(x, y, a)", default=0.5, argument="a"),)),
+        Parameter("median_a", "the a of med(x, y, a)", default=0.5),)),
     FusionOperator("wavg", COMPROMISE, "weighted mean alpha wE + (1 - alpha) wN", _wavg, (
         Parameter("alpha", "weight of the first rule base (1 trusts it only, 0 the second "
-                  "only)", two_sources=True, instead_of="weights"),
+                  "only)", default=0.5, two_sources=True, instead_of="weights"),
         _weights("one per rule base, in order"))),
     FusionOperator("owa", COMPROMISE, "ordered weighted average", _owa, (
         _weights("one per rule base, the largest DOB's first", required=True),)),
