@@ -671,25 +671,23 @@ def sweep(
     import sys as _sys
 
     from lnhd_cli.artifacts import check_out_dir, read_text, write_manifest
-    from lnhd_cli.learning.sweep import FIGURE, STATE, load_sweep, run_sweep
+    from lnhd_cli.learning.sweep import OUTPUTS, load_sweep, run_sweep, size
 
     if spec == "-":
         raise InputError("a sweep file names files relative to itself: give its path, not '-'")
     text, name = read_text(spec)
     plan = load_sweep(text, name, Path(spec).resolve().parent, quick=quick)
-    n_points = len(plan.points())
     out_dir = check_out_dir(out)
-    with console.progress("sweep points", n_points) as advance:
+    with console.progress("sweep points", size(plan.spec)) as advance:
         counts = run_sweep(plan, out_dir, backend=backend, workers=workers, resume=resume,
                            advance=advance, message=console.warn)
-    outputs = ["results.csv", "summary.md", FIGURE, STATE]
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=plan.inputs,
-                   outputs=outputs, seed=None)
-    n = counts["points"]
-    console.message(f"{n} point{'s' * (n != 1)}: {counts['run']} run, {counts['skipped']} kept "
-                    f"from before, {counts['failed']} failed; summary: {out_dir / 'summary.md'}")
-    if counts["failed"]:
-        raise WorkError(f"{counts['failed']} of {counts['points']} points failed: their errors "
+                   outputs=list(OUTPUTS), seed=None)
+    n = counts.points
+    console.message(f"{n} point{'s' * (n != 1)}: {counts.run} run, {counts.skipped} kept "
+                    f"from before, {counts.failed} failed; summary: {out_dir / 'summary.md'}")
+    if counts.failed:
+        raise WorkError(f"{counts.failed} of {counts.points} points failed: their errors "
                         f"are in {out_dir / 'results.csv'}")
 
 

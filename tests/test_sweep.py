@@ -71,7 +71,7 @@ def test_learning_needs_a_training_scenario(run, folder):
                                                     "trials is 2 (learning needs a training "
                                                     "scenario)\n")
     plan = sw.load_sweep("lnhd: 1\ntrials: 0\nevaluate: [short.yaml]\n", "s.yaml", folder)
-    assert [p["id"] for p in plan.points()] == ["sources=both op=wavg alpha=0.5"]
+    assert [job.id for job in sw.jobs(plan)] == ["sources=both op=wavg alpha=0.5"]
 
 
 def test_missing_evaluate_and_stdin(run, folder):
@@ -89,17 +89,18 @@ def test_grid_points_use_only_what_matters(folder):
             "  sources: [expert, data, both]\n  seed: [0, 1]\ntrials: 3\ntrain: short.yaml\n"
             "evaluate: [short.yaml]\nquick: {sweep: {seed: [5]}, trials: 0}\n")
     plan = sw.load_sweep(text, "s.yaml", folder)
-    ids = [p["id"] for p in plan.points()]
+    ids = [job.id for job in sw.jobs(plan)]
+    assert sw.size(plan.spec) == len(ids)
     # expert, data: once each; mean, max: alpha unused; wavg at both alphas; times 2 seeds
     assert len(ids) == (1 + 1 + 2 + 2) * 2 and len(set(ids)) == len(ids)
     assert "train=short sources=both op=wavg alpha=0.25 feedback=fuzzy seed=1" in ids
     assert "train=short sources=expert feedback=fuzzy seed=0" in ids
-    quick = sw.load_sweep(text, "s.yaml", folder, quick=True).points()
+    quick = list(sw.jobs(sw.load_sweep(text, "s.yaml", folder, quick=True)))
     # trials 0: seed and feedback unused, each start once; scenarios shortened
-    assert [p["id"] for p in quick] == ["sources=expert", "sources=data", "sources=both op=mean",
+    assert [job.id for job in quick] == ["sources=expert", "sources=data", "sources=both op=mean",
                                        "sources=both op=wavg alpha=0.25",
                                        "sources=both op=wavg alpha=0.75", "sources=both op=max"]
-    assert quick[0]["evaluate"]["short"]["duration"] == 1.0  # already shorter than --quick's
+    assert quick[0].evaluate["short"]["duration"] == 1.0  # already shorter than --quick's
 
 
 def test_start_rule_bases_by_source():
@@ -121,9 +122,9 @@ def test_shipped_sweep_validates():
     full = sw.load_sweep(path.read_text(), str(path), path.parent)
     assert set(full.evaluate) == {"heldout_stride", "heldout_load", "heldout_shove",
                                   "heldout_downhill"} and list(full.train) == ["payload"]
-    assert len(full.points()) == 60
+    assert len(list(sw.jobs(full))) == sw.size(full.spec) == 60
     quick = sw.load_sweep(path.read_text(), str(path), path.parent, quick=True)
-    assert len(quick.points()) == 2
+    assert len(list(sw.jobs(quick))) == sw.size(quick.spec) == 2
     assert quick.evaluate["heldout_shove"].duration == QUICK["duration"]
 
 
