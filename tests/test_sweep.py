@@ -43,6 +43,8 @@ def rows(path):
      "give: use wavg or a mean"),
     ("sweep:\n  alpha: [0.5, 1.5]\n", "3:16", "sweep.alpha.1: Input should be less than or "
      "equal to 1"),
+    ("sweep:\n  median_a: [-1]\n", "3:14", "sweep.median_a.0: Input should be greater than or "
+     "equal to 0"),
     ("sweep:\n  seed: [0, 1, 0]\n", "3:16", "sweep.seed.2: 0 is given twice"),
     ("sweep:\n  op: [prod, product]\n", "3:14", "sweep.op.1: prod is given twice"),
     ("sweep:\n  sources: [expert, nobody]\n", "3:21", "sweep.sources.1: Input should be "
@@ -101,6 +103,20 @@ def test_grid_points_use_only_what_matters(folder):
                                        "sources=both op=wavg alpha=0.25",
                                        "sources=both op=wavg alpha=0.75", "sources=both op=max"]
     assert quick[0].evaluate["short"]["duration"] == 1.0  # already shorter than --quick's
+
+
+def test_every_number_an_operator_declares_is_a_grid_dimension(folder):
+    text = ("lnhd: 1\nsweep:\n  op: [median, wavg, mean]\n  median_a: [0.3, 0.7]\n"
+            "  alpha: [0.25]\ntrials: 0\nevaluate: [short.yaml]\n")
+    plan = sw.load_sweep(text, "s.yaml", folder)
+    jobs = list(sw.jobs(plan))
+    assert [job.id for job in jobs] == [
+        "sources=both op=median median_a=0.3", "sources=both op=median median_a=0.7",
+        "sources=both op=wavg alpha=0.25", "sources=both op=mean"] and sw.size(plan.spec) == 4
+    assert jobs[0].rules != jobs[1].rules
+    assert sw.result_columns()[:7] == ["train", "sources", "op", "median_a", "alpha",
+                                       "feedback", "seed"]
+    assert sw.label(("both", "median", 0.3, None)) == "median median_a 0.3"
 
 
 def test_start_rule_bases_by_source():
@@ -186,7 +202,8 @@ def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
 
 
 def _row(op, alpha, seed, scenario, before, after, sources="both"):
-    return {"train": "t", "sources": sources, "op": op, "alpha": alpha, "feedback": "fuzzy",
+    return {"train": "t", "sources": sources, "op": op, "median_a": None, "alpha": alpha,
+            "feedback": "fuzzy",
             "seed": seed, "scenario": scenario, "error": None,
             "zmp_rms_x_before_mm": before, "zmp_rms_y_before_mm": before, "fell_before": 0,
             "zmp_rms_x_after_mm": after, "zmp_rms_y_after_mm": after, "fell_after": 0}
@@ -200,7 +217,7 @@ def test_the_answer_names_the_fusion_that_beat_the_plain_mean():
     table += [_row(None, None, s, sc, 12.0, 12.0, sources="expert") for s in (0, 1)
               for sc in ("a", "b")]
     configs = sw.aggregate(table)[("t", "fuzzy")]
-    assert configs[("both", "mean", None)]["after"].spread == 0.5
+    assert configs[("both", "mean", None, None)]["after"].spread == 0.5
     assert sw.answer(configs, "after") == (
         "After learning, the plain mean scored 8.50 mm (mean ZMP RMS error of both planes over 2 "
         "evaluation scenarios and the seeds, 0 falls); 1 of 2 other fusions beat it (wavg alpha "
@@ -213,7 +230,7 @@ def test_the_answer_names_the_fusion_that_beat_the_plain_mean():
         "alpha 0.75, scored 10.00 mm (+0.00 mm, +0.0 %, 0 falls). Without fusion: expert only "
         "12.00 mm.")
     assert math.isnan(sw.aggregate([dict(table[0], zmp_rms_x_after_mm=None)])[("t", "fuzzy")][
-        ("both", "mean", None)]["after"].mean)
+        ("both", "mean", None, None)]["after"].mean)
 
 
 @pytest.mark.skipif(importlib.util.find_spec("ray") is not None, reason="ray is installed")

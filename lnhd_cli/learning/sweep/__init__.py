@@ -6,7 +6,7 @@ A sweep file (YAML) names the grid and the scenarios::
     sweep:                       # every combination is one point
       op: [mean, wavg, max]      # fusion operators (lnhd_cli.knowledge.fusion)
       alpha: [0.25, 0.75]        # a parameter of the operators that declare it (wavg);
-                                 # the others run once
+                                 # the others run once; median_a: median's a
       sources: [expert, data, both]   # expert rules alone, the NFRB alone, or both fused
       seed: [0, 1, 2]
       feedback: [fuzzy, numeric]

@@ -26,8 +26,7 @@ FEEDBACKS = ("fuzzy", "numeric")
 def swept_parameters() -> list[str]:
     """The operators' parameters that are grid dimensions: the numbers (per-source weights
     would need one list per point and are not swept)."""
-    return [name for name, users in declared_parameters().items()
-            if not users[0][1].per_source and name == "alpha"]
+    return [name for name, users in declared_parameters().items() if not users[0][1].per_source]
 
 
 def _checked_operator(name: str) -> str:
