@@ -51,8 +51,6 @@ DRAFTS = ("rules/sagittal_expert_draft.yaml", "rules/frontal_expert_draft.yaml",
 GOAL_UNSEEN, GOAL_PUSH = 0.25, 0.40  # fractions below the error-map UFRB
 QUICK = {"duration": 2.0, "gait": {"steps": 2}}
 BASELINES = {"error-map": "error map UFRB", "lnhd-start": "LNHD start, before RL"}
-# transitional: the scenario tables show the trained starts in this order
-_TABLE_ORDER = ("lnhd-numeric", "lnhd-fuzzy", "draft", "random-phase", "random-all")
 
 
 def scenario_path(name: str) -> Path:
@@ -163,15 +161,16 @@ class Start:
 
 def plan_starts(start: list[RuleBase], trials: int, quick: bool) -> list[Start]:
     """The LNHD start with both feedbacks, and for the walks-to-target comparison the
-    expert's drafts and random starts (the latter given RANDOM_BUDGET times the walks)."""
+    expert's drafts and random starts (the latter given RANDOM_BUDGET times the walks).
+    Their order is that of every table and figure."""
     drafts = [load_rule_base(shipped_path(p).read_text(), p) for p in DRAFTS]
     random_trials = trials * (1 if quick else RANDOM_BUDGET)
     walked = not quick  # seconds, not minutes: only the LNHD runs walk the other scenarios
     return [
-        Start("lnhd-fuzzy", "LNHD start, fuzzy feedback", start, "fuzzy", trials,
-              row="after RL, fuzzy feedback"),
         Start("lnhd-numeric", "LNHD start, numeric feedback", start, "numeric", trials,
               row="after RL, numeric feedback"),
+        Start("lnhd-fuzzy", "LNHD start, fuzzy feedback", start, "fuzzy", trials,
+              row="after RL, fuzzy feedback"),
         Start("draft", "expert's drafts (no data), fuzzy", drafts, "fuzzy", trials,
               evaluate=walked, row="after fuzzy RL from the expert's drafts"),
         Start("random-phase", "error-map UFRB + random phase rules, fuzzy", start, "fuzzy",
@@ -272,8 +271,7 @@ def row(name: str, runs: list[dict], reference: dict) -> dict:
 def scenario_tables(names, baselines: dict, runs: list[TrainingRun],
                     starts: list[Start]) -> dict[str, dict[str, dict]]:
     """Scenario -> row id (a baseline's or a start's) -> :func:`row`, against the error map."""
-    order = {start_id: k for k, start_id in enumerate(_TABLE_ORDER)}
-    shown = sorted((s for s in starts if s.row), key=lambda s: order.get(s.id, len(order)))
+    shown = [s for s in starts if s.row]
     tables = {}
     for name in names:
         reference = baselines["error-map"][name]
