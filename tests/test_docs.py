@@ -88,6 +88,9 @@ def pipeline_report_is_complete(out):
     metrics = json.loads((out / "metrics.json").read_text())
     assert all(part["same_as_shipped"] for part in metrics["integration"].values())
     assert len(metrics["goals"]) == 4 and all(isinstance(g["met"], bool) for g in metrics["goals"])
+    assert [g["id"] for g in metrics["goals"]] == [  # the quick run walks one unseen scenario
+        "unseen-heldout_stride", "fuzzy-feedback-sagittal", "fuzzy-feedback-frontal",
+        "walks-to-target"]
 
 
 AFTER = {"pipeline": pipeline_report_is_complete}

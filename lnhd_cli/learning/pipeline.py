@@ -346,7 +346,7 @@ class Goal:
     met: bool
 
     def as_json(self) -> dict:
-        return {"goal": self.goal, "figure": self.figure, "met": self.met}
+        return {"id": self.id, "goal": self.goal, "figure": self.figure, "met": self.met}
 
 
 def unseen_goals(m: Measured) -> list[Goal]:
