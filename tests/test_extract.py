@@ -149,10 +149,10 @@ def test_the_kind_of_a_log_must_go_with_the_schema():
     assert info.value.message.startswith("log.csv has kind ID, but s.yaml is a DR rule base")
     with pytest.raises(InputError) as info:
         check_log_kind(SCHEMA, None, "ID", **names)
-    assert info.value.message == "--kind ID does not go with the DR rule base s.yaml: use --kind DD"
+    assert str(info.value) == "kind ID does not go with the DR rule base s.yaml: use kind DD"
     with pytest.raises(InputError) as info:
         check_log_kind(SCHEMA, None, "xx", **names)
-    assert info.value.message == "--kind xx: use DD or ID"
+    assert str(info.value) == "kind xx: use DD or ID"  # the command line says --kind
 
 
 def test_infer_table_renames_a_clashing_output_column_and_counts_unfired_rows():

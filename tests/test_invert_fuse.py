@@ -53,7 +53,7 @@ def test_invert_refuses_a_dr_and_an_unknown_control():
     dr = load_rule_base((ROOT / "rules/sagittal_expert.yaml").read_text())
     with pytest.raises(InputError, match="is a DR rule base: invert takes IR"):
         invert(dr, "DX")
-    with pytest.raises(InputError, match=r"--for v: not an input of sagittal-model \(inputs are X, swing\)"):
+    with pytest.raises(InputError, match=r"control v: not an input of sagittal-model \(inputs are X, swing\)"):
         invert(load_rule_base((ROOT / "rules/sagittal_model_ir.yaml").read_text()), "v")
 
 

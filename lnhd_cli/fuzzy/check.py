@@ -21,7 +21,7 @@ def conflicts(rule_base: RuleBase) -> list[dict]:
 
 
 def check_report(rule_base: RuleBase, file: str) -> dict:
-    """What ``lnhd check --json`` prints for one file: validity, completeness, consistency."""
+    """What ``lnhd check`` prints as JSON for one file: validity, completeness, consistency."""
     gaps = rule_base.uncovered_cells()
     clashes = conflicts(rule_base)
     return {

@@ -26,7 +26,7 @@ import itertools
 
 import numpy as np
 
-from lnhd_cli.errors import DataError, InputError
+from lnhd_cli.errors import DataError, InputError, mention
 from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
 from lnhd_cli.knowledge.logs import Log, read_log_in_frame, read_metadata
 
@@ -62,18 +62,8 @@ class RuleExtractor:
         names = schema.input_names
         out = schema.output
         rows = np.flatnonzero(log.usable)
-        every = len(rows) == log.rows_read  # skip the row selection (a copy) when all are usable
         sizes = [len(schema.inputs[n].terms) for n in names]
-        if self.method == "direct":
-            best = [log.columns[n].best_match(schema.variables[n]) for n in [*names, out.name]]
-            if not every:
-                best = [(index[rows], degree[rows]) for index, degree in best]
-            candidates, unmatched = _direct(best[:-1], best[-1], sizes, len(out.terms))
-        else:
-            matches = [log.columns[n].match(schema.inputs[n])[rows] for n in names]
-            out_match = log.columns[out.name].match(out)[rows]
-            candidates, unmatched = _heuristic(matches, out_match, sizes, self.threshold,
-                                               self.aggregate)
+        candidates, unmatched = self._candidates(log, schema, rows, sizes)
         cell_codes, consequents, raw, support, disagree = candidates
         _check_not_empty(log, len(rows), int(unmatched), len(cell_codes))
         raw = raw * log.reliability
@@ -113,6 +103,20 @@ class RuleExtractor:
         return self
 
 
+    def _candidates(self, log: Log, schema: RuleBase, rows: np.ndarray, sizes: list[int]):
+        """Each cell's best candidate rule from the usable ``rows``, and the rows matching
+        no term."""
+        names, out = schema.input_names, schema.output
+        if self.method == "direct":
+            best = [log.columns[n].best_match(schema.variables[n]) for n in [*names, out.name]]
+            if len(rows) != log.rows_read:  # the row selection (a copy) only where rows are missing
+                best = [(index[rows], degree[rows]) for index, degree in best]
+            return _direct(best[:-1], best[-1], sizes, len(out.terms))
+        matches = [log.columns[n].match(schema.inputs[n])[rows] for n in names]
+        out_match = log.columns[out.name].match(out)[rows]
+        return _heuristic(matches, out_match, sizes, self.threshold, self.aggregate)
+
+
 def _check_not_empty(log: Log, usable: int, unmatched: int, rules: int) -> None:
     """An extraction that yields no rule is an error that says why, not an empty rule base."""
     if log.rows_read == 0:
@@ -133,7 +137,7 @@ def log_kind_for(schema: RuleBase) -> str:
 
 def check_log_kind(schema: RuleBase, declared: str | None, requested: str | None, *,
                    log_file: str, schema_file: str) -> list[str]:
-    """Check the kind a log says (``# kind:``) and the kind asked for (``--kind``) against
+    """Check the kind a log says (``# kind:``) and the kind asked for (``requested``) against
     the schema's kind; a mismatch is an :class:`InputError`. Returns warnings."""
     wanted = log_kind_for(schema)
     declared = declared.upper() if declared else None
@@ -141,14 +145,14 @@ def check_log_kind(schema: RuleBase, declared: str | None, requested: str | None
         if declared is not None and declared != wanted:
             raise InputError(f"{log_file} has kind {declared}, but {schema_file} is a {schema.kind} "
                              f"rule base: {wanted} logs go with {schema.kind} rules (an ID log "
-                             "reads as DD against an inverted rule base with --kind DD)")
+                             f"reads as DD against an inverted rule base with {mention('kind')} DD)")
         return []
     if requested.upper() not in LOG_KINDS:
-        raise InputError(f"--kind {requested}: use DD or ID")
+        raise InputError(f"{requested}: use DD or ID", field="kind")
     requested = requested.upper()
     if requested != wanted:
-        raise InputError(f"--kind {requested} does not go with the {schema.kind} rule base "
-                         f"{schema_file}: use --kind {wanted}")
+        raise InputError(f"{requested} does not go with the {schema.kind} rule base "
+                         f"{schema_file}: use {mention('kind')} {wanted}", field="kind")
     if declared is not None and declared != requested:
         return [f"{log_file} says kind {declared}; read as {requested} (columns by name)"]
     return []

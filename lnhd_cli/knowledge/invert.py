@@ -28,8 +28,8 @@ def invert(ir: RuleBase, control: str) -> tuple[RuleBase, dict]:
     if ir.kind != "IR":
         raise InputError(f"{ir.name} is a {ir.kind} rule base: invert takes IR (a model)")
     if control not in ir.inputs:
-        raise InputError(f"--for {control}: not an input of {ir.name} "
-                         f"(inputs are {', '.join(ir.inputs)})")
+        raise InputError(f"{control}: not an input of {ir.name} "
+                         f"(inputs are {', '.join(ir.inputs)})", field="control")
     if len(ir.inputs) < 2:
         raise InputError(f"{ir.name} has only the control as input: there is no state")
     names = ir.input_names

@@ -5,7 +5,7 @@ plane): the NFRB extracted (Wang-Mendel) from the demonstrator's DD log against
 the expert's rule base, fused with it by the weighted mean (alpha 0.5). The
 results are shipped in ``rules/start/`` (remade by ``python rules/make_start.py``,
 the same steps as shell commands) and are what ``lnhd simulate`` and
-``lnhd train`` use when no ``--rules`` is given.
+``lnhd train`` use when given no rule bases.
 """
 
 from __future__ import annotations
