@@ -551,8 +551,8 @@ def _table(rows: list[dict]) -> list[str]:
 def _title(m: dict) -> list[str]:
     lines = ["# lnhd pipeline report", ""]
     if m["quick"]:
-        lines += ["*Quick run (`--quick`): short walks, few seeds and walks; the figures only show "
-                  "that the chain works.*", ""]
+        lines += ["*Quick run: short walks, few seeds and walks; the figures only show that the "
+                  "chain works.*", ""]
     return lines
 
 
