@@ -281,11 +281,6 @@ def _write_all(fd: int, raw: bytes) -> None:
         view = view[os.write(fd, view):]
 
 
-def write_output(target: str, text: str) -> None:
-    """``-`` writes to standard output, anything else by :func:`atomic_write`."""
-    atomic_write(target, text)
-
-
 def sha256_file(path: str | Path) -> str:
     """The SHA-256 of a file's bytes, as hex (read in 1 MiB blocks)."""
     digest = hashlib.sha256()
@@ -318,16 +313,11 @@ def write_manifest(out_dir: str | Path, *, command: list[str], inputs: dict[str,
                    outputs: list[str], seed: int | None) -> None:
     """manifest.json: command line, versions, seed, SHA-256 of inputs and outputs.
 
-    ``inputs`` maps a role to a file path (or to ``"-"`` with text already hashed
-    by the caller as ``"sha256:..."``); ``outputs`` are names inside ``out_dir``.
+    ``inputs`` maps a role to a file path; ``outputs`` are names inside ``out_dir``.
     """
     out_dir = Path(out_dir)
-    hashed_inputs = {}
-    for role, path in inputs.items():
-        if path.startswith("sha256:"):
-            hashed_inputs[role] = {"path": "-", "sha256": path[len("sha256:"):]}
-        else:
-            hashed_inputs[role] = {"path": str(path), "sha256": sha256_file(path)}
+    hashed_inputs = {role: {"path": str(path), "sha256": sha256_file(path)}
+                     for role, path in inputs.items()}
     manifest = {
         "command": command,
         "versions": package_versions(),

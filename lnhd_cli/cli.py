@@ -192,7 +192,7 @@ def infer(
 
     Example: lnhd infer rules/sagittal_expert.yaml data/sagittal_probe.csv -o swing.csv
     """
-    from lnhd_cli.artifacts import check_outputs, read_text, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, read_text
     from lnhd_cli.knowledge.infer import infer_table
 
     check_outputs({"-o": output})
@@ -202,7 +202,7 @@ def infer(
     done = infer_table(rule_base, text, name)
     for warning in done.warnings:
         console.warn(warning)
-    write_output(output, done.text)
+    atomic_write(output, done.text)
 
 
 # ----------------------------------------------------------------------------- extract
@@ -225,7 +225,7 @@ def extract(
     Example: lnhd extract data/sagittal_dd_synthetic.csv --schema rules/sagittal_expert.yaml
     -o nfrb.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, read_text, write_json, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, read_text, write_json
     from lnhd_cli.knowledge.extract import AGGREGATES, METHODS, extract_log, summary
 
     check_outputs({"-o": output, "--report": report})
@@ -244,7 +244,7 @@ def extract(
     for warning in warnings:
         console.warn(warning)
     console.message(summary(extractor.report_))
-    write_output(output, extractor.rule_base_.to_yaml())
+    atomic_write(output, extractor.rule_base_.to_yaml())
     if report:
         write_json(report, extractor.report_)
 
@@ -265,7 +265,7 @@ def invert(
 
     Example: lnhd invert rules/sagittal_model_ir.yaml --for swing -o dr.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, write_json, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, write_json
     from lnhd_cli.knowledge.invert import invert as invert_rules, report_lines
 
     check_outputs({"-o": output, "--report": report})
@@ -274,7 +274,7 @@ def invert(
     for line in report_lines(done):
         console.warn(line)
     console.message(f"{dr.name}: {len(dr.rules)} rules")
-    write_output(output, dr.to_yaml())
+    atomic_write(output, dr.to_yaml())
     if report:
         write_json(report, done)
 
@@ -350,7 +350,7 @@ def fuse(
     Example: lnhd extract data/sagittal_dd_synthetic.csv --schema rules/sagittal_expert.yaml
     | lnhd fuse rules/sagittal_expert.yaml - --op wavg --alpha 0.5 > ufrb.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, write_json, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, write_json
     from lnhd_cli.knowledge.fuse import check_fusion, fuse as fuse_rules, source_labels
     from lnhd_cli.knowledge.fusion import declared_parameters
 
@@ -366,7 +366,7 @@ def fuse(
                              **parameters)
     for line in _fusion_messages(done):
         console.message(line)
-    write_output(output, fused.to_yaml())
+    atomic_write(output, fused.to_yaml())
     if report:
         write_json(report, done)
 
@@ -391,7 +391,7 @@ def convert(
 
     Example: lnhd convert rules/sagittal_expert.yaml -o sagittal.fis
     """
-    from lnhd_cli.artifacts import check_outputs, read_text, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, read_text
     from lnhd_cli.fuzzy.interchange import (FORMATS, detect_format, format_of_path,
                                             read_rule_base, write_rule_base)
 
@@ -407,7 +407,7 @@ def convert(
     converted, warnings = write_rule_base(loaded, target)
     for line in loaded.warnings + warnings:
         console.warn(line)
-    write_output(output, converted)
+    atomic_write(output, converted)
 
 
 # ----------------------------------------------------------------------------- simulate
@@ -576,11 +576,12 @@ def train(
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
                    outputs=names + list(TRAINING_FILES), seed=seed)
     for name in evaluations:
-        console.message(f"{name}: ZMP RMS {_mm(before[name])} before, {_mm(after[name])} after "
-                        "(sagittal/frontal)")
+        console.message(f"{name}: ZMP RMS {_zmp_text(before[name])} before, "
+                        f"{_zmp_text(after[name])} after (sagittal/frontal)")
 
 
-def _mm(metrics: dict) -> str:
+def _zmp_text(metrics: dict) -> str:
+    """A walk's ZMP RMS error per plane as the summary prints it: ``12.3/17.1 mm (fell)``."""
     if metrics["zmp_rms_x_m"] is None:
         return "undefined"
     fell = " (fell)" if metrics["fell"] else ""

@@ -21,6 +21,7 @@ import re
 from typing import Any
 
 import yaml
+from pydantic import BaseModel, ConfigDict
 
 from lnhd_cli.errors import InputError
 
@@ -201,6 +202,13 @@ def locate(marks: Marks, path: tuple) -> tuple[int | None, int | None]:
     while path and path not in marks:
         path = path[:-1]
     return marks.get(path, (None, None))
+
+
+class StrictModel(BaseModel):
+    """The base of every model a file is validated against (:func:`validate`): an unknown
+    key is refused; a field with an alias (a rule's ``if``) also takes its own name."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
 
 
 def validate(model, data, marks: Marks, *, file: str, error: type[InputError]):

@@ -19,9 +19,10 @@ import math
 import re
 from typing import Any, Iterator, Literal, Mapping
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
+from pydantic import ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
 from lnhd_cli import yamlio
+from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
 from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number
 
@@ -35,16 +36,12 @@ MIRRORS = ("foot",)
 MIRRORED_INPUTS = ("Y", "DY")  # the frontal inputs a `mirror: foot` output reflects
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
-
-
 def _lower(value):
     return value.lower() if isinstance(value, str) else value
 
 
 # --------------------------------------------------------------------------- file layer
-class VariableFile(_Strict):
+class VariableFile(StrictModel):
     """One input or output as written: a range, an optional unit and its terms."""
 
     range: tuple[float, float]
@@ -58,7 +55,7 @@ class VariableFile(_Strict):
                           "change sign")
 
 
-class Inference(_Strict):
+class Inference(StrictModel):
     """How rules combine (the ``inference:`` section); the defaults are those of docs/formats.md."""
 
     model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
@@ -74,7 +71,7 @@ class Inference(_Strict):
                                 mode="before")(_lower)
 
 
-class RuleMappingFile(_Strict):
+class RuleMappingFile(StrictModel):
     """A rule in mapping form: ``{if: {X: PM}, then: PS, dob: 0.8, meta: {...}}``."""
 
     if_: dict[str, str] = Field(alias="if")
@@ -83,7 +80,7 @@ class RuleMappingFile(_Strict):
     meta: dict[str, Any] | None = None
 
 
-class TableFile(_Strict):
+class TableFile(StrictModel):
     """The grid shorthand: one rule per cell of a rows x cols table of consequents."""
 
     rows: str
@@ -92,7 +89,7 @@ class TableFile(_Strict):
     dob_table: list[list[float]] | None = None
 
 
-class RuleBaseFile(_Strict):
+class RuleBaseFile(StrictModel):
     """A rule base as written in YAML (docs/formats.md, "Rule bases")."""
 
     lnhd: Literal[1]
@@ -119,7 +116,7 @@ class RuleBaseFile(_Strict):
 
 
 # --------------------------------------------------------------------------- model layer
-class Variable(_Strict):
+class Variable(StrictModel):
     """A linguistic variable: a range and named fuzzy-number terms, in order."""
 
     model_config = ConfigDict(extra="forbid", arbitrary_types_allowed=True, frozen=True)
@@ -146,7 +143,7 @@ class Variable(_Strict):
                         mirror=self.mirror)
 
 
-class Rule(_Strict):
+class Rule(StrictModel):
     """IF antecedent (variable -> term, AND-ed) THEN output is consequent, with a DOB."""
 
     antecedent: dict[str, str]
@@ -171,7 +168,7 @@ def condition_text(antecedent: Mapping[str, str], conjunction: str = "AND") -> s
     return f" {conjunction} ".join(f"{var} is {term}" for var, term in antecedent.items())
 
 
-class RuleBase(_Strict):
+class RuleBase(StrictModel):
     """The normalized rule base every command reads, evaluates and writes."""
 
     model_config = ConfigDict(extra="forbid", arbitrary_types_allowed=True)

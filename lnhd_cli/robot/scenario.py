@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from lnhd_cli import yamlio
+from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.errors import ScenarioError
 from lnhd_cli.robot.model import pushable_links
 from lnhd_cli.shipped import shipped_root
@@ -14,11 +15,7 @@ from lnhd_cli.shipped import shipped_root
 DEFAULT_ROBOT = shipped_root() / "robots" / "urdf" / "biped.urdf"
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class Gait(_Strict):
+class Gait(StrictModel):
     """Footsteps: how many, how long (m), how fast (s) and how high the swing foot rises (m)."""
 
     steps: int = Field(8, ge=0, le=200)
@@ -34,7 +31,7 @@ class Gait(_Strict):
         return self
 
 
-class Physics(_Strict):
+class Physics(StrictModel):
     """The simulated world: timestep (s), ground friction, ground slope (degrees, uphill positive)."""
 
     timestep: float = Field(1.0 / 240.0, gt=0.0005, le=0.01)
@@ -42,14 +39,14 @@ class Physics(_Strict):
     slope_deg: float = Field(0.0, ge=-10.0, le=10.0)
 
 
-class Payload(_Strict):
+class Payload(StrictModel):
     """A mass (kg) fixed to the trunk at ``offset`` (m, trunk frame), unknown to the gait planner."""
 
     mass: float = Field(0.0, ge=0.0, le=3.0)
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
-class Push(_Strict):
+class Push(StrictModel):
     """An external force (N, world frame) on a link from ``at`` for ``duration`` s."""
 
     at: float = Field(ge=0.0)
@@ -58,13 +55,13 @@ class Push(_Strict):
     link: str = "trunk"
 
 
-class SensorNoise(_Strict):
+class SensorNoise(StrictModel):
     """Gaussian noise (standard deviation, m) added to the measured ZMP."""
 
     zmp_std: float = Field(0.0, ge=0.0, le=0.05)
 
 
-class Scenario(_Strict):
+class Scenario(StrictModel):
     """Every field optional; the defaults are a short straight walk on flat ground."""
 
     lnhd: int = 1

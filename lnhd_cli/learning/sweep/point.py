@@ -6,20 +6,16 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
-from pydantic import BaseModel, ConfigDict
 
 from lnhd_cli.errors import LnhdError
+from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.learning.sweep.grid import Job
 from lnhd_cli.robot.scenario import Scenario
 
 METRICS = ("zmp_rms_x_m", "zmp_rms_y_m", "fell")
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", strict=True)
-
-
-class WalkMeasure(_Strict):
+class WalkMeasure(StrictModel):
     """What a point keeps of one walk."""
 
     zmp_rms_x_m: float | None
@@ -27,7 +23,7 @@ class WalkMeasure(_Strict):
     fell: bool
 
 
-class PointResult(_Strict):
+class PointResult(StrictModel):
     """A point's outcome, as ``points.json`` keeps it: the walks before and after learning
     per evaluation scenario (None: not walked), the walks done, the error of a failure."""
 

@@ -83,7 +83,7 @@ def _finished(state: Path, jobs: list[grid.Job]) -> dict[str, PointResult]:
     if not ok:
         raise InputError(f"{mention('resume')}: not a {STATE} of lnhd sweep (damaged or foreign)",
                          file=str(state))
-    stored = [PointResult.model_validate(r) for r in stored]
+    stored = [PointResult.model_validate(r, strict=True) for r in stored]
     prints = {job.id: job.fingerprint for job in jobs}
     return {r.id: r for r in stored if not r.error and prints.get(r.id) == r.fingerprint}
 

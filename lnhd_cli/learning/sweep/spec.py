@@ -11,9 +11,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, create_model, model_validator
+from pydantic import AfterValidator, Field, create_model, model_validator
 
 from lnhd_cli import yamlio
+from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.errors import InputError, SweepError
 from lnhd_cli.knowledge.fusion import declared_parameters, get_operator
 from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, SOURCES
@@ -43,11 +44,7 @@ def _checked_operator(name: str) -> str:
     return operator.name
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
-class _GridDimensions(_Strict):
+class _GridDimensions(StrictModel):
     def duplicate(self) -> tuple[str, int] | None:
         """(dimension, index) of the first value given twice in one dimension, if any."""
         for name in type(self).model_fields:
@@ -78,14 +75,14 @@ def _grid_model() -> type[_GridDimensions]:
 Grid = _grid_model()
 
 
-class Quick(_Strict):
+class Quick(StrictModel):
     """What ``quick`` changes besides shortening every scenario."""
 
     sweep: Grid | None = None
     trials: int | None = Field(None, ge=0, le=10000)
 
 
-class SweepFile(_Strict):
+class SweepFile(StrictModel):
     lnhd: int = 1
     sweep: Grid = Grid()
     trials: int = Field(25, ge=0, le=10000)
