@@ -317,6 +317,14 @@ def phase_rule_table(start: list, learned: list[list]) -> list[dict]:
     return rows
 
 
+def phase_rule_diffs(start: list, learned: list) -> dict[str, dict]:
+    """Per phase rule base: ``lnhd diff`` of the start against one run's learned rules."""
+    from lnhd_cli.knowledge.diff import diff_rule_bases
+
+    return {base.name.split("+")[0]: diff_rule_bases(base, after, ("LNHD start", "after fuzzy RL"))
+            for base, after in zip(start, learned) if "phase" in base.inputs}
+
+
 @dataclass
 class Measured:
     """Everything the goals and the report read."""
@@ -325,6 +333,7 @@ class Measured:
     seen: dict[str, dict[str, dict]]
     reach: dict[str, dict]  # start id -> walks to target
     phase_rules: list[dict]
+    phase_rule_diffs: dict[str, dict]  # seed 0's learned phase rules against the start
 
 
 def measure(start: list[RuleBase], scenarios: Scenarios, baselines: dict,
@@ -332,7 +341,8 @@ def measure(start: list[RuleBase], scenarios: Scenarios, baselines: dict,
     fuzzy = [r.learned_bases for r in runs if r.start == "lnhd-fuzzy"]
     return Measured(scenario_tables(scenarios.unseen, baselines, runs, starts),
                     scenario_tables(scenarios.seen, baselines, runs, starts),
-                    walks_to_target(runs, starts, target), phase_rule_table(start, fuzzy))
+                    walks_to_target(runs, starts, target), phase_rule_table(start, fuzzy),
+                    phase_rule_diffs(start, fuzzy[0]))
 
 
 # ----------------------------------------------------------------------------- 5. goals
@@ -517,6 +527,7 @@ def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = F
                "unseen": _listed(measured.unseen), "seen_in_tuning": _listed(measured.seen),
                "walks_to_target": measured.reach, "phase_rules": measured.phase_rules,
                "shown_scenario": shown_scenario(scenarios.unseen),
+               "phase_rule_diffs": measured.phase_rule_diffs,
                "goals": [g.as_json() for g in goals(measured)]}
     write_json(out / "metrics.json", metrics)
     atomic_write(out / "report.md", report(metrics))
@@ -632,7 +643,19 @@ def _phase_section(m: dict) -> list[str]:
     for r in m["phase_rules"]:
         lines.append(f"| {r['rule_base']} | {r['when']} | {r['start_mm']:+.1f} | "
                      f"{', '.join(f'{v:+.1f}' for v in r['learned_mm'])} |")
-    return lines + ["", "![phase rules](phase_rules.png)"]
+    return lines + phase_rule_diff_lines(m["phase_rule_diffs"]) + [
+        "", "![phase rules](phase_rules.png)"]
+
+
+def phase_rule_diff_lines(diffs: dict[str, dict]) -> list[str]:
+    """The report's tables of :func:`phase_rule_diffs`."""
+    from lnhd_cli.knowledge.diff import diff_markdown
+
+    lines = ["", "Seed 0's learned phase rules against the start, as `lnhd diff START LEARNED` "
+             "prints them (term names: docs/learning.md, \"Names of learned terms\"):", ""]
+    for name, diff in diffs.items():
+        lines += [f"### {name}", "", diff_markdown(diff).rstrip("\n"), ""]
+    return lines[:-1]
 
 
 def _curves_section(m: dict) -> list[str]:
