@@ -390,7 +390,7 @@ def diff(
 
     Example: lnhd diff rules/sagittal_phase_expert.yaml rules/start/sagittal_phase.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs
     from lnhd_cli.knowledge.diff import diff_markdown, diff_rule_bases, diff_summary
 
     check_outputs({"-o": output})
@@ -399,7 +399,7 @@ def diff(
     labels = tuple("<stdin>" if path == "-" else path for path in (before, after))
     done = diff_rule_bases(a, b, labels)
     console.message(diff_summary(done))
-    write_output(output, json.dumps(done, indent=2) + "\n" if as_json else diff_markdown(done))
+    atomic_write(output, json.dumps(done, indent=2) + "\n" if as_json else diff_markdown(done))
 
 
 # ----------------------------------------------------------------------------- convert
