@@ -19,7 +19,7 @@ STATUSES = ("same", "changed", "removed", "added")
 
 
 def diff_rule_bases(before: RuleBase, after: RuleBase, labels: tuple[str, str] = ("A", "B")) -> dict:
-    """The rule-by-rule comparison as plain data (what ``lnhd diff --json`` prints).
+    """The rule-by-rule comparison as plain data (what ``lnhd diff`` prints as JSON).
 
     Raises :class:`MismatchError` naming the difference when the two have other
     inputs (names, ranges or terms), another kind or another output variable or unit.
