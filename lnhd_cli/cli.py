@@ -703,8 +703,9 @@ def sweep(
     import sys as _sys
 
     from lnhd_cli.artifacts import check_out_dir, read_text, write_manifest
-    from lnhd_cli.learning.sweep import OUTPUTS, load_sweep, run_sweep, size
+    from lnhd_cli.learning.sweep import OUTPUTS, check_run, load_sweep, run_sweep, size
 
+    check_run(backend, workers)  # the options first, then the files
     if spec == "-":
         raise InputError("a sweep file names files relative to itself: give its path, not '-'")
     text, name = read_text(spec)

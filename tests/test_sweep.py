@@ -66,6 +66,16 @@ def test_sweep_file_errors_are_located(run, folder, body, where, message):
     assert result.stderr == f"error: {path}:{where}: {message}\n"
 
 
+@pytest.mark.parametrize("args, message", [
+    (["--backend", "slurm"], "--backend: unknown value 'slurm': use local or ray"),
+    (["--workers", "0"], "--workers must be at least 1"),
+])
+def test_the_options_are_checked_before_the_sweep_file(run, folder, args, message):
+    result = run("sweep", folder / "missing.yaml", "--out", folder / "out", *args)
+    assert (result.exit_code, result.stderr) == (2, f"error: {message}\n")
+    assert not (folder / "out").exists()
+
+
 def test_learning_needs_a_training_scenario(run, folder):
     path = spec(folder, "lnhd: 1\ntrials: 2\nevaluate: [short.yaml]\n")
     result = run("sweep", path, "--out", folder / "out")
@@ -235,7 +245,7 @@ def test_the_answer_names_the_fusion_that_beat_the_plain_mean():
 
 @pytest.mark.skipif(importlib.util.find_spec("ray") is not None, reason="ray is installed")
 def test_ray_backend_without_ray(run, folder):
-    result = run("sweep", spec(folder, TINY), "--out", folder / "out", "--backend", "ray")
+    result = run("sweep", folder / "missing.yaml", "--out", folder / "out", "--backend", "ray")
     assert (result.exit_code, result.stderr) == (2, "error: --backend ray needs Ray: pip install "
                                                     "'lnhd[ray]'\n")
 

@@ -3,6 +3,7 @@ then the results and the summary (:mod:`lnhd_cli.learning.sweep.report`)."""
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
 from dataclasses import dataclass
@@ -35,6 +36,8 @@ def check_run(backend: str, workers: int | None) -> None:
     if backend not in BACKENDS:
         raise InputError(f"{mention('backend')}: unknown value '{backend}': use "
                          f"{' or '.join(BACKENDS)}")
+    if backend == "ray" and importlib.util.find_spec("ray") is None:
+        raise InputError(f"{mention('backend')} ray needs Ray: pip install 'lnhd[ray]'")
     if workers is not None and workers < 1:
         raise InputError("must be at least 1", field="workers")
 
