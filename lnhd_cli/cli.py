@@ -702,15 +702,15 @@ def sweep(
     """
     import sys as _sys
 
-    from lnhd_cli.artifacts import check_out_dir, read_text, write_manifest
+    from lnhd_cli.artifacts import check_outputs, read_text, write_manifest
     from lnhd_cli.learning.sweep import OUTPUTS, check_run, load_sweep, run_sweep, size
 
-    check_run(backend, workers)  # the options first, then the files
+    check_run(backend, workers)  # the options first, then the outputs, then the files
+    out_dir = check_outputs(folder=out, folder_files=[*OUTPUTS, "manifest.json"])
     if spec == "-":
         raise InputError("a sweep file names files relative to itself: give its path, not '-'")
     text, name = read_text(spec)
     plan = load_sweep(text, name, Path(spec).resolve().parent, quick=quick)
-    out_dir = check_out_dir(out)
     with console.progress("sweep points", size(plan.spec)) as advance:
         counts = run_sweep(plan, out_dir, backend=backend, workers=workers, resume=resume,
                            advance=advance, message=console.warn)

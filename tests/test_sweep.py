@@ -76,6 +76,17 @@ def test_the_options_are_checked_before_the_sweep_file(run, folder, args, messag
     assert not (folder / "out").exists()
 
 
+@pytest.mark.parametrize("output", ["results.csv", "summary.md", "fusion.png", "points.json",
+                                    "manifest.json"])
+def test_every_output_is_checked_before_any_point_runs(run, folder, output):
+    out = folder / "out"
+    (out / output).mkdir(parents=True)
+    result = run("sweep", spec(folder, TINY), "--out", out)
+    assert (result.exit_code, result.stderr) == (
+        2, f"error: --out {out / output}: is a folder, not a file\n")
+    assert [p.name for p in out.iterdir()] == [output]  # nothing written
+
+
 def test_learning_needs_a_training_scenario(run, folder):
     path = spec(folder, "lnhd: 1\ntrials: 2\nevaluate: [short.yaml]\n")
     result = run("sweep", path, "--out", folder / "out")
