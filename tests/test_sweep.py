@@ -196,6 +196,24 @@ def test_one_and_two_workers_give_the_same_results_and_resume_skips(run, folder)
     assert (two / "results.csv").read_bytes() == (one / "results.csv").read_bytes()
 
 
+def test_no_more_worker_processes_than_points(run, folder, monkeypatch):
+    from concurrent.futures import ProcessPoolExecutor
+
+    from lnhd_cli.learning.sweep import backends
+
+    asked = []
+
+    class Pool(ProcessPoolExecutor):
+        def __init__(self, max_workers):
+            asked.append(max_workers)
+            super().__init__(max_workers)
+
+    monkeypatch.setattr(backends, "ProcessPoolExecutor", Pool)
+    one = spec(folder, "lnhd: 1\nsweep: {sources: [expert]}\ntrials: 0\nevaluate: [short.yaml]\n")
+    assert run("sweep", one, "--out", folder / "out", "--workers", 16).exit_code == 0
+    assert asked == [1]
+
+
 def test_resume_needs_points(run, folder):
     path = spec(folder, TINY)
     result = run("sweep", path, "--out", folder / "new", "--resume")

@@ -53,10 +53,10 @@ def run_sweep(sweep: Sweep, out: Path, *, backend: str = "local", workers: int |
     if advance and finished:
         advance(len(finished))
     if todo:
-        if backend == "ray":
-            results = run_ray(todo, workers)
-        else:
-            results = run_local(todo, workers or min(len(todo), os.cpu_count() or 1))
+        if backend == "ray":  # no more in flight than points (None: Ray's free CPUs)
+            results = run_ray(todo, min(workers, len(todo)) if workers else None)
+        else:  # no more processes than points
+            results = run_local(todo, min(workers or os.cpu_count() or 1, len(todo)))
         for result in results:
             finished[result.id] = result
             _write_state(out / STATE, jobs, finished)
