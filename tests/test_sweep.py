@@ -221,6 +221,37 @@ def test_resume_needs_points(run, folder):
         2, f"error: {folder / 'new' / 'points.json'}: --resume: no points.json in {folder / 'new'}\n")
 
 
+DAMAGED_POINTS = [  # what is done to the first stored point -> the message after the file
+    (lambda p: p.pop("before"), "point 1: before: Field required"),
+    (lambda p: p.update(walks="4"), "point 1: walks: Input should be a valid integer"),
+    (lambda p: p["before"]["short"].update(fell="no"),
+     "point 1: before.short.fell: Input should be a valid boolean"),
+    (lambda p: p.update(extra=1), "point 1: extra: Extra inputs are not permitted"),
+    (lambda p: p.clear(), "point 1: id: Field required"),
+]
+
+
+def test_a_damaged_points_file_is_refused_naming_it(run, folder):
+    path = spec(folder, TINY)
+    out = folder / "out"
+    assert run("sweep", path, "--out", out).exit_code == 0
+    state = out / "points.json"
+    good = state.read_text()
+    for damage, message in DAMAGED_POINTS:
+        stored = json.loads(good)
+        damage(stored["points"][0])
+        state.write_text(json.dumps(stored))
+        result = run("sweep", path, "--out", out, "--resume")
+        assert (result.exit_code, result.stderr) == (
+            2, f"error: {state}: --resume: not a points.json of lnhd sweep (damaged or foreign): "
+               f"{message}\n"), message
+    for text in ("{", '{"points": 3}', "[]"):
+        state.write_text(text)
+        result = run("sweep", path, "--out", out, "--resume")
+        assert (result.exit_code, result.stderr) == (
+            2, f"error: {state}: --resume: not a points.json of lnhd sweep (damaged or foreign)\n")
+
+
 def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
     (folder / "broken.urdf").write_text('<robot name="broken"><link name="trunk"/></robot>\n')
     (folder / "broken.yaml").write_text("lnhd: 1\nrobot: broken.urdf\nduration: 1.0\n")

@@ -9,6 +9,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
+from pydantic import ValidationError
+
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.errors import InputError, mention
 from lnhd_cli.learning.sweep import grid, report
@@ -78,17 +80,27 @@ def _finished(state: Path, jobs: list[grid.Job]) -> dict[str, PointResult]:
     """Points of an earlier run that succeeded with the same job (failed ones run again)."""
     if not state.exists():
         raise InputError(f"{mention('resume')}: no {STATE} in {state.parent}", file=str(state))
+    foreign = f"{mention('resume')}: not a {STATE} of lnhd sweep (damaged or foreign)"
     try:
         stored = json.loads(state.read_text())["points"]
-        ok = isinstance(stored, list) and all(isinstance(r, dict) and "id" in r for r in stored)
+        if not isinstance(stored, list):
+            raise TypeError("points is not a list")
     except (ValueError, KeyError, TypeError, UnicodeDecodeError):
-        ok = False
-    if not ok:
-        raise InputError(f"{mention('resume')}: not a {STATE} of lnhd sweep (damaged or foreign)",
-                         file=str(state))
-    stored = [PointResult.model_validate(r, strict=True) for r in stored]
+        raise InputError(foreign, file=str(state)) from None
+    stored = [_stored_point(point, k, state, foreign) for k, point in enumerate(stored)]
     prints = {job.id: job.fingerprint for job in jobs}
     return {r.id: r for r in stored if not r.error and prints.get(r.id) == r.fingerprint}
+
+
+def _stored_point(point, index: int, state: Path, foreign: str) -> PointResult:
+    """One point of points.json, every field checked (its number and the field at fault)."""
+    try:
+        return PointResult.model_validate(point, strict=True)
+    except ValidationError as exc:
+        error = exc.errors()[0]
+        where = ".".join(str(part) for part in error["loc"]) or "the point"
+        raise InputError(f"{foreign}: point {index + 1}: {where}: {error['msg']}",
+                         file=str(state)) from None
 
 
 def _write_state(state: Path, jobs: list[grid.Job], finished: dict[str, PointResult]) -> None:
