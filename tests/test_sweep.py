@@ -87,6 +87,28 @@ def test_every_output_is_checked_before_any_point_runs(run, folder, output):
     assert [p.name for p in out.iterdir()] == [output]  # nothing written
 
 
+@pytest.mark.parametrize("body, shipped", [
+    ("evaluate: [bad.txt]\n", None),
+    ("trials: 1\ntrain: bad.txt\n", None),
+    ("evaluation: bad.txt\n", "rules/evaluation.yaml"),
+    ("experts: {sagittal: bad.txt}\n", "rules/sagittal_expert.yaml"),
+    ("demonstration: bad.txt\n", "data/biped_demo_dd.csv")])
+def test_a_file_the_sweep_names_that_is_not_utf8_is_refused_naming_it(run, folder, root, body,
+                                                                     shipped):
+    bad = folder / "bad.txt"
+    text = (root / shipped).read_text() if shipped else SHORT
+    bad.write_bytes(text.encode() + b"# caf\xe9\n")
+    if "evaluate:" not in body:
+        body += "evaluate: [short.yaml]\n"
+    if "trials:" not in body:
+        body += "trials: 0\n"
+    result = run("sweep", spec(folder, "lnhd: 1\nsweep: {sources: [expert]}\n" + body),
+                 "--out", folder / "out")
+    assert (result.exit_code, result.stderr) == (
+        2, f"error: {bad}:{text.count(chr(10)) + 1}:6: not UTF-8 text: byte 0xe9 cannot be "
+           "decoded\n")
+
+
 def test_learning_needs_a_training_scenario(run, folder):
     path = spec(folder, "lnhd: 1\ntrials: 2\nevaluate: [short.yaml]\n")
     result = run("sweep", path, "--out", folder / "out")

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from lnhd_cli.artifacts import read_text
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase, load_rule_base
 from lnhd_cli.knowledge.extract import RuleExtractor
@@ -54,12 +55,10 @@ def build_start(expert_paths: dict[str, str] | None = None, demonstration: str |
     is the operator ``op`` and its parameters (default :data:`FUSION`)."""
     expert_paths = expert_paths or {k: str(shipped_path(v)) for k, v in EXPERT_SOURCES.items()}
     log_path = demonstration or str(shipped_path(DEMONSTRATION))
-    with open(log_path, encoding="utf-8") as handle:
-        log_text = handle.read()
+    log_text = read_text(log_path)[0]
     parts = []
     for name, path in expert_paths.items():
-        with open(path, encoding="utf-8") as handle:
-            expert = load_rule_base(handle.read(), path)
+        expert = load_rule_base(read_text(path)[0], path)
         log = read_log_in_frame(log_text, log_path, expert)
         extractor = RuleExtractor().fit(log, expert)
         fused, report = fuse_part(expert, extractor.rule_base_, **(fusion or FUSION))

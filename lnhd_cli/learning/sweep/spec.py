@@ -14,6 +14,7 @@ from typing import Annotated, Literal
 from pydantic import AfterValidator, Field, create_model, model_validator
 
 from lnhd_cli import yamlio
+from lnhd_cli.artifacts import read_text
 from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.errors import InputError, SweepError
 from lnhd_cli.knowledge.fusion import declared_parameters, get_operator
@@ -160,11 +161,11 @@ class _Reader:
             found = self.path(value, where)
             if found.stem in out:
                 raise self.error(f"{key}: two scenarios named '{found.stem}'", where)
-            scene = load_scenario(found.read_text(), str(found), found.parent)
+            scene = load_scenario(read_text(str(found))[0], str(found), found.parent)
             out[found.stem] = shortened(scene) if quick else scene
             self.inputs[f"{key}_{found.stem}"] = str(found)
             if scene.robot not in self.robots:
-                self.robots[scene.robot] = Path(scene.robot).read_text()
+                self.robots[scene.robot] = read_text(scene.robot)[0]
         return out
 
 
@@ -213,7 +214,7 @@ def load_sweep(text: str, file: str, base_dir: Path, *, quick: bool = False) -> 
                      else str(read.path(spec.demonstration, ("demonstration",))))
     evaluation = (shipped_path("rules/evaluation.yaml") if spec.evaluation is None
                   else read.path(spec.evaluation, ("evaluation",)))
-    evaluation_text = evaluation.read_text()
+    evaluation_text = read_text(str(evaluation))[0]
     load_rule_base(evaluation_text, str(evaluation))  # a bad file fails here, not in every point
     inputs = read.inputs
     inputs.update({f"expert_{k}": v for k, v in experts.items()})
