@@ -109,6 +109,23 @@ def test_a_file_the_sweep_names_that_is_not_utf8_is_refused_naming_it(run, folde
            "decoded\n")
 
 
+def test_a_grid_larger_than_max_points_is_refused_at_once(run, folder):
+    values = ", ".join(str(k) for k in range(1000))
+    huge = spec(folder, f"lnhd: 1\nsweep:\n  op: [wavg]\n  seed: [{values}]\n"
+                        f"  alpha: [{', '.join(str(k / 1000) for k in range(1000))}]\n"
+                        "trials: 1\ntrain: short.yaml\nevaluate: [short.yaml]\n")
+    result = run("sweep", huge, "--out", folder / "out")
+    assert (result.exit_code, result.stderr) == (
+        2, f"error: {huge}:2:1: sweep: the grid has 1000000 points, more than max_points "
+           "(10000): set max_points: 1000000 to run them all\n")
+    small = spec(folder, "lnhd: 1\nsweep: {sources: [expert, data, both]}\nmax_points: 2\n"
+                         "trials: 0\nevaluate: [short.yaml]\n")
+    result = run("sweep", small, "--out", folder / "out")
+    assert result.stderr == (f"error: {small}:2:1: sweep: the grid has 3 points, more than "
+                             "max_points (2): set max_points: 3 to run them all\n")
+    assert not (folder / "out").exists()
+
+
 def test_learning_needs_a_training_scenario(run, folder):
     path = spec(folder, "lnhd: 1\ntrials: 2\nevaluate: [short.yaml]\n")
     result = run("sweep", path, "--out", folder / "out")

@@ -18,6 +18,7 @@ A sweep file (YAML) names the grid and the scenarios::
     demonstration: data/biped_demo_dd.csv     # optional: the shipped DD log
     evaluation: rules/evaluation.yaml         # optional: fuzzy feedback's rules
     quick: {sweep: {seed: [0]}, trials: 2}    # optional: what a quick run changes
+    max_points: 10000            # optional: a larger grid is refused (its size is said first)
 
 Relative paths are relative to the sweep file. One point builds its start (the
 expert's rules and the NFRB extracted from the demonstration, per part, fused
@@ -39,7 +40,7 @@ points, planned lazily), :mod:`.point` (one point, anywhere), :mod:`.backends`
 """
 
 from lnhd_cli.learning.sweep.backends import BACKENDS, run_local, run_ray
-from lnhd_cli.learning.sweep.grid import Job, dimensions, jobs, point_id, size
+from lnhd_cli.learning.sweep.grid import Job, dimensions, jobs, point_id, size, swept_parameters
 from lnhd_cli.learning.sweep.point import PointResult, WalkMeasure, run_point
 from lnhd_cli.learning.sweep.report import (Cell, aggregate, answer, figure, label, plain_mean,
                                             result_columns, result_rows, results_csv,
@@ -52,5 +53,5 @@ __all__ = [
     "Sweep", "SweepFile", "WalkMeasure", "aggregate", "answer", "check_run", "dimensions",
     "figure", "jobs", "label", "load_sweep", "plain_mean", "point_id", "result_columns",
     "result_rows", "results_csv", "run_local", "run_point", "run_ray", "run_sweep", "size",
-    "summary_markdown",
+    "summary_markdown", "swept_parameters",
 ]

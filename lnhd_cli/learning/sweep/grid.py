@@ -13,14 +13,20 @@ import hashlib
 import itertools
 import json
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass, fields
+from functools import cached_property
 from typing import TYPE_CHECKING, Iterator
 
-from lnhd_cli.knowledge.fusion import get_operator
-from lnhd_cli.learning.sweep.spec import swept_parameters
+from lnhd_cli.knowledge.fusion import declared_parameters, get_operator
 
 if TYPE_CHECKING:
     from lnhd_cli.learning.sweep.spec import Sweep, SweepFile
+
+
+def swept_parameters() -> list[str]:
+    """The operators' parameters that are grid dimensions: the numbers (per-source weights
+    would need one list per point and are not swept)."""
+    return [name for name, users in declared_parameters().items() if not users[0][1].per_source]
 
 
 def dimensions() -> tuple[str, ...]:
@@ -48,9 +54,10 @@ class Job:
     evaluate: dict[str, dict]
     robots: dict[str, str]  # robot path -> URDF text
 
-    @property
+    @cached_property
     def fingerprint(self) -> str:
-        return hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode()).hexdigest()
+        data = {f.name: getattr(self, f.name) for f in fields(self)}
+        return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
 
 def _starts(spec: SweepFile) -> Iterator[tuple[str, str | None, dict]]:

@@ -15,9 +15,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from lnhd_cli.learning.measures import millimetres, zmp_score
-from lnhd_cli.learning.sweep.grid import dimensions, point_id
+from lnhd_cli.learning.sweep.grid import dimensions, point_id, swept_parameters
 from lnhd_cli.learning.sweep.point import PointResult
-from lnhd_cli.learning.sweep.spec import swept_parameters
 
 if TYPE_CHECKING:
     from lnhd_cli.learning.sweep.spec import Sweep

@@ -19,16 +19,12 @@ from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.errors import InputError, SweepError
 from lnhd_cli.knowledge.fusion import declared_parameters, get_operator
 from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, SOURCES
+from lnhd_cli.learning.sweep.grid import size, swept_parameters
 from lnhd_cli.robot.scenario import Scenario
 from lnhd_cli.shipped import shipped_path
 
 FEEDBACKS = ("fuzzy", "numeric")
-
-
-def swept_parameters() -> list[str]:
-    """The operators' parameters that are grid dimensions: the numbers (per-source weights
-    would need one list per point and are not swept)."""
-    return [name for name, users in declared_parameters().items() if not users[0][1].per_source]
+MAX_POINTS = 10000  # a larger grid is refused unless the file says max_points
 
 
 def _checked_operator(name: str) -> str:
@@ -49,10 +45,11 @@ class _GridDimensions(StrictModel):
     def duplicate(self) -> tuple[str, int] | None:
         """(dimension, index) of the first value given twice in one dimension, if any."""
         for name in type(self).model_fields:
-            values = getattr(self, name)
-            for index, value in enumerate(values):
-                if value in values[:index]:
+            seen = set()
+            for index, value in enumerate(getattr(self, name)):
+                if value in seen:
                     return name, index
+                seen.add(value)
         return None
 
 
@@ -94,6 +91,7 @@ class SweepFile(StrictModel):
     demonstration: str | None = None
     evaluation: str | None = None
     quick: Quick | None = None
+    max_points: int = Field(MAX_POINTS, ge=1)  # the largest grid the file may ask for
 
     @model_validator(mode="after")
     def _version(self):
@@ -193,11 +191,21 @@ def _checked_file(text: str, file: str, quick: bool) -> tuple[SweepFile, dict, d
     if spec.train is None and spec.trials:
         raise SweepError(f"train: required when trials is {spec.trials} (learning needs a "
                          "training scenario)", file=file, line=1, column=1)
+    points = size(spec)
+    if points > spec.max_points:
+        line, column = yamlio.locate(marks, ("sweep",))
+        raise SweepError(f"sweep: the grid has {points} points, more than max_points "
+                         f"({spec.max_points}): set max_points: {points} to run them all",
+                         file=file, line=line or 1, column=column or 1)
     return spec, data, marks
 
 
 def load_sweep(text: str, file: str, base_dir: Path, *, quick: bool = False) -> Sweep:
-    """A sweep file -> :class:`Sweep`: every file it names loaded and checked, errors located."""
+    """A sweep file -> :class:`Sweep`: every file it names loaded and checked, errors located.
+
+    A grid larger than the file's ``max_points`` is refused before any other file is read
+    (its size is known without making its points).
+    """
     from lnhd_cli.fuzzy.rulebase import load_rule_base
     from lnhd_cli.knowledge.start import build_start
 
