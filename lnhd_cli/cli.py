@@ -693,9 +693,10 @@ def sweep(
 ):
     """Fuse, walk, train and walk again over a grid: which fusion beats the plain mean?
 
-    One point per combination of the file's operators, alphas, sources (expert,
-    data, both), seeds, feedback and training scenarios; every point walks the
-    evaluation scenarios before and after learning. A point that fails is
+    One point per combination of the file's operators, their parameters (alpha,
+    median_a, ...), sources (expert, data, both), seeds, feedback and training
+    scenarios; every point walks the evaluation scenarios before and after
+    learning. A grid over the file's max_points (10000) is refused. A point that fails is
     recorded and the sweep goes on (exit 1 at the end).
 
     Example: lnhd sweep sweeps/fusion.yaml --quick --out runs/sweep-quick

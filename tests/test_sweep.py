@@ -30,6 +30,9 @@ TINY = ("lnhd: 1\nsweep:\n  op: [mean]\n  sources: [expert, both]\ntrials: 0\n"
         "train: short.yaml\nevaluate: [short.yaml, other.yaml]\n")
 
 
+ONE = "lnhd: 1\nsweep: {sources: [expert]}\ntrials: 0\nevaluate: [short.yaml]\n"  # one walk
+
+
 def rows(path):
     with open(path, newline="") as handle:
         return list(csv.DictReader(handle))
@@ -248,8 +251,7 @@ def test_no_more_worker_processes_than_points(run, folder, monkeypatch):
             super().__init__(max_workers)
 
     monkeypatch.setattr(backends, "ProcessPoolExecutor", Pool)
-    one = spec(folder, "lnhd: 1\nsweep: {sources: [expert]}\ntrials: 0\nevaluate: [short.yaml]\n")
-    assert run("sweep", one, "--out", folder / "out", "--workers", 16).exit_code == 0
+    assert run("sweep", spec(folder, ONE), "--out", folder / "out", "--workers", 16).exit_code == 0
     assert asked == [1]
 
 
@@ -271,7 +273,7 @@ DAMAGED_POINTS = [  # what is done to the first stored point -> the message afte
 
 
 def test_a_damaged_points_file_is_refused_naming_it(run, folder):
-    path = spec(folder, TINY)
+    path = spec(folder, ONE)
     out = folder / "out"
     assert run("sweep", path, "--out", out).exit_code == 0
     state = out / "points.json"
