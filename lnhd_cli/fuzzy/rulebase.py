@@ -22,9 +22,9 @@ from typing import Any, Iterator, Literal, Mapping
 from pydantic import ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
 from lnhd_cli import yamlio
-from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
 from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number
+from lnhd_cli.yamlio import StrictModel
 
 FORMAT_VERSION = 1
 AND_NORMS = ("min", "prod", "lukasiewicz")

@@ -7,10 +7,10 @@ from pathlib import Path
 from pydantic import Field, field_validator, model_validator
 
 from lnhd_cli import yamlio
-from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.errors import ScenarioError
 from lnhd_cli.robot.model import pushable_links
 from lnhd_cli.shipped import shipped_root
+from lnhd_cli.yamlio import StrictModel
 
 DEFAULT_ROBOT = shipped_root() / "robots" / "urdf" / "biped.urdf"
 

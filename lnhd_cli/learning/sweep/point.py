@@ -8,9 +8,9 @@ from pathlib import Path
 
 
 from lnhd_cli.errors import LnhdError
-from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.learning.sweep.grid import Job
 from lnhd_cli.robot.scenario import Scenario
+from lnhd_cli.yamlio import StrictModel
 
 METRICS = ("zmp_rms_x_m", "zmp_rms_y_m", "fell")
 

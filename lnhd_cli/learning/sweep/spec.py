@@ -15,13 +15,13 @@ from pydantic import AfterValidator, Field, create_model, model_validator
 
 from lnhd_cli import yamlio
 from lnhd_cli.artifacts import read_text
-from lnhd_cli.yamlio import StrictModel
 from lnhd_cli.errors import InputError, SweepError
 from lnhd_cli.knowledge.fusion import declared_parameters, get_operator
 from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, SOURCES
 from lnhd_cli.learning.sweep.grid import size, swept_parameters
 from lnhd_cli.robot.scenario import Scenario
 from lnhd_cli.shipped import shipped_path
+from lnhd_cli.yamlio import StrictModel
 
 FEEDBACKS = ("fuzzy", "numeric")
 MAX_POINTS = 10000  # a larger grid is refused unless the file says max_points
