@@ -6,10 +6,27 @@
 
 from __future__ import annotations
 
+import re
 from typing import Callable
 
-# Marks the name of another field inside a message (see :func:`mention`); a control character,
-# so it cannot come from a file or an option (both refuse control characters).
+_PLAIN_NAME = re.compile(r"[\w./+@%=,:~<>-]+")
+_ESCAPES = {ord("\\"): "\\\\", ord("'"): "\\'", ord("\n"): "\\n", ord("\r"): "\\r", ord("\t"): "\\t"}
+
+
+def shown_name(name: str) -> str:
+    """A file name as messages show it: as typed when it is plain, else quoted with its
+    line breaks and other control characters escaped (``'a\\nb.yaml'``), so that every
+    error stays one line and a name with spaces is not read as two words."""
+    if _PLAIN_NAME.fullmatch(name):
+        return name
+    escaped = name.translate(_ESCAPES)
+    escaped = "".join(c if c.isprintable() or c == " " else f"\\x{ord(c):02x}" for c in escaped)
+    return f"'{escaped}'"
+
+
+# Marks the name of another field inside a message (see :func:`mention`): a control character,
+# which the text of a file never holds (read_text refuses them) and a file name shows escaped
+# (shown_name); in a value typed on the command line it is dropped from the message.
 _MENTION = "\x1f"
 
 
@@ -63,7 +80,7 @@ class LnhdError(Exception):
         own = field_name if isinstance(field_name, str) else None
         where = ""
         if self.file is not None:
-            where = self.file
+            where = shown_name(self.file)
             if self.line is not None:
                 where += f":{self.line}"
                 if self.column is not None:
