@@ -219,3 +219,26 @@ def test_the_report_lists_the_parameters_in_effect_under_their_names():
     assert fuse([EXPERT, DATA], ["e", "d"], op="wavg", weights=[1, 3])[1]["params"] == {
         "weights": [1.0, 3.0]}
     assert fuse([EXPERT, DATA], ["e", "d"], op="max")[1]["params"] == {}
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"op": "max", "alpha": 0.3}, "alpha is used only by op wavg, not max"),
+    ({"op": "mean", "weights": [1, 1]}, "weights is used only by op wavg or owa, not mean"),
+    ({"op": "wavg", "alpha": 0.3, "weights": [1, 1]},
+     "alpha and weights both set wavg's weights: give one of them"),
+    ({"op": "wavg", "weights": [1]}, "weights 1: needs 2 numbers (one per rule base), got 1"),
+    ({"op": "owa", "weights": [0, 0]}, "weights 0,0: the weights need a positive sum"),
+    ({"op": "owa"}, "op owa needs weights (one per rule base, the largest DOB's first)"),
+    ({"op": "median", "median_a": 1.5}, "median_a 1.5: must be in [0, 1]"),
+    ({"op": "avg"}, "op avg: unknown fusion operator; use one of min, prod, lukasiewicz, max, "
+                    "probsum, boundedsum, mean, geometric, harmonic, quadratic, median, wavg, owa"),
+    ({"op": "max", "reliability": [1.0]},
+     "reliability was given 1 times for 2 rule bases: give one per rule base, in order"),
+    ({"op": "max", "fill": "zero"}, "fill zero: use nearest"),
+])
+def test_fusion_parameters_are_checked_in_one_place_naming_the_parameter(kwargs, message):
+    """What lnhd fuse says with the options' names (tests/test_bad_inputs.py), Python says with
+    the parameters' names."""
+    with pytest.raises(InputError) as info:
+        fuse([EXPERT, DATA], ["expert", "data"], **kwargs)
+    assert str(info.value) == message
