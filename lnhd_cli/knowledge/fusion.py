@@ -53,11 +53,15 @@ class Parameter:
     two_sources: bool = False
     instead_of: str | None = None
 
-    def check(self, value, n_sources: int):
+    def check(self, value, n_sources: int) -> float | list[float]:
         """``value`` checked against the declaration: a float, or a list of floats."""
+        try:
+            values = [float(v) for v in value] if self.per_source else [float(value)]
+        except (TypeError, ValueError):
+            raise InputError(f"{value!r}: must be {'numbers' if self.per_source else 'a number'}",
+                             field=self.name) from None
         if not self.per_source:
-            return fields.finite(float(value), self.name, low=self.low, high=self.high)
-        values = [float(v) for v in value]
+            return fields.finite(values[0], self.name, low=self.low, high=self.high)
         text = ",".join(fields.shown(v) for v in values)
         if len(values) != n_sources:
             raise InputError(f"{text}: needs {n_sources} numbers (one per rule base), got "
@@ -99,6 +103,9 @@ class FusionOperator:
         values = {p.name: p.check(given[p.name], n_sources) for p in self.parameters
                   if p.name in given}
         for p in self.parameters:
+            if p.two_sources and n_sources != 2 and p.instead_of is None:
+                raise InputError(f"{self.name} with {mention(p.name)} fuses exactly two rule "
+                                 f"bases, not {n_sources}", field="op")
             if p.two_sources and n_sources != 2 and p.instead_of not in values:
                 raise InputError(f"{self.name} without {mention(p.instead_of)} fuses exactly two "
                                  f"rule bases ({mention(p.name)}); give {mention(p.instead_of)} "
