@@ -102,6 +102,9 @@ def pipeline_report_is_complete(out, messages):
     metrics = json.loads((out / "metrics.json").read_text())
     assert all(part["same_as_shipped"] for part in metrics["integration"].values())
     assert len(metrics["goals"]) == 4 and all(isinstance(g["met"], bool) for g in metrics["goals"])
+    assert [g["id"] for g in metrics["goals"]] == [  # the quick run walks one unseen scenario
+        "unseen-heldout_stride", "fuzzy-feedback-sagittal", "fuzzy-feedback-frontal",
+        "walks-to-target"]
     # the manifest lists what this run wrote, and only that
     listed = set(json.loads((out / "manifest.json").read_text())["outputs"])
     made = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()}

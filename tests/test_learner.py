@@ -119,10 +119,11 @@ def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path)
     text = ("lnhd: 1\ntrials: 1\ntrain: short.yaml\nevaluate: [short.yaml]\n"
             "learner: {sigma0: 0.003, step: 0.25}\n")
     plan = sw.load_sweep(text, "s.yaml", tmp_path)
-    assert {p["learner"]["sigma0"] for p in plan.points()} == {0.003}
+    assert {job.learner["sigma0"] for job in sw.jobs(plan)} == {0.003}
     default = sw.load_sweep(text.replace("learner: {sigma0: 0.003, step: 0.25}\n", ""), "s.yaml",
                             tmp_path)
-    assert "learner" not in default.points()[0]  # points without it keep their fingerprints
+    job = next(sw.jobs(default))
+    assert job.learner is None  # points without it keep their fingerprints
     for bad, where, message in (("learner: {sigma0: -1}", "5:11", "learner.sigma0: Input should "
                                                                  "be greater than 0"),
                                 ("learner: {sigmo: 1}", "5:11", "learner.sigmo: unknown field"),
@@ -139,7 +140,7 @@ def test_the_learner_docs_show_is_the_shipped_one():
 
     from lnhd_cli.learning import learner
 
-    section = (ROOT / "docs/extending.md").read_text().split("## A new learner", 1)[1]
+    section = (ROOT / "docs/extending.md").read_text().split("## A new learner", 1)[1].split("\n## ", 1)[0]
     blocks = [b.split("```", 1)[0].strip() for b in section.split("```python\n")[1:]]
     assert len(blocks) == 2 and blocks[0].startswith("class FixedRules")
     source = inspect.getsource(learner)

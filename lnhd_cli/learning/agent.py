@@ -48,7 +48,7 @@ Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 
 
 class LearnerSettings(Settings):
-    """The agent's hyperparameters (``lnhd train`` uses these defaults; ``--set`` changes them)."""
+    """The agent's hyperparameters (the defaults; a command line or a sweep file may set each)."""
 
     sigma0: Positive = 0.002  # m, SAM's exploration of a rule centre at r_hat = 0
     sigma_min: Positive = 0.0005  # m
@@ -307,7 +307,7 @@ class Agent:
 
 # ----------------------------------------------------------------------------- the learner
 class GaricLearner:
-    """The learner of docs/learning.md behind the learner interface (``--learner garic``).
+    """The learner of docs/learning.md behind the learner interface (registered as ``garic``).
 
     Every ``explore_every``-th walk but the last explores (SAM), and so does the walk after
     a fall (never the same fallen rules again); after a walk without exploration that is

@@ -11,13 +11,13 @@ walk after walk:
   when and how it likes (after every walk, after several, never);
 - ``state()`` and ``load(state)``: everything the learner has learned, as JSON data (no
   NaN or infinity), written to the checkpoint after every walk and read back by
-  ``--resume``; ``load`` raises ValueError on a state it did not write.
+  a resumed run; ``load`` raises ValueError on a state it did not write.
 
 It also holds ``initial_rule_bases`` (the rules it starts from: "before learning") and
 gives ``critic()``, JSON data on how it judges the walks, written to critic.json.
 
-A learner is registered in :data:`LEARNERS` by name (``lnhd train --learner NAME``);
-its ``Settings`` are set by ``--set key=value`` and a sweep file's ``learner:``.
+A learner is registered in :data:`LEARNERS` by name (``lnhd train`` chooses it by that
+name); its ``Settings`` are set from the command line and a sweep file's ``learner:``.
 docs/extending.md, "A new learner", adds one.
 """
 

@@ -4,8 +4,8 @@ A balance rule base is a DR rule base whose inputs are named observation
 channels and whose output's name says which plane it drives. The channels live
 in one registry, :data:`CHANNELS`; the gymnasium environment's observation
 (order and bounds), the DD and ID logs of a walk (their columns), the balance
-controller's wiring, the learner, ``lnhd check --controller`` and ``lnhd schema
---controller`` all read it. The shipped channels:
+controller's wiring, the learner, and the balance checks and schema of ``lnhd check``
+and ``lnhd schema`` all read it. The shipped channels:
 
 | channel | what it reads |
 | --- | --- |
@@ -82,7 +82,7 @@ class Channel:
 
     @property
     def summary(self) -> str:
-        """The description with its unit, as ``lnhd schema --controller`` states it."""
+        """The description with its unit, as the balance schema states it."""
         return f"{self.description}, {self.unit}" if self.unit else self.description
 
 
