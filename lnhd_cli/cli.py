@@ -23,6 +23,8 @@ from typer.core import TyperGroup
 
 from lnhd_cli import __version__, console, options
 from lnhd_cli.errors import InputError, LnhdError, WorkError
+from lnhd_cli.learning.learner import DEFAULT_LEARNER, LEARNERS
+from lnhd_cli.robot.channels import CHANNELS, log_columns
 
 
 class _OneLineUsageErrors(TyperGroup):
@@ -200,7 +202,7 @@ def _reports_errors(fn):
             raise
         except LnhdError as exc:
             _traceback()
-            typer.echo(f"error: {exc.located(_option_of(exc.field))}", err=True)
+            typer.echo(f"error: {exc.located(_option_of)}", err=True)
             raise typer.Exit(exc.exit_code) from None
         except KeyboardInterrupt:
             typer.echo("error: interrupted", err=True)
@@ -228,7 +230,8 @@ def _traceback() -> None:
 
 def _option_of(field: str | None) -> str | None:
     """The command-line option of the running command whose parameter is ``field``
-    (its long name), so that the library's errors about its fields name the option."""
+    (its long name), so that the library's errors about its fields (and the fields
+    their messages mention) name the option."""
     if field is None:
         return None
     context = options.click_context()
@@ -263,12 +266,12 @@ def schema(
 
     Example: lnhd schema --controller > lnhd-balance.schema.json
     """
-    from lnhd_cli.artifacts import check_outputs, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs
     from lnhd_cli.fuzzy.rulebase import rule_base_json_schema
     from lnhd_cli.robot.channels import balance_json_schema
 
     check_outputs(stdout=True)
-    write_output("-", json.dumps(balance_json_schema() if controller else rule_base_json_schema(),
+    atomic_write("-", json.dumps(balance_json_schema() if controller else rule_base_json_schema(),
                                  indent=2) + "\n")
 
 
@@ -279,8 +282,8 @@ def check(
     rules: List[str] = typer.Argument(..., help="Rule-base YAML files ('-' for stdin)."),
     as_json: bool = typer.Option(False, "--json", help="Print the reports as JSON on stdout."),
     controller: bool = typer.Option(False, "--controller", help="Also check each file as a "
-                                    "balance rule base: inputs are observation channels (X, DX, "
-                                    "Y, DY, phase, foot), the output swing or sway."),
+                                    "balance rule base: inputs are observation channels ("
+                                    f"{', '.join(CHANNELS)}), the output swing or sway."),
 ):
     """Validate rule bases; report completeness (uncovered cells) and consistency.
 
@@ -288,7 +291,7 @@ def check(
 
     Example: lnhd check --controller rules/start/sagittal.yaml rules/start/sagittal_phase.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs
     from lnhd_cli.fuzzy.check import check_report, format_report
     from lnhd_cli.robot.channels import check_balance_rule_base
 
@@ -301,9 +304,9 @@ def check(
             check_balance_rule_base(rule_base)
         reports.append(check_report(rule_base, "<stdin>" if path == "-" else path))
     if as_json:
-        write_output("-", json.dumps(reports if len(reports) > 1 else reports[0], indent=2) + "\n")
+        atomic_write("-", json.dumps(reports if len(reports) > 1 else reports[0], indent=2) + "\n")
     else:
-        write_output("-", "\n".join(format_report(r) for r in reports) + "\n")
+        atomic_write("-", "\n".join(format_report(r) for r in reports) + "\n")
 
 
 # ----------------------------------------------------------------------------- infer
@@ -321,7 +324,7 @@ def infer(
 
     Example: lnhd infer rules/sagittal_expert.yaml data/sagittal_probe.csv -o swing.csv
     """
-    from lnhd_cli.artifacts import check_outputs, read_text, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, read_text
     from lnhd_cli.knowledge.infer import infer_table
 
     check_outputs({"-o": output})
@@ -331,7 +334,7 @@ def infer(
     done = infer_table(rule_base, text, name)
     for warning in done.warnings:
         console.warn(warning)
-    write_output(output, done.text)
+    atomic_write(output, done.text)
 
 
 # ----------------------------------------------------------------------------- extract
@@ -354,7 +357,7 @@ def extract(
     Example: lnhd extract data/sagittal_dd_synthetic.csv --schema rules/sagittal_expert.yaml
     -o nfrb.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, read_text, write_json, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, read_text, write_json
     from lnhd_cli.knowledge.extract import AGGREGATES, METHODS, extract_log, summary
 
     check_outputs({"-o": output, "--report": report})
@@ -373,7 +376,7 @@ def extract(
     for warning in warnings:
         console.warn(warning)
     console.message(summary(extractor.report_))
-    write_output(output, extractor.rule_base_.to_yaml())
+    atomic_write(output, extractor.rule_base_.to_yaml())
     if report:
         write_json(report, extractor.report_)
 
@@ -394,7 +397,7 @@ def invert(
 
     Example: lnhd invert rules/sagittal_model_ir.yaml --for swing -o dr.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, write_json, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, write_json
     from lnhd_cli.knowledge.invert import invert as invert_rules, report_lines
 
     check_outputs({"-o": output, "--report": report})
@@ -403,25 +406,69 @@ def invert(
     for line in report_lines(done):
         console.warn(line)
     console.message(f"{dr.name}: {len(dr.rules)} rules")
-    write_output(output, dr.to_yaml())
+    atomic_write(output, dr.to_yaml())
     if report:
         write_json(report, done)
 
 
 # ----------------------------------------------------------------------------- fuse
+def _fusion_parameter_options(command):
+    """One option of ``lnhd fuse`` per parameter the fusion operators declare
+    (lnhd_cli/knowledge/fusion.py): ``--NAME``, its help from the declarations; a
+    number, or per-source weights typed as comma-separated numbers. None when not
+    typed, so that the operator's own default applies and an option it does not take
+    is refused."""
+    import inspect
+
+    from lnhd_cli.knowledge.fusion import declared_parameters
+
+    added = []
+    for name, users in declared_parameters().items():
+        per_source = users[0][1].per_source
+        meanings = "; ".join(
+            f"{op.name}: {p.meaning}" + ("" if p.default is None else f" (default {p.default:g})")
+            for op, p in users)
+        text = meanings + (". Comma-separated numbers." if per_source else ".")
+        added.append(inspect.Parameter(
+            name, inspect.Parameter.POSITIONAL_OR_KEYWORD,
+            annotation=Optional[str if per_source else float],
+            default=typer.Option(None, "--" + name.replace("_", "-"), help=text)))
+    signature = inspect.signature(command)
+    kept = [p for p in signature.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD]
+    at = [p.name for p in kept].index("op") + 1
+    command.__signature__ = signature.replace(parameters=kept[:at] + added + kept[at:])
+    return command
+
+
+def _fusion_messages(report: dict) -> list[str]:
+    """What ``lnhd fuse`` says of a fusion: each conflict and its choice, and the gaps."""
+    from lnhd_cli.fuzzy.rulebase import condition_text
+
+    lines = []
+    for clash in report["conflicts"]:
+        others = ", ".join(f"{c['then']} ({c['dob']:.3g})" for c in clash["candidates"])
+        lines.append(f"conflict where {condition_text(clash['if'])}: {others}; "
+                     f"kept {clash['chosen']}")
+    if report["gaps"]:
+        state = "filled" if report["filled"] else "left open (--fill nearest fills them)"
+        lines.append(f"{len(report['gaps'])} uncovered cells {state}")
+    return lines
+
+
+def _operator_names() -> str:
+    from lnhd_cli.knowledge.fusion import OPERATORS
+
+    return ", ".join(OPERATORS)
+
+
 @app.command()
 @_reports_errors
+@_fusion_parameter_options
 def fuse(
     rules: List[str] = typer.Argument(..., help="Two or more rule bases ('-' once for stdin); "
                                       "the first is the expert's for wavg's alpha."),
-    op: str = typer.Option("max", "--op", help="Fusion operator: min, prod, lukasiewicz, max, "
-                           "probsum, boundedsum, mean, geometric, harmonic, quadratic, median, "
-                           "wavg, owa."),
-    alpha: Optional[float] = typer.Option(None, "--alpha", help="wavg: weight of the first rule "
-                                          "base (1 trusts it only, 0 the second only)."),
-    weights: Optional[str] = typer.Option(None, "--weights", help="owa / wavg: comma-separated "
-                                          "weights, one per rule base."),
-    median_a: float = typer.Option(0.5, "--median-a", help="median: the a of med(x, y, a)."),
+    op: str = typer.Option("max", "--op", help=f"Fusion operator: {_operator_names()}; its "
+                           "parameters are the options below."),
     reliability: Optional[List[float]] = typer.Option(None, "--reliability", help="Repeat once per "
                                                       "rule base, in order (--reliability 1 "
                                                       "--reliability 0.7); multiplies its DOBs."),
@@ -429,29 +476,30 @@ def fuse(
                                        "nearest covered cells."),
     output: str = typer.Option("-", "-o", "--output", help="UFRB YAML ('-' for stdout)."),
     report: Optional[str] = typer.Option(None, "--report", help="Write every decision as JSON."),
+    **parameters,
 ):
     """Fuse expert and data rule bases into one uniform rule base (UFRB).
 
     Example: lnhd extract data/sagittal_dd_synthetic.csv --schema rules/sagittal_expert.yaml
     | lnhd fuse rules/sagittal_expert.yaml - --op wavg --alpha 0.5 > ufrb.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, write_json, write_output
-    from lnhd_cli.knowledge.fuse import (check_fuse_options, fuse as fuse_rules, report_lines,
-                                         source_labels)
+    from lnhd_cli.artifacts import atomic_write, check_outputs, write_json
+    from lnhd_cli.knowledge.fuse import check_fusion, fuse as fuse_rules, source_labels
+    from lnhd_cli.knowledge.fusion import declared_parameters
 
     check_outputs({"-o": output, "--report": report})
-    parsed_weights = check_fuse_options(
-        len(rules), op=op, alpha=alpha, weights=weights, median_a=median_a,
-        reliability=reliability, fill=fill, given={n for n in ("alpha", "weights", "median_a")
-                                                   if options.given(n)})
+    for name, users in declared_parameters().items():  # per-source weights are typed as text
+        if users[0][1].per_source:
+            parameters[name] = options.number_list(parameters[name], f"--{name.replace('_', '-')}")
+    check_fusion(len(rules), op=op, reliability=reliability, fill=fill, **parameters)
     _single_stdin(rules)
     bases = [_load_rules(path)[0] for path in rules]
     labels = source_labels(rules)
-    fused, done = fuse_rules(bases, labels, op=op, alpha=alpha, weights=parsed_weights,
-                             a=median_a, reliability=reliability, fill=fill)
-    for line in report_lines(done):
+    fused, done = fuse_rules(bases, labels, op=op, reliability=reliability, fill=fill,
+                             **parameters)
+    for line in _fusion_messages(done):
         console.message(line)
-    write_output(output, fused.to_yaml())
+    atomic_write(output, fused.to_yaml())
     if report:
         write_json(report, done)
 
@@ -475,7 +523,7 @@ def diff(
 
     Example: lnhd diff rules/sagittal_phase_expert.yaml rules/start/sagittal_phase.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs
     from lnhd_cli.knowledge.diff import diff_markdown, diff_rule_bases, diff_summary
 
     check_outputs({"-o": output})
@@ -484,7 +532,7 @@ def diff(
     labels = tuple("<stdin>" if path == "-" else path for path in (before, after))
     done = diff_rule_bases(a, b, labels)
     console.message(diff_summary(done))
-    write_output(output, json.dumps(done, indent=2) + "\n" if as_json else diff_markdown(done))
+    atomic_write(output, json.dumps(done, indent=2) + "\n" if as_json else diff_markdown(done))
 
 
 # ----------------------------------------------------------------------------- convert
@@ -507,7 +555,7 @@ def convert(
 
     Example: lnhd convert rules/sagittal_expert.yaml -o sagittal.fis
     """
-    from lnhd_cli.artifacts import check_outputs, read_text, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, read_text
     from lnhd_cli.yamlio import MAX_BYTES
     from lnhd_cli.fuzzy.interchange import (FORMATS, detect_format, format_of_path,
                                             read_rule_base, write_rule_base)
@@ -524,7 +572,7 @@ def convert(
     converted, warnings = write_rule_base(loaded, target)
     for line in loaded.warnings + warnings:
         console.warn(line)
-    write_output(output, converted)
+    atomic_write(output, converted)
 
 
 # ----------------------------------------------------------------------------- robot
@@ -594,9 +642,9 @@ def simulate(
     out: str = typer.Option(..., "--out", help="Folder for trajectory.csv, metrics.json, "
                             "zmp.png, manifest.json."),
     record_dd: Optional[str] = typer.Option(None, "--record-dd", help="Write the ticks as a DD "
-                                            "log (X, DX, swing, Y, DY, sway, phase, foot)."),
+                                            f"log ({', '.join(log_columns('DD'))})."),
     record_id: Optional[str] = typer.Option(None, "--record-id", help="Write the ticks as an ID "
-                                            "log (X, swing, X_next, Y, sway, Y_next, phase, foot)."),
+                                            f"log ({', '.join(log_columns('ID'))})."),
     fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 if the robot falls."),
 ):
     """Walk the URDF biped in PyBullet with a balance controller; write the artifacts.
@@ -688,17 +736,26 @@ def train(
                                                       "(several allowed; the training one always)."),
     keep: str = typer.Option("best", "--keep", help="best: the rules of the best walk without "
                              "exploration (the start included); last: the rules of the last walk."),
-    target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
+    target: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
                                                    "walk without exploration has at most this ZMP "
                                                    "RMS error (mm) in both planes."),
     out: str = typer.Option(..., "--out", help="Folder for rules/, the learning curve, critic, "
                             "metrics, plot, manifest and checkpoint."),
     resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
+    learner: str = typer.Option(DEFAULT_LEARNER, "--learner", help="The learner: "
+                                f"{', '.join(LEARNERS)} (docs/learning.md, \"Learners\")."),
+    settings: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE", help="A "
+                                                 "setting of the learner (repeat for several), "
+                                                 "for example --set sigma0=0.003."),
+    fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 (after writing "
+                                      "everything) if a training walk, or a walk of the "
+                                      "trained rules, fell."),
 ):
     """Improve balance rules by fuzzy reinforcement learning (GARIC-style actor-critic).
 
     Writes OUT/rules/*.yaml (every rule base, trained or kept), which
-    `lnhd simulate --rules OUT/rules/*.yaml` walks exactly as the learner walked them.
+    `lnhd simulate --rules OUT/rules/*.yaml --scenario S.yaml` walks exactly as the learner
+    walked them on S.yaml. A walk that falls is scored and learned from; training goes on.
 
     Example: lnhd train --scenario robots/scenarios/payload.yaml --feedback fuzzy --trials 25
     --seed 0 --out runs/train
@@ -707,14 +764,22 @@ def train(
 
     from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
     from lnhd_cli.knowledge.fuse import source_labels
-    from lnhd_cli.learning.train import TRAINING_FILES, Trainer, write_training
+    from lnhd_cli.learning.learner import parse_settings
+    from lnhd_cli.learning.train import (TRAINING_FILES, TrainingOptions, build_trainer,
+                                         earlier_rule_files, rule_file_names, write_training)
     from lnhd_cli.shipped import shipped_path
 
-    check_outputs(folder=out, folder_dirs=["rules"],
-                  folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json"])
-    options.finite(target_zmp_rms, "--target-zmp-rms", low=0.0, low_open=True)  # mm, as printed
     given = bool(rules or more_rules)
     rules = _default_rules((rules or []) + (more_rules or []))
+    names = rule_file_names(rules)
+    check_outputs(folder=out, folder_dirs=["rules"],
+                  folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json", *names])
+    options.finite(target, "--target-zmp-rms", low=0.0, low_open=True)  # mm, as printed
+    training = TrainingOptions(
+        feedback=feedback, init=init, learn=learn, seed=seed, trials=trials, keep=keep,
+        target=None if target is None else (target / 1000,) * 2,  # the library keeps metres
+        learner=learner, settings=parse_settings(settings or []))
+    training.check()
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
         raise InputError("--evaluation goes with --feedback fuzzy")
@@ -733,28 +798,45 @@ def train(
     eval_labels = source_labels(["training"] + list(eval_scenario or []))[1:]
     for label, path in zip(eval_labels, eval_scenario or []):
         evaluations[label] = _scenario(path)  # unique names: a stem may repeat or be "training"
-    trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
-                      learn=learn, seed=seed, trials=trials, keep=keep,
-                      target=None if target_zmp_rms is None else (target_zmp_rms / 1000,) * 2)
+    trainer = build_trainer(rule_bases, scene, training, evaluation=evaluation_base)
     trainer.validate()
     out_dir = check_out_dir(out)
+    stale = earlier_rule_files(out_dir, names)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
         trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
-    names = [f"rules/{label.replace(':', '_')}.yaml" for label in source_labels(rules)]
-    before, after = write_training(out_dir, trainer, names, evaluations)
+    before, after = write_training(out_dir, trainer, names, evaluations, replaces=stale)
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation
     if scenario and scenario != "-":
         inputs["scenario"] = scenario
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
-                   outputs=names + list(TRAINING_FILES), seed=seed)
+                   outputs=names + list(TRAINING_FILES), seed=seed, walk_seed=trainer.walk_seed_)
     for name in evaluations:
-        console.message(f"{name}: ZMP RMS {_mm(before[name])} before, {_mm(after[name])} after "
-                        "(sagittal/frontal)")
+        console.message(f"{name}: ZMP RMS {_zmp_text(before[name])} before, "
+                        f"{_zmp_text(after[name])} after (sagittal/frontal)")
+    falls = _falls(trainer.curve_, after)
+    if falls and fail_on_fall:
+        raise WorkError(falls)
+    if falls:
+        console.message(falls)
 
 
-def _mm(metrics: dict) -> str:
+def _falls(curve: list[dict], after: dict[str, dict]) -> str:
+    """What fell during training and after it, in a sentence ('' if nothing did)."""
+    parts = []
+    fell = [row["trial"] for row in curve if row["fell"]]
+    if fell:
+        parts.append(f"{len(fell)} of {len(curve)} training walks fell (walk "
+                     f"{', '.join(map(str, fell[:5]))}{', ...' if len(fell) > 5 else ''})")
+    after_fell = [name for name, metrics in after.items() if metrics["fell"]]
+    if after_fell:
+        parts.append(f"the trained rules fell on {', '.join(after_fell)}")
+    return "; ".join(parts)
+
+
+def _zmp_text(metrics: dict) -> str:
+    """A walk's ZMP RMS error per plane as the summary prints it: ``12.3/17.1 mm (fell)``."""
     if metrics["zmp_rms_x_m"] is None:
         return "undefined"
     fell = " (fell)" if metrics["fell"] else ""
@@ -866,35 +948,35 @@ def sweep(
 ):
     """Fuse, walk, train and walk again over a grid: which fusion beats the plain mean?
 
-    One point per combination of the file's operators, alphas, sources (expert,
-    data, both), seeds, feedback and training scenarios; every point walks the
-    evaluation scenarios before and after learning. A point that fails is
-    recorded and the sweep goes on (exit 1 at the end).
+    One point per combination of the file's operators, their parameters (alpha,
+    median_a, ...), sources (expert, data, both), seeds, feedback and training
+    scenarios; every point walks the evaluation scenarios before and after
+    learning. A grid over the file's max_points (10000) is refused. A point that
+    fails is recorded and the sweep goes on (exit 1 at the end).
 
     Example: lnhd sweep sweeps/fusion.yaml --quick --out runs/sweep-quick
     """
     import sys as _sys
 
-    from lnhd_cli.artifacts import check_out_dir, read_text, write_manifest
-    from lnhd_cli.learning.sweep import FIGURE, STATE, load_sweep, run_sweep
+    from lnhd_cli.artifacts import check_outputs, read_text, write_manifest
+    from lnhd_cli.learning.sweep import OUTPUTS, check_run, load_sweep, run_sweep, size
 
+    check_run(backend, workers)  # the options first, then the outputs, then the files
+    out_dir = check_outputs(folder=out, folder_files=[*OUTPUTS, "manifest.json"])
     if spec == "-":
         raise InputError("a sweep file names files relative to itself: give its path, not '-'")
     text, name = read_text(spec)
     plan = load_sweep(text, name, Path(spec).resolve().parent, quick=quick)
-    n_points = len(plan.points())
-    out_dir = check_out_dir(out)
-    with console.progress("sweep points", n_points) as advance:
+    with console.progress("sweep points", size(plan.spec)) as advance:
         counts = run_sweep(plan, out_dir, backend=backend, workers=workers, resume=resume,
                            advance=advance, message=console.warn)
-    outputs = ["results.csv", "summary.md", FIGURE, STATE]
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=plan.inputs,
-                   outputs=outputs, seed=None)
-    n = counts["points"]
-    console.message(f"{n} point{'s' * (n != 1)}: {counts['run']} run, {counts['skipped']} kept "
-                    f"from before, {counts['failed']} failed; summary: {out_dir / 'summary.md'}")
-    if counts["failed"]:
-        raise WorkError(f"{counts['failed']} of {counts['points']} points failed: their errors "
+                   outputs=list(OUTPUTS), seed=None)
+    n = counts.points
+    console.message(f"{n} point{'s' * (n != 1)}: {counts.run} run, {counts.skipped} kept "
+                    f"from before, {counts.failed} failed; summary: {out_dir / 'summary.md'}")
+    if counts.failed:
+        raise WorkError(f"{counts.failed} of {counts.points} points failed: their errors "
                         f"are in {out_dir / 'results.csv'}")
 
 

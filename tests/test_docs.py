@@ -102,6 +102,9 @@ def pipeline_report_is_complete(out, messages):
     metrics = json.loads((out / "metrics.json").read_text())
     assert all(part["same_as_shipped"] for part in metrics["integration"].values())
     assert len(metrics["goals"]) == 4 and all(isinstance(g["met"], bool) for g in metrics["goals"])
+    assert [g["id"] for g in metrics["goals"]] == [  # the quick run walks one unseen scenario
+        "unseen-heldout_stride", "fuzzy-feedback-sagittal", "fuzzy-feedback-frontal",
+        "walks-to-target"]
     # the manifest lists what this run wrote, and only that
     listed = set(json.loads((out / "manifest.json").read_text())["outputs"])
     made = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()}
@@ -135,7 +138,7 @@ def test_every_command_help_example_runs(run, at_root_copy, command):
 
 
 @pytest.mark.parametrize("package", ["lnhd_cli", "lnhd_cli.fuzzy", "lnhd_cli.knowledge",
-                                     "lnhd_cli.robot"])
+                                     "lnhd_cli.robot", "lnhd_cli.learning"])
 def test_every_public_name_imports_and_has_a_docstring(package):
     import importlib
 

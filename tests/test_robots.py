@@ -277,10 +277,10 @@ def test_train_on_another_robot_starts_from_rules_scaled_to_its_sole(run, tmp_pa
 
 
 def test_a_robot_file_travels_to_a_sweep_point_with_its_urdf(tmp_path):
-    from lnhd_cli.learning.sweep import _robot_files, _robots_here
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.learning.sweep.point import _robots_here
+    from lnhd_cli.robot.legs import load_robot, robot_texts
 
-    texts = _robot_files(str(ROBOTS / "reach.yaml"))
+    texts = robot_texts(str(ROBOTS / "reach.yaml"))
     assert sorted(texts) == [str(ROBOTS / "reach.urdf"), str(ROBOTS / "reach.yaml")]
     elsewhere = {f"/elsewhere/{name.rsplit('/', 1)[1]}": text for name, text in texts.items()}
     here = _robots_here(elsewhere, tmp_path)

@@ -32,6 +32,9 @@ TINY = ("lnhd: 1\nsweep:\n  op: [mean]\n  sources: [expert, both]\ntrials: 0\n"
         "train: short.yaml\nevaluate: [short.yaml, other.yaml]\n")
 
 
+ONE = "lnhd: 1\nsweep: {sources: [expert]}\ntrials: 0\nevaluate: [short.yaml]\n"  # one walk
+
+
 def rows(path):
     with open(path, newline="") as handle:
         return list(csv.DictReader(handle))
@@ -45,6 +48,8 @@ def rows(path):
      "give: use wavg or a mean"),
     ("sweep:\n  alpha: [0.5, 1.5]\n", "3:16", "sweep.alpha.1: Input should be less than or "
      "equal to 1"),
+    ("sweep:\n  median_a: [-1]\n", "3:14", "sweep.median_a.0: Input should be greater than or "
+     "equal to 0"),
     ("sweep:\n  seed: [0, 1, 0]\n", "3:16", "sweep.seed.2: 0 is given twice"),
     ("sweep:\n  op: [prod, product]\n", "3:14", "sweep.op.1: prod is given twice"),
     ("sweep:\n  sources: [expert, nobody]\n", "3:21", "sweep.sources.1: Input should be "
@@ -66,6 +71,66 @@ def test_sweep_file_errors_are_located(run, folder, body, where, message):
     assert result.stderr == f"error: {path}:{where}: {message}\n"
 
 
+@pytest.mark.parametrize("args, message", [
+    (["--backend", "slurm"], "--backend: unknown value 'slurm': use local or ray"),
+    (["--workers", "0"], "--workers must be at least 1"),
+])
+def test_the_options_are_checked_before_the_sweep_file(run, folder, args, message):
+    result = run("sweep", folder / "missing.yaml", "--out", folder / "out", *args)
+    assert (result.exit_code, result.stderr) == (2, f"error: {message}\n")
+    assert not (folder / "out").exists()
+
+
+@pytest.mark.parametrize("output", ["results.csv", "summary.md", "fusion.png", "points.json",
+                                    "manifest.json"])
+def test_every_output_is_checked_before_any_point_runs(run, folder, output):
+    out = folder / "out"
+    (out / output).mkdir(parents=True)
+    result = run("sweep", spec(folder, TINY), "--out", out)
+    assert (result.exit_code, result.stderr) == (
+        2, f"error: --out {out / output}: is a folder, not a file\n")
+    assert [p.name for p in out.iterdir()] == [output]  # nothing written
+
+
+@pytest.mark.parametrize("body, shipped", [
+    ("evaluate: [bad.txt]\n", None),
+    ("trials: 1\ntrain: bad.txt\n", None),
+    ("evaluation: bad.txt\n", "rules/evaluation.yaml"),
+    ("experts: {sagittal: bad.txt}\n", "rules/sagittal_expert.yaml"),
+    ("demonstration: bad.txt\n", "data/biped_demo_dd.csv")])
+def test_a_file_the_sweep_names_that_is_not_utf8_is_refused_naming_it(run, folder, root, body,
+                                                                     shipped):
+    bad = folder / "bad.txt"
+    text = (root / shipped).read_text() if shipped else SHORT
+    bad.write_bytes(text.encode() + b"# caf\xe9\n")
+    if "evaluate:" not in body:
+        body += "evaluate: [short.yaml]\n"
+    if "trials:" not in body:
+        body += "trials: 0\n"
+    result = run("sweep", spec(folder, "lnhd: 1\nsweep: {sources: [expert]}\n" + body),
+                 "--out", folder / "out")
+    assert (result.exit_code, result.stderr) == (
+        2, f"error: {bad}:{text.count(chr(10)) + 1}:6: not UTF-8 text: byte 0xe9 cannot be "
+           "decoded\n")
+
+
+def test_a_grid_larger_than_max_points_is_refused_at_once(run, folder):
+    values = ", ".join(str(k) for k in range(1000))
+    huge = spec(folder, f"lnhd: 1\nsweep:\n  op: [wavg]\n  seed: [{values}]\n"
+                        f"  alpha: [{', '.join(str(k / 1000) for k in range(1000))}]\n"
+                        "trials: 1\ntrain: short.yaml\nevaluate: [short.yaml]\n")
+    result = run("sweep", huge, "--out", folder / "out")
+    assert (result.exit_code, result.stderr) == (
+        2, f"error: {huge}:2:1: sweep: the grid has 1000000 points, more than max_points "
+           "(10000): set max_points: 1000000 to run them all\n")
+    small = spec(folder, "lnhd: 1\nsweep: {sources: [expert, data, both]}\nmax_points: 2\n"
+                         "trials: 0\nevaluate: [short.yaml]\n")
+    result = run("sweep", small, "--out", folder / "out")
+    assert result.stderr == (f"error: {small}:2:1: sweep: the grid has 3 points, more than "
+                             "max_points (2): set max_points: 3 to run them all\n")
+    assert not (folder / "out").exists()
+
+
 def test_learning_needs_a_training_scenario(run, folder):
     path = spec(folder, "lnhd: 1\ntrials: 2\nevaluate: [short.yaml]\n")
     result = run("sweep", path, "--out", folder / "out")
@@ -73,7 +138,7 @@ def test_learning_needs_a_training_scenario(run, folder):
                                                     "trials is 2 (learning needs a training "
                                                     "scenario)\n")
     plan = sw.load_sweep("lnhd: 1\ntrials: 0\nevaluate: [short.yaml]\n", "s.yaml", folder)
-    assert [p["id"] for p in plan.points()] == ["sources=both op=wavg alpha=0.5"]
+    assert [job.id for job in sw.jobs(plan)] == ["sources=both op=wavg alpha=0.5"]
 
 
 def test_missing_evaluate_and_stdin(run, folder):
@@ -91,17 +156,32 @@ def test_grid_points_use_only_what_matters(folder):
             "  sources: [expert, data, both]\n  seed: [0, 1]\ntrials: 3\ntrain: short.yaml\n"
             "evaluate: [short.yaml]\nquick: {sweep: {seed: [5]}, trials: 0}\n")
     plan = sw.load_sweep(text, "s.yaml", folder)
-    ids = [p["id"] for p in plan.points()]
+    ids = [job.id for job in sw.jobs(plan)]
+    assert sw.size(plan.spec) == len(ids)
     # expert, data: once each; mean, max: alpha unused; wavg at both alphas; times 2 seeds
     assert len(ids) == (1 + 1 + 2 + 2) * 2 and len(set(ids)) == len(ids)
     assert "train=short sources=both op=wavg alpha=0.25 feedback=fuzzy seed=1" in ids
     assert "train=short sources=expert feedback=fuzzy seed=0" in ids
-    quick = sw.load_sweep(text, "s.yaml", folder, quick=True).points()
+    quick = list(sw.jobs(sw.load_sweep(text, "s.yaml", folder, quick=True)))
     # trials 0: seed and feedback unused, each start once; scenarios shortened
-    assert [p["id"] for p in quick] == ["sources=expert", "sources=data", "sources=both op=mean",
+    assert [job.id for job in quick] == ["sources=expert", "sources=data", "sources=both op=mean",
                                        "sources=both op=wavg alpha=0.25",
                                        "sources=both op=wavg alpha=0.75", "sources=both op=max"]
-    assert quick[0]["evaluate"]["short"]["duration"] == 1.0  # already shorter than --quick's
+    assert quick[0].evaluate["short"]["duration"] == 1.0  # already shorter than --quick's
+
+
+def test_every_number_an_operator_declares_is_a_grid_dimension(folder):
+    text = ("lnhd: 1\nsweep:\n  op: [median, wavg, mean]\n  median_a: [0.3, 0.7]\n"
+            "  alpha: [0.25]\ntrials: 0\nevaluate: [short.yaml]\n")
+    plan = sw.load_sweep(text, "s.yaml", folder)
+    jobs = list(sw.jobs(plan))
+    assert [job.id for job in jobs] == [
+        "sources=both op=median median_a=0.3", "sources=both op=median median_a=0.7",
+        "sources=both op=wavg alpha=0.25", "sources=both op=mean"] and sw.size(plan.spec) == 4
+    assert jobs[0].rules != jobs[1].rules
+    assert sw.result_columns()[:7] == ["train", "sources", "op", "median_a", "alpha",
+                                       "feedback", "seed"]
+    assert sw.label(("both", "median", 0.3, None)) == "median median_a 0.3"
 
 
 def test_start_rule_bases_by_source():
@@ -123,9 +203,9 @@ def test_shipped_sweep_validates():
     full = sw.load_sweep(path.read_text(), str(path), path.parent)
     assert set(full.evaluate) == {"heldout_stride", "heldout_load", "heldout_shove",
                                   "heldout_downhill"} and list(full.train) == ["payload"]
-    assert len(full.points()) == 60
+    assert len(list(sw.jobs(full))) == sw.size(full.spec) == 60
     quick = sw.load_sweep(path.read_text(), str(path), path.parent, quick=True)
-    assert len(quick.points()) == 2
+    assert len(list(sw.jobs(quick))) == sw.size(quick.spec) == 2
     assert quick.evaluate["heldout_shove"].duration == QUICK["duration"]
 
 
@@ -160,11 +240,59 @@ def test_one_and_two_workers_give_the_same_results_and_resume_skips(run, folder)
     assert (two / "results.csv").read_bytes() == (one / "results.csv").read_bytes()
 
 
+def test_no_more_worker_processes_than_points(run, folder, monkeypatch):
+    from concurrent.futures import ProcessPoolExecutor
+
+    from lnhd_cli.learning.sweep import backends
+
+    asked = []
+
+    class Pool(ProcessPoolExecutor):
+        def __init__(self, max_workers):
+            asked.append(max_workers)
+            super().__init__(max_workers)
+
+    monkeypatch.setattr(backends, "ProcessPoolExecutor", Pool)
+    assert run("sweep", spec(folder, ONE), "--out", folder / "out", "--workers", 16).exit_code == 0
+    assert asked == [1]
+
+
 def test_resume_needs_points(run, folder):
     path = spec(folder, TINY)
     result = run("sweep", path, "--out", folder / "new", "--resume")
     assert (result.exit_code, result.stderr) == (
         2, f"error: {folder / 'new' / 'points.json'}: --resume: no points.json in {folder / 'new'}\n")
+
+
+DAMAGED_POINTS = [  # what is done to the first stored point -> the message after the file
+    (lambda p: p.pop("before"), "point 1: before: Field required"),
+    (lambda p: p.update(walks="4"), "point 1: walks: Input should be a valid integer"),
+    (lambda p: p["before"]["short"].update(fell="no"),
+     "point 1: before.short.fell: Input should be a valid boolean"),
+    (lambda p: p.update(extra=1), "point 1: extra: Extra inputs are not permitted"),
+    (lambda p: p.clear(), "point 1: id: Field required"),
+]
+
+
+def test_a_damaged_points_file_is_refused_naming_it(run, folder):
+    path = spec(folder, ONE)
+    out = folder / "out"
+    assert run("sweep", path, "--out", out).exit_code == 0
+    state = out / "points.json"
+    good = state.read_text()
+    for damage, message in DAMAGED_POINTS:
+        stored = json.loads(good)
+        damage(stored["points"][0])
+        state.write_text(json.dumps(stored))
+        result = run("sweep", path, "--out", out, "--resume")
+        assert (result.exit_code, result.stderr) == (
+            2, f"error: {state}: --resume: not a points.json of lnhd sweep (damaged or foreign): "
+               f"{message}\n"), message
+    for text in ("{", '{"points": 3}', "[]"):
+        state.write_text(text)
+        result = run("sweep", path, "--out", out, "--resume")
+        assert (result.exit_code, result.stderr) == (
+            2, f"error: {state}: --resume: not a points.json of lnhd sweep (damaged or foreign)\n")
 
 
 def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
@@ -189,7 +317,8 @@ def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
 
 
 def _row(op, alpha, seed, scenario, before, after, sources="both"):
-    return {"train": "t", "sources": sources, "op": op, "alpha": alpha, "feedback": "fuzzy",
+    return {"train": "t", "sources": sources, "op": op, "median_a": None, "alpha": alpha,
+            "feedback": "fuzzy",
             "seed": seed, "scenario": scenario, "error": None,
             "zmp_rms_x_before_mm": before, "zmp_rms_y_before_mm": before, "fell_before": 0,
             "zmp_rms_x_after_mm": after, "zmp_rms_y_after_mm": after, "fell_after": 0}
@@ -203,7 +332,7 @@ def test_the_answer_names_the_fusion_that_beat_the_plain_mean():
     table += [_row(None, None, s, sc, 12.0, 12.0, sources="expert") for s in (0, 1)
               for sc in ("a", "b")]
     configs = sw.aggregate(table)[("t", "fuzzy")]
-    assert configs[("both", "mean", None)]["after"].spread == 0.5
+    assert configs[("both", "mean", None, None)]["after"].spread == 0.5
     assert sw.answer(configs, "after") == (
         "After learning, the plain mean scored 8.50 mm (mean ZMP RMS error of both planes over 2 "
         "evaluation scenarios and the seeds, 0 falls); 1 of 2 other fusions beat it (wavg alpha "
@@ -216,12 +345,12 @@ def test_the_answer_names_the_fusion_that_beat_the_plain_mean():
         "alpha 0.75, scored 10.00 mm (+0.00 mm, +0.0 %, 0 falls). Without fusion: expert only "
         "12.00 mm.")
     assert math.isnan(sw.aggregate([dict(table[0], zmp_rms_x_after_mm=None)])[("t", "fuzzy")][
-        ("both", "mean", None)]["after"].mean)
+        ("both", "mean", None, None)]["after"].mean)
 
 
 @pytest.mark.skipif(importlib.util.find_spec("ray") is not None, reason="ray is installed")
 def test_ray_backend_without_ray(run, folder):
-    result = run("sweep", spec(folder, TINY), "--out", folder / "out", "--backend", "ray")
+    result = run("sweep", folder / "missing.yaml", "--out", folder / "out", "--backend", "ray")
     assert (result.exit_code, result.stderr) == (2, "error: --backend ray needs Ray: pip install "
                                                     "'lnhd[ray]'\n")
 

@@ -92,6 +92,19 @@ def leg_ik(geometry: BipedGeometry, side: str, trunk_pos, trunk_rot, ankle_pos, 
     return kajita_leg(geometry, side)(trunk_pos, trunk_rot, ankle_pos, foot_rot)
 
 
+def _entries(trunk_rot, foot_rot) -> tuple:
+    """The rotations' entries, then those of trunk^T foot the hip rotation needs (trunk^T foot
+    Rx(-ankle_roll) Ry(-ankle_pitch - knee))."""
+    (t00, t01, t02), (t10, t11, t12), (t20, t21, t22) = trunk_rot
+    (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = foot_rot
+    m = (t00 * f01 + t10 * f11 + t20 * f21, t00 * f02 + t10 * f12 + t20 * f22,
+         t01 * f01 + t11 * f11 + t21 * f21, t01 * f02 + t11 * f12 + t21 * f22,
+         t02 * f00 + t12 * f10 + t22 * f20, t02 * f01 + t12 * f11 + t22 * f21,
+         t02 * f02 + t12 * f12 + t22 * f22)
+    return (t00, t01, t02, t10, t11, t12, t20, t21, t22, f00, f01, f02, f10, f11, f12, f20, f21,
+            f22) + m
+
+
 def kajita_leg(geometry: BipedGeometry, side: str):
     """:func:`leg_ik` for one leg, its lengths bound: ``solve(trunk_pos, trunk_rot, ankle_pos,
     foot_rot)``. Plain floats in straight-line code, not numpy: it runs twice per physics
@@ -105,24 +118,12 @@ def kajita_leg(geometry: BipedGeometry, side: str):
     sqrt, acos, asin, atan2, sin, cos = math.sqrt, math.acos, math.asin, math.atan2, math.sin, math.cos
     pi, half_pi = math.pi, math.pi / 2
 
-    rotations = {}  # (trunk_rot, foot_rot) objects -> their entries (the walker's are constant)
-
-    def entries(trunk_rot, foot_rot):
-        (t00, t01, t02), (t10, t11, t12), (t20, t21, t22) = trunk_rot
-        (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = foot_rot
-        # hip rotation = trunk^T foot Rx(-ankle_roll) Ry(-ankle_pitch - knee): trunk^T foot's
-        # entries used
-        m = (t00 * f01 + t10 * f11 + t20 * f21, t00 * f02 + t10 * f12 + t20 * f22,
-             t01 * f01 + t11 * f11 + t21 * f21, t01 * f02 + t11 * f12 + t21 * f22,
-             t02 * f00 + t12 * f10 + t22 * f20, t02 * f01 + t12 * f11 + t22 * f21,
-             t02 * f02 + t12 * f12 + t22 * f22)
-        return (t00, t01, t02, t10, t11, t12, t20, t21, t22, f00, f01, f02, f10, f11, f12, f20,
-                f21, f22) + m
+    rotations = {}  # the last (trunk_rot, foot_rot) objects and their entries
 
     def solve(trunk_pos, trunk_rot, ankle_pos, foot_rot) -> list[float]:
         known = rotations.get("last")
         if known is None or known[0] is not trunk_rot or known[1] is not foot_rot:
-            known = rotations["last"] = (trunk_rot, foot_rot, entries(trunk_rot, foot_rot))
+            known = rotations["last"] = (trunk_rot, foot_rot, _entries(trunk_rot, foot_rot))
         (t00, t01, t02, t10, t11, t12, t20, t21, t22, f00, f01, f02, f10, f11, f12, f20, f21, f22,
          m01, m02, m11, m12, m20, m21, m22) = known[2]
         d0 = float(trunk_pos[0]) + t00 * h0 + t01 * h1 + t02 * h2 - float(ankle_pos[0])
