@@ -1,6 +1,7 @@
 """The biped as a ``gymnasium.Env``: one episode is one walk of the scenario.
 
-- action: the two hip shifts (sagittal, frontal) in metres, within ``±MAX_SHIFT``;
+- action: the two hip shifts (sagittal, frontal) in metres, within the walker's bounds
+  (``±MAX_SHIFT`` on the shipped biped, in proportion to the sole on another robot);
 - observation (float32): the registered channels (:data:`~lnhd_cli.robot.channels.CHANNELS`)
   in their order, clipped to their bounds (shipped: X, DX, Y, DY in m within
   ±``OBS_LIMIT``; phase; foot); ``OBSERVATION_INDEX`` maps a name to its place;
@@ -27,7 +28,8 @@ from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import RuleBase
 from lnhd_cli.robot.channels import CHANNELS, OBS_LIMIT  # noqa: F401 (OBS_LIMIT: re-exported)
 from lnhd_cli.robot.scenario import Scenario
-from lnhd_cli.robot.sim import MAX_SHIFT, Walker
+from lnhd_cli.robot.legs import load_robot
+from lnhd_cli.robot.sim import Walker, shift_bounds
 
 FEEDBACKS = ("numeric", "fuzzy")
 SLOPE_STEP = 1e-6  # m, central difference of the evaluation (exact between its kinks)
@@ -89,7 +91,9 @@ class BipedBalanceEnv(gym.Env):
         super().__init__()
         self.scenario = scenario or Scenario()
         self.feedback = FeedbackSignal(feedback, evaluation)
-        self.action_space = spaces.Box(-MAX_SHIFT, MAX_SHIFT, shape=(2,), dtype=np.float32)
+        self._bound = np.array(shift_bounds(load_robot(self.scenario.robot)))  # per plane
+        self.action_space = spaces.Box(-self._bound.astype(np.float32),
+                                       self._bound.astype(np.float32), dtype=np.float32)
         low, high = CHANNELS.bounds()
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
         self.observation_index = {name: i for i, name in enumerate(CHANNELS)}
@@ -113,7 +117,7 @@ class BipedBalanceEnv(gym.Env):
         return self._observe(self.last), {"time": 0.0}
 
     def step(self, action):
-        action = np.clip(np.asarray(action, dtype=float), -MAX_SHIFT, MAX_SHIFT)
+        action = np.clip(np.asarray(action, dtype=float), -self._bound, self._bound)
         obs = self.walker.step(float(action[0]), float(action[1]))
         self.last = obs
         reward = self.feedback(obs)

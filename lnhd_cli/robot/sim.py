@@ -84,6 +84,13 @@ class RunRecord:
     wall_time: float = 0.0
 
 
+def shift_bounds(model) -> tuple[float, float]:
+    """The hip shifts' bounds (m, sagittal and frontal) on a :class:`legs.Robot`: ``MAX_SHIFT``
+    in proportion to its sole's length and width (the shipped biped's: ``MAX_SHIFT``)."""
+    scale = model.scale
+    return MAX_SHIFT * scale[0], MAX_SHIFT * scale[1]
+
+
 def _with_payload(model, mass: float, offset) -> str:
     """URDF text of the robot with the payload as a link fixed to the trunk (meshes named by
     absolute paths: the copy lives elsewhere)."""
@@ -152,8 +159,8 @@ class Walker:
         check_gait(scenario, self.model)
         self._solvers = solvers(self.model)
         self._solve_left, self._solve_right = self._solvers["left"], self._solvers["right"]
-        scale = self.model.scale  # shift bounds in proportion to the sole, per plane
-        self.max_shift = (MAX_SHIFT * scale[0], MAX_SHIFT * scale[1])
+        self.max_shift = shift_bounds(self.model)
+        scale = self.model.scale
         self._rate_limit = (RATE_LIMIT * scale[0], RATE_LIMIT * scale[1])
         self.dt = scenario.physics.timestep
         self.substeps = max(1, int(round(1.0 / (scenario.control_rate * self.dt))))
