@@ -9,8 +9,10 @@ checks, logging, and the fuzzy controller at 60 Hz (the default start, scaled to
 robot's sole). The payload scenario, 7 s. Bare: stepSimulation alone on the same
 world. The three loops of a robot run in turn, ``--repeats`` times, and each keeps
 its fastest run, so that they see the same load on a shared machine; the load
-average is printed with the figures. Wall-clock rates, and the same ratios in CPU
-time of this process (less moved by other processes). Default robot: the shipped
+average is printed with the figures. Wall-clock rates, the same ratios in CPU time
+of this process (less moved by other processes), and the median over the rounds of
+each round's CPU ratio (a loop against the bare run just before it: the steadiest
+figure when the load drifts). Default robot: the shipped
 biped; give more with --robot (tests/robots/ holds some).
 Target: the controlled loop at no less than 0.7 of the bare physics rate.
 """
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import time
 from pathlib import Path
 
@@ -68,17 +71,16 @@ def controlled(robot: str, seconds: float, kind: str) -> tuple[float, float]:
     return walker.k / elapsed, walker.k / cpu
 
 
-def measure(robot: str, seconds: float, repeats: int) -> dict[str, tuple[float, float]]:
-    """loop -> (fastest wall rate, fastest CPU rate), the loops run in turn."""
+def measure(robot: str, seconds: float, repeats: int) -> dict[str, list[tuple[float, float]]]:
+    """loop -> its (wall rate, CPU rate) per round; a round runs every loop once, in turn."""
     loops = {"bare stepSimulation": lambda: bare(robot, seconds),
              "full loop, controller none": lambda: controlled(robot, seconds, "none"),
              "full loop, controller fuzzy": lambda: controlled(robot, seconds, "fuzzy")}
-    best = {name: (0.0, 0.0) for name in loops}
+    rounds = {name: [] for name in loops}
     for _ in range(repeats):
         for name, run in loops.items():
-            wall, cpu = run()
-            best[name] = (max(best[name][0], wall), max(best[name][1], cpu))
-    return best
+            rounds[name].append(run())
+    return rounds
 
 
 def main():
@@ -91,13 +93,17 @@ def main():
     robots = args.robot or [str(ROOT / "robots/urdf/biped.urdf")]
     print(f"load average before: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     print(f"{'robot':16s} {'loop':30s} {'ticks/s':>8s} {'/ bare':>7s} {'CPU / bare':>10s} "
-          f"{'x real time':>11s}")
+          f"{'median':>7s} {'x real time':>11s}")
     for robot in robots:
-        rows = measure(robot, args.seconds, args.repeats)
-        base_wall, base_cpu = rows["bare stepSimulation"]
-        for name, (wall, cpu) in rows.items():
+        rounds = measure(robot, args.seconds, args.repeats)
+        bare_rounds = rounds["bare stepSimulation"]
+        base_wall, base_cpu = (max(r[i] for r in bare_rounds) for i in (0, 1))
+        for name, runs in rounds.items():
+            wall, cpu = (max(r[i] for r in runs) for i in (0, 1))
+            # the ratio of each round's loop to the same round's bare run, median over rounds
+            median = statistics.median(r[1] / b[1] for r, b in zip(runs, bare_rounds))
             print(f"{Path(robot).stem:16s} {name:30s} {wall:8,.0f} {wall / base_wall:7.2f} "
-                  f"{cpu / base_cpu:10.2f} {wall / 240:11.1f}")
+                  f"{cpu / base_cpu:10.2f} {median:7.2f} {wall / 240:11.1f}")
     print(f"load average after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
 
 

@@ -148,6 +148,7 @@ class Engine:
         self._starts = np.searchsorted(sorted_terms, self._present)
         self._fast = self._build_fast_path()
         self._one = self._build_single_sample()
+        self._last_one: tuple = (None, math.nan)  # evaluate_one's last (inputs, output)
 
     # ------------------------------------------------------------------ memberships
     def memberships(self, x: np.ndarray) -> np.ndarray:
@@ -334,18 +335,34 @@ class Engine:
                 if self.rule_inputs[r, i] == self._ones_column:
                     free |= 1 << r
             per_input.append((entries, free))
-        tables = [(list(c), 1.0 if len(c) % 2 else -1.0, *self._subset_tables.table(k))
-                  for k, c in enumerate(self._subsets)] if centroid else None
-        rule_cols = self.rule_inputs.tolist()
+        tables = None
+        if centroid:  # per subset: its first term, the others, sign, sorted m and the sums
+            tables = []
+            for k, c in enumerate(self._subsets):
+                m, cum_m, cum_ym, cum_y = self._subset_tables.table(k)
+                tables.append((c[0], list(c[1:]), 1.0 if len(c) % 2 else -1.0, m, cum_m, cum_ym,
+                               cum_y, len(m), cum_y[len(m)]))
+        ones = self._ones_column
+        rule_cols = [[col for col in row if col != ones] for row in self.rule_inputs.tolist()]
         return (per_input, tables, rule_cols, self.rule_weight.tolist(), self.rule_output.tolist(),
                 self.lows.tolist(), self.highs.tolist())
 
     def evaluate_one(self, *values: float) -> float:
-        """One input vector -> one output, the same value as ``self([values])[0]``."""
+        """One input vector -> one output, the same value as ``self([values])[0]``. The same
+        inputs as the last call's (a controller reading the phase while the robot stands)
+        are answered from memory."""
+        if values == self._last_one[0]:
+            return self._last_one[1]
         if self._one is None:
-            return float(self(np.array([values], dtype=float))[0])
+            value = float(self(np.array([values], dtype=float))[0])
+        else:
+            value = self._evaluate_single(values)
+        self._last_one = (values, value)
+        return value
+
+    def _evaluate_single(self, values) -> float:
         per_input, tables, rule_cols, weights, rule_term, lows, highs = self._one
-        mu = {}
+        mu = [0.0] * self._ones_column  # membership per term column (0 where it was not hit)
         candidates = -1
         for i, (entries, free) in enumerate(per_input):
             x = min(max(float(values[i]), lows[i]), highs[i])
@@ -368,9 +385,9 @@ class Engine:
             if strength > levels[t]:
                 levels[t] = strength
         area = moment = 0.0
-        for members, sign, m, cum_m, cum_ym, cum_y in tables:
-            h = levels[members[0]]
-            for t in members[1:]:
+        for first, others, sign, m, cum_m, cum_ym, cum_y, n, cum_y_n in tables:
+            h = levels[first]
+            for t in others:
                 if levels[t] < h:
                     h = levels[t]
             if h <= 0.0:
@@ -378,30 +395,29 @@ class Engine:
             if h > 1.0:
                 h = 1.0
             j = bisect_left(m, h)
-            n = len(m)
             area += sign * (cum_m[j] + h * (n - j))
-            moment += sign * (cum_ym[j] + h * (cum_y[n] - cum_y[j]))
+            moment += sign * (cum_ym[j] + h * (cum_y_n - cum_y[j]))
         return moment / area if area > _EMPTY_AREA else math.nan
 
 
-    def _fired(self, candidates: int, mu: dict, rule_cols, weights):
+    @staticmethod
+    def _fired(candidates: int, mu: list, rule_cols, weights):
         """(rule, strength) of the ``candidates`` (a bit per rule), lowest first: the AND (min)
-        of the memberships ``mu`` times the weight, dust below ``_NEGLIGIBLE`` made 0."""
-        ones = self._ones_column
+        of the memberships ``mu`` of its terms ``rule_cols`` times the weight, dust below
+        ``_NEGLIGIBLE`` made 0."""
         while candidates:
             low = candidates & -candidates
             candidates ^= low
             r = low.bit_length() - 1
             strength = 1.0
             for col in rule_cols[r]:
-                if col != ones:
-                    m = mu.get(col, 0.0)
-                    if m < strength:
-                        strength = m
+                m = mu[col]
+                if m < strength:
+                    strength = m
             strength *= weights[r]
             yield r, (strength if strength >= _NEGLIGIBLE else 0.0)
 
-    def _one_wavg(self, candidates: int, mu: dict, rule_cols, weights) -> float:
+    def _one_wavg(self, candidates: int, mu: list, rule_cols, weights) -> float:
         """The wavg output of one sample from its candidate rules: the strengths in plain
         floats, the weighted mean by the same numpy calls as :meth:`_infer` (the same bits)."""
         strengths = [0.0] * self.n_rules
