@@ -48,6 +48,14 @@ class GaitPlan:
         """Height of the (possibly sloped) ground at ``x``."""
         return np.asarray(x) * math.tan(self.slope)
 
+    def as_lists(self) -> tuple[list, list, list]:
+        """The COM path and the left and right ankle paths as nested lists (the walker's
+        per-step reads), made once per plan: a remembered plan serves many walks."""
+        if self.__dict__.get("_lists") is None:
+            self.__dict__["_lists"] = (self.com.tolist(), self.feet["left"].tolist(),
+                                       self.feet["right"].tolist())
+        return self.__dict__["_lists"]
+
 
 @functools.lru_cache(maxsize=8)
 def preview_gains(dt: float, zc: float, steps: int, q: float = 1.0, r: float = 1e-6):

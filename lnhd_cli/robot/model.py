@@ -116,6 +116,7 @@ def kajita_leg(geometry: BipedGeometry, side: str):
     reach = MAX_REACH * (a + b)
     ab2 = 2 * a * b
     sqrt, acos, asin, atan2, sin, cos = math.sqrt, math.acos, math.asin, math.atan2, math.sin, math.cos
+    copysign, hypot = math.copysign, math.hypot
     pi, half_pi = math.pi, math.pi / 2
 
     rotations = {}  # the last (trunk_rot, foot_rot) objects and their entries
@@ -126,9 +127,9 @@ def kajita_leg(geometry: BipedGeometry, side: str):
             known = rotations["last"] = (trunk_rot, foot_rot, _entries(trunk_rot, foot_rot))
         (t00, t01, t02, t10, t11, t12, t20, t21, t22, f00, f01, f02, f10, f11, f12, f20, f21, f22,
          m01, m02, m11, m12, m20, m21, m22) = known[2]
-        d0 = float(trunk_pos[0]) + t00 * h0 + t01 * h1 + t02 * h2 - float(ankle_pos[0])
-        d1 = float(trunk_pos[1]) + t10 * h0 + t11 * h1 + t12 * h2 - float(ankle_pos[1])
-        d2 = float(trunk_pos[2]) + t20 * h0 + t21 * h1 + t22 * h2 - float(ankle_pos[2])
+        d0 = trunk_pos[0] + t00 * h0 + t01 * h1 + t02 * h2 - ankle_pos[0]
+        d1 = trunk_pos[1] + t10 * h0 + t11 * h1 + t12 * h2 - ankle_pos[1]
+        d2 = trunk_pos[2] + t20 * h0 + t21 * h1 + t22 * h2 - ankle_pos[2]
         r0 = f00 * d0 + f10 * d1 + f20 * d2  # hip from the ankle, in the foot frame
         r1 = f01 * d0 + f11 * d1 + f21 * d2
         r2 = f02 * d0 + f12 * d1 + f22 * d2
@@ -136,14 +137,19 @@ def kajita_leg(geometry: BipedGeometry, side: str):
         if c > reach:
             r0, r1, r2 = r0 * (reach / c), r1 * (reach / c), r2 * (reach / c)
             c = reach
-        knee = acos(max(-1.0, min(1.0, (c * c - a * a - b * b) / ab2)))
-        alpha = asin(max(-1.0, min(1.0, a * sin(pi - knee) / c)))
+        # clip(v) as max(-1, min(1, v)) gives it, NaN included, without two builtin calls
+        v = (c * c - a * a - b * b) / ab2
+        v = v if v < 1.0 else 1.0
+        knee = acos(v if v > -1.0 else -1.0)
+        v = a * sin(pi - knee) / c
+        v = v if v < 1.0 else 1.0
+        alpha = asin(v if v > -1.0 else -1.0)
         ankle_roll = atan2(r1, r2)
         if ankle_roll > half_pi:
             ankle_roll -= pi
         elif ankle_roll < -half_pi:
             ankle_roll += pi
-        ankle_pitch = -atan2(r0, math.copysign(math.hypot(r1, r2), r2)) - alpha
+        ankle_pitch = -atan2(r0, copysign(hypot(r1, r2), r2)) - alpha
         cr, sr = cos(-ankle_roll), sin(-ankle_roll)
         n10, n11, n12 = m01 * cr + m02 * sr, m11 * cr + m12 * sr, m21 * cr + m22 * sr
         n22 = -m21 * sr + m22 * cr

@@ -284,13 +284,13 @@ class Walker:
         self._slope_tan = math.tan(self.plan.slope)
         self._foot_rot = rot_y(-self.plan.slope).tolist()
         # plain lists and floats for the per-step hot path
-        self._com_path = self.plan.com.tolist()
-        self._feet_left, self._feet_right = (self.plan.feet[s].tolist() for s in SIDES)
+        self._com_path, self._feet_left, self._feet_right = self.plan.as_lists()
         self._last_k = len(self.plan.time) - 1
         self._trunk_z = float(self.trunk_height)
         self._fall_z = FALL_HEIGHT * self._trunk_z
         self._follow = self.dt / self.lag
-        self._step_limits = [(i, self._rate_limit[i] * self.dt) for i in (0, 1)]
+        self._step_limits = [(i, self._rate_limit[i] * self.dt, -(self._rate_limit[i] * self.dt))
+                             for i in (0, 1)]
         self._com_offset_x, self._com_offset_y = float(self.com_offset[0]), float(self.com_offset[1])
         self.shift = [0.0, 0.0]
         self.command = [0.0, 0.0]
@@ -319,22 +319,8 @@ class Walker:
             self.commands_not_finite += sum(not math.isfinite(v) for v in command)
         self.command = [min(max(v, -b), b) if math.isfinite(v) else 0.0
                         for v, b in zip(command, self.max_shift)]
-        cop_x = cop_y = 0.0
-        cop_n = 0
         forces = {"left": 0.0, "right": 0.0}
-        p, cid, pushes = self._p, self._client, self.scenario.pushes
-        for _ in range(self.substeps):
-            self._follow_command()
-            self._drive_joints()
-            if pushes:
-                self._apply_pushes(self.k * self.dt)
-            p.stepSimulation(physicsClientId=cid)
-            self.k += 1
-            cop = self._read_contacts(forces)
-            if cop is not None:
-                cop_x += cop[0]
-                cop_y += cop[1]
-                cop_n += 1
+        cop_x, cop_y, cop_n = self._physics_steps(forces)
         k_ref = min(self.k, self._last_k)
         t = self.k * self.dt
         zmp, defined = self._measure_zmp(cop_x, cop_y, cop_n, self.plan.zmp_ref[k_ref])
@@ -351,26 +337,44 @@ class Walker:
                            in_support, self.record.fell, self.done)
 
     # the pieces of a tick, in the order ``step`` runs them
-    def _follow_command(self) -> None:
-        """The hip shifts follow their command through the lag, rate-limited (one physics step)."""
-        follow, shift, command = self._follow, self.shift, self.command
-        for i, step_limit in self._step_limits:
-            move = (command[i] - shift[i]) * follow
-            shift[i] += max(-step_limit, min(step_limit, move))
-
-    def _drive_joints(self) -> None:
-        """The IK targets of physics step ``k`` with the hip shifts, sent to the motors."""
-        k = min(self.k, self._last_k)
-        com = self._com_path[k]
-        x = com[0] - self._com_offset_x + self.shift[0]
-        y = com[1] - self._com_offset_y + self.shift[1]
-        trunk = (x, y, self._trunk_z + x * self._slope_tan)
-        foot_rot = self._foot_rot
-        q = (self._solve_left(trunk, _UPRIGHT, self._feet_left[k], foot_rot)
-             + self._solve_right(trunk, _UPRIGHT, self._feet_right[k], foot_rot))
-        self._p.setJointMotorControlArray(self.robot, self._motor_ids, self._p.POSITION_CONTROL,
-                                          targetPositions=q + self._held_q if self._held_q else q,
-                                          forces=self._motor_forces, physicsClientId=self._client)
+    def _physics_steps(self, forces: dict) -> tuple[float, float, int]:
+        """The tick's physics steps, each: the hip shifts follow their command through the lag,
+        rate-limited; the IK targets of step ``k`` go to the motors; pushes; stepSimulation;
+        the contacts. Returns the sum of the steps' centres of pressure (x, y) and how many
+        there were. One loop with its names bound: it is the walk's hot path."""
+        p, cid, robot, pushes = self._p, self._client, self.robot, self.scenario.pushes
+        follow, step_limits, shift, command = self._follow, self._step_limits, self.shift, self.command
+        com_path, last_k, ox, oy = self._com_path, self._last_k, self._com_offset_x, self._com_offset_y
+        trunk_z, slope_tan, foot_rot = self._trunk_z, self._slope_tan, self._foot_rot
+        solve_left, solve_right = self._solve_left, self._solve_right
+        feet_left, feet_right, held = self._feet_left, self._feet_right, self._held_q
+        motors, mode, motor_forces = self._motor_ids, p.POSITION_CONTROL, self._motor_forces
+        cop_x = cop_y = 0.0
+        cop_n = 0
+        for _ in range(self.substeps):
+            for i, step_limit, low in step_limits:  # move clipped to +-step_limit, as max(min())
+                move = (command[i] - shift[i]) * follow
+                move = move if move < step_limit else step_limit
+                shift[i] += move if move > low else low
+            k = min(self.k, last_k)
+            com = com_path[k]
+            x = com[0] - ox + shift[0]
+            y = com[1] - oy + shift[1]
+            trunk = (x, y, trunk_z + x * slope_tan)
+            q = (solve_left(trunk, _UPRIGHT, feet_left[k], foot_rot)
+                 + solve_right(trunk, _UPRIGHT, feet_right[k], foot_rot))
+            p.setJointMotorControlArray(robot, motors, mode, targetPositions=q + held if held else q,
+                                        forces=motor_forces, physicsClientId=cid)
+            if pushes:
+                self._apply_pushes(self.k * self.dt)
+            p.stepSimulation(physicsClientId=cid)
+            self.k += 1
+            cop = self._read_contacts(forces)
+            if cop is not None:
+                cop_x += cop[0]
+                cop_y += cop[1]
+                cop_n += 1
+        return cop_x, cop_y, cop_n
 
     def _apply_pushes(self, t: float) -> None:
         p, cid = self._p, self._client
