@@ -34,6 +34,7 @@ from pydantic import BaseModel, ConfigDict
 
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase
+from lnhd_cli.learning.measures import zmp_score
 
 FALL_SCORE = 1.0  # m: what a fallen walk scores at least; no walk that stands comes near it
 
@@ -45,7 +46,7 @@ def score(metrics: dict) -> float:
     if metrics["fell"] or metrics["zmp_rms_x_m"] is None:
         planned = max(metrics["steps_planned"], 1)
         return FALL_SCORE * (1.0 + (planned - min(metrics["steps_taken"], planned)) / planned)
-    return 0.5 * (metrics["zmp_rms_x_m"] + metrics["zmp_rms_y_m"])
+    return zmp_score(metrics["zmp_rms_x_m"], metrics["zmp_rms_y_m"])
 
 
 @dataclass(frozen=True)
