@@ -298,8 +298,8 @@ def test_a_damaged_points_file_is_refused_naming_it(run, folder):
 def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
     # a URDF that passes the scenario's checks, which pybullet refuses when the point walks
     urdf = (ROOT / "robots/urdf/biped.urdf").read_text()
-    (folder / "broken.urdf").write_text(urdf.replace('<parent link="left_hip_roll_link"/>',
-                                                     '<parent link="nowhere"/>', 1))
+    (folder / "broken.urdf").write_text(urdf.replace(  # a visual mesh that is nowhere
+        "<visual>", '<visual><geometry><mesh filename="nowhere.stl"/></geometry>', 1))
     (folder / "broken.yaml").write_text("lnhd: 1\nrobot: broken.urdf\nduration: 1.0\n")
     path = spec(folder, "lnhd: 1\nsweep: {sources: [expert]}\ntrials: 1\n"
                         "train: [short.yaml, broken.yaml]\nevaluate: [short.yaml]\n")

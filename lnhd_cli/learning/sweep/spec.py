@@ -139,7 +139,7 @@ class _Reader:
     def __init__(self, file: str, base_dir: Path, data: dict, marks):
         self.file, self.base_dir, self.data, self.marks = file, base_dir, data, marks
         self.inputs: dict[str, str] = {"sweep": file}
-        self.robots: dict[str, str] = {}  # robot path -> URDF text
+        self.robots: dict[str, str] = {}  # robot path -> URDF or robot file text
 
     def error(self, message: str, where: tuple) -> SweepError:
         line, column = yamlio.locate(self.marks, where)
@@ -153,6 +153,7 @@ class _Reader:
 
     def scenarios(self, values: list[str], key: str, quick: bool) -> dict[str, Scenario]:
         from lnhd_cli.learning.pipeline import shortened
+        from lnhd_cli.robot.legs import robot_texts
         from lnhd_cli.robot.scenario import load_scenario
 
         out = {}
@@ -164,8 +165,8 @@ class _Reader:
             scene = load_scenario(read_text(str(found))[0], str(found), found.parent)
             out[found.stem] = shortened(scene) if quick else scene
             self.inputs[f"{key}_{found.stem}"] = str(found)
-            if scene.robot not in self.robots:
-                self.robots[scene.robot] = read_text(scene.robot)[0]
+            if scene.robot not in self.robots:  # a robot file travels with its URDF
+                self.robots.update({path: read_text(path)[0] for path in robot_texts(scene.robot)})
         return out
 
 
