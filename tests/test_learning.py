@@ -115,6 +115,18 @@ def test_on_a_linear_plant_fuzzy_feedback_drives_the_error_down_and_numeric_cann
     assert numeric == [numeric[0]] * len(numeric)  # always inside the polygon: no signal at all
 
 
+def test_scale_to_robot_scales_exploration_and_steps_by_the_planes_factors():
+    actors = [RuleBaseActor(START[2]), RuleBaseActor(START[3])]  # sagittal, frontal phase rules
+    wirings = [Wiring.of(a.template) for a in actors]
+    settings = LearnerSettings(max_step=0.001)
+    plain = Agent(actors, wirings, np.random.default_rng(4), settings, 1 / 60)
+    scaled = Agent(actors, wirings, np.random.default_rng(4), settings, 1 / 60, (2.0, 0.5))
+    factor = np.repeat([2.0, 0.5], [actors[0].n_rules, actors[1].n_rules])
+    assert np.allclose(scaled.explore(), plain.explore() * factor, atol=2e-8)  # on the grid
+    assert scaled._clipped(np.full(len(factor), 1.0)).tolist() == (0.001 * factor).tolist()
+    assert plain._clipped(np.full(len(factor), -1.0)).tolist() == [-0.001] * len(factor)
+
+
 def test_resume_reaches_the_same_result_as_an_uninterrupted_run(tmp_path):
     straight = Trainer(START, SHORT, evaluation=EVALUATION, trials=4, seed=3).fit()
     done = []

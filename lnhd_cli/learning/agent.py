@@ -26,7 +26,12 @@ measured):
 
 The numeric signal (+1 inside the support polygon) has no slope, so only SAM's
 step moves it; the fuzzy evaluation has one wherever its terms change.
-Everything random comes from the numpy Generator handed to the agent.
+The settings in metres (sigma0, sigma_min, max_step, sam_rate, error_floor) are metres
+on every robot: the ZMP errors they act on do not shrink or grow with the sole (measured,
+docs/learning.md). ``scale_to_robot`` makes them follow the robot's sole as the start's
+ranges do (``Task.scale``): a centre's by its plane's factor, the error floor by the two
+factors' geometric mean, as the evaluation's. Everything random comes from the numpy
+Generator handed to the agent.
 """
 
 from __future__ import annotations
@@ -64,6 +69,8 @@ class LearnerSettings(Settings):
     sam_rate: NonNegative = 0.002  # m per unit of reinforcement score, SAM's step
     baseline_rate: Fraction = 0.3  # how fast the critic's baselines follow the scores
     anchor_best: bool = True  # after a walk worse than the best, step from the best rules
+    # the settings in metres times the robot's sole over the shipped biped's (Task.scale)
+    scale_to_robot: bool = False
 
 
 @dataclass
@@ -210,12 +217,16 @@ class Agent:
     """Actors (the learned rule bases) and the critic; one update per walk."""
 
     def __init__(self, actors: list[RuleBaseActor], wirings: list[Wiring], rng: np.random.Generator,
-                 settings: LearnerSettings, control_tick: float):
+                 settings: LearnerSettings, control_tick: float,
+                 scale: tuple[float, float] = (1.0, 1.0)):
         self.actors, self.wirings, self.rng, self.settings = actors, wirings, rng, settings
         self.sizes = [a.n_rules for a in actors]
         # the plane each centre drives, in the flat order of ``centres``
         self.planes = np.concatenate([np.full(n, w.plane) for n, w in zip(self.sizes, wirings)]) \
             if actors else np.zeros(0, dtype=int)
+        # a setting's metre on each centre (its plane's factor) and on the ZMP error's size
+        self.unit = np.array([float(scale[0]), float(scale[1])])[self.planes]
+        self.error_unit = math.sqrt(scale[0] * scale[1])
         taps = max(1, int(round(settings.response_time / control_tick)))
         self.critic = Critic(sum(self.sizes), taps, settings)
         self.centres = np.concatenate([a.centres_ for a in actors]) if actors else np.zeros(0)
@@ -230,8 +241,8 @@ class Agent:
 
     def explore(self) -> np.ndarray:
         """SAM: this walk's perturbation of every centre, held over the walk."""
-        return self.quantize(self.centres + self.rng.normal(0.0, self.sigma, self.centres.shape)) \
-            - self.centres
+        noise = self.rng.normal(0.0, self.sigma, self.centres.shape) * self.unit
+        return self.quantize(self.centres + noise) - self.centres
 
     def update(self, record: WalkRecord, walked: np.ndarray, delta: np.ndarray | None) -> None:
         """Learn from a walk of the centres ``walked`` (= centres + delta when exploring)."""
@@ -248,7 +259,8 @@ class Agent:
         shares = np.concatenate(record.shares, axis=1)
         influence = np.zeros_like(shares)
         target = self.centres.copy()
-        weights = -record.slope / np.maximum(np.hypot(*record.error.T), s.error_floor)
+        weights = -record.slope / np.maximum(np.hypot(*record.error.T),
+                                             s.error_floor * self.error_unit)
         weights = np.where(record.counted, np.maximum(weights, 0.0), 0.0)
         for plane, rules, sensitivity in self._sensitivities(shares):
             influence[:, rules] = sensitivity
@@ -262,11 +274,16 @@ class Agent:
             target[rules] = walked[rules] + change
         move = s.step * (target - self.centres)
         advantage = self.critic.advantage(self.critic.scores(record, influence))
-        if delta is not None:
+        if delta is not None:  # delta / sigma carries the plane's factor
             move += s.sam_rate * advantage * delta / self.sigma
         walk_advantage = self.critic.walk_advantage(record)
         self.sigma = float(min(max(s.sigma0 * math.exp(-walk_advantage), s.sigma_min), s.sigma0))
-        self.centres = self.quantize(self.centres + np.clip(move, -s.max_step, s.max_step))
+        self.centres = self.quantize(self.centres + self._clipped(move))
+
+    def _clipped(self, move: np.ndarray) -> np.ndarray:
+        """At most ``max_step`` (times the centre's plane factor) per update."""
+        limit = self.settings.max_step * self.unit
+        return np.clip(move, -limit, limit)
 
     def _sensitivities(self, shares: np.ndarray):
         """Per plane whose response is identified: (plane, its rules, the error's sensitivity
@@ -291,7 +308,7 @@ class Agent:
         walk_advantage = self.critic.walk_advantage(record)
         if delta is not None:
             move = s.sam_rate * walk_advantage * delta / self.sigma
-            self.centres = self.quantize(self.centres + np.clip(move, -s.max_step, s.max_step))
+            self.centres = self.quantize(self.centres + self._clipped(move))
         self.sigma = float(min(max(s.sigma0 * math.exp(-walk_advantage), s.sigma_min), s.sigma0))
 
     def state(self) -> dict:
@@ -321,7 +338,7 @@ class GaricLearner:
         self.task, self.settings = task, settings
         actors = start_actors([task.rule_bases[i] for i in task.learned], task.init, rng)
         self.agent = Agent(actors, [Wiring.of(a.template) for a in actors], rng, settings,
-                           task.control_tick)
+                           task.control_tick, task.scale if settings.scale_to_robot else (1.0, 1.0))
         self.initial_rule_bases = self._rule_bases(self.agent.centres)
         self.best: tuple[float, np.ndarray] | None = None  # score and centres of the best walk
         self.explore_next = False  # the last walk fell: the next one explores

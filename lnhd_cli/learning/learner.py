@@ -57,6 +57,9 @@ class Task:
     learned: tuple[int, ...]  # the indices of those the learner may change
     init: str  # "rules": start from them; "random": the changed rules' consequents drawn at random
     control_tick: float  # s, the balance controller's period
+    # the robot's sole over the shipped biped's, sagittal and frontal (``Robot.scale``), for a
+    # learner whose settings in metres follow the robot as the start's ranges do
+    scale: tuple[float, float] = (1.0, 1.0)
 
 
 @dataclass(frozen=True)

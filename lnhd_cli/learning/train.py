@@ -31,6 +31,7 @@ from lnhd_cli.robot.channels import CHANNELS, Wiring
 from lnhd_cli.robot.controllers import FuzzyController
 from lnhd_cli.robot.env import FEEDBACKS, FeedbackSignal
 from lnhd_cli.robot.gait import SETTLE
+from lnhd_cli.robot.legs import load_robot
 from lnhd_cli.robot.scenario import Scenario
 
 __all__ = ["Trainer", "TrainingOptions", "build_trainer", "Callback", "ProgressCallback",
@@ -220,7 +221,7 @@ class Trainer:
         self.walk_seed_ = self.scenario.seed
         self.learned_indices_ = self._learned()
         task = Task(tuple(self.rule_bases), tuple(self.learned_indices_), self.init,
-                    1.0 / self.scenario.control_rate)
+                    1.0 / self.scenario.control_rate, load_robot(self.scenario.robot).scale)
         self.settings_ = settings
         self.learner_ = learner_class(self.learner)(task, settings, self.rng_)
         self.initial_rule_bases_ = list(self.learner_.initial_rule_bases)
