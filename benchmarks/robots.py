@@ -1,13 +1,19 @@
 """The issue-16 goals on robots lnhd has not seen: the default walk with the start made
 for each robot against no control, and 25 walks of fuzzy RL on its payload scenario.
 
-    python benchmarks/robots.py [--robot NAME ...] [--trials 25] [--out runs/robots]
+    python benchmarks/robots.py [--robot NAME ...] [--trials 25] [--seed S ...]
+                                [--set KEY=VALUE ...] [--out runs/robots]
 
 NAME is a test robot of tests/robots/ (made by robots/make_test_robots.py): its
 ``NAME_default.yaml`` and ``NAME_payload.yaml`` scenarios are walked with the same
-commands a user types (``lnhd simulate``, ``lnhd train``), one at a time; the table
-gives ZMP RMS errors in mm, sagittal / frontal. Goals: no fall in 8 steps, the start
-below no control in both planes; RL at least 25 % below its start in both planes.
+commands a user types (``lnhd simulate``, ``lnhd train --seed S``), one at a time;
+``biped`` is the shipped biped on robots/scenarios/default.yaml and payload.yaml. The
+table gives ZMP RMS errors in mm, sagittal / frontal, the RL figures of the first seed
+(default 0), and with several seeds each seed's change and their mean. ``--set`` goes to
+``lnhd train``. Goals: no fall in 8 steps, the start below no control in both planes; RL
+at least 25 % below its start in both planes. The five robots walked by default are the
+goal's; ``mini`` (the shipped biped at 0.6 of its size) was made later, to check the
+learner's settings against a robot of another scale.
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 ROBOTS = ("kid", "offset", "order", "meshfoot", "reach")
+MORE = ("mini", "biped")
 
 
 def lnhd(*args) -> None:
@@ -37,30 +44,57 @@ def mm(metrics: dict) -> str:
     return f"{1000 * metrics['zmp_rms_x_m']:.1f} / {1000 * metrics['zmp_rms_y_m']:.1f}"
 
 
+def scenario(name: str, kind: str) -> Path:
+    if name == "biped":
+        return ROOT / "robots/scenarios" / f"{kind}.yaml"
+    return ROOT / "tests/robots" / f"{name}_{kind}.yaml"
+
+
+def train(name: str, seed: int, args, out: Path) -> tuple[dict, dict]:
+    """The training scenario's ZMP RMS errors before and after ``args.trials`` walks."""
+    folder = out / f"{name}-train" if seed == 0 else out / f"{name}-train-seed{seed}"
+    lnhd("train", "--scenario", scenario(name, "payload"), "--trials", args.trials, "--seed", seed,
+         *[a for pair in args.set for a in ("--set", pair)], "--out", folder)
+    trained = json.loads((folder / "metrics.json").read_text())["evaluation"]["training"]
+    return trained["initial"], trained["trained"]
+
+
+def change(before: dict, after: dict) -> list[float]:
+    return [100 * (after[k] / before[k] - 1) for k in ("zmp_rms_x_m", "zmp_rms_y_m")]
+
+
+def percent(values) -> str:
+    return " / ".join(f"{v:+.0f} %" for v in values)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--robot", action="append", default=None, choices=ROBOTS)
+    parser.add_argument("--robot", action="append", default=None, choices=ROBOTS + MORE)
     parser.add_argument("--trials", type=int, default=25)
+    parser.add_argument("--seed", action="append", type=int, default=None)
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--out", default="runs/robots")
     args = parser.parse_args()
+    seeds = args.seed or [0]
     out = (ROOT / args.out).resolve()
     print(f"load average: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    more = "".join(f" seed {s} |" for s in seeds) + " mean |" if len(seeds) > 1 else ""
     print("| robot | start, default walk | no control | steps, fell | RL start (payload) | "
-          f"after {args.trials} walks | change |")
-    print("| --- | --- | --- | --- | --- | --- | --- |")
+          f"after {args.trials} walks | change |{more}")
+    print("| --- " * (7 + (len(seeds) + 1 if len(seeds) > 1 else 0)) + "|")
     for name in args.robot or ROBOTS:
-        default = ROOT / "tests/robots" / f"{name}_default.yaml"
-        start = walk(default, "fuzzy", out / f"{name}-start")
-        bare = walk(default, "none", out / f"{name}-none")
-        lnhd("train", "--scenario", ROOT / "tests/robots" / f"{name}_payload.yaml", "--trials",
-             args.trials, "--out", out / f"{name}-train")
-        trained = json.loads((out / f"{name}-train/metrics.json").read_text())["evaluation"]
-        before, after = trained["training"]["initial"], trained["training"]["trained"]
-        change = " / ".join(f"{100 * (after[k] / before[k] - 1):+.0f} %"
-                            for k in ("zmp_rms_x_m", "zmp_rms_y_m"))
-        print(f"| {name} | {mm(start)} | {mm(bare)} | {start['steps_taken']}, "
-              f"{'fell' if start['fell'] else 'no'} | {mm(before)} | {mm(after)} | {change} |",
-              flush=True)
+        start = walk(scenario(name, "default"), "fuzzy", out / f"{name}-start")
+        bare = walk(scenario(name, "default"), "none", out / f"{name}-none")
+        runs = [train(name, seed, args, out) for seed in seeds]
+        before, after = runs[0]
+        changes = [change(*run) for run in runs]
+        row = (f"| {name} | {mm(start)} | {mm(bare)} | {start['steps_taken']}, "
+               f"{'fell' if start['fell'] else 'no'} | {mm(before)} | {mm(after)} | "
+               f"{percent(changes[0])} |")
+        if len(seeds) > 1:
+            row += "".join(f" {percent(c)} |" for c in changes)
+            row += f" {percent(sum(c[k] for c in changes) / len(changes) for k in (0, 1))} |"
+        print(row, flush=True)
 
 
 if __name__ == "__main__":

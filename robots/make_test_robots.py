@@ -219,6 +219,9 @@ ROBOTS = [
           foot_x=0.0),
     Biped("meshfoot", feet="mesh", root_link="pelvis", trunk_name="torso", head=True),
     Biped("reach", arms=0.41),  # down to the soles' level: 0.06 above the trunk centre to -0.35
+    Biped("mini", trunk_size=(0.048, 0.084, 0.096), hip_xy={"left": (0.0, 0.024),
+          "right": (0.0, -0.024)}, hip_z=-0.048, thigh=0.072, shin=0.072, sole=0.018,
+          foot=(0.072, 0.042, 0.012), foot_x=0.006, effort=1.6, **_masses(0.216)),
     Biped("one_leg", sides=("left",)),
     Biped("five_joints", leg_roles=("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch")),
     Biped("no_ground", collide=False),
@@ -235,7 +238,7 @@ feet: {left: left_foot, right: right_foot}
 hold: {left_shoulder: -1.4, right_shoulder: -1.4}
 """
 WALKED = {"kid": "kid.urdf", "offset": "offset.urdf", "order": "order.urdf",
-          "meshfoot": "meshfoot.urdf", "reach": "reach.yaml"}
+          "meshfoot": "meshfoot.urdf", "reach": "reach.yaml", "mini": "mini.urdf"}
 SCENARIO = """# {what} on the {robot} test robot (robots/make_test_robots.py)
 lnhd: 1
 robot: {file}
@@ -251,7 +254,7 @@ def main():
         (OUT / f"{b.name}.urdf").write_text(urdf(b))
     (OUT / "foot.obj").write_text(foot_obj(next(b for b in ROBOTS if b.feet == "mesh")))
     (OUT / "reach.yaml").write_text(ROBOT_FILE)
-    masses = {"kid": 9.2, "offset": 4.1, "order": 4.1, "meshfoot": 4.8, "reach": 4.7}
+    masses = {"kid": 9.2, "offset": 4.1, "order": 4.1, "meshfoot": 4.8, "reach": 4.7, "mini": 0.89}
     for name, file in WALKED.items():
         (OUT / f"{name}_default.yaml").write_text(SCENARIO.format(
             what="The default walk", robot=name, file=file, payload=""))
