@@ -44,6 +44,7 @@ _MAX_OVERLAP = 10  # beyond this many terms overlapping at one point, use the gr
 _CHUNK_ELEMENTS = 4_000_000
 _NEGLIGIBLE = 1e-12  # firing strengths below this count as zero
 _EMPTY_AREA = 1e-300  # an output area at or below this is no output (NaN), not a division
+MAX_ANSWERS = 4096  # the most answers evaluate_one keeps for a rule base of one input
 _AT_TOP = 1.0 - 1e-9  # mom/som/lom: grid points within this share of the top are "at the maximum"
 # bisector: a cumulated area within this share of half counts as half, so that a tie on a grid
 # point is decided the same way whatever the rounding (a scaled output set has the same bisector)
@@ -149,6 +150,9 @@ class Engine:
         self._fast = self._build_fast_path()
         self._one = self._build_single_sample()
         self._last_one: tuple = (None, math.nan)  # evaluate_one's last (inputs, output)
+        # evaluate_one's answers by their inputs, kept for a rule base of one input (the
+        # phase rules: a walk's steps read the same phases again); None: keep none
+        self._answers: dict | None = {} if self.n_inputs == 1 else None
 
     # ------------------------------------------------------------------ memberships
     def memberships(self, x: np.ndarray) -> np.ndarray:
@@ -350,13 +354,19 @@ class Engine:
     def evaluate_one(self, *values: float) -> float:
         """One input vector -> one output, the same value as ``self([values])[0]``. The same
         inputs as the last call's (a controller reading the phase while the robot stands)
-        are answered from memory."""
+        are answered from memory, and so are earlier inputs of a rule base of one input
+        (up to ``MAX_ANSWERS`` of them)."""
         if values == self._last_one[0]:
             return self._last_one[1]
-        if self._one is None:
-            value = float(self(np.array([values], dtype=float))[0])
-        else:
-            value = self._evaluate_single(values)
+        answers = self._answers
+        value = answers.get(values) if answers is not None else None
+        if value is None:
+            if self._one is None:
+                value = float(self(np.array([values], dtype=float))[0])
+            else:
+                value = self._evaluate_single(values)
+            if answers is not None and len(answers) < MAX_ANSWERS:
+                answers[values] = value
         self._last_one = (values, value)
         return value
 

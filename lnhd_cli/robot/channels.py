@@ -94,7 +94,11 @@ class ChannelReader:
         self._reads = [channel.reader() for channel in channels]
 
     def __call__(self, obs) -> np.ndarray:
-        return np.array([read(obs) for read in self._reads], dtype=float)
+        return np.array(self.values(obs), dtype=float)
+
+    def values(self, obs) -> list:
+        """The same values as a list (the controller's per-tick read, without an array)."""
+        return [read(obs) for read in self._reads]
 
 
 class ChannelRegistry(Mapping):

@@ -34,6 +34,28 @@ class NoController:
         return 0.0, 0.0
 
 
+MAX_PARTS = 16  # rule bases whose engine and wiring are kept for the next controller
+_PARTS: dict[str, tuple[Engine, Wiring]] = {}
+
+
+def _engine_and_wiring(base: RuleBase) -> tuple[Engine, Wiring]:
+    """The engine and wiring of ``base``, remembered by its content (its JSON costs a
+    fiftieth of an engine): training walks its fixed rule bases again and again, and
+    every walk of a benchmark loads the same files. The engine's memory of answers is
+    a cache of its own outputs, so sharing it changes nothing."""
+    try:
+        key = base.model_dump_json()
+    except ValueError:  # a meta value JSON cannot hold: not remembered
+        return Engine(base), Wiring.of(base)
+    known = _PARTS.get(key)
+    if known is None:
+        known = Engine(base), Wiring.of(base)
+        if len(_PARTS) >= MAX_PARTS:
+            del _PARTS[next(iter(_PARTS))]  # the oldest
+        _PARTS[key] = known
+    return known
+
+
 class FuzzyController:
     """Balance rule bases wired to the observation channels; outputs per plane add."""
 
@@ -43,14 +65,14 @@ class FuzzyController:
         if not rule_bases:
             raise InputError("the fuzzy controller needs at least one balance rule base")
         self.rule_bases = list(rule_bases)
-        self.parts = [(Engine(base), Wiring.of(base)) for base in self.rule_bases]
+        self.parts = [_engine_and_wiring(base) for base in self.rule_bases]
         self._channels = CHANNELS.reader()
 
     def reset(self):
         self._channels = CHANNELS.reader()  # channels that keep state start the walk afresh
 
     def __call__(self, obs) -> tuple[float, float]:
-        channels = self._channels(obs)
+        channels = self._channels.values(obs)
         shift = [0.0, 0.0]
         for engine, wiring in self.parts:
             inputs, sign = wiring.inputs(channels)

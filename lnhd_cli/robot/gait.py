@@ -48,12 +48,14 @@ class GaitPlan:
         """Height of the (possibly sloped) ground at ``x``."""
         return np.asarray(x) * math.tan(self.slope)
 
-    def as_lists(self) -> tuple[list, list, list]:
-        """The COM path and the left and right ankle paths as nested lists (the walker's
-        per-step reads), made once per plan: a remembered plan serves many walks."""
+    def as_lists(self) -> tuple[list, ...]:
+        """The COM path, the left and right ankle paths, the desired ZMP, support, phase and
+        foot as (nested) lists of Python numbers (the walker's per-step and per-tick reads,
+        the same values), made once per plan: a remembered plan serves many walks."""
         if self.__dict__.get("_lists") is None:
-            self.__dict__["_lists"] = (self.com.tolist(), self.feet["left"].tolist(),
-                                       self.feet["right"].tolist())
+            self.__dict__["_lists"] = tuple(a.tolist() for a in (
+                self.com, self.feet["left"], self.feet["right"], self.zmp_ref, self.support,
+                self.phase, self.foot))
         return self.__dict__["_lists"]
 
 

@@ -230,6 +230,7 @@ class Walker:
         self.foot_links = {s: self.links[m.legs[s].foot] for s in SIDES}
         self._foot_side = {self.links[name]: s for s in SIDES for name in m.legs[s].foot_links}
         self._sole_points = {s: m.legs[s].sole.points for s in SIDES}
+        self._rings = self._support_rings()
         for link in self._foot_side:
             p.changeDynamics(self.robot, link, lateralFriction=FOOT_FRICTION, physicsClientId=cid)
 
@@ -284,7 +285,8 @@ class Walker:
         self._slope_tan = math.tan(self.plan.slope)
         self._foot_rot = rot_y(-self.plan.slope).tolist()
         # plain lists and floats for the per-step hot path
-        self._com_path, self._feet_left, self._feet_right = self.plan.as_lists()
+        (self._com_path, self._feet_left, self._feet_right, self._zmp_ref, self._support,
+         self._phase, self._foot) = self.plan.as_lists()
         self._last_k = len(self.plan.time) - 1
         self._trunk_z = float(self.trunk_height)
         self._fall_z = FALL_HEIGHT * self._trunk_z
@@ -323,57 +325,79 @@ class Walker:
         cop_x, cop_y, cop_n = self._physics_steps(forces)
         k_ref = min(self.k, self._last_k)
         t = self.k * self.dt
-        zmp, defined = self._measure_zmp(cop_x, cop_y, cop_n, self.plan.zmp_ref[k_ref])
-        in_support = bool(defined and zmp_tools.inside(self._support_polygon(forces), (zmp[0], zmp[1])))
+        zmp, defined = self._measure_zmp(cop_x, cop_y, cop_n, self._zmp_ref[k_ref])
+        # the polygon test in plain floats (the same values and arithmetic as numpy's scalars)
+        in_support = bool(defined and self._in_support(forces, (float(zmp[0]), float(zmp[1]))))
         pos, roll, pitch = self._trunk()
         self._check_fall(pos, roll, pitch)
         self._log(t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support)
         self.done = self.record.fell or self.k >= self._last_k
         if self.done:
             self.record.wall_time = wallclock.perf_counter() - self._started
-        plan = self.plan
         return Observation(t, self.error.copy(), self.error - self.last_error, defined,
-                           int(plan.support[k_ref]), float(plan.phase[k_ref]), int(plan.foot[k_ref]),
+                           self._support[k_ref], self._phase[k_ref], self._foot[k_ref],
                            in_support, self.record.fell, self.done)
 
     # the pieces of a tick, in the order ``step`` runs them
     def _physics_steps(self, forces: dict) -> tuple[float, float, int]:
         """The tick's physics steps, each: the hip shifts follow their command through the lag,
-        rate-limited; the IK targets of step ``k`` go to the motors; pushes; stepSimulation;
-        the contacts. Returns the sum of the steps' centres of pressure (x, y) and how many
-        there were. One loop with its names bound: it is the walk's hot path."""
+        rate-limited; the IK targets of step ``k`` to the motors; pushes; stepSimulation; the
+        contacts: their centre of pressure (none under ``MIN_FORCE``, as :func:`zmp.contact_cop`),
+        the feet's forces, a fall if another link touches. Returns the sum of the centres of
+        pressure (x, y) and their count. The walk's hot path: names bound, all written out."""
         p, cid, robot, pushes = self._p, self._client, self.robot, self.scenario.pushes
-        follow, step_limits, shift, command = self._follow, self._step_limits, self.shift, self.command
+        follow, shift, command, k_now, ground = self._follow, self.shift, self.command, self.k, self.ground
+        (_, limit_x, low_x), (_, limit_y, low_y) = self._step_limits
+        shift_x, shift_y, command_x, command_y = shift[0], shift[1], command[0], command[1]
         com_path, last_k, ox, oy = self._com_path, self._last_k, self._com_offset_x, self._com_offset_y
         trunk_z, slope_tan, foot_rot = self._trunk_z, self._slope_tan, self._foot_rot
         solve_left, solve_right = self._solve_left, self._solve_right
         feet_left, feet_right, held = self._feet_left, self._feet_right, self._held_q
         motors, mode, motor_forces = self._motor_ids, p.POSITION_CONTROL, self._motor_forces
+        step, contact_points, set_motors = p.stepSimulation, p.getContactPoints, p.setJointMotorControlArray
+        foot_side, substeps, min_force = self._foot_side, self.substeps, zmp_tools.MIN_FORCE
         cop_x = cop_y = 0.0
         cop_n = 0
-        for _ in range(self.substeps):
-            for i, step_limit, low in step_limits:  # move clipped to +-step_limit, as max(min())
-                move = (command[i] - shift[i]) * follow
-                move = move if move < step_limit else step_limit
-                shift[i] += move if move > low else low
-            k = min(self.k, last_k)
+        for _ in range(substeps):
+            # each plane's move clipped to +-its step limit, as max(min())
+            move = (command_x - shift_x) * follow
+            move = move if move < limit_x else limit_x
+            shift_x += move if move > low_x else low_x
+            move = (command_y - shift_y) * follow
+            move = move if move < limit_y else limit_y
+            shift_y += move if move > low_y else low_y
+            k = k_now if k_now < last_k else last_k
             com = com_path[k]
-            x = com[0] - ox + shift[0]
-            y = com[1] - oy + shift[1]
+            x = com[0] - ox + shift_x
+            y = com[1] - oy + shift_y
             trunk = (x, y, trunk_z + x * slope_tan)
             q = (solve_left(trunk, _UPRIGHT, feet_left[k], foot_rot)
                  + solve_right(trunk, _UPRIGHT, feet_right[k], foot_rot))
-            p.setJointMotorControlArray(robot, motors, mode, targetPositions=q + held if held else q,
-                                        forces=motor_forces, physicsClientId=cid)
+            set_motors(robot, motors, mode, targetPositions=q + held if held else q,
+                       forces=motor_forces, physicsClientId=cid)
             if pushes:
-                self._apply_pushes(self.k * self.dt)
-            p.stepSimulation(physicsClientId=cid)
-            self.k += 1
-            cop = self._read_contacts(forces)
-            if cop is not None:
-                cop_x += cop[0]
-                cop_y += cop[1]
+                self._apply_pushes(k_now * self.dt)
+            step(physicsClientId=cid)
+            k_now += 1
+            total = mx = my = 0.0
+            for c in contact_points(robot, ground, physicsClientId=cid):
+                fz = c[9]
+                if fz > 0.0:
+                    position = c[6]  # on the ground body
+                    total += fz
+                    mx += fz * position[0]
+                    my += fz * position[1]
+                side = foot_side.get(c[3])
+                if side is not None:
+                    forces[side] += fz / substeps
+                elif not self.record.fell:
+                    self.k = k_now
+                    self._fall(f"{self._link_name(c[3])} touched the ground")
+            if not total < min_force:  # else no centre of pressure (zmp.contact_cop's rule)
+                cop_x += mx / total
+                cop_y += my / total
                 cop_n += 1
+        shift[0], shift[1], self.k = shift_x, shift_y, k_now
         return cop_x, cop_y, cop_n
 
     def _apply_pushes(self, t: float) -> None:
@@ -386,29 +410,7 @@ class Walker:
                 p.applyExternalForce(self.robot, link, push.force, where, p.WORLD_FRAME,
                                      physicsClientId=cid)
 
-    def _read_contacts(self, forces: dict) -> tuple[float, float] | None:
-        """This physics step's centre of pressure (None under ``MIN_FORCE``, as
-        :func:`zmp.contact_cop`); adds the feet's forces; a fall if another link touches."""
-        contacts = self._p.getContactPoints(self.robot, self.ground, physicsClientId=self._client)
-        foot_side, substeps = self._foot_side, self.substeps
-        total = mx = my = 0.0
-        for c in contacts:
-            fz = c[9]
-            if fz > 0.0:
-                position = c[6]  # on the ground body
-                total += fz
-                mx += fz * position[0]
-                my += fz * position[1]
-            side = foot_side.get(c[3])
-            if side is not None:
-                forces[side] += fz / substeps
-            elif not self.record.fell:
-                self._fall(f"{self._link_name(c[3])} touched the ground")
-        if total < zmp_tools.MIN_FORCE:
-            return None
-        return mx / total, my / total
-
-    def _measure_zmp(self, cop_x: float, cop_y: float, cop_n: int, ref: np.ndarray):
+    def _measure_zmp(self, cop_x: float, cop_y: float, cop_n: int, ref):
         """The tick's mean COP with sensor noise, and the error (held where undefined)."""
         defined = cop_n > 0
         zmp = np.array([cop_x / cop_n, cop_y / cop_n]) if defined else np.full(2, np.nan)
@@ -437,13 +439,13 @@ class Walker:
             self._fall("trunk fell below its height limit")
 
     def _log(self, t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support) -> None:
-        ref = self.plan.zmp_ref[k_ref]
+        ref = self._zmp_ref[k_ref]
         self.record.rows.append((t, ref[0], ref[1], zmp[0], zmp[1],
                                  self.error[0] if defined else np.nan,
                                  self.error[1] if defined else np.nan,
                                  pos[0], pos[1], pos[2], roll, pitch, forces["left"],
                                  forces["right"], self.shift[0], self.shift[1],
-                                 int(self.plan.support[k_ref]), int(in_support)))
+                                 self._support[k_ref], int(in_support)))
 
     def _link_name(self, index: int) -> str:
         for name, i in self.links.items():
@@ -456,19 +458,35 @@ class Walker:
         self.record.fall_time = self.k * self.dt
         self.record.fall_reason = reason
 
-    def _support_polygon(self, forces) -> list[tuple[float, float]]:
-        """The convex hull of the soles of the feet pressing on the ground (world x, y)."""
+    def _in_support(self, forces, point: tuple[float, float]) -> bool:
+        """Is ``point`` (world x, y) inside the convex hull of the soles of the feet pressing
+        on the ground? Where it lies well inside the ring of corners that is that hull while
+        the feet stand (:meth:`_support_rings`), it is (``zmp.well_inside``): the hull is made
+        only for the other points, and the answer is always the hull's."""
         p = self._p
-        sides = [side for side in SIDES if forces[side] > zmp_tools.SUPPORT_FORCE]
+        sides = tuple(side for side in SIDES if forces[side] > zmp_tools.SUPPORT_FORCE)
         if not sides:
-            return []
+            return False
         states = p.getLinkStates(self.robot, [self.foot_links[side] for side in sides],
                                  physicsClientId=self._client)
-        corners = []
-        for side, state in zip(sides, states):
-            corners += zmp_tools.sole_corners(state[4], p.getMatrixFromQuaternion(state[5]),
-                                              self._sole_points[side])
-        return zmp_tools.convex_hull(corners)
+        corners = {side: zmp_tools.sole_corners(state[4], p.getMatrixFromQuaternion(state[5]),
+                                                self._sole_points[side])
+                   for side, state in zip(sides, states)}
+        if zmp_tools.well_inside([corners[s][i] for s, i in self._rings[sides]], point):
+            return True
+        hull = zmp_tools.convex_hull([c for side in sides for c in corners[side]])
+        return zmp_tools.inside(hull, point)
+
+    def _support_rings(self) -> dict[tuple[str, ...], list[tuple[str, int]]]:
+        """Per set of pressing feet, the (side, sole point) corners of their support polygon
+        in order while they stand flat at the start: one foot's sole, or both."""
+        corners = {s: [(a, self.geometry.stance_y(s) + b) for a, b, _ in self._sole_points[s]]
+                   for s in SIDES}
+        rings = {(s,): [(s, i) for i in zmp_tools.hull_order(corners[s])] for s in SIDES}
+        both = [(s, i) for s in SIDES for i in range(len(corners[s]))]
+        rings[tuple(SIDES)] = [both[i] for i in zmp_tools.hull_order(
+            [corners[s][i] for s, i in both])]
+        return rings
 
     # ------------------------------------------------------------------ results
     def trajectory(self) -> np.ndarray:

@@ -65,6 +65,32 @@ def inside(polygon, point) -> bool:
     return True
 
 
+# a point left of every edge of a ring of corners by this much (m^2, cross product) is inside
+# their convex hull however that hull is rounded (its errors are ~1e-17 m^2 at robot sizes)
+WELL_INSIDE = 1e-10
+
+
+def hull_order(points) -> list[int]:
+    """The indices of the (x, y) ``points`` on their convex hull, counter-clockwise."""
+    where = {}
+    for i, (x, y) in enumerate(points):
+        where.setdefault((float(x), float(y)), i)
+    return [where[corner] for corner in convex_hull(points)]
+
+
+def well_inside(ring, point) -> bool:
+    """Is ``point`` left of every edge of the closed ``ring`` of points by ``WELL_INSIDE``?
+    Then it lies in their convex hull (each edge turns counter-clockwise about it, so the
+    ring winds around it) and :func:`inside` of that hull is True: a test without the hull."""
+    bx, by = point
+    ox, oy = ring[-1]
+    for ax, ay in ring:
+        if not (ax - ox) * (by - oy) - (ay - oy) * (bx - ox) > WELL_INSIDE:
+            return False
+        ox, oy = ax, ay
+    return True
+
+
 def sole_corners(position, matrix, points) -> list[tuple[float, float]]:
     """World (x, y) of a sole's corner ``points`` (in the foot's frame) for a foot whose
     origin is at ``position``; ``matrix`` is the foot's rotation, row-major, 9 numbers (as
