@@ -311,7 +311,7 @@ class Engine:
         """Pure-Python tables for one input vector: numpy's per-call cost dominates there."""
         if self._fast is None or self.aggregation != "max" or self.and_norm != "min":
             return None
-        if any(term.kind not in ("tri", "trap") or term.is_point for _, term in self._columns):
+        if any(term.trapezoid() is None for _, term in self._columns):
             return None
         per_input = []
         for i, name in enumerate(self.input_names):

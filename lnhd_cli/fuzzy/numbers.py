@@ -1,12 +1,9 @@
 """Fuzzy numbers in the one text notation of docs/formats.md ("Fuzzy numbers").
 
 Every membership function and every fuzzy datum is a :class:`FuzzyNumber`:
-parsed here, evaluated here on numpy arrays, compared here by possibility.
-Rule files and CSV cells both go through :func:`parse_fuzzy_number`.
-
-Shoulders: ``tri(a, a, c)`` and ``trap(a, a, c, d)`` are open to the left
-(membership 1 for every x <= a), ``tri(a, c, c)`` and ``trap(a, b, c, c)`` open
-to the right. Inside a variable's range this is the usual end term of a partition.
+parsed here, evaluated on numpy arrays, compared here by possibility. Rule files
+and CSV cells both go through :func:`parse_fuzzy_number`. Each shape is one
+class in :mod:`lnhd_cli.fuzzy.shapes`, registered in :data:`SHAPES`.
 """
 
 from __future__ import annotations
@@ -14,17 +11,12 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from lnhd_cli.errors import FuzzyNumberError
 
-# Number of parameters of each shape; "interval" and "crisp" only appear in data cells.
-ARITY = {"tri": 3, "trap": 4, "gauss": 2, "gbell": 3, "sigmoid": 2, "singleton": 1,
-         "interval": 2, "crisp": 1}
-RULE_FILE_KINDS = ("tri", "trap", "gauss", "gbell", "sigmoid", "singleton")
-GAUSS_REACH = 8.0  # sigmas: a Gaussian's support for possibility (membership < 1.3e-14 beyond)
-GBELL_FLOOR = 1e-6  # a generalized bell's support ends where its membership falls below this
 SMOOTH_GRID = 4000  # intervals of the grid on which possibility searches smooth shapes
 
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
@@ -67,73 +59,93 @@ def format_number(value: float) -> str:
     return text
 
 
+SHAPES: dict[str, type["FuzzyNumber"]] = {}  # notation name -> class, in registration order
+
+
 @dataclass(frozen=True)
 class FuzzyNumber:
-    """A fuzzy set on the real line: a shape name and its parameters."""
+    """A fuzzy set on the real line: a shape name and its parameters.
+
+    Every shape is a subclass (``lnhd_cli/fuzzy/shapes.py``) that registers itself
+    under its ``kind`` in :data:`SHAPES`; ``FuzzyNumber("tri", (0, 1, 2))`` builds the
+    registered class. The parser, the engine, the YAML schema and both interchange
+    formats read what a class declares here, so a new shape is one class (see
+    docs/extending.md, "A new term shape").
+    """
 
     kind: str
     params: tuple[float, ...]
 
+    # ----- what a shape class declares --------------------------------------
+    arity: ClassVar[int | None] = None  # parameters in the notation (None: the class checks)
+    term: ClassVar[bool] = True  # may be a term of a rule file (False: a datum in a CSV cell only)
+    piecewise: ClassVar[bool] = False  # straight between its breakpoints
+    fll: ClassVar[str | None] = None  # fuzzylite's name of the shape (FLL term type)
+    fis: ClassVar[str | None] = None  # MATLAB's name of the shape (.fis membership function)
+    takagi_sugeno: ClassVar[bool] = False  # its FLL/.fis type is a Takagi-Sugeno output
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        if "kind" in cls.__dict__:
+            SHAPES[cls.kind] = cls
+
+    def __new__(cls, kind: str | None = None, params=()):
+        if cls is FuzzyNumber:  # FuzzyNumber("tri", ...) is a Triangle
+            if kind not in SHAPES:
+                raise FuzzyNumberError(f"unknown fuzzy number '{kind}': expected one of "
+                                       f"{', '.join(term_kinds())}")
+            cls = SHAPES[kind]
+        return super().__new__(cls)
+
     def __post_init__(self):
-        _validate(self.kind, self.params)
+        object.__setattr__(self, "params", tuple(self.params))
+        if self.kind != type(self).kind:
+            raise FuzzyNumberError(f"a {type(self).kind} number is not a {self.kind}")
+        if self.arity is not None and len(self.params) != self.arity:
+            raise FuzzyNumberError(f"{self.kind} takes {self.arity} numbers, got {len(self.params)}")
+        if not all(math.isfinite(v) for v in self.params):
+            raise FuzzyNumberError(f"{self.kind}: parameters must be finite numbers")
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise :class:`FuzzyNumberError` if the parameters do not make this shape."""
+
+    def _out_of_order(self, need: str) -> None:
+        if any(a > b for a, b in zip(self.params, self.params[1:])):
+            shown = ", ".join(format_number(v) for v in self.params)
+            raise FuzzyNumberError(f"{self.kind}({shown}) is out of order: need {need}")
 
     # ----- text -------------------------------------------------------------
     def __str__(self) -> str:
-        if self.kind == "crisp":
-            return format_number(self.params[0])
-        body = ", ".join(format_number(p) for p in self.params)
-        if self.kind == "interval":
-            return f"[{body}]"
-        return f"{self.kind}({body})"
+        return f"{self.kind}({', '.join(format_number(p) for p in self.params)})"
 
     # ----- shape ------------------------------------------------------------
     @property
     def is_point(self) -> bool:
         """A single point: a singleton, a crisp datum, or a triangle with a = c."""
-        return self.kind in ("singleton", "crisp") or (
-            self.kind == "tri" and self.params[0] == self.params[2])
+        return False
 
     @property
     def is_piecewise_linear(self) -> bool:
         """Straight between its breakpoints (possibility is then computed exactly)."""
-        return self.kind in ("tri", "trap", "singleton", "crisp", "interval")
+        return self.piecewise
 
     def membership(self, x) -> np.ndarray:
         """Membership degrees of ``x`` (any array shape), as float64 in [0, 1]."""
-        x = np.asarray(x, dtype=float)
-        k, p = self.kind, self.params
-        if self.is_point:
-            return (x == p[0]).astype(float)  # exact: a tolerance would disagree with possibility()
-        if k in ("tri", "trap"):  # the one piecewise-linear formula, shared with the engine
-            return TermBank([self])(x.ravel())[:, 0].reshape(x.shape)
-        if k == "interval":
-            return ((x >= p[0]) & (x <= p[1])).astype(float)
-        if k == "gauss":
-            return np.exp(-0.5 * ((x - p[0]) / p[1]) ** 2)
-        if k == "gbell":
-            a, b, c = p
-            return 1.0 / (1.0 + np.abs((x - c) / a) ** (2.0 * b))
-        if k == "sigmoid":
-            slope, centre = p
-            with np.errstate(over="ignore"):
-                return 1.0 / (1.0 + np.exp(-slope * (x - centre)))
-        raise AssertionError(k)
+        raise NotImplementedError
+
+    def trapezoid(self) -> tuple[float, float, float, float] | None:
+        """(a, b, c, d) if the shape is a trapezoid (a == b: open to the left, c == d: open
+        to the right): the engine then evaluates it in its one broadcast formula."""
+        return None
+
+    def peak(self) -> tuple[float, float]:
+        """Where membership is highest, without the range: (left, right), maybe infinite."""
+        raise NotImplementedError
 
     def core(self, lo: float = -math.inf, hi: float = math.inf) -> tuple[float, float]:
         """The set where membership is highest, intersected with [lo, hi]."""
-        k, p = self.kind, self.params
-        if self.is_point or k in ("gauss", "gbell"):
-            left = right = p[0] if k != "gbell" else p[2]
-        elif k == "tri":
-            left = -math.inf if p[0] == p[1] else p[1]
-            right = math.inf if p[1] == p[2] else p[1]
-        elif k == "trap":
-            left = -math.inf if p[0] == p[1] else p[1]
-            right = math.inf if p[2] == p[3] else p[2]
-        elif k == "interval":
-            left, right = p
-        else:  # sigmoid: rises towards one end
-            left, right = (math.inf, math.inf) if p[0] > 0 else (-math.inf, -math.inf)
+        left, right = self.peak()
         left, right = min(max(left, lo), hi), max(min(right, hi), lo)
         return left, right
 
@@ -144,92 +156,64 @@ class FuzzyNumber:
 
     def negated(self) -> "FuzzyNumber":
         """The mirror image x -> -x (a reflected datum or term)."""
-        p = self.params
-        if self.kind in ("tri", "trap", "interval"):
-            return FuzzyNumber(self.kind, tuple(-v for v in reversed(p)))
-        if self.kind in ("crisp", "singleton"):
-            return FuzzyNumber(self.kind, (-p[0],))
-        if self.kind == "gauss":
-            return FuzzyNumber("gauss", (-p[0], p[1]))
-        if self.kind == "gbell":
-            return FuzzyNumber("gbell", (p[0], p[1], -p[2]))
-        if self.kind == "sigmoid":
-            return FuzzyNumber("sigmoid", (-p[0], -p[1]))
         raise FuzzyNumberError(f"a {self.kind} number cannot be mirrored")
 
-    def moved_to(self, centre: float, lo: float = -math.inf, hi: float = math.inf) -> "FuzzyNumber":
-        """The same shape moved so that its :meth:`centre` inside [lo, hi] is ``centre``.
-
-        A shoulder open towards a range end would not keep its mean of maximum when
-        moved, so it is closed with the spread of its other side first.
-        """
-        left, right = self.core(lo, hi)
-        if self.kind in ("tri", "trap"):
-            p = list(self.params)
-            a, d = p[0], p[-1]
-            b, c = (p[1], p[1]) if self.kind == "tri" else (p[1], p[2])
-            if a == b and b <= lo:  # open to the left
-                a = b - (d - c)
-            if c == d and c >= hi:  # open to the right
-                d = c + (b - a)
-            shift = centre - 0.5 * (b + c)
-            shape = (a, b, d) if self.kind == "tri" else (a, b, c, d)
-            return FuzzyNumber(self.kind, tuple(v + shift for v in shape))
-        shift = centre - 0.5 * (left + right)
-        if self.kind in ("gauss", "singleton"):
-            return FuzzyNumber(self.kind, (self.params[0] + shift, *self.params[1:]))
-        if self.kind == "gbell":
-            a, b, c = self.params
-            return FuzzyNumber("gbell", (a, b, c + shift))
+    def shifted(self, delta: float) -> "FuzzyNumber":
+        """The same shape moved by ``delta`` along the line."""
         raise FuzzyNumberError(f"a {self.kind} term cannot be moved to a new centre")
+
+    def moved_to(self, centre: float, lo: float = -math.inf, hi: float = math.inf) -> "FuzzyNumber":
+        """The same shape moved so that its :meth:`centre` inside [lo, hi] is ``centre``."""
+        left, right = self.core(lo, hi)
+        return self.shifted(centre - 0.5 * (left + right))
 
     def support(self) -> tuple[float, float]:
         """Where membership is not (practically) zero; infinite for open shapes."""
-        k, p = self.kind, self.params
-        if self.is_point:
-            return p[0], p[0]
-        if k == "tri":
-            return (-math.inf if p[0] == p[1] else p[0]), (math.inf if p[1] == p[2] else p[2])
-        if k == "trap":
-            return (-math.inf if p[0] == p[1] else p[0]), (math.inf if p[2] == p[3] else p[3])
-        if k == "interval":
-            return p
-        if k == "gauss":
-            return p[0] - GAUSS_REACH * p[1], p[0] + GAUSS_REACH * p[1]
-        if k == "gbell":  # 1 / (1 + r^(2b)) < GBELL_FLOOR where r > (1 / GBELL_FLOOR)^(1 / 2b)
-            reach = abs(p[0]) * (1.0 / GBELL_FLOOR) ** (1.0 / (2.0 * p[1]))
-            return p[2] - reach, p[2] + reach
         return -math.inf, math.inf
 
     def breakpoints(self) -> list[float]:
         """Where the shape bends or peaks: the points :func:`possibility` examines."""
-        k, p = self.kind, self.params
-        if k in ("tri", "trap", "interval", "singleton", "crisp"):
-            return list(p)
-        if k == "gbell":
-            return [p[2]]
-        return [p[0]] if k == "gauss" else [p[1]]
+        return list(self.params)
+
+    # ----- other tools: fuzzylite (FLL) and MATLAB (.fis) ------------------------
+    @classmethod
+    def from_fll(cls, params: list[float], lo: float, hi: float, what: str) -> "FuzzyNumber":
+        """The term an FLL ``term:`` line of this class's type means on the range [lo, hi]
+        (``params`` without fuzzylite's height)."""
+        finite(params, what)
+        return cls(cls.kind, tuple(params))
+
+    def to_fll(self, lo: float, hi: float) -> tuple[str, tuple[float, ...]]:
+        """(FLL term type, parameters) equal to this term on [lo, hi]."""
+        if self.fll is None:
+            raise FuzzyNumberError(f"{self}: fuzzylite has no {self.kind} term")
+        return self.fll, self.params
+
+    @classmethod
+    def from_fis(cls, params: list[float], lo: float, hi: float, what: str) -> "FuzzyNumber":
+        """The term a ``.fis`` MF line of this class's type means on the range [lo, hi]."""
+        return cls(cls.kind, tuple(params))
+
+    def to_fis(self, lo: float, hi: float) -> tuple[str, tuple[float, ...]]:
+        """(MATLAB membership function, parameters) equal to this term on [lo, hi]."""
+        if self.fis is None:
+            raise FuzzyNumberError(f"{self}: MATLAB has no {self.kind} membership function")
+        return self.fis, self.params
+
+    def fis_caveat(self) -> str | None:
+        """What MATLAB reads but Octave's toolkit does not, for a warning."""
+        return None
 
 
-def _validate(kind: str, params: tuple[float, ...]) -> None:
-    if kind not in ARITY:
-        raise FuzzyNumberError(
-            f"unknown fuzzy number '{kind}': expected one of {', '.join(RULE_FILE_KINDS)}")
-    if len(params) != ARITY[kind]:
-        raise FuzzyNumberError(f"{kind} takes {ARITY[kind]} numbers, got {len(params)}")
+def finite(params, what: str) -> None:
+    """A FuzzyNumberError unless every parameter of a foreign file's term is finite."""
     if not all(math.isfinite(v) for v in params):
-        raise FuzzyNumberError(f"{kind}: parameters must be finite numbers")
-    if kind in ("tri", "trap", "interval") and any(
-            params[i] > params[i + 1] for i in range(len(params) - 1)):
-        names = {"tri": "a <= b <= c", "trap": "a <= b <= c <= d", "interval": "a <= b"}[kind]
-        shown = ", ".join(format_number(v) for v in params)
-        raise FuzzyNumberError(f"{kind}({shown}) is out of order: need {names}")
-    if kind == "gauss" and params[1] <= 0:
-        raise FuzzyNumberError("gauss(mean, sigma) needs sigma > 0")
-    if kind == "gbell" and (params[0] == 0 or params[1] <= 0):
-        raise FuzzyNumberError("gbell(a, b, c) needs a != 0 and b > 0")
-    if kind == "sigmoid" and params[0] == 0:
-        raise FuzzyNumberError("sigmoid(slope, center) needs slope != 0")
+        raise FuzzyNumberError(f"{what}: parameters must be finite")
+
+
+def term_kinds() -> list[str]:
+    """The shapes a term of a rule file may have, in registration order."""
+    return [kind for kind, cls in SHAPES.items() if cls.term]
 
 
 def _numbers(body: str, what: str) -> tuple[float, ...]:
@@ -269,9 +253,9 @@ def parse_fuzzy_number(text, *, data: bool = False) -> FuzzyNumber:
     if not match:
         raise FuzzyNumberError(f"'{text.strip()}' is not a fuzzy number (e.g. tri(a, b, c))")
     kind = match.group(1).lower()
-    if kind not in RULE_FILE_KINDS:
+    if kind not in term_kinds():
         raise FuzzyNumberError(
-            f"unknown fuzzy number '{match.group(1)}': expected one of {', '.join(RULE_FILE_KINDS)}")
+            f"unknown fuzzy number '{match.group(1)}': expected one of {', '.join(term_kinds())}")
     return FuzzyNumber(kind, _numbers(match.group(2), kind))
 
 
@@ -320,17 +304,18 @@ def possibility(a: FuzzyNumber, b: FuzzyNumber) -> float:
 class TermBank:
     """Memberships of many terms at once: x (N,) -> (N, n_terms).
 
-    Triangles and trapezoids are evaluated together in one broadcast (the common
-    case, and the hot path of both inference and extraction); other shapes one by one.
+    Shapes that are trapezoids (:meth:`FuzzyNumber.trapezoid`: triangles, trapezoids)
+    are evaluated together in one broadcast (the common case, and the hot path of both
+    inference and extraction); other shapes one by one.
     """
 
     def __init__(self, terms: list[FuzzyNumber]):
         self.n_terms = len(terms)
         linear, params, self.others = [], [], []
         for k, term in enumerate(terms):
-            if term.kind in ("tri", "trap") and not term.is_point:
-                p = term.params
-                params.append((p[0], p[1], p[1], p[2]) if term.kind == "tri" else p)
+            corners = term.trapezoid()
+            if corners is not None:
+                params.append(corners)
                 linear.append(k)
             else:
                 self.others.append((k, term))
@@ -405,3 +390,6 @@ def interval_possibility(low: np.ndarray, high: np.ndarray, term: FuzzyNumber) -
     meets_core = (low <= core_hi) & (high >= core_lo)
     ends = np.maximum(term.membership(low), term.membership(high))
     return np.where(meets_core, 1.0, ends)
+
+
+from lnhd_cli.fuzzy import shapes as _shapes  # noqa: E402,F401  (registers every shape class)

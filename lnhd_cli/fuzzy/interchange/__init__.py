@@ -9,8 +9,8 @@ formats; what the target cannot express is refused with a
 can only approximate comes back as warning lines.
 
 Nothing is converted into something that infers differently inside the
-variables' ranges: see :mod:`.shapes` for how shoulders travel, and the README
-section "Rule bases in other tools" for what does not convert.
+variables' ranges: each shape's class (:mod:`lnhd_cli.fuzzy.shapes`) says how it
+travels, and the README section "Rule bases in other tools" what does not convert.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import PurePath
 
 from lnhd_cli import yamlio
-from lnhd_cli.errors import InputError, RuleBaseError
+from lnhd_cli.errors import FuzzyNumberError, InputError, RuleBaseError
 from lnhd_cli.fuzzy.rulebase import RuleBase
 
 FORMATS = ("yaml", "fll", "fis")
@@ -187,3 +187,8 @@ def uncovered_warning(rule_base: RuleBase, tool: str, fallback: str) -> list[str
         return []
     return [f"{len(gaps)} antecedent cells have no rule: where no rule fires lnhd gives no value, "
             f"{tool} {fallback}"]
+
+
+def locate(exc: FuzzyNumberError, file: str, line: int, column: int | None = None) -> RuleBaseError:
+    """A fuzzy-number error of a foreign file as a rule-base error at its line and column."""
+    return RuleBaseError(exc.message, file=file, line=line, column=column)

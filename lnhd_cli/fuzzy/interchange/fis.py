@@ -13,10 +13,9 @@ import math
 import re
 
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.interchange import (Source, assemble, header_comment, parse_header_comment,
-                                        uncovered_warning)
-from lnhd_cli.fuzzy.interchange.shapes import closed_corners, corners, locate, piecewise_term
-from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number
+from lnhd_cli.fuzzy.interchange import (Source, assemble, header_comment, locate,
+                                        parse_header_comment, uncovered_warning)
+from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
 from lnhd_cli.fuzzy.rulebase import Rule, Variable
 
 MATLAB_DEFAULT_POINTS = 101  # evalfis' number of output samples when none is given
@@ -115,32 +114,21 @@ def _required(lines: _Lines, keys: dict, key: str, section: str, number: int) ->
 _MF = re.compile(r"\s*MF(\d+)\s*=\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*(\[.*\])\s*$")
 
 
+_TYPES = {cls.fis: cls for cls in SHAPES.values() if cls.fis}  # .fis MF type -> shape class
+
+
 def _term(lines: _Lines, mf_type: str, params: list[float], lo: float, hi: float,
           sugeno_output: bool, number: int, column: int) -> FuzzyNumber:
-    arity = {"trimf": 3, "trapmf": 4, "gaussmf": 2, "gbellmf": 3, "sigmf": 2, "constant": 1}
-    if mf_type not in arity or (mf_type == "constant") != sugeno_output:
-        known = "constant" if sugeno_output else "trimf, trapmf, gaussmf, gbellmf, sigmf"
+    shape = _TYPES.get(mf_type)
+    if shape is None or shape.takagi_sugeno != sugeno_output:
+        known = ", ".join(name for name, cls in _TYPES.items() if cls.takagi_sugeno == sugeno_output)
         raise lines.error(f"membership function '{mf_type}' does not convert here: use {known}",
                           number, column)
-    if len(params) != arity[mf_type]:
-        raise lines.error(f"{mf_type} takes {arity[mf_type]} numbers, got {len(params)}", number, column)
+    if len(params) != shape.arity:
+        raise lines.error(f"{mf_type} takes {shape.arity} numbers, got {len(params)}", number, column)
     what = f"{mf_type} [{' '.join(format_number(p) for p in params)}]"
     try:
-        if mf_type == "trimf":
-            a, b, c = params
-            return piecewise_term(a, b, b, c, lo, hi, what)
-        if mf_type == "trapmf":
-            return piecewise_term(*params, lo, hi, what)
-        if mf_type == "gaussmf":
-            return FuzzyNumber("gauss", (params[1], params[0]))
-        if mf_type == "gbellmf":
-            return FuzzyNumber("gbell", tuple(params))
-        if mf_type == "sigmf":
-            return FuzzyNumber("sigmoid", tuple(params))
-        if not lo <= params[0] <= hi:
-            raise FuzzyNumberError(f"constant {format_number(params[0])} is outside the output "
-                                   f"range [{format_number(lo)}, {format_number(hi)}]")
-        return FuzzyNumber("singleton", (params[0],))
+        return shape.from_fis(params, lo, hi, what)
     except FuzzyNumberError as exc:
         raise locate(exc, lines.file, number, column) from None
 
@@ -387,10 +375,10 @@ def write_fis(source: Source) -> tuple[str, list[str]]:
     for index, rule in enumerate(rb.rules):
         if not rule.antecedent:
             raise source.error("a rule without conditions cannot be written to .fis", ("rules", index))
-    if any(t.kind == "gbell" and t.params[1] != int(t.params[1])
-           for v in rb.variables.values() for t in v.terms.values()):
-        warnings.append("gbell with a fractional b: MATLAB reads it, Octave's gbellmf takes only "
-                        "whole numbers")
+    for caveat in dict.fromkeys(t.fis_caveat() for v in rb.variables.values()
+                                for t in v.terms.values()):
+        if caveat is not None:
+            warnings.append(caveat)
     out = [f"% {header_comment(rb)}", "[System]",
            f"Name='{re.sub(r'[^A-Za-z0-9_.-]', '_', rb.name)}'",
            f"Type='{'sugeno' if wavg else 'mamdani'}'", "Version=2.0",
@@ -437,15 +425,7 @@ def _mf(source: Source, term: FuzzyNumber, lo: float, hi: float, constant: bool,
 
     if constant:  # wavg reads only each term's centre
         return vector("constant", [term.centre(lo, hi)])
-    if corners(term) is not None:
-        params = closed_corners(term, lo, hi)
-        return vector("trimf" if len(params) == 3 else "trapmf", params)
-    p = term.params
-    if term.kind == "gauss":
-        return vector("gaussmf", [p[1], p[0]])
-    if term.kind == "gbell":
-        return vector("gbellmf", [abs(p[0]), p[1], p[2]])
-    if term.kind == "sigmoid":
-        return vector("sigmf", p)
-    raise source.error(f"{term}: a singleton term has no Mamdani .fis form (Octave needs "
-                       "a < b < c); a wavg rule base writes its outputs as constants", path)
+    try:
+        return vector(*term.to_fis(lo, hi))
+    except FuzzyNumberError as exc:
+        raise source.error(exc.message, path) from None

@@ -14,9 +14,8 @@ import math
 import re
 
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, parse_header_comment
-from lnhd_cli.fuzzy.interchange.shapes import corners, locate, open_sides, piecewise_term
-from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number
+from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, locate, parse_header_comment
+from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
 from lnhd_cli.fuzzy.rulebase import Rule, Variable, condition_text
 
 _CONJUNCTION = {"Minimum": "min", "AlgebraicProduct": "prod", "BoundedDifference": "lukasiewicz"}
@@ -256,8 +255,8 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
         if term_name in terms:
             raise RuleBaseError(f"{name} has two terms called {term_name}", file=file, line=number,
                                 column=column)
-        if kind not in _ARITY:
-            raise RuleBaseError(f"term type {kind} does not convert: use {', '.join(_ARITY)}",
+        if kind not in _TYPES:
+            raise RuleBaseError(f"term type {kind} does not convert: use {', '.join(_TYPES)}",
                                 file=file, line=number, column=column)
         try:
             params = [_number(v) for v in raw]
@@ -274,39 +273,21 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
     return Variable(name=name, range=(lo, hi), unit=units.get(name), terms=terms)
 
 
-_ARITY = {"Triangle": 3, "Trapezoid": 4, "Gaussian": 2, "Bell": 3, "Sigmoid": 2, "Constant": 1}
+_TYPES = {cls.fll: cls for cls in SHAPES.values() if cls.fll}  # FLL term type -> shape class
 
 
 def _term(kind: str, params: list[float], lo: float, hi: float, constants: bool,
           what: str) -> FuzzyNumber:
-    if kind not in _ARITY or (kind == "Constant") != constants:
-        known = "Constant" if constants else "Triangle, Trapezoid, Gaussian, Bell, Sigmoid"
+    shape = _TYPES.get(kind)
+    if shape is None or shape.takagi_sugeno != constants:
+        known = ", ".join(name for name, cls in _TYPES.items() if cls.takagi_sugeno == constants)
         raise FuzzyNumberError(f"term type {kind} does not convert here: use {known}")
-    arity = _ARITY[kind]
+    arity = shape.arity
     if len(params) == arity + 1 and params[-1] != 1.0:
         raise FuzzyNumberError(f"{what}: a height other than 1 has no lnhd equivalent")
     if len(params) not in (arity, arity + 1):
         raise FuzzyNumberError(f"{kind} takes {arity} numbers, got {len(params)}")
-    params = params[:arity]
-    if kind in ("Triangle", "Trapezoid"):
-        a, b, c, d = (params[0], params[1], params[1], params[2]) if kind == "Triangle" else params
-        if any(math.isinf(v) for v in (b, c)):
-            raise FuzzyNumberError(f"{what}: only a foot may be infinite")
-        return piecewise_term(a, b, c, d, lo, hi, what)
-    if not all(math.isfinite(v) for v in params):
-        raise FuzzyNumberError(f"{what}: parameters must be finite")
-    if kind == "Gaussian":
-        return FuzzyNumber("gauss", tuple(params))
-    if kind == "Bell":
-        centre, width, slope = params
-        return FuzzyNumber("gbell", (width, slope, centre))
-    if kind == "Sigmoid":
-        inflection, slope = params
-        return FuzzyNumber("sigmoid", (slope, inflection))
-    if not lo <= params[0] <= hi:
-        raise FuzzyNumberError(f"Constant {format_number(params[0])} is outside the output range "
-                               f"[{format_number(lo)}, {format_number(hi)}]")
-    return FuzzyNumber("singleton", (params[0],))
+    return shape.from_fll(params[:arity], lo, hi, what)
 
 
 def _rule(text: str, number: int, column: int, file: str, inputs: dict[str, Variable],
@@ -393,7 +374,7 @@ def write_fll(source: Source) -> tuple[str, list[str]]:
     for var in rb.inputs.values():
         out += [f"InputVariable: {var.name}", "  enabled: true", f"  range: {_range(var)}",
                 "  lock-range: true"]
-        out += [f"  term: {name} {_term_text(source, term, False, var, ('inputs', var.name, 'terms', name))}"
+        out += [f"  term: {name} {_term_text(term, False, var)}"
                 for name, term in var.terms.items()]
     var = rb.output
     out += [f"OutputVariable: {var.name}", "  enabled: true", f"  range: {_range(var)}",
@@ -407,7 +388,7 @@ def write_fll(source: Source) -> tuple[str, list[str]]:
                         f"{inf.resolution} midpoints of equal steps where lnhd takes {inf.resolution} "
                         "points from end to end; results differ by a fraction of a step")
     out += ["  default: nan", "  lock-previous: false"]
-    out += [f"  term: {name} {_term_text(source, term, wavg, var, ('outputs', var.name, 'terms', name))}"
+    out += [f"  term: {name} {_term_text(term, wavg, var)}"
             for name, term in var.terms.items()]
     out += ["RuleBlock: rules", "  enabled: true",
             f"  conjunction: {_flip(_CONJUNCTION)[inf.and_]}", "  disjunction: Maximum",
@@ -435,26 +416,12 @@ def _range(var: Variable) -> str:
     return f"{format_number(var.range[0])} {format_number(var.range[1])}"
 
 
-def _term_text(source: Source, term: FuzzyNumber, constant: bool, var: Variable, path) -> str:
+def _term_text(term: FuzzyNumber, constant: bool, var: Variable) -> str:
     lo, hi = var.range
     if constant:
         return f"Constant {format_number(term.centre(lo, hi))}"
-    if corners(term) is not None:
-        a, b, c, d = corners(term)
-        left_open, right_open = open_sides(term)
-        a = -math.inf if left_open else a
-        d = math.inf if right_open else d
-        values = (a, b, d) if b == c else (a, b, c, d)
-        kind = "Triangle" if b == c else "Trapezoid"
-        return f"{kind} {' '.join(_fll_number(v) for v in values)}"
-    p = term.params
-    if term.kind == "singleton":
-        return f"Triangle {' '.join([format_number(p[0])] * 3)}"
-    if term.kind == "gauss":
-        return f"Gaussian {format_number(p[0])} {format_number(p[1])}"
-    if term.kind == "gbell":
-        return f"Bell {format_number(p[2])} {format_number(p[0])} {format_number(p[1])}"
-    return f"Sigmoid {format_number(p[1])} {format_number(p[0])}"
+    kind, values = term.to_fll(lo, hi)
+    return f"{kind} {' '.join(_fll_number(v) for v in values)}"
 
 
 def _fll_number(value: float) -> str:
