@@ -162,10 +162,25 @@ class FuzzyNumber:
         """The same shape moved by ``delta`` along the line."""
         raise FuzzyNumberError(f"a {self.kind} term cannot be moved to a new centre")
 
+    def closed(self) -> "FuzzyNumber":
+        """The shape with a bounded peak, for :meth:`moved_to` (a shoulder closes its open
+        side); itself where there is nothing to close."""
+        return self
+
     def moved_to(self, centre: float, lo: float = -math.inf, hi: float = math.inf) -> "FuzzyNumber":
-        """The same shape moved so that its :meth:`centre` inside [lo, hi] is ``centre``."""
-        left, right = self.core(lo, hi)
-        return self.shifted(centre - 0.5 * (left + right))
+        """The same shape moved so that its :meth:`centre` inside [lo, hi] is ``centre``.
+
+        A peak open towards one side (a shoulder) has a mean of maximum that moves
+        with the range's end, not with the shape: :meth:`closed` closes it first, and a
+        shape that stays open cannot be moved. The move accounts for a peak that the
+        range cuts (a wide core near an end).
+        """
+        shape = self.closed()
+        left, right = shape.peak()
+        if not (math.isfinite(left) and math.isfinite(right)):
+            raise FuzzyNumberError(f"{self}: its highest membership reaches to infinity, so it has "
+                                   "no centre to move")
+        return shape.shifted(_shift_to(centre, left, right, lo, hi))
 
     def support(self) -> tuple[float, float]:
         """Where membership is not (practically) zero; infinite for open shapes."""
@@ -203,6 +218,27 @@ class FuzzyNumber:
     def fis_caveat(self) -> str | None:
         """What MATLAB reads but Octave's toolkit does not, for a warning."""
         return None
+
+
+def _shift_to(centre: float, left: float, right: float, lo: float, hi: float) -> float:
+    """delta such that the core [left, right] moved by delta and cut to [lo, hi] has its
+    middle at ``centre``: f(delta) = (clip(left + delta) + clip(right + delta)) / 2 is
+    piecewise linear and non-decreasing, solved on its pieces."""
+    delta = centre - 0.5 * (left + right)
+    if lo <= left + delta and right + delta <= hi or not lo <= centre <= hi:
+        return delta
+
+    def middle(d):
+        return 0.5 * (min(max(left + d, lo), hi) + min(max(right + d, lo), hi))
+
+    knots = sorted({lo - left, lo - right, hi - left, hi - right})
+    if centre <= middle(knots[0]):
+        return knots[0]
+    for d1, d2 in zip(knots, knots[1:]):
+        f1, f2 = middle(d1), middle(d2)
+        if f1 <= centre <= f2:
+            return d1 if f2 == f1 else d1 + (centre - f1) * (d2 - d1) / (f2 - f1)
+    return knots[-1]
 
 
 def finite(params, what: str) -> None:

@@ -69,20 +69,18 @@ class _Polygon(FuzzyNumber):
     def negated(self):
         return type(self)(self.kind, tuple(-v for v in reversed(self.params)))
 
-    def moved_to(self, centre: float, lo: float = -math.inf, hi: float = math.inf):
-        """Moved so that the mean of maximum inside [lo, hi] is ``centre``. A shoulder open
-        towards a range end would not keep its mean of maximum when moved, so it is closed
-        with the spread of its other side first."""
-        p = list(self.params)
-        a, d = p[0], p[-1]
-        b, c = (p[1], p[1]) if len(p) == 3 else (p[1], p[2])
-        if a == b and b <= lo:  # open to the left
+    def closed(self):
+        """Each open side closed with the spread of the other (a shoulder's mean of maximum
+        moves with the range's end, not with the shoulder)."""
+        a, b, c, d = self.corners()
+        if a == b:
             a = b - (d - c)
-        if c == d and c >= hi:  # open to the right
+        if c == d:
             d = c + (b - a)
-        shift = centre - 0.5 * (b + c)
-        shape = (a, b, d) if len(p) == 3 else (a, b, c, d)
-        return type(self)(self.kind, tuple(v + shift for v in shape))
+        return type(self)(self.kind, (a, b, d) if len(self.params) == 3 else (a, b, c, d))
+
+    def shifted(self, delta):
+        return type(self)(self.kind, tuple(v + delta for v in self.params))
 
     @classmethod
     def from_fll(cls, params, lo, hi, what):
