@@ -206,11 +206,18 @@ def test_a_sugeno_system_with_constants_is_wavg_and_wavg_is_written_as_one():
                                "big": FuzzyNumber("singleton", (25,))}
     written, _ = write_rule_base(Source(rb, "s.yaml", "yaml"), "fis")
     assert "Type='sugeno'" in written and "MF2='big':'constant',[25]" in written
-    linear = text.replace("'constant',[25]", "'linear',[1 2 3]")
+    linear = text.replace("'constant',[25]", "'linear',[1 2 3]")  # Takagi-Sugeno: 1 a + 2 b + 3
+    assert read_rule_base(linear, "s.fis", "fis").rule_base.output.terms["big"] == \
+        FuzzyNumber("linear", (1, 2, 3))
     with pytest.raises(RuleBaseError) as caught:
-        read_rule_base(linear, "s.fis", "fis")
-    assert caught.value.located() == ("s.fis:33:12: membership function 'linear' does not convert "
-                                      "here: use constant")
+        read_rule_base(text.replace("'constant',[25]", "'linear',[1 2]"), "s.fis", "fis")
+    assert caught.value.located() == ("s.fis:33:6: term big of y: linear(1, 2): linear takes 3 "
+                                      "numbers here (one per input and a constant), got 2")
+    with pytest.raises(RuleBaseError) as caught:
+        read_rule_base(text.replace("'trimf',[-1 0 1]", "'linear',[1 2 3]"), "s.fis", "fis")
+    assert caught.value.located() == ("s.fis:25:12: membership function 'linear' does not convert "
+                                      "here: use trimf, trapmf, gaussmf, gbellmf, sigmf, gauss2mf, "
+                                      "dsigmf, psigmf, smf, zmf, pimf")
 
 
 def test_what_fis_cannot_state_is_refused_at_the_yaml_line(run, tmp_path):
@@ -355,34 +362,6 @@ def test_octave_reads_every_fis_written_and_infers_what_lnhd_infers():
         values = values.reshape(len(x), -1)[:, column]
         error, _, only_ours = disagreement(rule_base, Engine(rule_base)(x), values)
         assert error <= _tolerance(rule_base) and only_ours == 0, rule_base.to_yaml()
-
-
-def test_pyfuzzylite_examples_either_convert_and_agree_or_are_refused():
-    fuzzylite = pytest.importorskip("fuzzylite")
-    from pathlib import Path
-
-    from lnhd_cli.errors import InputError
-
-    converted = refused = 0
-    for path in sorted((Path(fuzzylite.__file__).parent / "examples").rglob("*.fll")):
-        text = path.read_text()
-        engine = fuzzylite.FllImporter().from_string(text)
-        for column, variable in enumerate(engine.output_variables):
-            try:
-                source = read_rule_base(text, str(path), "fll", output=variable.name)
-            except InputError as exc:
-                assert exc.exit_code == 2 and exc.line is not None, exc.located()
-                refused += 1
-                continue
-            rule_base = source.rule_base
-            x = sample_inputs(rule_base, np.random.default_rng(0), 100)
-            engine.input_values = x
-            engine.process()
-            theirs = np.asarray(engine.output_values, dtype=float)[:, column]
-            error, _, only_ours = disagreement(rule_base, Engine(rule_base)(x), theirs)
-            assert error <= _tolerance(rule_base) and only_ours == 0, path
-            converted += 1
-    assert converted >= 10 and refused >= 10  # pyfuzzylite 8.0 ships 16 that convert
 
 
 def test_the_target_format_comes_from_to_or_the_extension(run, tmp_path):

@@ -15,7 +15,8 @@ Semantics (also in the README):
 - Centroid, bisector, mom, som and lom work on ``resolution`` evenly spaced
   points of the output range (bisector: the first point where the cumulated
   area reaches half). ``wavg`` is sum(strength x term centre) / sum(strength)
-  over the rules, the centre being the term's mean of maximum.
+  over the rules, the centre being the term's mean of maximum; a Takagi-Sugeno
+  ``linear`` term's value is its function of the (clipped) inputs.
 - When no rule fires (every strength 0) the output is NaN; :meth:`Engine.fired`
   tells which rows fired.
 
@@ -135,8 +136,20 @@ class Engine:
         self.aggregation, self.defuzzifier = inf.aggregation, inf.defuzzifier
         lo, hi = out.range
         self.grid = np.linspace(lo, hi, inf.resolution)
-        self.term_grid = np.stack([t.membership(self.grid) for t in out.terms.values()])
-        self.term_centres = np.array(out.centres())
+        terms = list(out.terms.values())
+        # a Takagi-Sugeno term (a function of the inputs, wavg only) has no membership and no
+        # fixed centre: its row of the grid is 0, its centre NaN, its value comes from _linear
+        self.term_grid = np.stack([np.zeros(len(self.grid)) if t.depends_on_inputs
+                                   else t.membership(self.grid) for t in terms])
+        self.term_centres = np.array([math.nan if t.depends_on_inputs else t.centre(lo, hi)
+                                      for t in terms])
+        self._linear = None
+        if any(t.depends_on_inputs for t in terms):
+            coefficients = np.array([t.params[:-1] if t.depends_on_inputs else (0.0,) * self.n_inputs
+                                     for t in terms], dtype=float).reshape(len(terms), self.n_inputs)
+            constants = np.array([t.params[-1] if t.depends_on_inputs else c
+                                  for t, c in zip(terms, self.term_centres)])
+            self._linear = (coefficients.T, constants)
         self.rule_centre = self.term_centres[self.rule_output] if self.n_rules else np.zeros(0)
         # rules sorted by consequent term, for per-term levels by reduceat
         self._order = np.argsort(self.rule_output, kind="stable")
@@ -198,7 +211,7 @@ class Engine:
         chunk = max(1, _CHUNK_ELEMENTS // per_row)
         for start in range(0, x.shape[0], chunk):
             part = x[start:start + chunk]
-            out[start:start + chunk] = self._infer(self._strengths(self.memberships(part)))
+            out[start:start + chunk] = self._infer(self._strengths(self.memberships(part)), part)
         out[np.isnan(x).any(axis=1)] = np.nan  # a missing input is no evidence for any rule
         return out
 
@@ -217,13 +230,19 @@ class Engine:
         """Boolean per row: did any rule fire?"""
         return (self.strengths(inputs) > 0).any(axis=1)
 
-    def _infer(self, s: np.ndarray) -> np.ndarray:
+    def _infer(self, s: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """(N, R) strengths at the (N, n_inputs) clipped inputs ``x`` -> N outputs."""
         if self.n_rules == 0:
             return np.full(s.shape[0], np.nan)
         if self.defuzzifier == "wavg":
             total = s.sum(axis=1)
+            if self._linear is None:
+                weighted = s @ self.rule_centre
+            else:  # Takagi-Sugeno: each rule's consequent is its term's value at the inputs
+                coefficients, constants = self._linear
+                weighted = (s * (x @ coefficients + constants)[:, self.rule_output]).sum(axis=1)
             with np.errstate(invalid="ignore", divide="ignore"):
-                return np.where(total > 0, (s @ self.rule_centre) / np.where(total > 0, total, 1), np.nan)
+                return np.where(total > 0, weighted / np.where(total > 0, total, 1), np.nan)
         if self._fast is not None:
             return self._fast(s)
         return self._defuzzify_grid(self._aggregate_grid(s))

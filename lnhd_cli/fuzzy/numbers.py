@@ -78,11 +78,14 @@ class FuzzyNumber:
 
     # ----- what a shape class declares --------------------------------------
     arity: ClassVar[int | None] = None  # parameters in the notation (None: the class checks)
+    signature: ClassVar[str] = ""  # the parameters' names, as in tri(a, b, c)
     term: ClassVar[bool] = True  # may be a term of a rule file (False: a datum in a CSV cell only)
     piecewise: ClassVar[bool] = False  # straight between its breakpoints
     fll: ClassVar[str | None] = None  # fuzzylite's name of the shape (FLL term type)
     fis: ClassVar[str | None] = None  # MATLAB's name of the shape (.fis membership function)
     takagi_sugeno: ClassVar[bool] = False  # its FLL/.fis type is a Takagi-Sugeno output
+    depends_on_inputs: ClassVar[bool] = False  # a Takagi-Sugeno function of the inputs (linear)
+    quasi_concave: ClassVar[bool] = True  # no dip between two higher points (one hill or a slope)
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
@@ -143,6 +146,24 @@ class FuzzyNumber:
         """Where membership is highest, without the range: (left, right), maybe infinite."""
         raise NotImplementedError
 
+    def top(self) -> float:
+        """The highest membership (at :meth:`peak`)."""
+        return 1.0
+
+    def sup_between(self, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+        """The highest membership on each closed interval [low, high], vectorized.
+
+        A quasi-concave shape reaches its top where the interval meets its peak, else
+        its larger value at the two ends; any other shape is searched on each interval.
+        """
+        ends = np.maximum(self.membership(low), self.membership(high))
+        if not self.quasi_concave:
+            inside = self.membership(np.linspace(low, high, SMOOTH_GRID // 20 + 1)).max(axis=0)
+            return np.maximum(ends, inside)
+        core_lo, core_hi = self.core()
+        meets_core = (low <= core_hi) & (high >= core_lo)
+        return np.where(meets_core, self.top(), ends)
+
     def core(self, lo: float = -math.inf, hi: float = math.inf) -> tuple[float, float]:
         """The set where membership is highest, intersected with [lo, hi]."""
         left, right = self.peak()
@@ -190,7 +211,16 @@ class FuzzyNumber:
         """Where the shape bends or peaks: the points :func:`possibility` examines."""
         return list(self.params)
 
+    def check_place(self, output: bool, inputs: int, defuzzifier: str) -> None:
+        """Raise :class:`FuzzyNumberError` if the term cannot stand where it is: in the
+        output (else an input) of a rule base of ``inputs`` inputs and that defuzzifier."""
+
     # ----- other tools: fuzzylite (FLL) and MATLAB (.fis) ------------------------
+    @classmethod
+    def fll_count(cls, given: int) -> int:
+        """How many of ``given`` FLL parameters are the shape's (one more is a height)."""
+        return cls.arity
+
     @classmethod
     def from_fll(cls, params: list[float], lo: float, hi: float, what: str) -> "FuzzyNumber":
         """The term an FLL ``term:`` line of this class's type means on the range [lo, hi]
@@ -217,6 +247,12 @@ class FuzzyNumber:
 
     def fis_caveat(self) -> str | None:
         """What MATLAB reads but Octave's toolkit does not, for a warning."""
+        return None
+
+    @classmethod
+    def example(cls, rng: np.random.Generator, centre: float, spread: float) -> "FuzzyNumber | None":
+        """A typical term near ``centre`` about ``spread`` wide, for the cross-checks with
+        fuzzylite and Octave (:mod:`lnhd_cli.fuzzy.interchange.crosscheck`); None: not drawn."""
         return None
 
 
@@ -250,6 +286,14 @@ def finite(params, what: str) -> None:
 def term_kinds() -> list[str]:
     """The shapes a term of a rule file may have, in registration order."""
     return [kind for kind, cls in SHAPES.items() if cls.term]
+
+
+def term_notation_pattern() -> str:
+    """A regular expression (ECMA-262, for the JSON schema) of a term's text: one of the
+    shapes' names in any case, then its parenthesized numbers."""
+    names = "|".join("".join(f"[{c.lower()}{c.upper()}]" if c.isalpha() else re.escape(c)
+                             for c in kind) for kind in term_kinds())
+    return rf"^\s*(?:{names})\s*\(.*\)\s*$"
 
 
 def _numbers(body: str, what: str) -> tuple[float, ...]:
@@ -417,15 +461,9 @@ class TermBank:
 
 
 def interval_possibility(low: np.ndarray, high: np.ndarray, term: FuzzyNumber) -> np.ndarray:
-    """Vectorized possibility of closed intervals [low, high] with a unimodal term.
-
-    For a unimodal membership function the supremum over an interval is 1 where
-    the interval meets the core, else the larger of its values at the two ends.
-    """
-    core_lo, core_hi = term.core()
-    meets_core = (low <= core_hi) & (high >= core_lo)
-    ends = np.maximum(term.membership(low), term.membership(high))
-    return np.where(meets_core, 1.0, ends)
+    """Vectorized possibility of closed intervals [low, high] with a term: its highest
+    membership on each (:meth:`FuzzyNumber.sup_between`)."""
+    return term.sup_between(low, high)
 
 
 from lnhd_cli.fuzzy import shapes as _shapes  # noqa: E402,F401  (registers every shape class)

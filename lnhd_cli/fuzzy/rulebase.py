@@ -23,7 +23,8 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator,
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number
+from lnhd_cli.fuzzy.numbers import (SHAPES, FuzzyNumber, format_number, parse_fuzzy_number,
+                                    term_kinds, term_notation_pattern)
 
 FORMAT_VERSION = 1
 AND_NORMS = ("min", "prod", "lukasiewicz")
@@ -51,7 +52,7 @@ class VariableFile(_Strict):
     unit: str | None = None
     terms: list[str] | dict[str, str] = Field(
         description="Either a list of names (evenly spaced triangles over the range, "
-                    "shoulders at the ends) or a mapping name -> fuzzy number, e.g. tri(a, b, c)")
+                    "shoulders at the ends) or a mapping name -> fuzzy number")
     mirror: Literal[MIRRORS] | None = Field(  # type: ignore[valid-type]
         None, description="Outputs only. 'foot': the rules are written for a step on the left "
                           "foot; on the right foot the frontal inputs (Y, DY) and this output "
@@ -200,6 +201,12 @@ class RuleBase(_Strict):
             check_range(var.name, *var.range, path=(section, var.name, "range"))
             if not var.terms:
                 raise RuleBaseError(f"{var.name} has no terms", path=(section, var.name, "terms"))
+            for term_name, term in var.terms.items():
+                try:
+                    term.check_place(var is self.output, len(self.inputs), self.inference.defuzzifier)
+                except FuzzyNumberError as exc:
+                    raise RuleBaseError(f"term {term_name} of {var.name}: {exc.message}",
+                                        path=(section, var.name, "terms", term_name)) from None
         for index, rule in enumerate(self.rules):
             _check_rule(rule, self.inputs, self.output, ("rules", index))
         return self
@@ -494,6 +501,10 @@ def load_rule_base(text: str, file: str = "<rules>") -> RuleBase:
 def rule_base_json_schema() -> dict:
     """The JSON Schema (draft 2020-12) of the rule-base YAML (``lnhd schema``)."""
     schema = RuleBaseFile.model_json_schema(by_alias=True)
+    terms = schema["$defs"]["VariableFile"]["properties"]["terms"]
+    terms["anyOf"][1]["additionalProperties"]["pattern"] = term_notation_pattern()
+    terms["description"] += ": " + ", ".join(f"{kind}({SHAPES[kind].signature})"
+                                              for kind in term_kinds())
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "lnhd rule base (format v1)"
     return schema

@@ -1,7 +1,7 @@
 """Judge the converters with the real implementations: pyfuzzylite and Octave.
 
-:func:`random_rule_base` draws rule bases that use every shape and inference
-option both formats share; :func:`fuzzylite_outputs` runs pyfuzzylite on an FLL
+:func:`random_rule_base` draws rule bases that use every shape (each class's
+``example``) and inference option both formats share; :func:`fuzzylite_outputs` runs pyfuzzylite on an FLL
 text and :func:`octave_outputs` runs Octave's fuzzy-logic-toolkit (``readfis`` and
 ``evalfis``) on several ``.fis`` texts in one Octave process. Both are optional:
 :func:`have_octave` tells whether Octave and the toolkit are installed, and
@@ -17,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from lnhd_cli.fuzzy.numbers import FuzzyNumber
+from lnhd_cli.errors import FuzzyNumberError
+from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber
 from lnhd_cli.fuzzy.rulebase import Inference, Rule, RuleBase, Variable, shorthand_terms
 
 _OCTAVE_PACKAGE = "fuzzy-logic-toolkit"
@@ -27,57 +28,69 @@ def _rounded(value: float) -> float:
     return float(f"{value:.6g}")
 
 
-def _random_terms(rng: np.random.Generator, lo: float, hi: float, count: int,
-                  smooth: bool) -> dict:
+def drawn_shapes(formats: tuple[str, ...] = ("fll", "fis"), smooth: bool = True) -> list[type]:
+    """The shape classes (:data:`~lnhd_cli.fuzzy.numbers.SHAPES`) with an example that every
+    one of ``formats`` states; without ``smooth``, only those the engine takes as trapezoids."""
+    chosen = []
+    for cls in SHAPES.values():
+        term = cls.example(np.random.default_rng(0), 0.0, 1.0) if cls.term else None
+        if term is None or (not smooth and term.trapezoid() is None):
+            continue
+        try:
+            for fmt in formats:
+                (term.to_fll if fmt == "fll" else term.to_fis)(-10.0, 10.0)
+        except FuzzyNumberError:
+            continue
+        chosen.append(cls)
+    return chosen
+
+
+def _random_terms(rng: np.random.Generator, lo: float, hi: float, count: int, smooth: bool,
+                  formats: tuple[str, ...]) -> dict:
     names = [f"T{k}" for k in range(count)]
     if rng.random() < 0.4:
         return shorthand_terms(names, lo, hi)
     width = hi - lo
-    terms = {}
+    shapes = drawn_shapes(formats, smooth)
     centres = np.sort(rng.uniform(lo, hi, count))
-    for name, centre in zip(names, centres):
-        spread = width * rng.uniform(0.15, 0.6)
-        shape = rng.choice(["tri", "trap", "left", "right", "gauss", "gbell", "sigmoid"]
-                           if smooth else ["tri", "trap", "left", "right"])
-        a, b = _rounded(centre - spread), _rounded(centre)
-        c = _rounded(centre + spread * rng.uniform(0, 0.5))
-        d = _rounded(c + spread)
-        if shape == "tri":
-            terms[name] = FuzzyNumber("tri", (a, b, d))
-        elif shape == "trap":
-            terms[name] = FuzzyNumber("trap", (a, b, c, d))
-        elif shape == "left":  # open to the left, core ending inside or below the range
-            terms[name] = FuzzyNumber("tri", (b, b, d)) if rng.random() < 0.5 else \
-                FuzzyNumber("trap", (a, a, c, d))
-        elif shape == "right":
-            terms[name] = FuzzyNumber("tri", (a, c, c)) if rng.random() < 0.5 else \
-                FuzzyNumber("trap", (a, b, d, d))
-        elif shape == "gauss":
-            terms[name] = FuzzyNumber("gauss", (b, _rounded(spread / 2)))
-        elif shape == "gbell":
-            # whole b: Octave's gbellmf takes no other (MATLAB's does)
-            terms[name] = FuzzyNumber("gbell", (_rounded(spread / 2), float(rng.integers(1, 4)), b))
-        else:
-            slope = _rounded(rng.choice([-1, 1]) * 8 / width)
-            terms[name] = FuzzyNumber("sigmoid", (slope, b))
+    return {name: shapes[int(rng.integers(len(shapes)))].example(rng, _rounded(centre),
+                                                                 width * rng.uniform(0.15, 0.6))
+            for name, centre in zip(names, centres)}
+
+
+def _linear_terms(rng: np.random.Generator, inputs: dict, lo: float, hi: float, count: int) -> dict:
+    """Takagi-Sugeno outputs that stay near [lo, hi] over the inputs' ranges."""
+    terms = {}
+    for k in range(count):
+        slopes = [_rounded(rng.uniform(-0.5, 0.5) * (hi - lo) / (v.range[1] - v.range[0]))
+                  for v in inputs.values()]
+        middle = sum(c * 0.5 * (v.range[0] + v.range[1]) for c, v in zip(slopes, inputs.values()))
+        terms[f"T{k}"] = FuzzyNumber("linear", (*slopes, _rounded(rng.uniform(lo, hi) - middle)))
     return terms
 
 
-def random_rule_base(rng: np.random.Generator, defuzzifier: str | None = None) -> RuleBase:
-    """A random Mamdani rule base (or wavg) of 1-3 inputs that both FLL and .fis can state."""
+def random_rule_base(rng: np.random.Generator, defuzzifier: str | None = None,
+                     formats: tuple[str, ...] = ("fll", "fis")) -> RuleBase:
+    """A random Mamdani rule base (or wavg, then half the time Takagi-Sugeno linear) of 1-3
+    inputs, its terms of every shape that all of ``formats`` can state."""
     n_inputs = int(rng.integers(1, 4))
     inputs = {}
     for k in range(n_inputs):
         lo = _rounded(rng.uniform(-5, 5))
         hi = _rounded(lo + rng.uniform(0.5, 10))
         inputs[f"x{k}"] = Variable(name=f"x{k}", range=(lo, hi),
-                                   terms=_random_terms(rng, lo, hi, int(rng.integers(2, 6)), True))
+                                   terms=_random_terms(rng, lo, hi, int(rng.integers(2, 6)), True,
+                                                       formats))
     lo = _rounded(rng.uniform(-5, 5))
     hi = _rounded(lo + rng.uniform(0.5, 10))
-    output = Variable(name="y", range=(lo, hi),
-                      terms=_random_terms(rng, lo, hi, int(rng.integers(2, 6)), rng.random() < 0.3))
     defuzzifier = defuzzifier or str(rng.choice(["centroid", "centroid", "bisector", "mom", "som",
                                                  "lom", "wavg"]))
+    count = int(rng.integers(2, 6))
+    if defuzzifier == "wavg" and rng.random() < 0.5:
+        out_terms = _linear_terms(rng, inputs, lo, hi, count)
+    else:
+        out_terms = _random_terms(rng, lo, hi, count, rng.random() < 0.3, formats)
+    output = Variable(name="y", range=(lo, hi), terms=out_terms)
     inference = Inference(**{"and": str(rng.choice(["min", "prod"])),
                              "implication": str(rng.choice(["min", "prod"])),
                              "aggregation": str(rng.choice(["max", "probsum", "sum"])),
@@ -171,3 +184,43 @@ def disagreement(rule_base: RuleBase, ours: np.ndarray, theirs: np.ndarray) -> t
     error = float(np.max(np.abs(ours[both] - theirs[both])) / (hi - lo)) if both.any() else 0.0
     return error, int((np.isnan(ours) & ~np.isnan(theirs)).sum()), \
         int((~np.isnan(ours) & np.isnan(theirs)).sum())
+
+
+def fuzzylite_example(path, rows: int = 200) -> list[dict]:
+    """Every output of an FLL file (one of pyfuzzylite's examples, say): read by lnhd and
+    compared with pyfuzzylite on ``rows`` inputs inside the ranges, or refused.
+
+    Each output gives ``{"output": name}`` plus either ``"refused"`` (the error line) or
+    ``"error"``, ``"only_theirs"``, ``"only_ours"`` (:func:`disagreement`) and ``"warnings"``.
+    """
+    import fuzzylite as fl
+
+    from lnhd_cli.errors import InputError
+    from lnhd_cli.fuzzy.engine import Engine
+    from lnhd_cli.fuzzy.interchange import read_rule_base
+
+    text = Path(path).read_text()
+    engine = fl.FllImporter().from_string(text)
+    results = []
+    for column, variable in enumerate(engine.output_variables):
+        try:
+            source = read_rule_base(text, str(path), "fll", output=variable.name)
+        except InputError as exc:
+            results.append({"output": variable.name, "refused": exc.located()})
+            continue
+        rule_base = source.rule_base
+        x = sample_inputs(rule_base, np.random.default_rng(0), rows)
+        engine.input_values = x
+        engine.process()
+        theirs = np.asarray(engine.output_values, dtype=float)[:, column]
+        error, only_theirs, only_ours = disagreement(rule_base, Engine(rule_base)(x), theirs)
+        results.append({"output": variable.name, "error": error, "only_theirs": only_theirs,
+                        "only_ours": only_ours, "warnings": source.warnings})
+    return results
+
+
+def fuzzylite_examples() -> list[Path]:
+    """pyfuzzylite's own example FLL files (61 in pyfuzzylite 8)."""
+    import fuzzylite
+
+    return sorted((Path(fuzzylite.__file__).parent / "examples").rglob("*.fll"))

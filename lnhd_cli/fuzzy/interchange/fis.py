@@ -124,7 +124,7 @@ def _term(lines: _Lines, mf_type: str, params: list[float], lo: float, hi: float
         known = ", ".join(name for name, cls in _TYPES.items() if cls.takagi_sugeno == sugeno_output)
         raise lines.error(f"membership function '{mf_type}' does not convert here: use {known}",
                           number, column)
-    if len(params) != shape.arity:
+    if shape.arity is not None and len(params) != shape.arity:
         raise lines.error(f"{mf_type} takes {shape.arity} numbers, got {len(params)}", number, column)
     what = f"{mf_type} [{' '.join(format_number(p) for p in params)}]"
     try:
@@ -423,7 +423,7 @@ def _mf(source: Source, term: FuzzyNumber, lo: float, hi: float, constant: bool,
     def vector(kind, values):
         return f"'{kind}',[{' '.join(format_number(v) for v in values)}]"
 
-    if constant:  # wavg reads only each term's centre
+    if constant and not term.depends_on_inputs:  # wavg reads only each term's centre
         return vector("constant", [term.centre(lo, hi)])
     try:
         return vector(*term.to_fis(lo, hi))

@@ -26,7 +26,7 @@ _DEFUZZIFIER = {"Centroid": "centroid", "Bisector": "bisector", "MeanOfMaximum":
 _IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")  # fuzzylite renames anything else
 _KEYWORDS = {"if", "is", "and", "or", "then", "with", "not", "any", "very", "somewhat",
              "seldom", "extremely", "none"}
-DEFAULT_RESOLUTION = 100  # fuzzylite's when a defuzzifier is given without one
+DEFAULT_RESOLUTION = 1000  # fuzzylite 7-8's (and pyfuzzylite 8's, which then writes none)
 
 
 def _flip(table: dict) -> dict:
@@ -92,129 +92,22 @@ def read_fll(text: str, file: str, output: str | None = None) -> Source:
     header = header or {}
     warnings: list[str] = []
     marks: dict = {}
-
-    def error(message, line=None, column=None):
-        return RuleBaseError(message, file=file, line=line, column=column)
-
-    for block in blocks:
-        for key, _, number, column in block.entries:
-            if key not in _KEYS[block.kind]:
-                raise error(f"'{key}' is not a key of {block.kind}", number, column)
-        enabled = block.one("enabled")
-        if enabled and enabled[1].lower() != "true":
-            raise error(f"a disabled {block.kind} does not convert", enabled[2], enabled[3])
-    outputs = [b for b in blocks if b.kind == "OutputVariable"]
-    rule_blocks = [b for b in blocks if b.kind == "RuleBlock"]
-    out_names = [b.name for b in outputs]
-    if not outputs:
-        raise error("no OutputVariable", 1, 1)
-    if output is None and len(outputs) > 1:
-        raise error(f"{len(outputs)} OutputVariables ({', '.join(out_names)}): an lnhd rule base "
-                    "has one; choose it with --output-variable", outputs[1].line, 1)
-    if output is not None and output not in out_names:
-        raise error(f"no OutputVariable called {output}: outputs are {', '.join(out_names)}", 1, 1)
-    if len(rule_blocks) != 1:
-        raise error(f"{len(rule_blocks)} RuleBlocks: lnhd converts exactly one",
-                    rule_blocks[1].line if len(rule_blocks) > 1 else 1, 1)
-    out_block = outputs[out_names.index(output) if output is not None else 0]
-    rule_block = rule_blocks[0]
-
+    _check_blocks(blocks, file)
+    out_block, rule_block, out_names = _chosen_blocks(blocks, file, output)
     # the output first: its defuzzifier says how to read its terms
-    defuzz, resolution = "centroid", DEFAULT_RESOLUTION
-    entry = out_block.one("defuzzifier")
-    if entry is None:
-        raise error("the OutputVariable has no defuzzifier", out_block.line, 1)
-    parts = entry[1].split()
-    if parts and parts[0] == "WeightedAverage":
-        defuzz = "wavg"
-        if len(parts) > 1 and parts[1] not in ("TakagiSugeno", "Automatic"):
-            raise error(f"WeightedAverage {parts[1]} does not convert: use TakagiSugeno",
-                        entry[2], entry[3])
-    elif parts and parts[0] in _DEFUZZIFIER:
-        defuzz = _DEFUZZIFIER[parts[0]]
-        if len(parts) > 1:
-            try:
-                resolution = int(parts[1])
-            except ValueError:
-                raise error(f"resolution '{parts[1]}' is not a whole number", entry[2], entry[3]) from None
-    else:
-        raise error(f"defuzzifier '{entry[1]}' does not convert: use "
-                    f"{', '.join([*_DEFUZZIFIER, 'WeightedAverage'])}", entry[2], entry[3])
-    marks[("inference", "defuzzifier")] = entry[2:]
-
+    defuzz, resolution = _defuzzifier(out_block, file, marks)
     units = header.get("units") or {}
-    inputs: dict[str, Variable] = {}
-    for block in blocks:
-        if block.kind == "InputVariable":
-            var = _variable(block, file, False, units, marks, "inputs")
-            if var.name in inputs:
-                raise error(f"two inputs are called {var.name}", block.line, 1)
-            inputs[var.name] = var
-            lock = block.one("lock-range")
-            if lock is None or lock[1].lower() != "true":
-                warnings.append(f"{file}:{block.line}: {var.name} has lock-range false: fuzzylite "
-                                "reads inputs outside the range as they are, lnhd clips them")
-    if not inputs:
-        raise error("no InputVariable", 1, 1)
+    inputs = _inputs(blocks, file, units, marks, warnings)
     output_var = _variable(out_block, file, defuzz == "wavg", units, marks, "outputs")
-
-    default = out_block.one("default")
-    if default is not None and default[1].lower() != "nan":
-        warnings.append(f"{file}:{default[2]}: default {default[1]}: where no rule fires lnhd gives "
-                        "no value (nan)")
-    previous = out_block.one("lock-previous")
-    if previous is not None and previous[1].lower() == "true":
-        raise error("lock-previous: true keeps the last output where no rule fires; lnhd has no "
-                    "memory", previous[2], previous[3])
-
-    aggregation = "max"
-    entry = out_block.one("aggregation")
-    agg_name = entry[1] if entry else "none"
-    if defuzz == "wavg":
-        if agg_name not in ("none", "UnboundedSum"):
-            raise error(f"aggregation {agg_name} with WeightedAverage: lnhd's wavg adds the rules' "
-                        "weights (aggregation: none)", entry[2], entry[3])
-    elif agg_name in _AGGREGATION:
-        aggregation = _AGGREGATION[agg_name]
-        marks[("inference", "aggregation")] = entry[2:]
-    else:
-        where = entry[2:] if entry else (out_block.line, 1)
-        raise error(f"aggregation '{agg_name}' does not convert: use {', '.join(_AGGREGATION)}", *where)
-
-    def norm(key, table, default, needed):
-        entry = rule_block.one(key)
-        name = entry[1] if entry else "none"
-        if name in table:
-            marks[("inference", {"conjunction": "and"}.get(key, key))] = entry[2:]
-            return table[name]
-        if name == "none" and not needed:
-            return default
-        where = entry[2:] if entry else (rule_block.line, 1)
-        raise error(f"{key} '{name}' does not convert: use {', '.join(table)}", *where)
-
+    _output_options(out_block, file, warnings)
     rule_lines = [e for e in rule_block.entries if e[0] == "rule"]
-    uses_and = any(re.search(r"\band\b", e[1].split(" then ")[0]) for e in rule_lines)
-    uses_or = any(re.search(r"\bor\b", e[1].split(" then ")[0]) for e in rule_lines)
-    and_norm = norm("conjunction", _CONJUNCTION, "min", uses_and)
-    implication = "min" if defuzz == "wavg" else norm("implication", _IMPLICATION, "min", True)
-    if uses_or:
-        disjunction = rule_block.one("disjunction")
-        if not disjunction or disjunction[1] != "Maximum" or aggregation != "max" or defuzz == "wavg":
-            line = next(e for e in rule_lines if re.search(r"\bor\b", e[1]))
-            raise error("an 'or' rule converts only with disjunction Maximum, aggregation Maximum "
-                        "and a Mamdani defuzzifier (it is then one rule per condition)",
-                        line[2], line[3])
-    activation = rule_block.one("activation")
-    if activation is not None and activation[1] not in ("General", "none"):
-        raise error(f"activation {activation[1]} does not convert: lnhd fires every rule (General)",
-                    activation[2], activation[3])
-
+    aggregation = _aggregation(out_block, file, defuzz, rule_lines, marks)
+    and_norm, implication = _norms(rule_block, file, defuzz, aggregation, rule_lines, marks)
     rules: list[Rule] = []
     for _, value, number, column in rule_lines:
         for rule in _rule(value, number, column, file, inputs, output_var, out_names):
             marks[("rules", len(rules))] = (number, column)
             rules.append(rule)
-
     engine = next((b for b in blocks if b.kind == "Engine"), None)
     description = ""
     if engine is not None and engine.one("description"):
@@ -225,6 +118,162 @@ def read_fll(text: str, file: str, output: str | None = None) -> Source:
                     inference={"and": and_norm, "implication": implication,
                                "aggregation": aggregation, "defuzzifier": defuzz,
                                "resolution": resolution})
+
+
+def _error(file: str, message: str, line: int | None = None, column: int | None = None):
+    return RuleBaseError(message, file=file, line=line, column=column)
+
+
+def _check_blocks(blocks: list[_Block], file: str) -> None:
+    for block in blocks:
+        for key, _, number, column in block.entries:
+            if key not in _KEYS[block.kind]:
+                raise _error(file, f"'{key}' is not a key of {block.kind}", number, column)
+        enabled = block.one("enabled")
+        if enabled and enabled[1].lower() != "true":
+            raise _error(file, f"a disabled {block.kind} does not convert", enabled[2], enabled[3])
+
+
+def _concluded(rule_text: str) -> list[tuple[str, str]]:
+    """(output, term) of each conclusion of an FLL rule line."""
+    _, then, conclusions = rule_text.partition(" then ")
+    conclusions = re.sub(r"\s+with\s+\S+\s*$", "", conclusions) if then else ""
+    return re.findall(r"(\S+)\s+is\s+(?:\S+\s+)*?(\S+)(?:\s+and\s+|\s*$)", conclusions)
+
+
+def _chosen_blocks(blocks: list[_Block], file: str, output: str | None):
+    """The OutputVariable to convert, the one RuleBlock with its rules, and every output's name."""
+    outputs = [b for b in blocks if b.kind == "OutputVariable"]
+    rule_blocks = [b for b in blocks if b.kind == "RuleBlock"]
+    out_names = [b.name for b in outputs]
+    if not outputs:
+        raise _error(file, "no OutputVariable", 1, 1)
+    if output is None and len(outputs) > 1:
+        raise _error(file, f"{len(outputs)} OutputVariables ({', '.join(out_names)}): an lnhd rule "
+                     "base has one; choose it with --output-variable", outputs[1].line, 1)
+    if output is not None and output not in out_names:
+        raise _error(file, f"no OutputVariable called {output}: outputs are {', '.join(out_names)}",
+                     1, 1)
+    out_block = outputs[out_names.index(output) if output is not None else 0]
+    if not rule_blocks:
+        raise _error(file, "0 RuleBlocks: lnhd converts exactly one", 1, 1)
+    # several blocks convert when one of them holds every rule about this output
+    about = [b for b in rule_blocks if any(name == out_block.name for e in b.entries if e[0] == "rule"
+                                           for name, _ in _concluded(e[1]))]
+    if len(about) > 1 or (len(rule_blocks) > 1 and not about):
+        where = about[1] if len(about) > 1 else rule_blocks[1]
+        raise _error(file, f"{len(about) or len(rule_blocks)} RuleBlocks conclude about "
+                     f"{out_block.name}: lnhd converts the rules of one", where.line, 1)
+    return out_block, (about or rule_blocks)[0], out_names
+
+
+def _defuzzifier(out_block: _Block, file: str, marks: dict) -> tuple[str, int]:
+    defuzz, resolution = "centroid", DEFAULT_RESOLUTION
+    entry = out_block.one("defuzzifier")
+    if entry is None:
+        raise _error(file, "the OutputVariable has no defuzzifier", out_block.line, 1)
+    parts = entry[1].split()
+    if parts and parts[0] == "WeightedAverage":
+        defuzz = "wavg"
+        if len(parts) > 1 and parts[1] not in ("TakagiSugeno", "Automatic"):
+            raise _error(file, f"WeightedAverage {parts[1]} does not convert: use TakagiSugeno",
+                         entry[2], entry[3])
+    elif parts and parts[0] in _DEFUZZIFIER:
+        defuzz = _DEFUZZIFIER[parts[0]]
+        if len(parts) > 1:
+            try:
+                resolution = int(parts[1])
+            except ValueError:
+                raise _error(file, f"resolution '{parts[1]}' is not a whole number",
+                             entry[2], entry[3]) from None
+    else:
+        raise _error(file, f"defuzzifier '{entry[1]}' does not convert: use "
+                     f"{', '.join([*_DEFUZZIFIER, 'WeightedAverage'])}", entry[2], entry[3])
+    marks[("inference", "defuzzifier")] = entry[2:]
+    return defuzz, resolution
+
+
+def _inputs(blocks: list[_Block], file: str, units: dict, marks: dict,
+            warnings: list[str]) -> dict[str, Variable]:
+    inputs: dict[str, Variable] = {}
+    for block in blocks:
+        if block.kind == "InputVariable":
+            var = _variable(block, file, False, units, marks, "inputs")
+            if var.name in inputs:
+                raise _error(file, f"two inputs are called {var.name}", block.line, 1)
+            inputs[var.name] = var
+            lock = block.one("lock-range")
+            if lock is None or lock[1].lower() != "true":
+                warnings.append(f"{file}:{block.line}: {var.name} has lock-range false: fuzzylite "
+                                "reads inputs outside the range as they are, lnhd clips them")
+    if not inputs:
+        raise _error(file, "no InputVariable", 1, 1)
+    return inputs
+
+
+def _output_options(out_block: _Block, file: str, warnings: list[str]) -> None:
+    default = out_block.one("default")
+    if default is not None and default[1].lower() != "nan":
+        warnings.append(f"{file}:{default[2]}: default {default[1]}: where no rule fires lnhd gives "
+                        "no value (nan)")
+    previous = out_block.one("lock-previous")
+    if previous is not None and previous[1].lower() == "true":
+        raise _error(file, "lock-previous: true keeps the last output where no rule fires; lnhd "
+                     "has no memory", previous[2], previous[3])
+
+
+def _aggregation(out_block: _Block, file: str, defuzz: str, rule_lines: list, marks: dict) -> str:
+    entry = out_block.one("aggregation")
+    agg_name = entry[1] if entry else "none"
+    if defuzz == "wavg":
+        if agg_name in ("none", "UnboundedSum"):
+            return "max"  # not used by wavg
+        # fuzzylite 8 first combines the rules of one term by the aggregation; lnhd adds them
+        terms = [term for e in rule_lines for name, term in _concluded(e[1]) if name == out_block.name]
+        shared = sorted({t for t in terms if terms.count(t) > 1})
+        if shared:
+            raise _error(file, f"aggregation {agg_name} with WeightedAverage: fuzzylite combines the "
+                         f"rules concluding {out_block.name} is {shared[0]} by {agg_name}, lnhd's wavg "
+                         "adds their weights (aggregation: none)", entry[2], entry[3])
+        return "max"
+    if agg_name in _AGGREGATION:
+        marks[("inference", "aggregation")] = entry[2:]
+        return _AGGREGATION[agg_name]
+    where = entry[2:] if entry else (out_block.line, 1)
+    raise _error(file, f"aggregation '{agg_name}' does not convert: use {', '.join(_AGGREGATION)}",
+                 *where)
+
+
+def _norms(rule_block: _Block, file: str, defuzz: str, aggregation: str, rule_lines: list,
+           marks: dict) -> tuple[str, str]:
+    """(and, implication) of the rule block; 'or' and the activation checked."""
+    def norm(key, table, default, needed):
+        entry = rule_block.one(key)
+        name = entry[1] if entry else "none"
+        if name in table:
+            marks[("inference", {"conjunction": "and"}.get(key, key))] = entry[2:]
+            return table[name]
+        if name == "none" and not needed:
+            return default
+        where = entry[2:] if entry else (rule_block.line, 1)
+        raise _error(file, f"{key} '{name}' does not convert: use {', '.join(table)}", *where)
+
+    uses_and = any(re.search(r"\band\b", e[1].split(" then ")[0]) for e in rule_lines)
+    uses_or = any(re.search(r"\bor\b", e[1].split(" then ")[0]) for e in rule_lines)
+    and_norm = norm("conjunction", _CONJUNCTION, "min", uses_and)
+    implication = "min" if defuzz == "wavg" else norm("implication", _IMPLICATION, "min", True)
+    if uses_or:
+        disjunction = rule_block.one("disjunction")
+        if not disjunction or disjunction[1] != "Maximum" or aggregation != "max" or defuzz == "wavg":
+            line = next(e for e in rule_lines if re.search(r"\bor\b", e[1]))
+            raise _error(file, "an 'or' rule converts only with disjunction Maximum, aggregation "
+                         "Maximum and a Mamdani defuzzifier (it is then one rule per condition)",
+                         line[2], line[3])
+    activation = rule_block.one("activation")
+    if activation is not None and activation[1] not in ("General", "none"):
+        raise _error(file, f"activation {activation[1]} does not convert: lnhd fires every rule "
+                     "(General)", activation[2], activation[3])
+    return and_norm, implication
 
 
 def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dict,
@@ -282,7 +331,7 @@ def _term(kind: str, params: list[float], lo: float, hi: float, constants: bool,
     if shape is None or shape.takagi_sugeno != constants:
         known = ", ".join(name for name, cls in _TYPES.items() if cls.takagi_sugeno == constants)
         raise FuzzyNumberError(f"term type {kind} does not convert here: use {known}")
-    arity = shape.arity
+    arity = shape.fll_count(len(params))
     if len(params) == arity + 1 and params[-1] != 1.0:
         raise FuzzyNumberError(f"{what}: a height other than 1 has no lnhd equivalent")
     if len(params) not in (arity, arity + 1):
@@ -374,7 +423,7 @@ def write_fll(source: Source) -> tuple[str, list[str]]:
     for var in rb.inputs.values():
         out += [f"InputVariable: {var.name}", "  enabled: true", f"  range: {_range(var)}",
                 "  lock-range: true"]
-        out += [f"  term: {name} {_term_text(term, False, var)}"
+        out += [f"  term: {name} {_term_text(source, term, False, var, name)}"
                 for name, term in var.terms.items()]
     var = rb.output
     out += [f"OutputVariable: {var.name}", "  enabled: true", f"  range: {_range(var)}",
@@ -388,7 +437,7 @@ def write_fll(source: Source) -> tuple[str, list[str]]:
                         f"{inf.resolution} midpoints of equal steps where lnhd takes {inf.resolution} "
                         "points from end to end; results differ by a fraction of a step")
     out += ["  default: nan", "  lock-previous: false"]
-    out += [f"  term: {name} {_term_text(term, wavg, var)}"
+    out += [f"  term: {name} {_term_text(source, term, wavg, var, name)}"
             for name, term in var.terms.items()]
     out += ["RuleBlock: rules", "  enabled: true",
             f"  conjunction: {_flip(_CONJUNCTION)[inf.and_]}", "  disjunction: Maximum",
@@ -416,11 +465,15 @@ def _range(var: Variable) -> str:
     return f"{format_number(var.range[0])} {format_number(var.range[1])}"
 
 
-def _term_text(term: FuzzyNumber, constant: bool, var: Variable) -> str:
+def _term_text(source: Source, term: FuzzyNumber, constant: bool, var: Variable, name: str) -> str:
     lo, hi = var.range
-    if constant:
+    if constant and not term.depends_on_inputs:  # WeightedAverage reads each term's centre
         return f"Constant {format_number(term.centre(lo, hi))}"
-    kind, values = term.to_fll(lo, hi)
+    try:
+        kind, values = term.to_fll(lo, hi)
+    except FuzzyNumberError as exc:
+        where = "outputs" if var is source.rule_base.output else "inputs"
+        raise source.error(exc.message, (where, var.name, "terms", name)) from None
     return f"{kind} {' '.join(_fll_number(v) for v in values)}"
 
 
