@@ -19,7 +19,9 @@ def test_parse_every_shape_and_print_back():
     ("tri(0, 2, 1)", "tri(0, 2, 1) is out of order: need a <= b <= c"),
     ("trap(0, 1, 2)", "trap takes 4 numbers, got 3"),
     ("gauss(0, -1)", "gauss(mean, sigma) needs sigma > 0"),
-    ("blob(1)", "unknown fuzzy number 'blob': expected one of tri, trap, gauss, gbell, sigmoid, singleton"),
+    ("blob(1)", "unknown fuzzy number 'blob': expected one of tri, trap, gauss, gbell, sigmoid, "
+                "singleton, gauss2, dsigmoid, psigmoid, sshape, zshape, pishape, ramp, rectangle, "
+                "binary, concave, arc, semiellipse, spike, cosine, discrete, linear"),
     ("tri(0, x, 1)", "tri: 'x' is not a number"),
     ("[0.1, 0.2]", "an interval ([0.1, 0.2]) is only a datum, not a term"),
 ])
