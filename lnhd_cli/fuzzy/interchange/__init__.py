@@ -16,13 +16,18 @@ travels, and the README section "Rule bases in other tools" what does not conver
 from __future__ import annotations
 
 import json
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import PurePath
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, InputError, RuleBaseError
-from lnhd_cli.fuzzy.rulebase import RuleBase
+from lnhd_cli.fuzzy.numbers import read_number
+from lnhd_cli.fuzzy.rulebase import MIRRORS, RuleBase
 
 FORMATS = ("yaml", "fll", "fis")
 _EXTENSIONS = {".yaml": "yaml", ".yml": "yaml", ".fll": "fll", ".fis": "fis"}
@@ -137,8 +142,30 @@ def header_comment(rule_base: RuleBase) -> str:
     return f"{HEADER_KEY} {json.dumps(info, ensure_ascii=False)}"
 
 
-def parse_header_comment(body: str, file: str, line: int) -> dict | None:
-    """The mapping of a ``lnhd: {...}`` comment body, None for any other comment."""
+class Header(BaseModel):
+    """The lnhd comment of an FLL or .fis file (what :func:`header_comment` writes), checked:
+    JSON types exactly (a resolution is a whole number, not text), no other field."""
+
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+    name: str | None = None
+    kind: Literal["DR", "IR"] = "DR"
+    source: Literal["expert", "data", "fused", "learned"] = "expert"
+    description: str | None = None
+    units: dict[str, str] = {}
+    resolution: int | None = Field(None, ge=3, le=100_000)
+    mirror: Literal[MIRRORS] | None = None  # type: ignore[valid-type]
+    _line: int | None = PrivateAttr(None)
+
+    @property
+    def line(self) -> int | None:
+        """The comment's line: errors about what it says name it."""
+        return self._line
+
+
+def parse_header_comment(body: str, file: str, line: int) -> Header | None:
+    """The :class:`Header` of a ``lnhd: {...}`` comment body at ``line``, None for any other
+    comment; a body that is not such a JSON object is a RuleBaseError at that line."""
     body = body.strip()
     if not body.startswith(HEADER_KEY):
         return None
@@ -148,34 +175,39 @@ def parse_header_comment(body: str, file: str, line: int) -> dict | None:
         raise RuleBaseError(f"the lnhd comment is not JSON: {exc.msg}", file=file, line=line) from None
     if not isinstance(info, dict):
         raise RuleBaseError("the lnhd comment must be a JSON object", file=file, line=line)
-    return info
+    try:
+        header = yamlio.validate(Header, info, {}, file=file, error=RuleBaseError)
+    except RuleBaseError as exc:
+        raise RuleBaseError(f"the lnhd comment: {exc.message}", file=file, line=line) from None
+    header._line = line
+    return header
 
 
-def assemble(fmt: str, file: str, header: dict, marks: dict, warnings: list[str], *, name: str,
-             description: str, inputs: dict, output, rules: list, inference: dict) -> Source:
+def assemble(fmt: str, file: str, header: Header | None, marks: dict, warnings: list[str], *,
+             name: str, description: str, inputs: dict, output, rules: list,
+             inference: dict) -> Source:
     """The Source of a file read in ``fmt``: the lnhd comment (``header``) gives what the
     format has no field for, and ``meta`` records where the rule base came from."""
-    from pydantic import ValidationError
-
     from lnhd_cli.fuzzy.rulebase import Inference, Variable
 
+    header = header or Header()
+    for variable in header.units:
+        if variable not in inputs and variable != output.name:
+            raise RuleBaseError(f"the lnhd comment: units: no variable called {variable}", file=file,
+                                line=header.line)
     try:
-        if header.get("mirror") is not None:
-            output = Variable(**{**dict(output), "mirror": header["mirror"]})
-        settings = {**inference, "resolution": header.get("resolution", inference["resolution"])}
-        rule_base = RuleBase(name=header.get("name") or name, kind=header.get("kind", "DR"),
-                             source=header.get("source", "expert"),
-                             description=header.get("description", description), inputs=inputs,
+        if header.mirror is not None:
+            output = Variable(**{**dict(output), "mirror": header.mirror})
+        settings = {**inference, "resolution": header.resolution or inference["resolution"]}
+        rule_base = RuleBase(name=header.name or name, kind=header.kind, source=header.source,
+                             description=description if header.description is None
+                             else header.description, inputs=inputs,
                              output=output, inference=Inference(**settings), rules=rules,
                              meta={"converted_from": {"format": fmt, "file": file}})
     except RuleBaseError as exc:
         exc.file = file
         exc.line, exc.column = yamlio.locate(marks, exc.path)
         raise
-    except ValidationError as exc:  # a value in the lnhd comment
-        error = exc.errors()[0]
-        raise RuleBaseError(f"the lnhd comment: {'.'.join(map(str, error['loc']))}: {error['msg']}",
-                            file=file) from None
     rule_base._source = (file, marks)
     return Source(rule_base, file, fmt, warnings)
 
@@ -187,6 +219,22 @@ def uncovered_warning(rule_base: RuleBase, tool: str, fallback: str) -> list[str
         return []
     return [f"{len(gaps)} antecedent cells have no rule: where no rule fires lnhd gives no value, "
             f"{tool} {fallback}"]
+
+
+def number(text: str, *, infinite: bool = False) -> float:
+    """A number of an FLL or .fis file, by lnhd's one number rule (ASCII decimal digits, no
+    separators: :func:`~lnhd_cli.fuzzy.numbers.read_number`); ``infinite`` also takes
+    ``inf``, ``-inf`` (fuzzylite's open feet). Anything else raises ValueError."""
+    lowered = text.strip().lower()
+    if infinite and lowered in ("inf", "+inf", "-inf"):
+        return -math.inf if lowered.startswith("-") else math.inf
+    try:
+        value = read_number(text)
+    except FuzzyNumberError:
+        raise ValueError(text) from None
+    if value is None:  # empty or nan: no number here
+        raise ValueError(text)
+    return value
 
 
 def locate(exc: FuzzyNumberError, file: str, line: int, column: int | None = None) -> RuleBaseError:

@@ -13,8 +13,9 @@ import math
 import re
 
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.interchange import (Source, assemble, header_comment, locate,
+from lnhd_cli.fuzzy.interchange import (Header, Source, assemble, header_comment, locate,
                                         parse_header_comment, uncovered_warning)
+from lnhd_cli.fuzzy.interchange import number as _foreign_number
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
 from lnhd_cli.fuzzy.rulebase import Rule, Variable
 
@@ -34,7 +35,7 @@ class _Lines:
     def __init__(self, text: str, file: str):
         self.file = file
         self.sections: list[tuple[str, int, list[tuple[int, str]]]] = []
-        self.header: dict | None = None
+        self.header: Header | None = None
         for number, raw in enumerate(text.splitlines(), start=1):
             line = raw.strip()
             if not line:
@@ -44,7 +45,7 @@ class _Lines:
                 if info is not None:
                     self.header = info
                 continue
-            match = re.fullmatch(r"\[\s*([A-Za-z]+)\s*(\d*)\s*\]", line)
+            match = re.fullmatch(r"\[\s*([A-Za-z]+)\s*([0-9]*)\s*\]", line)
             if match:
                 self.sections.append((match.group(1).lower() + match.group(2), number, []))
             elif not self.sections:
@@ -79,10 +80,15 @@ def _string(lines: _Lines, item: tuple) -> str:
     return match.group(1)
 
 
+def _read(text: str) -> float:
+    """A number by lnhd's one rule; inf read as such, for the messages that refuse it."""
+    return _foreign_number(text, infinite=True)
+
+
 def _number(lines: _Lines, item: tuple, integer: bool = False) -> float:
     text, number, column = item
     try:
-        value = float(text)
+        value = _read(text)
     except ValueError:
         raise lines.error(f"expected a number, got {text}", number, column) from None
     if not math.isfinite(value):  # the one number rule: nan and inf are no numbers here
@@ -97,7 +103,7 @@ def _vector(lines: _Lines, text: str, number: int, column: int) -> list[float]:
     if not match:
         raise lines.error(f"expected [numbers], got {text}", number, column)
     try:
-        values = [float(v) for v in re.split(r"[\s,]+", match.group(1).strip()) if v]
+        values = [_read(v) for v in re.split(r"[\s,]+", match.group(1).strip()) if v]
     except ValueError:
         raise lines.error(f"expected [numbers], got {text}", number, column) from None
     if not all(math.isfinite(v) for v in values):
@@ -111,7 +117,8 @@ def _required(lines: _Lines, keys: dict, key: str, section: str, number: int) ->
     return keys[key]
 
 
-_MF = re.compile(r"\s*MF(\d+)\s*=\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*(\[.*\])\s*$")
+_MF_LINE = re.compile(r"\s*MF[0-9]+\s*=")
+_MF = re.compile(r"\s*MF([0-9]+)\s*=\s*'([^']*)'\s*:\s*'([^']*)'\s*,\s*(\[.*\])\s*$")
 
 
 _TYPES = {cls.fis: cls for cls in SHAPES.values() if cls.fis}  # .fis MF type -> shape class
@@ -137,7 +144,7 @@ def _variable(lines: _Lines, section: str, number: int, body, sugeno_output: boo
               where: str, units: dict) -> Variable:
     key_lines, mf_lines = [], []
     for line_number, raw in body:
-        (mf_lines if re.match(r"\s*MF\d+\s*=", raw) else key_lines).append((line_number, raw))
+        (mf_lines if _MF_LINE.match(raw) else key_lines).append((line_number, raw))
     keys = _keys(lines, section, key_lines)
     name = _string(lines, _required(lines, keys, "Name", section, number))
     name_line, name_column = keys["Name"][1], keys["Name"][2]
@@ -188,20 +195,44 @@ def read_fis(text: str, file: str, output: str | None = None) -> Source:
         raise lines.error("no [System] section", 1, 1)
     sys_line, sys_body = sections["system"]
     system = _keys(lines, "System", sys_body)
-    header = lines.header or {}
     marks: dict = {}
     warnings: list[str] = []
-
     fis_type = _string(lines, _required(lines, system, "Type", "System", sys_line)).lower()
     if fis_type not in ("mamdani", "sugeno"):
         raise lines.error(f"Type '{fis_type}' does not convert: use mamdani or sugeno", *system["Type"][1:])
     sugeno = fis_type == "sugeno"
-    n_in = _number(lines, _required(lines, system, "NumInputs", "System", sys_line), integer=True)
-    n_out = _number(lines, _required(lines, system, "NumOutputs", "System", sys_line), integer=True)
-    n_rules = _number(lines, _required(lines, system, "NumRules", "System", sys_line), integer=True)
-    if n_out < 1:
+    counts = {key: _number(lines, _required(lines, system, key, "System", sys_line), integer=True)
+              for key in ("NumInputs", "NumOutputs", "NumRules")}
+    if counts["NumOutputs"] < 1:
         raise lines.error("NumOutputs must be at least 1", *system["NumOutputs"][1:])
+    methods = _methods(lines, system, sys_line, sugeno, marks)
+    units = lines.header.units if lines.header else {}
+    inputs = _inputs(lines, sections, system, counts["NumInputs"], marks, units)
+    output_var, chosen = _output(lines, sections, system, counts, output, sugeno, marks, units, inputs)
+    rules = []
+    rule_body = sections.get("rules", (None, []))[1]
+    if len(rule_body) != counts["NumRules"]:
+        raise lines.error(f"NumRules={counts['NumRules']}, but {len(rule_body)} rule lines follow",
+                          *system["NumRules"][1:])
+    for number, raw in rule_body:
+        for rule in _rules(lines, raw, number, list(inputs), inputs, output_var,
+                           counts["NumOutputs"], chosen, methods["or"], methods["aggregation"],
+                           methods["defuzzifier"], warnings):
+            marks[("rules", len(rules))] = (number, 1)
+            rules.append(rule)
+    if sugeno and "AggMethod" in system:
+        warnings += _sugeno_aggregation(lines, system["AggMethod"], rules, output_var)
+    name = _string(lines, _required(lines, system, "Name", "System", sys_line))
+    return assemble("fis", file, lines.header, marks, warnings, name=name, description="",
+                    inputs=inputs, output=output_var, rules=rules,
+                    inference={"and": methods["and"], "implication": methods["implication"],
+                               "aggregation": methods["aggregation"],
+                               "defuzzifier": methods["defuzzifier"],
+                               "resolution": MATLAB_DEFAULT_POINTS})
 
+
+def _methods(lines: _Lines, system: dict, sys_line: int, sugeno: bool, marks: dict) -> dict:
+    """The [System] methods as lnhd's: and, or (MATLAB's), implication, aggregation, defuzzifier."""
     def method(key: str, table: dict):
         value = _string(lines, _required(lines, system, key, "System", sys_line))
         if value.lower() not in table:
@@ -210,20 +241,39 @@ def read_fis(text: str, file: str, output: str | None = None) -> Source:
         marks[("inference", _MARK_KEY[key])] = system[key][1:]
         return table[value.lower()]
 
-    and_norm = method("AndMethod", _AND)
-    or_method = _string(lines, system["OrMethod"]).lower() if "OrMethod" in system else "max"
+    found = {"and": method("AndMethod", _AND),
+             "or": _string(lines, system["OrMethod"]).lower() if "OrMethod" in system else "max"}
     if sugeno:
-        defuzz = method("DefuzzMethod", {"wtaver": "wavg"})
-        implication, aggregation = "min", "max"  # not used by wavg
-        if "AggMethod" in system and _string(lines, system["AggMethod"]).lower() != "sum":
-            warnings.append(f"{file}:{system['AggMethod'][1]}: AggMethod is ignored: MATLAB adds "
-                            "the weights of rules with the same output constant, as lnhd's wavg does")
-    else:
-        implication = method("ImpMethod", _IMPLICATION)
-        aggregation = method("AggMethod", _AGGREGATION)
-        defuzz = method("DefuzzMethod", _DEFUZZ)
+        # wavg uses neither implication nor aggregation (AggMethod: _sugeno_aggregation)
+        return {**found, "defuzzifier": method("DefuzzMethod", {"wtaver": "wavg"}),
+                "implication": "min", "aggregation": "max"}
+    return {**found, "implication": method("ImpMethod", _IMPLICATION),
+            "aggregation": method("AggMethod", _AGGREGATION),
+            "defuzzifier": method("DefuzzMethod", _DEFUZZ)}
 
-    units = header.get("units") or {}
+
+def _sugeno_aggregation(lines: _Lines, item: tuple, rules: list[Rule], output: Variable) -> list[str]:
+    """A warning where Octave's toolkit and lnhd (as MATLAB documents wtaver) part: Octave
+    first combines the rules that give the same output value by AggMethod, lnhd averages
+    over all rules. Only rules that share a value are affected."""
+    method = _string(lines, item)
+    if method.lower() == "sum":
+        return []
+    def value(rule):  # a constant is its value; another output its term
+        term = output.terms[rule.consequent]
+        return term.params[0] if term.kind == "singleton" else rule.consequent
+    values = [value(rule) for rule in rules]
+    sharing = sum(1 for v in values if values.count(v) > 1)
+    if not sharing:
+        return []
+    return [f"{lines.file}:{item[1]}: AggMethod '{method}': lnhd averages over all rules, as "
+            f"MATLAB documents wtaver; Octave's fuzzy-logic-toolkit first combines the rules that "
+            f"give the same output by {method} ({sharing} of the {len(rules)} rules share an output "
+            "with another), so its evalfis differs from lnhd's"]
+
+
+def _inputs(lines: _Lines, sections: dict, system: dict, n_in: int, marks: dict,
+            units: dict) -> dict[str, Variable]:
     inputs = {}
     for k in range(1, n_in + 1):
         if f"input{k}" not in sections:
@@ -233,13 +283,20 @@ def read_fis(text: str, file: str, output: str | None = None) -> Source:
         if var.name in inputs:
             raise lines.error(f"two inputs are called {var.name}", *marks[("inputs", var.name)])
         inputs[var.name] = var
+    return inputs
+
+
+def _output(lines: _Lines, sections: dict, system: dict, counts: dict, output: str | None,
+            sugeno: bool, marks: dict, units: dict, inputs: dict) -> tuple[Variable, int]:
+    """The output to convert (``output``, or the only one) and its index among the outputs."""
+    n_out, n_in = counts["NumOutputs"], counts["NumInputs"]
     out_names = []
     for k in range(1, n_out + 1):
         if f"output{k}" not in sections:
             raise lines.error(f"NumOutputs={n_out}, but there is no [Output{k}]",
                               *system["NumOutputs"][1:])
         number, body = sections[f"output{k}"]
-        keys = _keys(lines, f"Output{k}", [(n, r) for n, r in body if not re.match(r"\s*MF\d+\s*=", r)])
+        keys = _keys(lines, f"Output{k}", [(n, r) for n, r in body if not _MF_LINE.match(r)])
         out_names.append(_string(lines, _required(lines, keys, "Name", f"Output{k}", number)))
     if output is None and n_out > 1:
         raise lines.error(f"{n_out} outputs ({', '.join(out_names)}): an lnhd rule base has one; "
@@ -254,29 +311,11 @@ def read_fis(text: str, file: str, output: str | None = None) -> Source:
         raise lines.error(f"{output_var.name} is both an input and the output",
                           *marks[("outputs", output_var.name)])
     known = {f"input{k}" for k in range(1, n_in + 1)} | {f"output{k}" for k in range(1, n_out + 1)}
-    extra = [s for s, _, _ in lines.sections if re.fullmatch(r"(input|output)\d+", s)
+    extra = [s for s, _, _ in lines.sections if re.fullmatch(r"(input|output)[0-9]+", s)
              and s not in known]
     if extra:
         raise lines.error(f"[{extra[0]}] is more than NumInputs/NumOutputs say", sections[extra[0]][0], 1)
-
-    rules = []
-    rule_body = sections.get("rules", (None, []))[1]
-    if len(rule_body) != n_rules:
-        raise lines.error(f"NumRules={n_rules}, but {len(rule_body)} rule lines follow",
-                          *system["NumRules"][1:])
-    names = list(inputs)
-    for number, raw in rule_body:
-        for rule in _rules(lines, raw, number, names, inputs, output_var, n_out, chosen, or_method,
-                           aggregation, defuzz, warnings):
-            marks[("rules", len(rules))] = (number, 1)
-            rules.append(rule)
-
-    name = _string(lines, _required(lines, system, "Name", "System", sys_line))
-    return assemble("fis", file, header, marks, warnings, name=name, description="", inputs=inputs,
-                    output=output_var, rules=rules,
-                    inference={"and": and_norm, "implication": implication,
-                               "aggregation": aggregation, "defuzzifier": defuzz,
-                               "resolution": MATLAB_DEFAULT_POINTS})
+    return output_var, chosen
 
 
 _MARK_KEY = {"AndMethod": "and", "ImpMethod": "implication", "AggMethod": "aggregation",
@@ -287,7 +326,7 @@ def _indices(lines, text: str, number: int, column: int, what: str) -> list[int]
     values = []
     for part in text.split():
         try:
-            value = float(part)
+            value = _read(part)
         except ValueError:
             raise lines.error(f"{what}: '{part}' is not a number", number, column) from None
         if not math.isfinite(value):
@@ -314,14 +353,14 @@ def _rules(lines, raw, number, names, inputs, output, n_out, chosen, or_method, 
                           match.start(2) + 1)
     consequent = consequent[chosen:chosen + 1]
     try:
-        weight = float(match.group(3))
-        connection = int(match.group(4))
+        weight = _read(match.group(3))
+        connection = _read(match.group(4))
     except ValueError:
         raise lines.error("weight and connection must be numbers", number, match.start(3) + 1) from None
     if not 0.0 <= weight <= 1.0:
         raise lines.error(f"weight {match.group(3)} is outside [0, 1]", number, match.start(3) + 1)
     if connection not in (1, 2):
-        raise lines.error(f"connection {connection}: 1 is AND, 2 is OR", number, match.start(4) + 1)
+        raise lines.error(f"connection {match.group(4)}: 1 is AND, 2 is OR", number, match.start(4) + 1)
     if any(i < 0 for i in antecedent) or consequent[0] < 0:
         raise lines.error("a negative index is NOT, which lnhd rules do not have", number,
                           match.start(1) + 1)

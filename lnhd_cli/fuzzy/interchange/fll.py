@@ -14,7 +14,9 @@ import math
 import re
 
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, locate, parse_header_comment
+from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, locate
+from lnhd_cli.fuzzy.interchange import number as _number
+from lnhd_cli.fuzzy.interchange import parse_header_comment
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
 from lnhd_cli.fuzzy.rulebase import Rule, Variable, condition_text
 
@@ -24,8 +26,10 @@ _AGGREGATION = {"Maximum": "max", "AlgebraicSum": "probsum", "UnboundedSum": "su
 _DEFUZZIFIER = {"Centroid": "centroid", "Bisector": "bisector", "MeanOfMaximum": "mom",
                 "SmallestOfMaximum": "som", "LargestOfMaximum": "lom"}
 _IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")  # fuzzylite renames anything else
+# the words of fuzzylite's rules (its hedges among them); "none" is no rule word: fuzzylite
+# reads a term called none, and so does lnhd
 _KEYWORDS = {"if", "is", "and", "or", "then", "with", "not", "any", "very", "somewhat",
-             "seldom", "extremely", "none"}
+             "seldom", "extremely"}
 DEFAULT_RESOLUTION = 1000  # fuzzylite 7-8's (and pyfuzzylite 8's, which then writes none)
 
 
@@ -76,27 +80,16 @@ _KEYS = {"Engine": {"description"},
                        "activation", "rule"}}
 
 
-def _number(text: str) -> float:
-    lowered = text.lower()
-    if lowered in ("inf", "+inf", "-inf"):
-        return -math.inf if lowered.startswith("-") else math.inf
-    value = float(text)
-    if math.isnan(value):
-        raise ValueError(text)
-    return value
-
-
 def read_fll(text: str, file: str, output: str | None = None) -> Source:
     """An FLL engine as a rule base; of one with several outputs, the one named ``output``."""
     blocks, header = _blocks(text, file)
-    header = header or {}
     warnings: list[str] = []
     marks: dict = {}
     _check_blocks(blocks, file)
     out_block, rule_block, out_names = _chosen_blocks(blocks, file, output)
     # the output first: its defuzzifier says how to read its terms
     defuzz, resolution = _defuzzifier(out_block, file, marks)
-    units = header.get("units") or {}
+    units = header.units if header else {}
     inputs = _inputs(blocks, file, units, marks, warnings)
     output_var = _variable(out_block, file, defuzz == "wavg", units, marks, "outputs")
     _output_options(out_block, file, warnings)
@@ -182,7 +175,10 @@ def _defuzzifier(out_block: _Block, file: str, marks: dict) -> tuple[str, int]:
         defuzz = _DEFUZZIFIER[parts[0]]
         if len(parts) > 1:
             try:
-                resolution = int(parts[1])
+                resolution = _number(parts[1])
+                if resolution != int(resolution):
+                    raise ValueError(parts[1])
+                resolution = int(resolution)
             except ValueError:
                 raise _error(file, f"resolution '{parts[1]}' is not a whole number",
                              entry[2], entry[3]) from None
@@ -285,7 +281,7 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
     if entry is None:
         raise RuleBaseError(f"{name} has no range", file=file, line=block.line, column=1)
     try:
-        lo, hi = (_number(v) for v in entry[1].split())
+        lo, hi = (_number(v, infinite=True) for v in entry[1].split())
     except ValueError:
         raise RuleBaseError(f"range '{entry[1]}': expected two numbers", file=file, line=entry[2],
                             column=entry[3]) from None
@@ -308,7 +304,7 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
             raise RuleBaseError(f"term type {kind} does not convert: use {', '.join(_TYPES)}",
                                 file=file, line=number, column=column)
         try:
-            params = [_number(v) for v in raw]
+            params = [_number(v, infinite=True) for v in raw]
         except ValueError:
             raise RuleBaseError(f"term {term_name}: parameters must be numbers", file=file,
                                 line=number, column=column) from None
@@ -353,7 +349,7 @@ def _rule(text: str, number: int, column: int, file: str, inputs: dict[str, Vari
     weight = 1.0
     if match.group(3) is not None:
         try:
-            weight = float(match.group(3))
+            weight = _number(match.group(3))
         except ValueError:
             raise error(f"weight '{match.group(3)}' is not a number") from None
         if not 0.0 <= weight <= 1.0:
