@@ -46,6 +46,7 @@ _CHUNK_ELEMENTS = 4_000_000
 _NEGLIGIBLE = 1e-12  # firing strengths below this count as zero
 _EMPTY_AREA = 1e-300  # an output area at or below this is no output (NaN), not a division
 _AT_TOP = 1.0 - 1e-9  # mom/som/lom: grid points within this share of the top are "at the maximum"
+_TABLE_BYTES = 1 << 28  # the most one table (or one input row's grid) may take: 256 MB
 
 
 class _ClipTables:
@@ -120,27 +121,48 @@ class Engine:
         self._banks = [(TermBank(list(var.terms.values())), self._term_offset[name])
                        for name, var in rb.inputs.items()]
 
-        out = rb.output
-        self.output_terms = out.term_names
+        self.output_terms = rb.output.term_names
         self.n_rules = len(rb.rules)
-        self.rule_inputs = np.full((self.n_rules, self.n_inputs), self._ones_column, dtype=np.int64)
-        for r, rule in enumerate(rb.rules):
-            for var, term in rule.antecedent.items():
-                col = self._term_offset[var] + rb.inputs[var].term_names.index(term)
-                self.rule_inputs[r, self.input_names.index(var)] = col
-        self.rule_output = np.array([self.output_terms.index(r.consequent) for r in rb.rules],
-                                    dtype=np.int64)
-        dobs = np.array([r.dob for r in rb.rules], dtype=float)
-        self.rule_weight = dobs if inf.weights == "multiply" else np.ones(self.n_rules)
+        self._rule_tables(rb)
         self.and_norm, self.implication = inf.and_, inf.implication
         self.aggregation, self.defuzzifier = inf.aggregation, inf.defuzzifier
+        self._output_tables(rb.output, inf.resolution)
+        self.rule_centre = self.term_centres[self.rule_output] if self.n_rules else np.zeros(0)
+        # rules sorted by consequent term, for per-term levels by reduceat
+        self._order = np.argsort(self.rule_output, kind="stable")
+        sorted_terms = self.rule_output[self._order]
+        self._present = np.unique(sorted_terms)
+        self._starts = np.searchsorted(sorted_terms, self._present)
+        self._fast = self._build_fast_path()
+        self._check_row_size()
+        self._one = self._build_single_sample()
+
+    def _rule_tables(self, rb: RuleBase) -> None:
+        """Each rule's membership column per input, its consequent term and its weight."""
+        self.rule_inputs = np.full((self.n_rules, self.n_inputs), self._ones_column, dtype=np.int64)
+        positions = {var: {t: k for k, t in enumerate(v.term_names)} for var, v in rb.inputs.items()}
+        for r, rule in enumerate(rb.rules):
+            for var, term in rule.antecedent.items():
+                col = self._term_offset[var] + positions[var][term]
+                self.rule_inputs[r, self.input_names.index(var)] = col
+        output_position = {t: k for k, t in enumerate(self.output_terms)}
+        self.rule_output = np.array([output_position[r.consequent] for r in rb.rules], dtype=np.int64)
+        dobs = np.array([r.dob for r in rb.rules], dtype=float)
+        self.rule_weight = dobs if rb.inference.weights == "multiply" else np.ones(self.n_rules)
+
+    def _output_tables(self, out, resolution: int) -> None:
+        """The output grid, the terms sampled on it, their centres and Takagi-Sugeno functions."""
         lo, hi = out.range
-        self.grid = np.linspace(lo, hi, inf.resolution)
+        self.grid = np.linspace(lo, hi, resolution)
         terms = list(out.terms.values())
+        if self.defuzzifier == "wavg":  # reads the centres (or functions) only: no grid to hold
+            self.term_grid = np.zeros((len(terms), 0))
+        else:
+            _fits(self.rule_base, len(terms) * len(self.grid), f"the output's {len(terms)} terms on "
+                  f"{len(self.grid)} grid points", ("inference", "resolution"))
+            self.term_grid = np.stack([t.membership(self.grid) for t in terms])
         # a Takagi-Sugeno term (a function of the inputs, wavg only) has no membership and no
-        # fixed centre: its row of the grid is 0, its centre NaN, its value comes from _linear
-        self.term_grid = np.stack([np.zeros(len(self.grid)) if t.depends_on_inputs
-                                   else t.membership(self.grid) for t in terms])
+        # fixed centre: its centre is NaN, its value comes from _linear
         self.term_centres = np.array([math.nan if t.depends_on_inputs else t.centre(lo, hi)
                                       for t in terms])
         self._linear = None
@@ -150,14 +172,18 @@ class Engine:
             constants = np.array([t.params[-1] if t.depends_on_inputs else c
                                   for t, c in zip(terms, self.term_centres)])
             self._linear = (coefficients.T, constants)
-        self.rule_centre = self.term_centres[self.rule_output] if self.n_rules else np.zeros(0)
-        # rules sorted by consequent term, for per-term levels by reduceat
-        self._order = np.argsort(self.rule_output, kind="stable")
-        sorted_terms = self.rule_output[self._order]
-        self._present = np.unique(sorted_terms)
-        self._starts = np.searchsorted(sorted_terms, self._present)
-        self._fast = self._build_fast_path()
-        self._one = self._build_single_sample()
+
+    def _check_row_size(self) -> None:
+        """Refuse a rule base whose grid inference cannot hold even one input row."""
+        _fits(self.rule_base, self.n_rules * self.n_inputs, f"{self.n_rules} rules' strengths",
+              ("rules",))
+        if self._fast is None and self.defuzzifier != "wavg":
+            by_term = self.aggregation == "max" or (self.aggregation == "sum"
+                                                    and self.implication == "prod")
+            count = len(self.output_terms) if by_term else self.n_rules
+            _fits(self.rule_base, 2 * count * len(self.grid), f"one input row's output grid ({count} "
+                  f"{'terms' if by_term else 'rules'} x {len(self.grid)} points)",
+                  ("inference", "resolution"))
 
     # ------------------------------------------------------------------ memberships
     def memberships(self, x: np.ndarray) -> np.ndarray:
@@ -290,6 +316,8 @@ class Engine:
         if self.defuzzifier != "centroid" or self.implication != "min" or self.n_rules == 0:
             return None
         if self.aggregation == "sum":
+            if _table_bytes(len(self.output_terms), len(self.grid)) > _TABLE_BYTES:
+                return None  # tables larger than the grid: the grid, in chunks
             tables = _ClipTables(list(self.term_grid), self.grid)
             rule_term = self.rule_output
 
@@ -302,9 +330,14 @@ class Engine:
         positive = self.term_grid > 0
         if positive.sum(axis=0).max() > _MAX_OVERLAP:
             return None
+        # the distinct sets of terms that overlap at a grid point; their subsets make the tables
+        overlaps = np.unique(np.packbits(positive, axis=0), axis=1)
+        bound = int(sum((1 << int(n)) - 1 for n in np.unpackbits(overlaps, axis=0).sum(axis=0)))
+        if _table_bytes(bound, len(self.grid)) > _TABLE_BYTES:
+            return None  # tables larger than the grid: the grid, in chunks
         subsets = set()
-        for point in range(positive.shape[1]):
-            members = tuple(np.flatnonzero(positive[:, point]))
+        for column in np.unpackbits(overlaps, axis=0, count=positive.shape[0]).T:
+            members = tuple(np.flatnonzero(column))
             for size in range(1, len(members) + 1):
                 subsets.update(itertools.combinations(members, size))
         subsets = sorted(subsets, key=lambda c: (len(c), c))
@@ -337,18 +370,12 @@ class Engine:
             bank, start = self._banks[i]
             cols = start + bank.linear
             entries = []
+            leaves_out = self.rule_inputs[:, i] == self._ones_column
             for k, col in enumerate(cols):
-                masks = 0
-                for r in range(self.n_rules):
-                    if self.rule_inputs[r, i] in (col, self._ones_column):
-                        masks |= 1 << r
+                masks = _bits((self.rule_inputs[:, i] == col) | leaves_out)  # the rules it can fire
                 entries.append((float(bank.rise[k]), float(bank.rise_offset[k]),
                                 float(bank.fall_slope[k]), float(bank.fall_offset[k]), masks, int(col)))
-            free = 0
-            for r in range(self.n_rules):
-                if self.rule_inputs[r, i] == self._ones_column:
-                    free |= 1 << r
-            per_input.append((entries, free))
+            per_input.append((entries, _bits(leaves_out)))
         tables = [(list(c), 1.0 if len(c) % 2 else -1.0, *self._subset_tables.table(k))
                   for k, c in enumerate(self._subsets)]
         rule_cols = self.rule_inputs.tolist()
@@ -404,6 +431,24 @@ class Engine:
             area += sign * (cum_m[j] + h * (n - j))
             moment += sign * (cum_ym[j] + h * (cum_y[n] - cum_y[j]))
         return moment / area if area > _EMPTY_AREA else math.nan
+
+
+def _bits(flags: np.ndarray) -> int:
+    """The integer whose bit r is flags[r]."""
+    return int.from_bytes(np.packbits(flags, bitorder="little").tobytes(), "little")
+
+
+def _table_bytes(tables: int, points: int) -> int:
+    """What _ClipTables holds for that many tables over the grid (three cumulated arrays)."""
+    return 3 * 8 * tables * (points + 1)
+
+
+def _fits(rule_base: RuleBase, elements: int, what: str, path: tuple) -> None:
+    """A located RuleBaseError if an array of ``elements`` floats exceeds the engine's budget."""
+    if 8 * elements > _TABLE_BYTES:
+        raise rule_base.error(f"{what} would take {8 * elements / 2 ** 20:,.0f} MB: the engine "
+                              f"holds at most {_TABLE_BYTES // 2 ** 20} MB in one table (fewer terms, "
+                              "rules or grid points)", path)
 
 
 def _ratio(numerator: np.ndarray, denominator: np.ndarray) -> np.ndarray:

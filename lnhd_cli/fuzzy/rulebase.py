@@ -15,6 +15,7 @@ column for every error; :meth:`RuleBase.to_yaml` writes the canonical form
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from typing import Any, Iterator, Literal, Mapping
 
@@ -31,6 +32,7 @@ IMPLICATIONS = ("min", "prod")
 AGGREGATIONS = ("max", "probsum", "sum")
 DEFUZZIFIERS = ("centroid", "bisector", "mom", "som", "lom", "wavg")
 WEIGHTINGS = ("multiply", "ignore")
+MAX_CELLS = 1_000_000  # antecedent cells lnhd enumerates (check, fusion, inversion, .fis gaps)
 MIRRORS = ("foot",)
 MIRRORED_INPUTS = ("Y", "DY")  # the frontal inputs a `mirror: foot` output reflects
 
@@ -229,8 +231,25 @@ class RuleBase(_Strict):
         """Inputs and the output by name."""
         return {**self.inputs, self.output.name: self.output}
 
+    def check_grid(self) -> None:
+        """A located :class:`RuleBaseError` unless the grid of antecedent cells, and the cells
+        the rules cover, are few enough to enumerate (at most :data:`MAX_CELLS` in all)."""
+        counts = [len(v.terms) for v in self.inputs.values()]
+        cells = math.prod(counts)
+        covered = sum(math.prod(len(v.terms) for n, v in self.inputs.items() if n not in r.antecedent)
+                      for r in self.rules)
+        if cells > MAX_CELLS:
+            raise self.error(f"{len(counts)} inputs of {' x '.join(map(str, counts))} terms make "
+                             f"{cells:,} antecedent cells: lnhd enumerates at most {MAX_CELLS:,} "
+                             "(their grid would not fit in memory)", ("inputs",))
+        if cells + covered > MAX_CELLS:
+            raise self.error(f"the rules cover {covered:,} antecedent cells (a rule that leaves an "
+                             f"input out covers each of its terms): lnhd enumerates at most "
+                             f"{MAX_CELLS:,}", ("rules",))
+
     def cells(self) -> list[tuple[str, ...]]:
         """Every antecedent cell of the grid (one term per input), in term order."""
+        self.check_grid()
         return list(itertools.product(*(v.term_names for v in self.inputs.values())))
 
     def cells_of(self, rule: Rule) -> Iterator[tuple[str, ...]]:
@@ -240,6 +259,7 @@ class RuleBase(_Strict):
 
     def best_rules(self) -> dict[tuple[str, ...], int]:
         """Every covered full cell -> index of the covering rule of highest DOB (first on ties)."""
+        self.check_grid()
         best: dict[tuple[str, ...], int] = {}
         for index, rule in enumerate(self.rules):
             for cell in self.cells_of(rule):

@@ -214,7 +214,11 @@ def assemble(fmt: str, file: str, header: Header | None, marks: dict, warnings: 
 
 def uncovered_warning(rule_base: RuleBase, tool: str, fallback: str) -> list[str]:
     """Where no rule fires lnhd gives no value; say so if some antecedent cell has no rule."""
-    gaps = rule_base.uncovered_cells()
+    try:
+        gaps = rule_base.uncovered_cells()
+    except RuleBaseError:  # too many cells to look at: say what may happen
+        return [f"the antecedent cells are too many to look for one without a rule: where no rule "
+                f"fires lnhd gives no value, {tool} {fallback}"]
     if not gaps:
         return []
     return [f"{len(gaps)} antecedent cells have no rule: where no rule fires lnhd gives no value, "
