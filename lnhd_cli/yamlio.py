@@ -359,3 +359,36 @@ _Dumper.add_representer(FlowDict, _represent_dict)
 def dump(data: Any) -> str:
     """Canonical YAML: key order as given, short lists inline, stable floats."""
     return yaml.dump(data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=100)
+
+
+class _LineDumper(_Dumper):
+    """Every collection in flow style, never wrapped: what :func:`dump_lines` writes."""
+
+
+class _Lines(list):
+    """The one block list of :func:`dump_lines`."""
+
+
+def _flow_list(dumper, data):
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=True)
+
+
+def _flow_dict(dumper, data):
+    return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=True)
+
+
+for _type in (list, tuple):
+    _LineDumper.add_representer(_type, _flow_list)
+for _type in (dict, FlowDict):
+    _LineDumper.add_representer(_type, _flow_dict)
+_LineDumper.add_representer(_Lines, lambda dumper, data: dumper.represent_sequence(
+    "tag:yaml.org,2002:seq", data, flow_style=False))
+
+
+def dump_lines(items: list) -> str:
+    """A YAML block list with each item on one line of its own, however long (the rules of a
+    rule base: docs/formats.md writes one per line); ``[]`` when there are none."""
+    if not items:
+        return "[]\n"
+    return yaml.dump(_Lines(items), Dumper=_LineDumper, sort_keys=False, allow_unicode=True,
+                     width=math.inf)

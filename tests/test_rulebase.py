@@ -62,6 +62,26 @@ def test_writing_is_canonical(path):
     assert first == second
 
 
+def test_every_rule_is_written_on_one_line_of_its_own(root):
+    """docs/formats.md: one rule per line, however few the rules or long the line."""
+    long_names = {f"Term{'x' * 30}{k}": f"tri({k - 1}, {k}, {k + 1})" for k in range(3)}
+    text = rule_base_text({"Alpha" * 8: (0, 2, long_names), "B": (0, 1, ["L", "H"])},
+                          ("u", (0, 1, ["L", "H"])),
+                          [f"IF {'Alpha' * 8} is {name} AND B is L THEN u is H WITH 0.123456789"
+                           for name in long_names]
+                          + ["{if: {B: H}, then: L, dob: 0.5, meta: {sources: {a: 1.0, b: null}, "
+                             "conflict: [H, L], note: 'a long note that goes on and on'}}"])
+    written = load_rule_base(text).to_yaml()
+    body = written.split("\nrules:\n", 1)[1].splitlines()
+    assert len(body) == 4 and all(line.startswith("- ") for line in body), written
+    assert body[0].endswith("AND B is L THEN u is H WITH 0.123456789") and len(body[0]) > 100
+    assert body[3] == ("- {if: {B: H}, then: L, dob: 0.5, meta: {sources: {a: 1.0, b: null}, conflict: "
+                       "[H, L], note: a long note that goes on and on}}")
+    assert load_rule_base(written).to_yaml() == written
+    for path in sorted((root / "rules" / "start").glob("*.yaml")):  # written by rules/make_start.py
+        assert load_rule_base(path.read_text()).to_yaml() == path.read_text(), path
+
+
 def test_meta_round_trips_and_forces_mapping_form():
     rb = load_rule_base(rule_base_text({"X": (0, 1, ["L", "H"])}, ("u", (0, 1, ["L", "H"])),
                                        ["{if: {X: L}, then: H, dob: 0.25, meta: {support: 3, raw: 0.5}}"]))

@@ -295,8 +295,12 @@ class RuleBase(_Strict):
         return doc
 
     def to_yaml(self) -> str:
-        """The canonical YAML text: loading and writing it again gives the same bytes."""
-        return yamlio.dump(self.to_file_dict())
+        """The canonical YAML text: loading and writing it again gives the same bytes. Every
+        rule is on one line of its own (docs/formats.md, "Rule bases")."""
+        doc = self.to_file_dict()
+        rules, meta = doc.pop("rules"), doc.pop("meta", None)
+        rules_text = "rules: []\n" if not rules else "rules:\n" + yamlio.dump_lines(rules)
+        return yamlio.dump(doc) + rules_text + (yamlio.dump({"meta": meta}) if meta else "")
 
 
 def _variable_doc(var: Variable) -> dict:

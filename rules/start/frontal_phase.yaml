@@ -30,56 +30,12 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- if: {phase: Standing}
-  then: ZE
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-    conflict: [PM]
-- if: {phase: Double}
-  then: ZE
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-    conflict: [PM]
-- if: {phase: Early}
-  then: PM
-  dob: 0.9666666666666672
-  meta:
-    sources:
-      expert: 1.0
-      data: 0.933333333333
-    op: wavg
-- if: {phase: Mid}
-  then: PM
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-- if: {phase: Late}
-  then: PS
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-- if: {phase: End}
-  then: ZE
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
+- {if: {phase: Standing}, then: ZE, dob: 1.0, meta: {sources: {expert: 1.0, data: null}, op: kept, conflict: [PM]}}
+- {if: {phase: Double}, then: ZE, dob: 1.0, meta: {sources: {expert: 1.0, data: null}, op: kept, conflict: [PM]}}
+- {if: {phase: Early}, then: PM, dob: 0.9666666666666672, meta: {sources: {expert: 1.0, data: 0.933333333333}, op: wavg}}
+- {if: {phase: Mid}, then: PM, dob: 1.0, meta: {sources: {expert: 1.0, data: null}, op: kept}}
+- {if: {phase: Late}, then: PS, dob: 1.0, meta: {sources: {expert: 1.0, data: null}, op: kept}}
+- {if: {phase: End}, then: ZE, dob: 1.0, meta: {sources: {expert: 1.0, data: null}, op: kept}}
 meta:
   fused_from: [expert, data]
   op: wavg

@@ -29,58 +29,12 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- if: {phase: Standing}
-  then: ZE
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-    conflict: [NS]
-- if: {phase: Double}
-  then: ZE
-  dob: 0.9712902913432546
-  meta:
-    sources:
-      expert: 1.0
-      data: 0.942580582687
-    op: wavg
-- if: {phase: Early}
-  then: PS
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-    conflict: [NS]
-- if: {phase: Mid}
-  then: ZE
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-    conflict: [NS]
-- if: {phase: Late}
-  then: NS
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-    conflict: [ZE]
-- if: {phase: End}
-  then: ZE
-  dob: 0.9328172677608875
-  meta:
-    sources:
-      expert: 1.0
-      data: 0.865634535522
-    op: wavg
+- {if: {phase: Standing}, then: ZE, dob: 1.0, meta: {sources: {expert: 1.0, data: null}, op: kept, conflict: [NS]}}
+- {if: {phase: Double}, then: ZE, dob: 0.9712902913432546, meta: {sources: {expert: 1.0, data: 0.942580582687}, op: wavg}}
+- {if: {phase: Early}, then: PS, dob: 1.0, meta: {sources: {expert: 1.0, data: null}, op: kept, conflict: [NS]}}
+- {if: {phase: Mid}, then: ZE, dob: 1.0, meta: {sources: {expert: 1.0, data: null}, op: kept, conflict: [NS]}}
+- {if: {phase: Late}, then: NS, dob: 1.0, meta: {sources: {expert: 1.0, data: null}, op: kept, conflict: [ZE]}}
+- {if: {phase: End}, then: ZE, dob: 0.9328172677608875, meta: {sources: {expert: 1.0, data: 0.865634535522}, op: wavg}}
 meta:
   fused_from: [expert, data]
   op: wavg
