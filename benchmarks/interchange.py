@@ -1,9 +1,10 @@
 """Cross-check `lnhd convert` against pyfuzzylite and Octave's fuzzy-logic-toolkit.
 
-Random rule bases (every shape and inference option FLL and .fis share) are
-written as FLL and .fis; pyfuzzylite and Octave evaluate them on inputs inside
-the ranges, and their outputs are compared with lnhd's engine. Also checks that
-reading each written file back gives identical lnhd outputs.
+Random rule bases (every shape and inference option FLL and .fis share, Takagi-Sugeno
+linear outputs among them) are written as FLL and .fis; pyfuzzylite and Octave evaluate
+them on inputs inside the ranges, and their outputs are compared with lnhd's engine. Also checks that
+reading each written file back gives identical lnhd outputs, and runs Octave's own
+example .fis files through both.
 
     pip install --no-deps pyfuzzylite        # pyfuzzylite 8 declares numpy<2; it runs on numpy 2
     apt-get install -y octave octave-fuzzy-logic-toolkit
@@ -16,6 +17,7 @@ about 5 minutes. Either tool missing is reported and skipped.
 from __future__ import annotations
 
 import argparse
+import re
 import time
 from collections import defaultdict
 
@@ -87,6 +89,36 @@ def main() -> None:
             print(f"  {name:9s} {100 * worst[name]:7.2f} %   {beyond[name]:4d} of {counted[name]} rows")
         print(f"  rows with a value only from {tool}: {only_theirs} (lnhd counts a firing strength "
               f"below 1e-12 as none); only from lnhd: {only_ours}")
+    if use_octave:
+        octave_examples(args.rows)
+
+def octave_examples(rows: int) -> None:
+    """Octave's toolkit's own .fis files: each output lnhd converts, against Octave's evalfis."""
+    from glob import glob
+
+    from lnhd_cli.errors import InputError
+
+    files = sorted(glob("/usr/share/octave/packages/fuzzy-logic-toolkit-*/*.fis"))
+    print(f"Octave's own example files ({len(files)}), {rows} rows each:")
+    for path in files:
+        text = open(path).read()
+        outputs = re.findall(r"\[Output\d+\]\s*Name\s*=\s*'([^']*)'", text)
+        for column, name in enumerate(outputs):
+            try:
+                source = read_rule_base(text, path, "fis", output=name if len(outputs) > 1 else None)
+            except InputError as exc:
+                print(f"  {path.rsplit('/', 1)[-1]:28s} {name:16s} refused: {exc.message}")
+                continue
+            rule_base = source.rule_base
+            x = sample_inputs(rule_base, np.random.default_rng(0), rows)
+            theirs = octave_outputs([(text, x, rule_base.inference.resolution)])[0]
+            theirs = theirs.reshape(len(x), -1)[:, column]
+            error, _, _ = disagreement(rule_base, Engine(rule_base)(x), theirs)
+            noted = " (warned: " + "; ".join(w.split(": ", 1)[1][:60] + "..." for w in source.warnings) \
+                + ")" if source.warnings else ""
+            print(f"  {path.rsplit('/', 1)[-1]:28s} {name:16s} largest |difference| / range "
+                  f"{100 * error:6.2f} %{noted}")
+
 
 if __name__ == "__main__":
     main()

@@ -312,10 +312,11 @@ DEFUZZIFIERS = ("centroid", "bisector", "wavg")
 
 
 def _tolerance(rule_base) -> float:
-    """1 % of the output range; for the bisector, which picks a grid point, at least 1.5
-    steps (fuzzylite samples the midpoints of equal steps, lnhd both ends)."""
+    """1 % of the output range; for the bisector, which picks a grid point, at least 2.5
+    steps (fuzzylite samples the midpoints of equal steps, lnhd both ends, and where the
+    output is low around the half-area point a sliver of area moves it by a step or two)."""
     step = 1.0 / (rule_base.inference.resolution - 1)
-    return max(0.01, 1.5 * step) if rule_base.inference.defuzzifier == "bisector" else 0.01
+    return max(0.01, 2.5 * step) if rule_base.inference.defuzzifier == "bisector" else 0.01
 
 
 def test_pyfuzzylite_infers_what_lnhd_infers_from_the_fll_it_writes():

@@ -110,6 +110,10 @@ def random_rule_base(rng: np.random.Generator, defuzzifier: str | None = None,
         rules.append(Rule(antecedent=antecedent,
                           consequent=output.term_names[int(rng.integers(len(output.terms)))],
                           dob=_rounded(rng.uniform(0.3, 1.0)) if rng.random() < 0.6 else 1.0))
+    while len(rules) < 2:  # Octave's toolkit 0.4.6 aggregates a single rule over the grid
+        cell = cells[len(rules) % len(cells)]
+        rules.append(Rule(antecedent={name: inputs[name].term_names[i] for name, i in zip(names, cell)},
+                          consequent=output.term_names[int(rng.integers(len(output.terms)))]))
     return RuleBase(name="random", kind="DR", inputs=inputs, output=output,
                     inference=inference, rules=rules)
 
