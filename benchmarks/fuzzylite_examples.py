@@ -12,8 +12,6 @@ refused with the line of what does not convert.
 from __future__ import annotations
 
 import argparse
-from collections import Counter
-
 from lnhd_cli.fuzzy.interchange.crosscheck import fuzzylite_example, fuzzylite_examples
 
 AGREE = 0.01  # of the output range
@@ -25,30 +23,24 @@ def main() -> None:
     parser.add_argument("--verbose", action="store_true", help="print the warnings too")
     args = parser.parse_args()
     files = fuzzylite_examples()
-    root = files[0].parents[len(files[0].relative_to(files[0].parents[0]).parts)]
-    converted, outputs, agreed, reasons = 0, 0, 0, Counter()
+    converted = outputs = agreed = 0
     for path in files:
+        name = str(path).split("/examples/")[-1]
         results = fuzzylite_example(path, args.rows)
-        name = str(path.relative_to(path.parents[0].parent.parent)) if False else \
-            str(path).split("/examples/")[-1]
         good = [r for r in results if "error" in r and r["error"] <= AGREE and not r["only_ours"]]
         converted += len(good) == len(results)
         outputs += len(results)
         agreed += len(good)
         for r in results:
             if "refused" in r:
-                reason = r["refused"].split(": ", 1)[-1]
-                reasons[reason.split(":")[0][:60]] += 1
-                print(f"{name:46s} {r['output']:14s} refused: {r['refused'].split('/examples/')[-1]}")
-            else:
-                print(f"{name:46s} {r['output']:14s} worst {100 * r['error']:6.3f} %  "
-                      f"(value only from fuzzylite: {r['only_theirs']}, only from lnhd: {r['only_ours']})")
-                if args.verbose:
-                    for warning in r["warnings"]:
-                        print(f"{'':61s} warning: {warning.split('/examples/')[-1]}")
+                print(f"{name:46s} {r['output']:16s} refused: {r['refused'].split('/examples/')[-1]}")
+                continue
+            print(f"{name:46s} {r['output']:16s} worst {100 * r['error']:6.3f} %  (a value only "
+                  f"from fuzzylite: {r['only_theirs']} rows, only from lnhd: {r['only_ours']})")
+            for warning in r["warnings"] if args.verbose else []:
+                print(f"{'':63s} warning: {warning.split('/examples/')[-1]}")
     print(f"\n{converted} of {len(files)} files convert with every output within {100 * AGREE:g} % "
           f"of fuzzylite ({agreed} of {outputs} outputs); the rest are refused with their line")
-    del root
 
 
 if __name__ == "__main__":
