@@ -95,6 +95,7 @@ class FuzzyNumber:
     takagi_sugeno: ClassVar[bool] = False  # its FLL/.fis type is a Takagi-Sugeno output
     depends_on_inputs: ClassVar[bool] = False  # a Takagi-Sugeno function of the inputs (linear)
     quasi_concave: ClassVar[bool] = True  # no dip between two higher points (one hill or a slope)
+    locations: ClassVar[tuple[int, ...] | slice | None] = None  # the parameters that are places
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
@@ -189,8 +190,13 @@ class FuzzyNumber:
         raise FuzzyNumberError(f"a {self.kind} number cannot be mirrored")
 
     def shifted(self, delta: float) -> "FuzzyNumber":
-        """The same shape moved by ``delta`` along the line."""
-        raise FuzzyNumberError(f"a {self.kind} term cannot be moved to a new centre")
+        """The same shape moved by ``delta`` along the line: its :attr:`locations` move."""
+        if self.locations is None:
+            raise FuzzyNumberError(f"a {self.kind} term cannot be moved to a new centre")
+        moving = range(len(self.params))[self.locations] if isinstance(self.locations, slice) \
+            else self.locations
+        return type(self)(self.kind, tuple(v + delta if k in moving else v
+                                           for k, v in enumerate(self.params)))
 
     def closed(self) -> "FuzzyNumber":
         """The shape with a bounded peak, for :meth:`moved_to` (a shoulder closes its open

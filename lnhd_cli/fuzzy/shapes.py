@@ -40,6 +40,11 @@ def _rounded(value: float) -> float:
     return float(f"{value:.6g}")
 
 
+def _span(centre: float, spread: float) -> tuple[float, float]:
+    """An example's (start, end): ``spread`` wide around ``centre``."""
+    return _rounded(centre - spread / 2), _rounded(centre + spread / 2)
+
+
 # --------------------------------------------------------------------------- triangles, trapezoids
 class _Trapezoidal(FuzzyNumber):
     """A shape that is a trapezoid with corners (a, b, c, d), open where a == b or c == d:
@@ -80,6 +85,9 @@ class _Trapezoidal(FuzzyNumber):
 class _Polygon(_Trapezoidal):
     """Triangles and trapezoids: straight edges, open shoulders (see the module doc)."""
 
+    locations = slice(None)
+
+
     def negated(self):
         return type(self)(self.kind, tuple(-v for v in reversed(self.params)))
 
@@ -93,8 +101,6 @@ class _Polygon(_Trapezoidal):
             d = c + (b - a)
         return type(self)(self.kind, (a, b, d) if len(self.params) == 3 else (a, b, c, d))
 
-    def shifted(self, delta):
-        return type(self)(self.kind, tuple(v + delta for v in self.params))
 
     @classmethod
     def from_fll(cls, params, lo, hi, what):
@@ -223,6 +229,7 @@ class Gaussian(FuzzyNumber):
     arity = 2
     fll = "Gaussian"  # mean, standard deviation
     fis = "gaussmf"  # [sigma mean]
+    locations = (0,)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -250,8 +257,6 @@ class Gaussian(FuzzyNumber):
     def negated(self):
         return Gaussian("gauss", (-self.params[0], self.params[1]))
 
-    def shifted(self, delta):
-        return Gaussian("gauss", (self.params[0] + delta, self.params[1]))
 
     @classmethod
     def from_fis(cls, params, lo, hi, what):
@@ -270,6 +275,7 @@ class Bell(FuzzyNumber):
     arity = 3
     fll = "Bell"  # center, width, slope
     fis = "gbellmf"  # [a b c]
+    locations = (2,)
 
     @classmethod
     def example(cls, rng, centre, spread):  # a whole b: Octave's gbellmf takes no other
@@ -299,9 +305,6 @@ class Bell(FuzzyNumber):
         a, b, c = self.params
         return Bell("gbell", (a, b, -c))
 
-    def shifted(self, delta):
-        a, b, c = self.params
-        return Bell("gbell", (a, b, c + delta))
 
     @classmethod
     def from_fll(cls, params, lo, hi, what):
@@ -331,6 +334,7 @@ class Sigmoid(FuzzyNumber):
     arity = 2
     fll = "Sigmoid"  # inflection, slope
     fis = "sigmf"  # [a c]
+    locations = (1,)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -356,9 +360,6 @@ class Sigmoid(FuzzyNumber):
         slope, centre = self.params
         return Sigmoid("sigmoid", (-slope, -centre))
 
-    def shifted(self, delta):
-        slope, centre = self.params
-        return Sigmoid("sigmoid", (slope, centre + delta))
 
     @classmethod
     def from_fll(cls, params, lo, hi, what):
@@ -404,9 +405,8 @@ class Singleton(_Point):
     fll = "Constant"
     fis = "constant"
     takagi_sugeno = True
+    locations = (0,)
 
-    def shifted(self, delta):
-        return Singleton("singleton", (self.params[0] + delta,))
 
     @classmethod
     def from_fll(cls, params, lo, hi, what):
@@ -480,6 +480,7 @@ class GaussianProduct(FuzzyNumber):
     arity = 4
     fll = "GaussianProduct"  # mean_a, sd_a, mean_b, sd_b
     fis = "gauss2mf"  # [sig1 c1 sig2 c2]
+    locations = (0, 2)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -518,9 +519,6 @@ class GaussianProduct(FuzzyNumber):
         m1, s1, m2, s2 = self.params
         return GaussianProduct("gauss2", (-m2, s2, -m1, s1))
 
-    def shifted(self, delta):
-        m1, s1, m2, s2 = self.params
-        return GaussianProduct("gauss2", (m1 + delta, s1, m2 + delta, s2))
 
     @classmethod
     def from_fis(cls, params, lo, hi, what):
@@ -551,6 +549,7 @@ class _TwoSigmoids(FuzzyNumber):
     """(slope1, center1, slope2, center2): two sigmoids combined, MATLAB's parameter order."""
 
     arity = 4
+    locations = (1, 3)
 
     def validate(self):
         if self.params[0] == 0 or self.params[2] == 0:
@@ -604,9 +603,6 @@ class _TwoSigmoids(FuzzyNumber):
         a1, c1, a2, c2 = self.params
         return type(self)(self.kind, (-a1, -c1, -a2, -c2))
 
-    def shifted(self, delta):
-        a1, c1, a2, c2 = self.params
-        return type(self)(self.kind, (a1, c1 + delta, a2, c2 + delta))
 
     @classmethod
     def from_fll(cls, params, lo, hi, what):  # left, rising, falling, right
@@ -693,10 +689,11 @@ class SShape(FuzzyNumber):
     arity = 2
     fll = "SShape"
     fis = "smf"
+    locations = slice(None)
 
     @classmethod
     def example(cls, rng, centre, spread):
-        return cls(cls.kind, (_rounded(centre - spread / 2), _rounded(centre + spread / 2)))
+        return cls(cls.kind, _span(centre, spread))
 
     def validate(self):
         if not self.params[0] < self.params[1]:
@@ -718,9 +715,6 @@ class SShape(FuzzyNumber):
     def negated(self):
         a, b = self.params
         return ZShape("zshape", (-b, -a))
-
-    def shifted(self, delta):
-        return type(self)(self.kind, tuple(v + delta for v in self.params))
 
 
 class ZShape(SShape):
@@ -753,6 +747,7 @@ class PiShape(FuzzyNumber):
     arity = 4
     fll = "PiShape"
     fis = "pimf"
+    locations = slice(None)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -779,9 +774,6 @@ class PiShape(FuzzyNumber):
     def negated(self):
         return PiShape("pishape", tuple(-v for v in reversed(self.params)))
 
-    def shifted(self, delta):
-        return PiShape("pishape", tuple(v + delta for v in self.params))
-
 
 # --------------------------------------------------------------------------- fuzzylite's further shapes
 class Ramp(_Trapezoidal):
@@ -791,10 +783,11 @@ class Ramp(_Trapezoidal):
     signature = "start, end"
     arity = 2
     fll = "Ramp"
+    locations = slice(None)
 
     @classmethod
     def example(cls, rng, centre, spread):
-        ends = (_rounded(centre - spread / 2), _rounded(centre + spread / 2))
+        ends = _span(centre, spread)
         return cls(cls.kind, ends if rng.random() < 0.5 else ends[::-1])
 
     def validate(self):
@@ -808,9 +801,6 @@ class Ramp(_Trapezoidal):
     def negated(self):
         return Ramp("ramp", tuple(-v for v in self.params))
 
-    def shifted(self, delta):
-        return Ramp("ramp", tuple(v + delta for v in self.params))
-
 
 class Rectangle(FuzzyNumber):
     """``rectangle(start, end)``: 1 on [start, end], 0 elsewhere."""
@@ -820,10 +810,11 @@ class Rectangle(FuzzyNumber):
     arity = 2
     piecewise = True
     fll = "Rectangle"
+    locations = slice(None)
 
     @classmethod
     def example(cls, rng, centre, spread):
-        return cls(cls.kind, (_rounded(centre - spread / 2), _rounded(centre + spread / 2)))
+        return cls(cls.kind, _span(centre, spread))
 
     def validate(self):
         self._out_of_order("start <= end")
@@ -841,8 +832,6 @@ class Rectangle(FuzzyNumber):
     def negated(self):
         return Rectangle("rectangle", (-self.params[1], -self.params[0]))
 
-    def shifted(self, delta):
-        return Rectangle("rectangle", tuple(v + delta for v in self.params))
 
     @classmethod
     def from_fll(cls, params, lo, hi, what):
@@ -864,6 +853,7 @@ class Binary(FuzzyNumber):
     arity = 2
     piecewise = True
     fll = "Binary"  # start, direction (+inf or -inf)
+    locations = (0,)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -892,8 +882,6 @@ class Binary(FuzzyNumber):
         start, side = self.params
         return Binary("binary", (-start, -side))
 
-    def shifted(self, delta):
-        return Binary("binary", (self.params[0] + delta, self.params[1]))
 
     @classmethod
     def from_fll(cls, params, lo, hi, what):
@@ -912,6 +900,7 @@ class _Edge(FuzzyNumber):
     """(start or inflection, end): a shape that reaches 1 at end and stays there."""
 
     arity = 2
+    locations = slice(None)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -932,9 +921,6 @@ class _Edge(FuzzyNumber):
 
     def negated(self):
         return type(self)(self.kind, tuple(-v for v in self.params))
-
-    def shifted(self, delta):
-        return type(self)(self.kind, tuple(v + delta for v in self.params))
 
 
 class Concave(_Edge):
@@ -982,10 +968,11 @@ class SemiEllipse(FuzzyNumber):
     signature = "start, end"
     arity = 2
     fll = "SemiEllipse"
+    locations = slice(None)
 
     @classmethod
     def example(cls, rng, centre, spread):
-        return cls(cls.kind, (_rounded(centre - spread / 2), _rounded(centre + spread / 2)))
+        return cls(cls.kind, _span(centre, spread))
 
     def validate(self):
         if not self.params[0] < self.params[1]:
@@ -1012,8 +999,6 @@ class SemiEllipse(FuzzyNumber):
     def negated(self):
         return SemiEllipse("semiellipse", (-self.params[1], -self.params[0]))
 
-    def shifted(self, delta):
-        return SemiEllipse("semiellipse", tuple(v + delta for v in self.params))
 
     @classmethod
     def from_fll(cls, params, lo, hi, what):
@@ -1025,6 +1010,7 @@ class _Centred(FuzzyNumber):
     """(center, width): a hill at center."""
 
     arity = 2
+    locations = (0,)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -1039,9 +1025,6 @@ class _Centred(FuzzyNumber):
 
     def negated(self):
         return type(self)(self.kind, (-self.params[0], self.params[1]))
-
-    def shifted(self, delta):
-        return type(self)(self.kind, (self.params[0] + delta, self.params[1]))
 
 
 class Spike(_Centred):
@@ -1096,6 +1079,7 @@ class Discrete(FuzzyNumber):
     piecewise = True
     quasi_concave = False
     fll = "Discrete"  # x1 y1 ... xn yn [height]
+    locations = slice(0, None, 2)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -1155,9 +1139,6 @@ class Discrete(FuzzyNumber):
         pairs = [(-x, y) for x, y in zip(self.params[0::2], self.params[1::2])][::-1]
         return Discrete("discrete", tuple(v for pair in pairs for v in pair))
 
-    def shifted(self, delta):
-        return Discrete("discrete", tuple(v + delta if k % 2 == 0 else v
-                                          for k, v in enumerate(self.params)))
 
     @classmethod
     def fll_count(cls, given):
