@@ -105,7 +105,8 @@ def octave_examples(rows: int) -> None:
         outputs = re.findall(r"\[Output\d+\]\s*Name\s*=\s*'([^']*)'", text)
         for column, name in enumerate(outputs):
             try:
-                source = read_rule_base(text, path, "fis", output=name if len(outputs) > 1 else None)
+                source = read_rule_base(text, path, "fis",
+                                        output_variable=name if len(outputs) > 1 else None)
             except InputError as exc:
                 print(f"  {path.rsplit('/', 1)[-1]:28s} {name:16s} refused: {exc.message}")
                 continue

@@ -354,7 +354,7 @@ def test_octave_reads_every_fis_written_and_infers_what_lnhd_infers():
     tip = (TOOLKIT / "two_outputs.fis").read_text()
     x = np.array([[0, 0], [10, 10], [3.5, 8.2], [6, 2.5], [8, 7], [1, 9]], dtype=float)
     for name in ("tip", "mood"):
-        bases.append((read_rule_base(tip, "two_outputs.fis", "fis", output=name).rule_base, x))
+        bases.append((read_rule_base(tip, "two_outputs.fis", "fis", output_variable=name).rule_base, x))
     cases.append((tip, x, 101))
     results = octave_outputs(cases)
     results.append(results[-1])

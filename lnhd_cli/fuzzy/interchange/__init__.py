@@ -71,25 +71,25 @@ def detect_format(path: str, text: str) -> str:
     return "yaml"
 
 
-def read_rule_base(text: str, file: str, fmt: str, output: str | None = None) -> Source:
+def read_rule_base(text: str, file: str, fmt: str, output_variable: str | None = None) -> Source:
     """Text in ``fmt`` -> :class:`Source`; a malformed file is a located RuleBaseError.
 
-    ``output`` picks one output of an FLL or .fis file that has several (its rules
-    that conclude nothing about it are left out: they take no part in its inference).
+    ``output_variable`` picks one output of an FLL or .fis file that has several (its
+    rules that conclude nothing about it are left out: they take no part in its inference).
     """
     if fmt == "yaml":
-        if output is not None:
-            raise InputError("--output-variable picks an output of an FLL or .fis file; "
-                             "a YAML rule base has one")
+        if output_variable is not None:
+            raise InputError("picks an output of an FLL or .fis file; a YAML rule base has one",
+                             field="output_variable")
         return _read_yaml(text, file)
     if fmt == "fll":
         from lnhd_cli.fuzzy.interchange.fll import read_fll
 
-        return read_fll(text, file, output)
+        return read_fll(text, file, output_variable)
     if fmt == "fis":
         from lnhd_cli.fuzzy.interchange.fis import read_fis
 
-        return read_fis(text, file, output)
+        return read_fis(text, file, output_variable)
     raise InputError(f"unknown format '{fmt}': use {', '.join(FORMATS)}")
 
 

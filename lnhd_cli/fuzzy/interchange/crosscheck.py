@@ -208,7 +208,7 @@ def fuzzylite_example(path, rows: int = 200) -> list[dict]:
     results = []
     for column, variable in enumerate(engine.output_variables):
         try:
-            source = read_rule_base(text, str(path), "fll", output=variable.name)
+            source = read_rule_base(text, str(path), "fll", output_variable=variable.name)
         except InputError as exc:
             results.append({"output": variable.name, "refused": exc.located()})
             continue

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import re
 
-from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
 from lnhd_cli.fuzzy.interchange import (Header, Source, assemble, header_comment, locate,
                                         parse_header_comment, uncovered_warning)
 from lnhd_cli.fuzzy.interchange import number as _foreign_number
@@ -300,7 +300,7 @@ def _output(lines: _Lines, sections: dict, system: dict, counts: dict, output: s
         out_names.append(_string(lines, _required(lines, keys, "Name", f"Output{k}", number)))
     if output is None and n_out > 1:
         raise lines.error(f"{n_out} outputs ({', '.join(out_names)}): an lnhd rule base has one; "
-                          "choose it with --output-variable", *system["NumOutputs"][1:])
+                          f"choose it with {mention('output_variable')}", *system["NumOutputs"][1:])
     if output is not None and output not in out_names:
         raise lines.error(f"no output called {output}: outputs are {', '.join(out_names)}",
                           *system["NumOutputs"][1:])

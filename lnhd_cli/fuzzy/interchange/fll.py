@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import re
 
-from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
 from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, locate
 from lnhd_cli.fuzzy.interchange import number as _number
 from lnhd_cli.fuzzy.interchange import parse_header_comment
@@ -143,7 +143,7 @@ def _chosen_blocks(blocks: list[_Block], file: str, output: str | None):
         raise _error(file, "no OutputVariable", 1, 1)
     if output is None and len(outputs) > 1:
         raise _error(file, f"{len(outputs)} OutputVariables ({', '.join(out_names)}): an lnhd rule "
-                     "base has one; choose it with --output-variable", outputs[1].line, 1)
+                     f"base has one; choose it with {mention('output_variable')}", outputs[1].line, 1)
     if output is not None and output not in out_names:
         raise _error(file, f"no OutputVariable called {output}: outputs are {', '.join(out_names)}",
                      1, 1)
