@@ -35,7 +35,8 @@ def _converted(run, tmp_path, fmt):
     ('"mirror": "hand"', "mirror: Input should be 'foot'"),
     ('"colour": "red"', "colour: unknown field"),
 ])
-def test_a_wrong_field_of_the_lnhd_comment_is_exit_2_at_its_line(run, tmp_path, fmt, field, message):
+def test_a_wrong_field_of_the_lnhd_comment_is_exit_2_at_its_line(run_fast, tmp_path, fmt, field, message):
+    run = run_fast
     path = _converted(run, tmp_path, fmt)
     lines = path.read_text().splitlines()
     lines[0] = f"{lines[0][0]} lnhd: {{{field}}}"
@@ -59,7 +60,8 @@ def test_a_wrong_field_of_the_lnhd_comment_is_exit_2_at_its_line(run, tmp_path, 
      "resolution '{v}' is not a whole number"),
 ])
 @pytest.mark.parametrize("spelled", ["0.2_5", "1_0", "１", "١"])  # separators, full-width, Arabic-Indic
-def test_numbers_follow_the_one_number_rule(run, tmp_path, fmt, old, new, where, message, spelled):
+def test_numbers_follow_the_one_number_rule(run_fast, tmp_path, fmt, old, new, where, message, spelled):
+    run = run_fast
     path = _converted(run, tmp_path, fmt)
     text = path.read_text()
     assert old in text
