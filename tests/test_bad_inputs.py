@@ -467,20 +467,23 @@ def test_numbers_in_scenarios_must_be_finite_and_in_range(run, work):
                              f"bad.yaml:{where}", {"bad.yaml": text}) for _, text, where in SCENARIO_NUMBERS])
 
 
-ROBOT_FILES = [  # errors in the file `robot:` names point at that line
-    ("not XML", "sag.yaml", "2:1: robot: cannot read {work}/sag.yaml: syntax error: line 1, column 0"),
-    ("a folder", "adir", "2:1: robot: cannot read {work}/adir: [Errno 21] Is a directory: '{work}/adir'"),
-    ("missing", "nothing.urdf", "2:1: robot: no such file: {work}/nothing.urdf"),
-    ("no joints", "bare.urdf", "2:1: robot {work}/bare.urdf lacks the joints left_hip_yaw, left_hip_roll, "
-     "left_hip_pitch, left_knee, left_ankle_pitch, left_ankle_roll, right_hip_yaw, right_hip_roll, "
-     "right_hip_pitch, right_knee, right_ankle_pitch, right_ankle_roll"),
+ROBOT_FILES = [  # errors in the URDF `robot:` names point at that line; a robot file's at its own
+    ("not XML", "junk.urdf", "bad.yaml:2:1: robot: cannot read {work}/junk.urdf: syntax error: line 1, "
+     "column 0"),
+    ("a folder", "adir", "bad.yaml:2:1: robot: cannot read {work}/adir: [Errno 21] Is a directory: "
+     "'{work}/adir'"),
+    ("missing", "nothing.urdf", "bad.yaml:2:1: robot: no such file: {work}/nothing.urdf"),
+    ("no shapes", "bare.urdf", "bad.yaml:2:1: robot {work}/bare.urdf: no link has a collision shape: "
+     "nothing would touch the ground"),
+    ("not a robot file", "sag.yaml", "{work}/sag.yaml:1:1: urdf: required field is missing"),
 ]
 
 
 def test_errors_in_the_robot_file_name_the_scenario_line(run, work):
     (work / "bare.urdf").write_text('<robot name="bare"><link name="trunk"/></robot>\n')
+    (work / "junk.urdf").write_text("not xml\n")
     _expect_all(run, work, [(["simulate", "--controller", "none", "--scenario", "bad.yaml", "--out", "run"],
-                             f"bad.yaml:{where.format(work=work)}", {"bad.yaml": f"lnhd: 1\nrobot: {robot}\n"})
+                             where.format(work=work), {"bad.yaml": f"lnhd: 1\nrobot: {robot}\n"})
                             for _, robot, where in ROBOT_FILES])
 
 

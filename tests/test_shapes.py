@@ -97,11 +97,14 @@ def test_peak_top_centre_and_support_agree_with_the_membership(kind):
 
 
 @pytest.mark.parametrize("kind", EXAMPLES)
-def test_mirror_and_shift_move_the_membership(kind):
+def test_mirror_shift_and_scale_move_the_membership(kind):
     term = EXAMPLES[kind]
     np.testing.assert_allclose(term.negated().membership(-GRID), term.membership(GRID), atol=1e-12)
     np.testing.assert_allclose(term.shifted(0.25).membership(GRID + 0.25), term.membership(GRID),
-                               atol=1e-9)
+                               atol=1e-6)
+    # other units (a robot of another size); the circles' sqrt magnifies rounding at their feet
+    np.testing.assert_allclose(term.scaled(2.5).membership(2.5 * GRID), term.membership(GRID),
+                               atol=1e-6)
 
 
 @pytest.mark.parametrize("kind", EXAMPLES)
@@ -203,6 +206,8 @@ def test_takagi_sugeno_linear_outputs_by_hand(run, tmp_path):
     w = np.stack([1 - a / 10, 0.5 * np.minimum(a / 10, (b + 1) / 2), (1 - b) / 2], 1)
     z = np.stack([np.full(4, 5.0), 2 * a + 10 * b + 1, np.full(4, 30.0)], 1)
     np.testing.assert_allclose(Engine(rb)(x), (w * z).sum(1) / w.sum(1), rtol=1e-12)
+    engine = Engine(rb)
+    np.testing.assert_array_equal([engine.evaluate_one(*row) for row in x], engine(x))
     for fmt in ("fll", "fis"):
         written, _ = write_rule_base(Source(rb, "r.yaml", "yaml"), fmt)
         back = read_rule_base(written, f"r.{fmt}", fmt).rule_base

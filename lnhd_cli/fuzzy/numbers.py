@@ -96,6 +96,8 @@ class FuzzyNumber:
     depends_on_inputs: ClassVar[bool] = False  # a Takagi-Sugeno function of the inputs (linear)
     quasi_concave: ClassVar[bool] = True  # no dip between two higher points (one hill or a slope)
     locations: ClassVar[tuple[int, ...] | slice | None] = None  # the parameters that are places
+    widths: ClassVar[tuple[int, ...]] = ()  # parameters that are lengths along the line
+    slopes: ClassVar[tuple[int, ...]] = ()  # parameters per unit of the line
 
     def __init_subclass__(cls, **kwargs):
         super().__init_subclass__(**kwargs)
@@ -189,14 +191,29 @@ class FuzzyNumber:
         """The mirror image x -> -x (a reflected datum or term)."""
         raise FuzzyNumberError(f"a {self.kind} number cannot be mirrored")
 
+    def _places(self) -> range | tuple[int, ...]:
+        """The indexes of :attr:`locations`."""
+        if isinstance(self.locations, slice):
+            return range(len(self.params))[self.locations]
+        return self.locations
+
     def shifted(self, delta: float) -> "FuzzyNumber":
         """The same shape moved by ``delta`` along the line: its :attr:`locations` move."""
         if self.locations is None:
             raise FuzzyNumberError(f"a {self.kind} term cannot be moved to a new centre")
-        moving = range(len(self.params))[self.locations] if isinstance(self.locations, slice) \
-            else self.locations
-        return type(self)(self.kind, tuple(v + delta if k in moving else v
+        places = self._places()
+        return type(self)(self.kind, tuple(v + delta if k in places else v
                                            for k, v in enumerate(self.params)))
+
+    def scaled(self, factor: float) -> "FuzzyNumber":
+        """The shape stretched by ``factor`` > 0 about 0 (x -> factor x): a term in other units.
+        Places and :attr:`widths` scale, :attr:`slopes` (per unit of x) scale inversely."""
+        if self.locations is None:
+            raise FuzzyNumberError(f"a {self.kind} term cannot be scaled")
+        places = self._places()
+        return type(self)(self.kind, tuple(
+            v * factor if k in places or k in self.widths else v / factor if k in self.slopes
+            else v for k, v in enumerate(self.params)))
 
     def closed(self) -> "FuzzyNumber":
         """The shape with a bounded peak, for :meth:`moved_to` (a shoulder closes its open

@@ -230,6 +230,7 @@ class Gaussian(FuzzyNumber):
     fll = "Gaussian"  # mean, standard deviation
     fis = "gaussmf"  # [sigma mean]
     locations = (0,)
+    widths = (1,)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -276,6 +277,7 @@ class Bell(FuzzyNumber):
     fll = "Bell"  # center, width, slope
     fis = "gbellmf"  # [a b c]
     locations = (2,)
+    widths = (0,)
 
     @classmethod
     def example(cls, rng, centre, spread):  # a whole b: Octave's gbellmf takes no other
@@ -335,6 +337,7 @@ class Sigmoid(FuzzyNumber):
     fll = "Sigmoid"  # inflection, slope
     fis = "sigmf"  # [a c]
     locations = (1,)
+    slopes = (0,)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -378,6 +381,7 @@ class _Point(FuzzyNumber):
 
     arity = 1
     piecewise = True
+    locations = (0,)
 
     @property
     def is_point(self) -> bool:
@@ -405,7 +409,6 @@ class Singleton(_Point):
     fll = "Constant"
     fis = "constant"
     takagi_sugeno = True
-    locations = (0,)
 
 
     @classmethod
@@ -439,6 +442,7 @@ class Interval(FuzzyNumber):
     arity = 2
     term = False
     piecewise = True
+    locations = slice(None)
 
     def validate(self):
         self._out_of_order("a <= b")
@@ -481,6 +485,7 @@ class GaussianProduct(FuzzyNumber):
     fll = "GaussianProduct"  # mean_a, sd_a, mean_b, sd_b
     fis = "gauss2mf"  # [sig1 c1 sig2 c2]
     locations = (0, 2)
+    widths = (1, 3)
 
     @classmethod
     def example(cls, rng, centre, spread):
@@ -550,6 +555,7 @@ class _TwoSigmoids(FuzzyNumber):
 
     arity = 4
     locations = (1, 3)
+    slopes = (0, 2)
 
     def validate(self):
         if self.params[0] == 0 or self.params[2] == 0:
@@ -1011,6 +1017,7 @@ class _Centred(FuzzyNumber):
 
     arity = 2
     locations = (0,)
+    widths = (1,)
 
     @classmethod
     def example(cls, rng, centre, spread):

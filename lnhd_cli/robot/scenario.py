@@ -11,7 +11,8 @@ from pydantic import Field, field_validator, model_validator
 from lnhd_cli import yamlio
 from lnhd_cli.errors import ScenarioError, shown_name
 from lnhd_cli.fuzzy.numbers import format_number
-from lnhd_cli.robot.model import pushable_links, read_geometry
+from lnhd_cli.robot.legs import load_robot
+from lnhd_cli.robot.model import pushable_links
 from lnhd_cli.shipped import shipped_root
 from lnhd_cli.yamlio import StrictModel
 
@@ -122,7 +123,8 @@ def ticks_whole_steps(rate: int, timestep: float) -> bool:
 
 def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | None = None) -> Scenario:
     """A scenario from YAML text (None, or nothing but comments: the defaults); relative
-    robot paths resolve against the scenario file's folder."""
+    robot paths resolve against the scenario file's folder. The robot must be a biped
+    (:func:`lnhd_cli.robot.legs.load_robot`) able to walk the gait."""
     if text is None or not text.strip():
         return Scenario()
     data, marks = yamlio.load_with_marks(text, file=file, error=ScenarioError, allow_empty=True)
@@ -139,7 +141,7 @@ def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | N
         raise ScenarioError(f"robot: no such file: {shown_name(str(robot))}", file=file, line=line,
                             column=column)
     try:  # the whole robot is checked here, before any work: errors point at `robot:`
-        read_geometry(robot)
+        model = load_robot(robot)
         links = pushable_links(robot)
     except ScenarioError as exc:
         if exc.file is not None:
@@ -150,5 +152,14 @@ def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | N
             line, column = yamlio.locate(marks, ("pushes", index, "link"))
             raise ScenarioError(f"pushes: unknown link '{push.link}': links are {', '.join(links)}",
                                 file=file, line=line, column=column)
-    return scenario.model_copy(update={"robot": str(robot.resolve())})
+    scenario = scenario.model_copy(update={"robot": str(robot.resolve())})
+    from lnhd_cli.robot.gait import check_gait
+
+    try:
+        check_gait(scenario, model)
+    except ScenarioError as exc:  # a gait field the robot's legs cannot do: point at it
+        exc.file = file
+        exc.line, exc.column = yamlio.locate(marks, exc.path)
+        raise
+    return scenario
 
