@@ -13,10 +13,11 @@ from __future__ import annotations
 import math
 import re
 
-from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, parse_header_comment
-from lnhd_cli.fuzzy.interchange.shapes import corners, locate, open_sides, piecewise_term
-from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
+from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, locate
+from lnhd_cli.fuzzy.interchange import number as _number
+from lnhd_cli.fuzzy.interchange import parse_header_comment
+from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
 from lnhd_cli.fuzzy.rulebase import Rule, Variable, condition_text
 
 _CONJUNCTION = {"Minimum": "min", "AlgebraicProduct": "prod", "BoundedDifference": "lukasiewicz"}
@@ -25,9 +26,11 @@ _AGGREGATION = {"Maximum": "max", "AlgebraicSum": "probsum", "UnboundedSum": "su
 _DEFUZZIFIER = {"Centroid": "centroid", "Bisector": "bisector", "MeanOfMaximum": "mom",
                 "SmallestOfMaximum": "som", "LargestOfMaximum": "lom"}
 _IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")  # fuzzylite renames anything else
+# the words of fuzzylite's rules (its hedges among them); "none" is no rule word: fuzzylite
+# reads a term called none, and so does lnhd
 _KEYWORDS = {"if", "is", "and", "or", "then", "with", "not", "any", "very", "somewhat",
-             "seldom", "extremely", "none"}
-DEFAULT_RESOLUTION = 100  # fuzzylite's when a defuzzifier is given without one
+             "seldom", "extremely"}
+DEFAULT_RESOLUTION = 1000  # fuzzylite 7-8's (and pyfuzzylite 8's, which then writes none)
 
 
 def _flip(table: dict) -> dict:
@@ -77,145 +80,27 @@ _KEYS = {"Engine": {"description"},
                        "activation", "rule"}}
 
 
-def _number(text: str) -> float:
-    lowered = text.lower()
-    if lowered in ("inf", "+inf", "-inf"):
-        return -math.inf if lowered.startswith("-") else math.inf
-    value = float(text)
-    if math.isnan(value):
-        raise ValueError(text)
-    return value
-
-
 def read_fll(text: str, file: str, output: str | None = None) -> Source:
     """An FLL engine as a rule base; of one with several outputs, the one named ``output``."""
     blocks, header = _blocks(text, file)
-    header = header or {}
     warnings: list[str] = []
     marks: dict = {}
-
-    def error(message, line=None, column=None):
-        return RuleBaseError(message, file=file, line=line, column=column)
-
-    for block in blocks:
-        for key, _, number, column in block.entries:
-            if key not in _KEYS[block.kind]:
-                raise error(f"'{key}' is not a key of {block.kind}", number, column)
-        enabled = block.one("enabled")
-        if enabled and enabled[1].lower() != "true":
-            raise error(f"a disabled {block.kind} does not convert", enabled[2], enabled[3])
-    outputs = [b for b in blocks if b.kind == "OutputVariable"]
-    rule_blocks = [b for b in blocks if b.kind == "RuleBlock"]
-    out_names = [b.name for b in outputs]
-    if not outputs:
-        raise error("no OutputVariable", 1, 1)
-    if output is None and len(outputs) > 1:
-        raise error(f"{len(outputs)} OutputVariables ({', '.join(out_names)}): an lnhd rule base "
-                    "has one; choose it with --output-variable", outputs[1].line, 1)
-    if output is not None and output not in out_names:
-        raise error(f"no OutputVariable called {output}: outputs are {', '.join(out_names)}", 1, 1)
-    if len(rule_blocks) != 1:
-        raise error(f"{len(rule_blocks)} RuleBlocks: lnhd converts exactly one",
-                    rule_blocks[1].line if len(rule_blocks) > 1 else 1, 1)
-    out_block = outputs[out_names.index(output) if output is not None else 0]
-    rule_block = rule_blocks[0]
-
+    _check_blocks(blocks, file)
+    out_block, rule_block, out_names = _chosen_blocks(blocks, file, output)
     # the output first: its defuzzifier says how to read its terms
-    defuzz, resolution = "centroid", DEFAULT_RESOLUTION
-    entry = out_block.one("defuzzifier")
-    if entry is None:
-        raise error("the OutputVariable has no defuzzifier", out_block.line, 1)
-    parts = entry[1].split()
-    if parts and parts[0] == "WeightedAverage":
-        defuzz = "wavg"
-        if len(parts) > 1 and parts[1] not in ("TakagiSugeno", "Automatic"):
-            raise error(f"WeightedAverage {parts[1]} does not convert: use TakagiSugeno",
-                        entry[2], entry[3])
-    elif parts and parts[0] in _DEFUZZIFIER:
-        defuzz = _DEFUZZIFIER[parts[0]]
-        if len(parts) > 1:
-            try:
-                resolution = int(parts[1])
-            except ValueError:
-                raise error(f"resolution '{parts[1]}' is not a whole number", entry[2], entry[3]) from None
-    else:
-        raise error(f"defuzzifier '{entry[1]}' does not convert: use "
-                    f"{', '.join([*_DEFUZZIFIER, 'WeightedAverage'])}", entry[2], entry[3])
-    marks[("inference", "defuzzifier")] = entry[2:]
-
-    units = header.get("units") or {}
-    inputs: dict[str, Variable] = {}
-    for block in blocks:
-        if block.kind == "InputVariable":
-            var = _variable(block, file, False, units, marks, "inputs")
-            if var.name in inputs:
-                raise error(f"two inputs are called {var.name}", block.line, 1)
-            inputs[var.name] = var
-            lock = block.one("lock-range")
-            if lock is None or lock[1].lower() != "true":
-                warnings.append(f"{file}:{block.line}: {var.name} has lock-range false: fuzzylite "
-                                "reads inputs outside the range as they are, lnhd clips them")
-    if not inputs:
-        raise error("no InputVariable", 1, 1)
+    defuzz, resolution = _defuzzifier(out_block, file, marks)
+    units = header.units if header else {}
+    inputs = _inputs(blocks, file, units, marks, warnings)
     output_var = _variable(out_block, file, defuzz == "wavg", units, marks, "outputs")
-
-    default = out_block.one("default")
-    if default is not None and default[1].lower() != "nan":
-        warnings.append(f"{file}:{default[2]}: default {default[1]}: where no rule fires lnhd gives "
-                        "no value (nan)")
-    previous = out_block.one("lock-previous")
-    if previous is not None and previous[1].lower() == "true":
-        raise error("lock-previous: true keeps the last output where no rule fires; lnhd has no "
-                    "memory", previous[2], previous[3])
-
-    aggregation = "max"
-    entry = out_block.one("aggregation")
-    agg_name = entry[1] if entry else "none"
-    if defuzz == "wavg":
-        if agg_name not in ("none", "UnboundedSum"):
-            raise error(f"aggregation {agg_name} with WeightedAverage: lnhd's wavg adds the rules' "
-                        "weights (aggregation: none)", entry[2], entry[3])
-    elif agg_name in _AGGREGATION:
-        aggregation = _AGGREGATION[agg_name]
-        marks[("inference", "aggregation")] = entry[2:]
-    else:
-        where = entry[2:] if entry else (out_block.line, 1)
-        raise error(f"aggregation '{agg_name}' does not convert: use {', '.join(_AGGREGATION)}", *where)
-
-    def norm(key, table, default, needed):
-        entry = rule_block.one(key)
-        name = entry[1] if entry else "none"
-        if name in table:
-            marks[("inference", {"conjunction": "and"}.get(key, key))] = entry[2:]
-            return table[name]
-        if name == "none" and not needed:
-            return default
-        where = entry[2:] if entry else (rule_block.line, 1)
-        raise error(f"{key} '{name}' does not convert: use {', '.join(table)}", *where)
-
+    _output_options(out_block, file, warnings)
     rule_lines = [e for e in rule_block.entries if e[0] == "rule"]
-    uses_and = any(re.search(r"\band\b", e[1].split(" then ")[0]) for e in rule_lines)
-    uses_or = any(re.search(r"\bor\b", e[1].split(" then ")[0]) for e in rule_lines)
-    and_norm = norm("conjunction", _CONJUNCTION, "min", uses_and)
-    implication = "min" if defuzz == "wavg" else norm("implication", _IMPLICATION, "min", True)
-    if uses_or:
-        disjunction = rule_block.one("disjunction")
-        if not disjunction or disjunction[1] != "Maximum" or aggregation != "max" or defuzz == "wavg":
-            line = next(e for e in rule_lines if re.search(r"\bor\b", e[1]))
-            raise error("an 'or' rule converts only with disjunction Maximum, aggregation Maximum "
-                        "and a Mamdani defuzzifier (it is then one rule per condition)",
-                        line[2], line[3])
-    activation = rule_block.one("activation")
-    if activation is not None and activation[1] not in ("General", "none"):
-        raise error(f"activation {activation[1]} does not convert: lnhd fires every rule (General)",
-                    activation[2], activation[3])
-
+    aggregation = _aggregation(out_block, file, defuzz, rule_lines, marks)
+    and_norm, implication = _norms(rule_block, file, defuzz, aggregation, rule_lines, marks)
     rules: list[Rule] = []
     for _, value, number, column in rule_lines:
         for rule in _rule(value, number, column, file, inputs, output_var, out_names):
             marks[("rules", len(rules))] = (number, column)
             rules.append(rule)
-
     engine = next((b for b in blocks if b.kind == "Engine"), None)
     description = ""
     if engine is not None and engine.one("description"):
@@ -228,6 +113,165 @@ def read_fll(text: str, file: str, output: str | None = None) -> Source:
                                "resolution": resolution})
 
 
+def _error(file: str, message: str, line: int | None = None, column: int | None = None):
+    return RuleBaseError(message, file=file, line=line, column=column)
+
+
+def _check_blocks(blocks: list[_Block], file: str) -> None:
+    for block in blocks:
+        for key, _, number, column in block.entries:
+            if key not in _KEYS[block.kind]:
+                raise _error(file, f"'{key}' is not a key of {block.kind}", number, column)
+        enabled = block.one("enabled")
+        if enabled and enabled[1].lower() != "true":
+            raise _error(file, f"a disabled {block.kind} does not convert", enabled[2], enabled[3])
+
+
+def _concluded(rule_text: str) -> list[tuple[str, str]]:
+    """(output, term) of each conclusion of an FLL rule line."""
+    _, then, conclusions = rule_text.partition(" then ")
+    conclusions = re.sub(r"\s+with\s+\S+\s*$", "", conclusions) if then else ""
+    return re.findall(r"(\S+)\s+is\s+(?:\S+\s+)*?(\S+)(?:\s+and\s+|\s*$)", conclusions)
+
+
+def _chosen_blocks(blocks: list[_Block], file: str, output: str | None):
+    """The OutputVariable to convert, the one RuleBlock with its rules, and every output's name."""
+    outputs = [b for b in blocks if b.kind == "OutputVariable"]
+    rule_blocks = [b for b in blocks if b.kind == "RuleBlock"]
+    out_names = [b.name for b in outputs]
+    if not outputs:
+        raise _error(file, "no OutputVariable", 1, 1)
+    if output is None and len(outputs) > 1:
+        raise _error(file, f"{len(outputs)} OutputVariables ({', '.join(out_names)}): an lnhd rule "
+                     f"base has one; choose it with {mention('output_variable')}", outputs[1].line, 1)
+    if output is not None and output not in out_names:
+        raise _error(file, f"no OutputVariable called {output}: outputs are {', '.join(out_names)}",
+                     1, 1)
+    out_block = outputs[out_names.index(output) if output is not None else 0]
+    if not rule_blocks:
+        raise _error(file, "0 RuleBlocks: lnhd converts exactly one", 1, 1)
+    # several blocks convert when one of them holds every rule about this output
+    about = [b for b in rule_blocks if any(name == out_block.name for e in b.entries if e[0] == "rule"
+                                           for name, _ in _concluded(e[1]))]
+    if len(about) > 1 or (len(rule_blocks) > 1 and not about):
+        where = about[1] if len(about) > 1 else rule_blocks[1]
+        raise _error(file, f"{len(about) or len(rule_blocks)} RuleBlocks conclude about "
+                     f"{out_block.name}: lnhd converts the rules of one", where.line, 1)
+    return out_block, (about or rule_blocks)[0], out_names
+
+
+def _defuzzifier(out_block: _Block, file: str, marks: dict) -> tuple[str, int]:
+    defuzz, resolution = "centroid", DEFAULT_RESOLUTION
+    entry = out_block.one("defuzzifier")
+    if entry is None:
+        raise _error(file, "the OutputVariable has no defuzzifier", out_block.line, 1)
+    parts = entry[1].split()
+    if parts and parts[0] == "WeightedAverage":
+        defuzz = "wavg"
+        if len(parts) > 1 and parts[1] not in ("TakagiSugeno", "Automatic"):
+            raise _error(file, f"WeightedAverage {parts[1]} does not convert: use TakagiSugeno",
+                         entry[2], entry[3])
+    elif parts and parts[0] in _DEFUZZIFIER:
+        defuzz = _DEFUZZIFIER[parts[0]]
+        if len(parts) > 1:
+            try:
+                resolution = _number(parts[1])
+                if resolution != int(resolution):
+                    raise ValueError(parts[1])
+                resolution = int(resolution)
+            except ValueError:
+                raise _error(file, f"resolution '{parts[1]}' is not a whole number",
+                             entry[2], entry[3]) from None
+    else:
+        raise _error(file, f"defuzzifier '{entry[1]}' does not convert: use "
+                     f"{', '.join([*_DEFUZZIFIER, 'WeightedAverage'])}", entry[2], entry[3])
+    marks[("inference", "defuzzifier")] = entry[2:]
+    return defuzz, resolution
+
+
+def _inputs(blocks: list[_Block], file: str, units: dict, marks: dict,
+            warnings: list[str]) -> dict[str, Variable]:
+    inputs: dict[str, Variable] = {}
+    for block in blocks:
+        if block.kind == "InputVariable":
+            var = _variable(block, file, False, units, marks, "inputs")
+            if var.name in inputs:
+                raise _error(file, f"two inputs are called {var.name}", block.line, 1)
+            inputs[var.name] = var
+            lock = block.one("lock-range")
+            if lock is None or lock[1].lower() != "true":
+                warnings.append(f"{file}:{block.line}: {var.name} has lock-range false: fuzzylite "
+                                "reads inputs outside the range as they are, lnhd clips them")
+    if not inputs:
+        raise _error(file, "no InputVariable", 1, 1)
+    return inputs
+
+
+def _output_options(out_block: _Block, file: str, warnings: list[str]) -> None:
+    default = out_block.one("default")
+    if default is not None and default[1].lower() != "nan":
+        warnings.append(f"{file}:{default[2]}: default {default[1]}: where no rule fires lnhd gives "
+                        "no value (nan)")
+    previous = out_block.one("lock-previous")
+    if previous is not None and previous[1].lower() == "true":
+        raise _error(file, "lock-previous: true keeps the last output where no rule fires; lnhd "
+                     "has no memory", previous[2], previous[3])
+
+
+def _aggregation(out_block: _Block, file: str, defuzz: str, rule_lines: list, marks: dict) -> str:
+    entry = out_block.one("aggregation")
+    agg_name = entry[1] if entry else "none"
+    if defuzz == "wavg":
+        if agg_name in ("none", "UnboundedSum"):
+            return "max"  # not used by wavg
+        # fuzzylite 8 first combines the rules of one term by the aggregation; lnhd adds them
+        terms = [term for e in rule_lines for name, term in _concluded(e[1]) if name == out_block.name]
+        shared = sorted({t for t in terms if terms.count(t) > 1})
+        if shared:
+            raise _error(file, f"aggregation {agg_name} with WeightedAverage: fuzzylite combines the "
+                         f"rules concluding {out_block.name} is {shared[0]} by {agg_name}, lnhd's wavg "
+                         "adds their weights (aggregation: none)", entry[2], entry[3])
+        return "max"
+    if agg_name in _AGGREGATION:
+        marks[("inference", "aggregation")] = entry[2:]
+        return _AGGREGATION[agg_name]
+    where = entry[2:] if entry else (out_block.line, 1)
+    raise _error(file, f"aggregation '{agg_name}' does not convert: use {', '.join(_AGGREGATION)}",
+                 *where)
+
+
+def _norms(rule_block: _Block, file: str, defuzz: str, aggregation: str, rule_lines: list,
+           marks: dict) -> tuple[str, str]:
+    """(and, implication) of the rule block; 'or' and the activation checked."""
+    def norm(key, table, default, needed):
+        entry = rule_block.one(key)
+        name = entry[1] if entry else "none"
+        if name in table:
+            marks[("inference", {"conjunction": "and"}.get(key, key))] = entry[2:]
+            return table[name]
+        if name == "none" and not needed:
+            return default
+        where = entry[2:] if entry else (rule_block.line, 1)
+        raise _error(file, f"{key} '{name}' does not convert: use {', '.join(table)}", *where)
+
+    uses_and = any(re.search(r"\band\b", e[1].split(" then ")[0]) for e in rule_lines)
+    uses_or = any(re.search(r"\bor\b", e[1].split(" then ")[0]) for e in rule_lines)
+    and_norm = norm("conjunction", _CONJUNCTION, "min", uses_and)
+    implication = "min" if defuzz == "wavg" else norm("implication", _IMPLICATION, "min", True)
+    if uses_or:
+        disjunction = rule_block.one("disjunction")
+        if not disjunction or disjunction[1] != "Maximum" or aggregation != "max" or defuzz == "wavg":
+            line = next(e for e in rule_lines if re.search(r"\bor\b", e[1]))
+            raise _error(file, "an 'or' rule converts only with disjunction Maximum, aggregation "
+                         "Maximum and a Mamdani defuzzifier (it is then one rule per condition)",
+                         line[2], line[3])
+    activation = rule_block.one("activation")
+    if activation is not None and activation[1] not in ("General", "none"):
+        raise _error(file, f"activation {activation[1]} does not convert: lnhd fires every rule "
+                     "(General)", activation[2], activation[3])
+    return and_norm, implication
+
+
 def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dict,
               where: str) -> Variable:
     name = block.name
@@ -237,7 +281,7 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
     if entry is None:
         raise RuleBaseError(f"{name} has no range", file=file, line=block.line, column=1)
     try:
-        lo, hi = (_number(v) for v in entry[1].split())
+        lo, hi = (_number(v, infinite=True) for v in entry[1].split())
     except ValueError:
         raise RuleBaseError(f"range '{entry[1]}': expected two numbers", file=file, line=entry[2],
                             column=entry[3]) from None
@@ -256,11 +300,11 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
         if term_name in terms:
             raise RuleBaseError(f"{name} has two terms called {term_name}", file=file, line=number,
                                 column=column)
-        if kind not in _ARITY:
-            raise RuleBaseError(f"term type {kind} does not convert: use {', '.join(_ARITY)}",
+        if kind not in _TYPES:
+            raise RuleBaseError(f"term type {kind} does not convert: use {', '.join(_TYPES)}",
                                 file=file, line=number, column=column)
         try:
-            params = [_number(v) for v in raw]
+            params = [_number(v, infinite=True) for v in raw]
         except ValueError:
             raise RuleBaseError(f"term {term_name}: parameters must be numbers", file=file,
                                 line=number, column=column) from None
@@ -274,39 +318,21 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
     return Variable(name=name, range=(lo, hi), unit=units.get(name), terms=terms)
 
 
-_ARITY = {"Triangle": 3, "Trapezoid": 4, "Gaussian": 2, "Bell": 3, "Sigmoid": 2, "Constant": 1}
+_TYPES = {cls.fll: cls for cls in SHAPES.values() if cls.fll}  # FLL term type -> shape class
 
 
 def _term(kind: str, params: list[float], lo: float, hi: float, constants: bool,
           what: str) -> FuzzyNumber:
-    if kind not in _ARITY or (kind == "Constant") != constants:
-        known = "Constant" if constants else "Triangle, Trapezoid, Gaussian, Bell, Sigmoid"
+    shape = _TYPES.get(kind)
+    if shape is None or shape.takagi_sugeno != constants:
+        known = ", ".join(name for name, cls in _TYPES.items() if cls.takagi_sugeno == constants)
         raise FuzzyNumberError(f"term type {kind} does not convert here: use {known}")
-    arity = _ARITY[kind]
+    arity = shape.fll_count(len(params))
     if len(params) == arity + 1 and params[-1] != 1.0:
         raise FuzzyNumberError(f"{what}: a height other than 1 has no lnhd equivalent")
     if len(params) not in (arity, arity + 1):
         raise FuzzyNumberError(f"{kind} takes {arity} numbers, got {len(params)}")
-    params = params[:arity]
-    if kind in ("Triangle", "Trapezoid"):
-        a, b, c, d = (params[0], params[1], params[1], params[2]) if kind == "Triangle" else params
-        if any(math.isinf(v) for v in (b, c)):
-            raise FuzzyNumberError(f"{what}: only a foot may be infinite")
-        return piecewise_term(a, b, c, d, lo, hi, what)
-    if not all(math.isfinite(v) for v in params):
-        raise FuzzyNumberError(f"{what}: parameters must be finite")
-    if kind == "Gaussian":
-        return FuzzyNumber("gauss", tuple(params))
-    if kind == "Bell":
-        centre, width, slope = params
-        return FuzzyNumber("gbell", (width, slope, centre))
-    if kind == "Sigmoid":
-        inflection, slope = params
-        return FuzzyNumber("sigmoid", (slope, inflection))
-    if not lo <= params[0] <= hi:
-        raise FuzzyNumberError(f"Constant {format_number(params[0])} is outside the output range "
-                               f"[{format_number(lo)}, {format_number(hi)}]")
-    return FuzzyNumber("singleton", (params[0],))
+    return shape.from_fll(params[:arity], lo, hi, what)
 
 
 def _rule(text: str, number: int, column: int, file: str, inputs: dict[str, Variable],
@@ -323,7 +349,7 @@ def _rule(text: str, number: int, column: int, file: str, inputs: dict[str, Vari
     weight = 1.0
     if match.group(3) is not None:
         try:
-            weight = float(match.group(3))
+            weight = _number(match.group(3))
         except ValueError:
             raise error(f"weight '{match.group(3)}' is not a number") from None
         if not 0.0 <= weight <= 1.0:
@@ -393,7 +419,7 @@ def write_fll(source: Source) -> tuple[str, list[str]]:
     for var in rb.inputs.values():
         out += [f"InputVariable: {var.name}", "  enabled: true", f"  range: {_range(var)}",
                 "  lock-range: true"]
-        out += [f"  term: {name} {_term_text(source, term, False, var, ('inputs', var.name, 'terms', name))}"
+        out += [f"  term: {name} {_term_text(source, term, False, var, name)}"
                 for name, term in var.terms.items()]
     var = rb.output
     out += [f"OutputVariable: {var.name}", "  enabled: true", f"  range: {_range(var)}",
@@ -407,7 +433,7 @@ def write_fll(source: Source) -> tuple[str, list[str]]:
                         f"{inf.resolution} midpoints of equal steps where lnhd takes {inf.resolution} "
                         "points from end to end; results differ by a fraction of a step")
     out += ["  default: nan", "  lock-previous: false"]
-    out += [f"  term: {name} {_term_text(source, term, wavg, var, ('outputs', var.name, 'terms', name))}"
+    out += [f"  term: {name} {_term_text(source, term, wavg, var, name)}"
             for name, term in var.terms.items()]
     out += ["RuleBlock: rules", "  enabled: true",
             f"  conjunction: {_flip(_CONJUNCTION)[inf.and_]}", "  disjunction: Maximum",
@@ -435,26 +461,16 @@ def _range(var: Variable) -> str:
     return f"{format_number(var.range[0])} {format_number(var.range[1])}"
 
 
-def _term_text(source: Source, term: FuzzyNumber, constant: bool, var: Variable, path) -> str:
+def _term_text(source: Source, term: FuzzyNumber, constant: bool, var: Variable, name: str) -> str:
     lo, hi = var.range
-    if constant:
+    if constant and not term.depends_on_inputs:  # WeightedAverage reads each term's centre
         return f"Constant {format_number(term.centre(lo, hi))}"
-    if corners(term) is not None:
-        a, b, c, d = corners(term)
-        left_open, right_open = open_sides(term)
-        a = -math.inf if left_open else a
-        d = math.inf if right_open else d
-        values = (a, b, d) if b == c else (a, b, c, d)
-        kind = "Triangle" if b == c else "Trapezoid"
-        return f"{kind} {' '.join(_fll_number(v) for v in values)}"
-    p = term.params
-    if term.kind == "singleton":
-        return f"Triangle {' '.join([format_number(p[0])] * 3)}"
-    if term.kind == "gauss":
-        return f"Gaussian {format_number(p[0])} {format_number(p[1])}"
-    if term.kind == "gbell":
-        return f"Bell {format_number(p[2])} {format_number(p[0])} {format_number(p[1])}"
-    return f"Sigmoid {format_number(p[1])} {format_number(p[0])}"
+    try:
+        kind, values = term.to_fll(lo, hi)
+    except FuzzyNumberError as exc:
+        where = "outputs" if var is source.rule_base.output else "inputs"
+        raise source.error(exc.message, (where, var.name, "terms", name)) from None
+    return f"{kind} {' '.join(_fll_number(v) for v in values)}"
 
 
 def _fll_number(value: float) -> str:
