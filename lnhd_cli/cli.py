@@ -568,7 +568,8 @@ def convert(
     if target not in FORMATS:
         raise InputError(f"--to {to}: use {', '.join(FORMATS)}")
     text, name = read_text(source, limit=MAX_BYTES)
-    loaded = read_rule_base(text, name, detect_format(source, text), output=output_variable)
+    loaded = read_rule_base(text, name, detect_format(source, text),
+                            output_variable=output_variable)
     converted, warnings = write_rule_base(loaded, target)
     for line in loaded.warnings + warnings:
         console.warn(line)

@@ -19,16 +19,9 @@ MAX_LINES = 60
 # module -> why it may still name options (the engineer who is changing it)
 OPTIONS_ALLOWED = {
     "learning/train.py": "the trainer's rebuild (h/core) turns its checks into field errors",
-    "fuzzy/interchange/__init__.py": "--output-variable: read_rule_base's keyword is output, "
-                                     "the option's parameter output_variable (h/shapes)",
-    "fuzzy/interchange/fll.py": "--output-variable (h/shapes)",
-    "fuzzy/interchange/fis.py": "--output-variable (h/shapes)",
 }
 # module:function -> why it may still be longer than MAX_LINES
-LENGTH_ALLOWED = {
-    "fuzzy/interchange/fll.py:read_fll": "the FLL reader, rebuilt by the term shapes (h/shapes)",
-    "fuzzy/interchange/fis.py:read_fis": "the .fis reader, rebuilt by the term shapes (h/shapes)",
-}
+LENGTH_ALLOWED: dict[str, str] = {}
 
 
 def _modules(folders=None):
