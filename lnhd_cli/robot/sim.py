@@ -326,8 +326,7 @@ class Walker:
         k_ref = min(self.k, self._last_k)
         t = self.k * self.dt
         zmp, defined = self._measure_zmp(cop_x, cop_y, cop_n, self._zmp_ref[k_ref])
-        # the polygon test in plain floats (the same values and arithmetic as numpy's scalars)
-        in_support = bool(defined and self._in_support(forces, (float(zmp[0]), float(zmp[1]))))
+        in_support = bool(defined and self._in_support(forces, zmp))
         pos, roll, pitch = self._trunk()
         self._check_fall(pos, roll, pitch)
         self._log(t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support)
@@ -411,18 +410,21 @@ class Walker:
                                      physicsClientId=cid)
 
     def _measure_zmp(self, cop_x: float, cop_y: float, cop_n: int, ref):
-        """The tick's mean COP with sensor noise, and the error (held where undefined)."""
+        """The tick's mean COP with sensor noise, (x, y), and the error (held where undefined);
+        in plain floats, the same values as numpy's element by element."""
         defined = cop_n > 0
-        zmp = np.array([cop_x / cop_n, cop_y / cop_n]) if defined else np.full(2, np.nan)
-        if defined and self.scenario.sensor_noise.zmp_std > 0:
-            zmp = zmp + self.rng.normal(0.0, self.scenario.sensor_noise.zmp_std, 2)
         self.last_error = self.error.copy()
-        if defined:
-            self.error = zmp - ref
-            if not self._measured:  # no earlier measurement: no change to report
-                self.last_error = self.error.copy()
-                self._measured = True
-        return zmp, defined
+        if not defined:
+            return (math.nan, math.nan), False
+        x, y = cop_x / cop_n, cop_y / cop_n
+        if self.scenario.sensor_noise.zmp_std > 0:
+            noise_x, noise_y = self.rng.normal(0.0, self.scenario.sensor_noise.zmp_std, 2)
+            x, y = float(x + noise_x), float(y + noise_y)
+        self.error = np.array([x - ref[0], y - ref[1]])
+        if not self._measured:  # no earlier measurement: no change to report
+            self.last_error = self.error.copy()
+            self._measured = True
+        return (x, y), True
 
     def _trunk(self):
         p, cid = self._p, self._client
