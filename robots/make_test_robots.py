@@ -9,7 +9,8 @@ the mass, arms and a head, the right leg's yaw and roll axes pointing the other 
 boxes), ``order`` (hip roll before yaw, ankle roll before pitch, joints named by number;
 cylinder feet), ``meshfoot`` (a mesh sole on a link fixed under the ankle; a trunk link
 fixed on the root), ``reach`` (arms down to the ground: a robot file names the feet and
-holds the arms up). Robots that are no biped, each refused with one line: ``one_leg``,
+holds the arms up), ``mini`` (the shipped biped at 0.6 of its size, made to check the
+learner's settings against another scale). Robots that are no biped, each refused with one line: ``one_leg``,
 ``five_joints``, ``no_ground`` (no collision shapes), ``ambiguous_sides`` (one leg
 behind the other). The scenarios walk them: ``<robot>_default.yaml`` (the default walk)
 and ``<robot>_payload.yaml`` (a payload of 7 % of the robot's mass ahead of the trunk).
