@@ -9,7 +9,8 @@ the mass, arms and a head, the right leg's yaw and roll axes pointing the other 
 boxes), ``order`` (hip roll before yaw, ankle roll before pitch, joints named by number;
 cylinder feet), ``meshfoot`` (a mesh sole on a link fixed under the ankle; a trunk link
 fixed on the root), ``reach`` (arms down to the ground: a robot file names the feet and
-holds the arms up). Robots that are no biped, each refused with one line: ``one_leg``,
+holds the arms up), ``mini`` (the shipped biped at 0.6 of its size, made to check the
+learner's settings against another scale). Robots that are no biped, each refused with one line: ``one_leg``,
 ``five_joints``, ``no_ground`` (no collision shapes), ``ambiguous_sides`` (one leg
 behind the other). The scenarios walk them: ``<robot>_default.yaml`` (the default walk)
 and ``<robot>_payload.yaml`` (a payload of 7 % of the robot's mass ahead of the trunk).
@@ -219,6 +220,9 @@ ROBOTS = [
           foot_x=0.0),
     Biped("meshfoot", feet="mesh", root_link="pelvis", trunk_name="torso", head=True),
     Biped("reach", arms=0.41),  # down to the soles' level: 0.06 above the trunk centre to -0.35
+    Biped("mini", trunk_size=(0.048, 0.084, 0.096), hip_xy={"left": (0.0, 0.024),
+          "right": (0.0, -0.024)}, hip_z=-0.048, thigh=0.072, shin=0.072, sole=0.018,
+          foot=(0.072, 0.042, 0.012), foot_x=0.006, effort=1.6, **_masses(0.216)),
     Biped("one_leg", sides=("left",)),
     Biped("five_joints", leg_roles=("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch")),
     Biped("no_ground", collide=False),
@@ -235,7 +239,7 @@ feet: {left: left_foot, right: right_foot}
 hold: {left_shoulder: -1.4, right_shoulder: -1.4}
 """
 WALKED = {"kid": "kid.urdf", "offset": "offset.urdf", "order": "order.urdf",
-          "meshfoot": "meshfoot.urdf", "reach": "reach.yaml"}
+          "meshfoot": "meshfoot.urdf", "reach": "reach.yaml", "mini": "mini.urdf"}
 SCENARIO = """# {what} on the {robot} test robot (robots/make_test_robots.py)
 lnhd: 1
 robot: {file}
@@ -251,7 +255,7 @@ def main():
         (OUT / f"{b.name}.urdf").write_text(urdf(b))
     (OUT / "foot.obj").write_text(foot_obj(next(b for b in ROBOTS if b.feet == "mesh")))
     (OUT / "reach.yaml").write_text(ROBOT_FILE)
-    masses = {"kid": 9.2, "offset": 4.1, "order": 4.1, "meshfoot": 4.8, "reach": 4.7}
+    masses = {"kid": 9.2, "offset": 4.1, "order": 4.1, "meshfoot": 4.8, "reach": 4.7, "mini": 0.89}
     for name, file in WALKED.items():
         (OUT / f"{name}_default.yaml").write_text(SCENARIO.format(
             what="The default walk", robot=name, file=file, payload=""))
