@@ -9,9 +9,12 @@ inside the commands that need them.
 from __future__ import annotations
 
 import functools
-import sys
 import json
+import os
+import re
+import sys
 import traceback
+import typing
 from pathlib import Path
 from typing import List, Optional
 
@@ -20,31 +23,152 @@ from typer.core import TyperGroup
 
 from lnhd_cli import __version__, console, options
 from lnhd_cli.errors import InputError, LnhdError, WorkError
+from lnhd_cli.learning.learner import DEFAULT_LEARNER, LEARNERS
+from lnhd_cli.robot.channels import CHANNELS, log_columns
 
 
 class _OneLineUsageErrors(TyperGroup):
-    """Usage errors (unknown option, missing argument, bad value) as one stderr line, exit 2."""
+    """Usage errors (unknown option, missing argument, bad value) as one stderr line, exit 2;
+    every command gets the conventions of :func:`_conventions` (number rule, metavars,
+    ``--quiet``/``--debug`` after the command name)."""
 
     def main(self, *args, standalone_mode: bool = True, **kwargs):
+        console.guard_streams()
         usage_error = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "UsageError")
         try:
             code = super().main(*args, standalone_mode=False, **kwargs)
         except usage_error as exc:
             if type(exc).__name__ == "NoArgsIsHelpError":  # bare `lnhd`: the help, as --help
-                typer.echo(exc.format_message())
-                code = 0
+                code = _echo_or_exit_1(exc.format_message())
             else:
                 typer.echo(f"error: {' '.join(exc.format_message().split())}", err=True)
                 code = exc.exit_code
+        except OSError as exc:  # --help or --version on a full or closed stdout
+            typer.echo(f"error: cannot write standard output: {exc.strerror or exc}", err=True)
+            code = 1
         if not standalone_mode:
             return code
         sys.exit(code if isinstance(code, int) else 0)
+
+    def get_command(self, ctx, cmd_name):
+        command = super().get_command(ctx, cmd_name)
+        if command is not None and not getattr(command, "_lnhd_conventions", False):
+            _conventions(command, self)
+        return command
+
+
+def _echo_or_exit_1(text: str) -> int:
+    try:
+        typer.echo(text)
+    except OSError as exc:
+        typer.echo(f"error: cannot write standard output: {exc.strerror or exc}", err=True)
+        return 1
+    return 0
+
+
+# what a value looks like in --help, by parameter name (then by type: NUMBER, INTEGER, TEXT)
+_METAVARS = {
+    "output": "FILE", "report": "FILE", "schema": "FILE", "rules": "FILE", "scenario": "FILE",
+    "eval_scenario": "FILE", "evaluation": "FILE", "record_dd": "FILE", "record_id": "FILE",
+    "out": "DIR", "weights": "W1,W2,...", "control": "INPUT", "output_variable": "NAME",
+    "op": "OP", "kind": "DD|ID", "method": "direct|heuristic", "aggregate": "sum|mean|max",
+    "fill": "nearest", "to": "yaml|fll|fis", "controller": "fuzzy|none|demo",
+    "feedback": "fuzzy|numeric", "init": "rules|random", "learn": "phase|all",
+    "keep": "best|last", "backend": "local|ray",
+}
+_ARGUMENT_METAVARS = {"data": "LOG", "inputs": "CSV", "folder": "DIR"}
+_WHOLE = re.compile(r"\s*[-+]?[0-9]+\s*")
+
+
+def _conventions(command, group) -> None:
+    """What every command shares, set on its parameters in one place: numbers follow the
+    one number rule (``0.2_5``, ``1_0``, ``１`` are refused: Python's float() and int() take
+    them), help shows FILE, NUMBER and the like instead of Python types, and the global
+    ``--quiet``/``--debug`` are accepted after the command name too."""
+    for param in command.params:
+        annotation = getattr(getattr(param, "type_descriptor", None), "annotation", None)
+        kind = typing.get_args(annotation)[0] if typing.get_args(annotation) else annotation
+        argument = param.param_type_name == "argument"
+        whole = {int: True, float: False}.get(kind)
+        if whole is not None or argument:
+            param.__class__ = _adapted(type(param), whole, argument)
+        if argument:
+            name = param.metavar or _ARGUMENT_METAVARS.get(param.name, param.name.upper())
+            param.metavar = re.sub(r"[\[\].]", "", name)
+        elif param.metavar is None and not getattr(param, "is_flag", False):
+            param.metavar = _METAVARS.get(param.name) or {int: "INTEGER", float: "NUMBER"}.get(kind, "TEXT")
+    taken = {opt for p in command.params for opt in p.opts}
+    for flag in group.params:
+        if flag.name in ("quiet", "debug") and not taken & set(flag.opts):
+            command.params.append(_global_flag_copy(flag))
+    command._lnhd_conventions = True
+
+
+_ADAPTED: dict = {}
+
+
+def _adapted(base: type, whole: bool | None, argument: bool) -> type:
+    """A subclass of the parameter class ``base``: with ``whole`` not None it checks each
+    value's text by the number rule before typer converts it (nan and inf spellings pass:
+    the commands say why not); an ``argument`` shows as ``NAME``, ``NAME...`` or
+    ``[NAME]...`` in help, without a Python type."""
+    key = (base, whole, argument)
+    if key in _ADAPTED:
+        return _ADAPTED[key]
+    methods = {}
+    if whole is not None:
+        def process_value(self, ctx, value):
+            for text in (value if isinstance(value, (list, tuple)) else [value]):
+                if isinstance(text, str) and not _number_text(text, whole):
+                    what = "a whole number" if whole else "a number"
+                    raise typer.BadParameter(f"'{text.strip()}' is not {what}", ctx=ctx, param=self)
+            return base.process_value(self, ctx, value)
+
+        methods["process_value"] = process_value
+    if argument:
+        def shown(self) -> str:
+            return self.metavar + ("..." if self.nargs != 1 else "")
+
+        def usage(self) -> str:
+            return (self.metavar if self.required else f"[{self.metavar}]") + (
+                "..." if self.nargs != 1 else "")
+
+        methods.update(display_type_rich=lambda self, ctx: "", _rich_display_name=shown,
+                       _usage_display_name=usage, make_metavar=lambda self, *a, **k: usage(self))
+    _ADAPTED[key] = type(f"Lnhd{base.__name__}", (base,), methods)
+    return _ADAPTED[key]
+
+
+def _number_text(text: str, whole: bool) -> bool:
+    from lnhd_cli.fuzzy.numbers import looks_like_number
+
+    if whole:
+        return bool(_WHOLE.fullmatch(text))
+    return looks_like_number(text) or text.strip().lower() in ("nan", "+nan", "-nan")
+
+
+def _global_flag_copy(flag):
+    """The group's ``--quiet`` or ``--debug``, as a flag of a command (``lnhd check -q ...``)."""
+    import copy
+
+    copied = copy.copy(flag)
+    copied.expose_value = False
+    copied.is_eager = True
+
+    def turn_on(ctx, param, value):
+        if value:
+            console.set_quiet(True) if flag.name == "quiet" else _state.update(debug=True)
+
+    copied.callback = turn_on
+    return copied
 
 
 app = typer.Typer(
     cls=_OneLineUsageErrors,
     add_completion=False, no_args_is_help=True, rich_markup_mode=None,
     help="lnhd: fuzzy rules from experts and sensor logs, fused, and learned on a PyBullet biped.\n\n"
+         "The examples name the shipped rules/, data/, robots/ and sweeps/: run them from the "
+         "repository, or from a folder that `lnhd examples DIR` filled.\n\n"
          "Example: lnhd check rules/sagittal_expert.yaml",
 )
 _state = {"debug": False}
@@ -77,9 +201,8 @@ def _reports_errors(fn):
         except typer.Exit:
             raise
         except LnhdError as exc:
-            if _state["debug"]:
-                traceback.print_exc()
-            typer.echo(f"error: {exc.located(_option_of(exc.field))}", err=True)
+            _traceback()
+            typer.echo(f"error: {exc.located(_option_of)}", err=True)
             raise typer.Exit(exc.exit_code) from None
         except KeyboardInterrupt:
             typer.echo("error: interrupted", err=True)
@@ -88,23 +211,27 @@ def _reports_errors(fn):
             # The reader of stdout went away (| head): stop quietly with exit 0. Not 141: an
             # output that fits the pipe's buffer is written before the reader leaves, so the
             # code would depend on timing; 0 is what every such run can report.
-            import os
-
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             raise typer.Exit(0) from None
         except Exception as exc:  # a bug: say so plainly, details with --debug
-            if _state["debug"]:
-                traceback.print_exc()
-            typer.echo(f"error: internal error: {type(exc).__name__}: {exc} "
+            _traceback()
+            text = " ".join(str(exc).split())  # one line whatever the exception says
+            typer.echo(f"error: internal error: {type(exc).__name__}: {text} "
                        "(run with --debug for the traceback)", err=True)
             raise typer.Exit(1) from None
 
     return wrapper
 
 
+def _traceback() -> None:
+    if _state["debug"] and sys.stderr is not None:  # with stderr closed it would go to stdout
+        traceback.print_exc()
+
+
 def _option_of(field: str | None) -> str | None:
     """The command-line option of the running command whose parameter is ``field``
-    (its long name), so that the library's errors about its fields name the option."""
+    (its long name), so that the library's errors about its fields (and the fields
+    their messages mention) name the option."""
     if field is None:
         return None
     context = options.click_context()
@@ -117,8 +244,9 @@ def _option_of(field: str | None) -> str | None:
 def _load_rules(path: str):
     from lnhd_cli.artifacts import read_text
     from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.yamlio import MAX_BYTES
 
-    text, name = read_text(path)
+    text, name = read_text(path, limit=MAX_BYTES)
     return load_rule_base(text, name), text
 
 
@@ -138,10 +266,13 @@ def schema(
 
     Example: lnhd schema --controller > lnhd-balance.schema.json
     """
+    from lnhd_cli.artifacts import atomic_write, check_outputs
     from lnhd_cli.fuzzy.rulebase import rule_base_json_schema
     from lnhd_cli.robot.channels import balance_json_schema
 
-    typer.echo(json.dumps(balance_json_schema() if controller else rule_base_json_schema(), indent=2))
+    check_outputs(stdout=True)
+    atomic_write("-", json.dumps(balance_json_schema() if controller else rule_base_json_schema(),
+                                 indent=2) + "\n")
 
 
 # ----------------------------------------------------------------------------- check
@@ -151,8 +282,8 @@ def check(
     rules: List[str] = typer.Argument(..., help="Rule-base YAML files ('-' for stdin)."),
     as_json: bool = typer.Option(False, "--json", help="Print the reports as JSON on stdout."),
     controller: bool = typer.Option(False, "--controller", help="Also check each file as a "
-                                    "balance rule base: inputs are observation channels (X, DX, "
-                                    "Y, DY, phase, foot), the output swing or sway."),
+                                    "balance rule base: inputs are observation channels ("
+                                    f"{', '.join(CHANNELS)}), the output swing or sway."),
 ):
     """Validate rule bases; report completeness (uncovered cells) and consistency.
 
@@ -160,9 +291,11 @@ def check(
 
     Example: lnhd check --controller rules/start/sagittal.yaml rules/start/sagittal_phase.yaml
     """
+    from lnhd_cli.artifacts import atomic_write, check_outputs
     from lnhd_cli.fuzzy.check import check_report, format_report
     from lnhd_cli.robot.channels import check_balance_rule_base
 
+    check_outputs(stdout=True)
     _single_stdin(rules)
     reports = []
     for path in rules:
@@ -171,9 +304,9 @@ def check(
             check_balance_rule_base(rule_base)
         reports.append(check_report(rule_base, "<stdin>" if path == "-" else path))
     if as_json:
-        typer.echo(json.dumps(reports if len(reports) > 1 else reports[0], indent=2))
+        atomic_write("-", json.dumps(reports if len(reports) > 1 else reports[0], indent=2) + "\n")
     else:
-        typer.echo("\n".join(format_report(r) for r in reports))
+        atomic_write("-", "\n".join(format_report(r) for r in reports) + "\n")
 
 
 # ----------------------------------------------------------------------------- infer
@@ -191,7 +324,7 @@ def infer(
 
     Example: lnhd infer rules/sagittal_expert.yaml data/sagittal_probe.csv -o swing.csv
     """
-    from lnhd_cli.artifacts import check_outputs, read_text, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, read_text
     from lnhd_cli.knowledge.infer import infer_table
 
     check_outputs({"-o": output})
@@ -201,7 +334,7 @@ def infer(
     done = infer_table(rule_base, text, name)
     for warning in done.warnings:
         console.warn(warning)
-    write_output(output, done.text)
+    atomic_write(output, done.text)
 
 
 # ----------------------------------------------------------------------------- extract
@@ -224,7 +357,7 @@ def extract(
     Example: lnhd extract data/sagittal_dd_synthetic.csv --schema rules/sagittal_expert.yaml
     -o nfrb.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, read_text, write_json, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, read_text, write_json
     from lnhd_cli.knowledge.extract import AGGREGATES, METHODS, extract_log, summary
 
     check_outputs({"-o": output, "--report": report})
@@ -243,7 +376,7 @@ def extract(
     for warning in warnings:
         console.warn(warning)
     console.message(summary(extractor.report_))
-    write_output(output, extractor.rule_base_.to_yaml())
+    atomic_write(output, extractor.rule_base_.to_yaml())
     if report:
         write_json(report, extractor.report_)
 
@@ -264,7 +397,7 @@ def invert(
 
     Example: lnhd invert rules/sagittal_model_ir.yaml --for swing -o dr.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, write_json, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, write_json
     from lnhd_cli.knowledge.invert import invert as invert_rules, report_lines
 
     check_outputs({"-o": output, "--report": report})
@@ -273,56 +406,133 @@ def invert(
     for line in report_lines(done):
         console.warn(line)
     console.message(f"{dr.name}: {len(dr.rules)} rules")
-    write_output(output, dr.to_yaml())
+    atomic_write(output, dr.to_yaml())
     if report:
         write_json(report, done)
 
 
 # ----------------------------------------------------------------------------- fuse
+def _fusion_parameter_options(command):
+    """One option of ``lnhd fuse`` per parameter the fusion operators declare
+    (lnhd_cli/knowledge/fusion.py): ``--NAME``, its help from the declarations; a
+    number, or per-source weights typed as comma-separated numbers. None when not
+    typed, so that the operator's own default applies and an option it does not take
+    is refused."""
+    import inspect
+
+    from lnhd_cli.knowledge.fusion import declared_parameters
+
+    added = []
+    for name, users in declared_parameters().items():
+        per_source = users[0][1].per_source
+        meanings = "; ".join(
+            f"{op.name}: {p.meaning}" + ("" if p.default is None else f" (default {p.default:g})")
+            for op, p in users)
+        text = meanings + (". Comma-separated numbers." if per_source else ".")
+        added.append(inspect.Parameter(
+            name, inspect.Parameter.POSITIONAL_OR_KEYWORD,
+            annotation=Optional[str if per_source else float],
+            default=typer.Option(None, "--" + name.replace("_", "-"), help=text)))
+    signature = inspect.signature(command)
+    kept = [p for p in signature.parameters.values() if p.kind is not inspect.Parameter.VAR_KEYWORD]
+    at = [p.name for p in kept].index("op") + 1
+    command.__signature__ = signature.replace(parameters=kept[:at] + added + kept[at:])
+    return command
+
+
+def _fusion_messages(report: dict) -> list[str]:
+    """What ``lnhd fuse`` says of a fusion: each conflict and its choice, and the gaps."""
+    from lnhd_cli.fuzzy.rulebase import condition_text
+
+    lines = []
+    for clash in report["conflicts"]:
+        others = ", ".join(f"{c['then']} ({c['dob']:.3g})" for c in clash["candidates"])
+        lines.append(f"conflict where {condition_text(clash['if'])}: {others}; "
+                     f"kept {clash['chosen']}")
+    if report["gaps"]:
+        state = "filled" if report["filled"] else "left open (--fill nearest fills them)"
+        lines.append(f"{len(report['gaps'])} uncovered cells {state}")
+    return lines
+
+
+def _operator_names() -> str:
+    from lnhd_cli.knowledge.fusion import OPERATORS
+
+    return ", ".join(OPERATORS)
+
+
 @app.command()
 @_reports_errors
+@_fusion_parameter_options
 def fuse(
     rules: List[str] = typer.Argument(..., help="Two or more rule bases ('-' once for stdin); "
                                       "the first is the expert's for wavg's alpha."),
-    op: str = typer.Option("max", "--op", help="Fusion operator: min, prod, lukasiewicz, max, "
-                           "probsum, boundedsum, mean, geometric, harmonic, quadratic, median, "
-                           "wavg, owa."),
-    alpha: Optional[float] = typer.Option(None, "--alpha", help="wavg: weight of the first rule "
-                                          "base (1 trusts it only, 0 the second only)."),
-    weights: Optional[str] = typer.Option(None, "--weights", help="owa / wavg: comma-separated "
-                                          "weights, one per rule base."),
-    median_a: float = typer.Option(0.5, "--median-a", help="median: the a of med(x, y, a)."),
-    reliability: Optional[List[float]] = typer.Option(None, "--reliability", help="One per rule "
-                                                      "base, in order; multiplies its DOBs."),
+    op: str = typer.Option("max", "--op", help=f"Fusion operator: {_operator_names()}; its "
+                           "parameters are the options below."),
+    reliability: Optional[List[float]] = typer.Option(None, "--reliability", help="Repeat once per "
+                                                      "rule base, in order (--reliability 1 "
+                                                      "--reliability 0.7); multiplies its DOBs."),
     fill: Optional[str] = typer.Option(None, "--fill", help="'nearest' fills gaps from the "
                                        "nearest covered cells."),
     output: str = typer.Option("-", "-o", "--output", help="UFRB YAML ('-' for stdout)."),
     report: Optional[str] = typer.Option(None, "--report", help="Write every decision as JSON."),
+    **parameters,
 ):
     """Fuse expert and data rule bases into one uniform rule base (UFRB).
 
     Example: lnhd extract data/sagittal_dd_synthetic.csv --schema rules/sagittal_expert.yaml
     | lnhd fuse rules/sagittal_expert.yaml - --op wavg --alpha 0.5 > ufrb.yaml
     """
-    from lnhd_cli.artifacts import check_outputs, write_json, write_output
-    from lnhd_cli.knowledge.fuse import (check_fuse_options, fuse as fuse_rules, report_lines,
-                                         source_labels)
+    from lnhd_cli.artifacts import atomic_write, check_outputs, write_json
+    from lnhd_cli.knowledge.fuse import check_fusion, fuse as fuse_rules, source_labels
+    from lnhd_cli.knowledge.fusion import declared_parameters
 
     check_outputs({"-o": output, "--report": report})
-    parsed_weights = check_fuse_options(
-        len(rules), op=op, alpha=alpha, weights=weights, median_a=median_a,
-        reliability=reliability, fill=fill, given={n for n in ("alpha", "weights", "median_a")
-                                                   if options.given(n)})
+    for name, users in declared_parameters().items():  # per-source weights are typed as text
+        if users[0][1].per_source:
+            parameters[name] = options.number_list(parameters[name], f"--{name.replace('_', '-')}")
+    check_fusion(len(rules), op=op, reliability=reliability, fill=fill, **parameters)
     _single_stdin(rules)
     bases = [_load_rules(path)[0] for path in rules]
     labels = source_labels(rules)
-    fused, done = fuse_rules(bases, labels, op=op, alpha=alpha, weights=parsed_weights,
-                             a=median_a, reliability=reliability, fill=fill)
-    for line in report_lines(done):
+    fused, done = fuse_rules(bases, labels, op=op, reliability=reliability, fill=fill,
+                             **parameters)
+    for line in _fusion_messages(done):
         console.message(line)
-    write_output(output, fused.to_yaml())
+    atomic_write(output, fused.to_yaml())
     if report:
         write_json(report, done)
+
+
+# ----------------------------------------------------------------------------- diff
+@app.command()
+@_reports_errors
+def diff(
+    before: str = typer.Argument(..., help="Rule base A, before ('-' for stdin)."),
+    after: str = typer.Argument(..., help="Rule base B, after ('-' for stdin)."),
+    as_json: bool = typer.Option(False, "--json", help="Print the comparison as JSON."),
+    output: str = typer.Option("-", "-o", "--output", help="Where to write ('-' for stdout)."),
+):
+    """Compare two rule bases over the same inputs, rule by rule.
+
+    Per rule (paired by antecedent): the consequent in A and in B, as the term's
+    name and value (its centre, in the output's unit at the scale the header
+    states), and the DOB in A and in B; rules only in A are removed, only in B
+    added. Rule bases with other inputs (names, ranges or terms), another kind
+    or another output variable or unit are exit 2.
+
+    Example: lnhd diff rules/sagittal_phase_expert.yaml rules/start/sagittal_phase.yaml
+    """
+    from lnhd_cli.artifacts import atomic_write, check_outputs
+    from lnhd_cli.knowledge.diff import diff_markdown, diff_rule_bases, diff_summary
+
+    check_outputs({"-o": output})
+    _single_stdin([before, after])
+    a, b = _load_rules(before)[0], _load_rules(after)[0]
+    labels = tuple("<stdin>" if path == "-" else path for path in (before, after))
+    done = diff_rule_bases(a, b, labels)
+    console.message(diff_summary(done))
+    atomic_write(output, json.dumps(done, indent=2) + "\n" if as_json else diff_markdown(done))
 
 
 # ----------------------------------------------------------------------------- convert
@@ -345,7 +555,8 @@ def convert(
 
     Example: lnhd convert rules/sagittal_expert.yaml -o sagittal.fis
     """
-    from lnhd_cli.artifacts import check_outputs, read_text, write_output
+    from lnhd_cli.artifacts import atomic_write, check_outputs, read_text
+    from lnhd_cli.yamlio import MAX_BYTES
     from lnhd_cli.fuzzy.interchange import (FORMATS, detect_format, format_of_path,
                                             read_rule_base, write_rule_base)
 
@@ -356,24 +567,63 @@ def convert(
                          f"{'|'.join(FORMATS)}")
     if target not in FORMATS:
         raise InputError(f"--to {to}: use {', '.join(FORMATS)}")
-    text, name = read_text(source)
+    text, name = read_text(source, limit=MAX_BYTES)
     loaded = read_rule_base(text, name, detect_format(source, text), output=output_variable)
     converted, warnings = write_rule_base(loaded, target)
     for line in loaded.warnings + warnings:
         console.warn(line)
-    write_output(output, converted)
+    atomic_write(output, converted)
+
+
+# ----------------------------------------------------------------------------- robot
+@app.command()
+@_reports_errors
+def robot(
+    path: str = typer.Argument(..., metavar="URDF|ROBOT.yaml", help="A URDF, or a robot file "
+                               "naming one (docs/formats.md, \"Robot files\")."),
+    as_json: bool = typer.Option(False, "--json", help="Print the findings as JSON."),
+):
+    """Show the biped found in a URDF: trunk, legs and joint roles, feet, mass, COM.
+
+    Prints what the walker will use (the trunk, each leg's joints with their roles and
+    how they are solved, the foot's sole, the total mass, the standing COM height, the
+    held joints) and what it could not decide. A URDF that is not such a biped is exit 2
+    with one line saying what is missing or ambiguous.
+
+    Example: lnhd robot robots/urdf/biped.urdf --json
+    """
+    from lnhd_cli.robot.legs import describe, describe_text
+
+    if path == "-":
+        raise InputError("a robot file names files relative to itself: give its path, not '-'")
+    if not Path(path).is_file():
+        raise InputError(f"robot: no such file: {path}")
+    info = describe(path)
+    typer.echo(json.dumps(info, indent=2) if as_json else describe_text(info), nl=as_json)
 
 
 # ----------------------------------------------------------------------------- simulate
 def _scenario(path: Optional[str]):
     from lnhd_cli.artifacts import read_text
     from lnhd_cli.robot.scenario import load_scenario
+    from lnhd_cli.yamlio import MAX_BYTES
 
     if path is None:
         return load_scenario(None)
-    text, name = read_text(path)
+    text, name = read_text(path, limit=MAX_BYTES)
     base = Path.cwd() if path == "-" else Path(path).resolve().parent
     return load_scenario(text, name, base)
+
+
+def _start_for(scene, rule_bases: list, given: bool) -> list:
+    """The rule bases to walk: the given ones as they are; the shipped start scaled to the
+    scenario's robot (docs/biped.md, "A start for another robot")."""
+    if given:
+        return rule_bases
+    from lnhd_cli.knowledge.start import scaled_for_robot
+    from lnhd_cli.robot.legs import load_robot
+
+    return scaled_for_robot(rule_bases, load_robot(scene.robot))
 
 
 @app.command()
@@ -392,9 +642,9 @@ def simulate(
     out: str = typer.Option(..., "--out", help="Folder for trajectory.csv, metrics.json, "
                             "zmp.png, manifest.json."),
     record_dd: Optional[str] = typer.Option(None, "--record-dd", help="Write the ticks as a DD "
-                                            "log (X, DX, swing, Y, DY, sway, phase, foot)."),
+                                            f"log ({', '.join(log_columns('DD'))})."),
     record_id: Optional[str] = typer.Option(None, "--record-id", help="Write the ticks as an ID "
-                                            "log (X, swing, X_next, Y, sway, Y_next, phase, foot)."),
+                                            f"log ({', '.join(log_columns('ID'))})."),
     fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 if the robot falls."),
 ):
     """Walk the URDF biped in PyBullet with a balance controller; write the artifacts.
@@ -421,10 +671,13 @@ def simulate(
     check_outputs({"--record-dd": record_dd, "--record-id": record_id}, folder=out,
                   folder_files=["trajectory.csv", "metrics.json", "zmp.png", "manifest.json"])
     _single_stdin(rules + ([scenario] if scenario else []))
+    given = bool(rules)
     rules = _default_rules(rules) if controller == "fuzzy" else rules
     rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
-    control = make_controller(controller, rule_bases)
     scene = _scenario(scenario)
+    if rule_bases:
+        rule_bases = _start_for(scene, rule_bases, given)
+    control = make_controller(controller, rule_bases, scale=_robot_scale(scene))
     out_dir = check_out_dir(out)
     with console.progress("walking", scene.duration * scene.control_rate) as advance:
         walker, ticks = walk(scene, control, seed=seed, advance=advance)
@@ -443,6 +696,12 @@ def simulate(
     console.message(summary(metrics))
     if fail_on_fall and metrics["fell"]:
         raise WorkError(f"the robot fell at {metrics['fall_time_s']:.2f} s: {metrics['fall_reason']}")
+
+
+def _robot_scale(scene) -> tuple[float, float]:
+    from lnhd_cli.robot.legs import load_robot
+
+    return load_robot(scene.robot).scale
 
 
 def _default_rules(rules: Optional[List[str]]) -> List[str]:
@@ -477,17 +736,26 @@ def train(
                                                       "(several allowed; the training one always)."),
     keep: str = typer.Option("best", "--keep", help="best: the rules of the best walk without "
                              "exploration (the start included); last: the rules of the last walk."),
-    target_zmp_rms: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
+    target: Optional[float] = typer.Option(None, "--target-zmp-rms", help="Stop once a "
                                                    "walk without exploration has at most this ZMP "
-                                                   "RMS error (m) in both planes."),
+                                                   "RMS error (mm) in both planes."),
     out: str = typer.Option(..., "--out", help="Folder for rules/, the learning curve, critic, "
                             "metrics, plot, manifest and checkpoint."),
     resume: bool = typer.Option(False, "--resume", help="Continue from OUT/checkpoint.json."),
+    learner: str = typer.Option(DEFAULT_LEARNER, "--learner", help="The learner: "
+                                f"{', '.join(LEARNERS)} (docs/learning.md, \"Learners\")."),
+    settings: Optional[List[str]] = typer.Option(None, "--set", metavar="KEY=VALUE", help="A "
+                                                 "setting of the learner (repeat for several), "
+                                                 "for example --set sigma0=0.003."),
+    fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 (after writing "
+                                      "everything) if a training walk, or a walk of the "
+                                      "trained rules, fell."),
 ):
     """Improve balance rules by fuzzy reinforcement learning (GARIC-style actor-critic).
 
     Writes OUT/rules/*.yaml (every rule base, trained or kept), which
-    `lnhd simulate --rules OUT/rules/*.yaml` walks exactly as the learner walked them.
+    `lnhd simulate --rules OUT/rules/*.yaml --scenario S.yaml` walks exactly as the learner
+    walked them on S.yaml. A walk that falls is scored and learned from; training goes on.
 
     Example: lnhd train --scenario robots/scenarios/payload.yaml --feedback fuzzy --trials 25
     --seed 0 --out runs/train
@@ -496,49 +764,106 @@ def train(
 
     from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
     from lnhd_cli.knowledge.fuse import source_labels
-    from lnhd_cli.learning.train import TRAINING_FILES, Trainer, write_training
+    from lnhd_cli.learning.learner import parse_settings
+    from lnhd_cli.learning.train import (TRAINING_FILES, TrainingOptions, build_trainer,
+                                         earlier_rule_files, rule_file_names, write_training)
     from lnhd_cli.shipped import shipped_path
 
-    check_outputs(folder=out, folder_dirs=["rules"],
-                  folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json"])
+    given = bool(rules or more_rules)
     rules = _default_rules((rules or []) + (more_rules or []))
+    names = rule_file_names(rules)
+    check_outputs(folder=out, folder_dirs=["rules"],
+                  folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json", *names])
+    options.finite(target, "--target-zmp-rms", low=0.0, low_open=True)  # mm, as printed
+    training = TrainingOptions(
+        feedback=feedback, init=init, learn=learn, seed=seed, trials=trials, keep=keep,
+        target=None if target is None else (target / 1000,) * 2,  # the library keeps metres
+        learner=learner, settings=parse_settings(settings or []))
+    training.check()
     _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
         raise InputError("--evaluation goes with --feedback fuzzy")
+    own_evaluation = evaluation is not None
     evaluation = evaluation or str(shipped_path("rules/evaluation.yaml"))
     rule_bases = [_load_rules(path)[0] for path in rules]
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
+    rule_bases = _start_for(scene, rule_bases, given)
+    if evaluation_base is not None and not own_evaluation:
+        from lnhd_cli.knowledge.start import scaled_evaluation
+        from lnhd_cli.robot.legs import load_robot
+
+        evaluation_base = scaled_evaluation(evaluation_base, load_robot(scene.robot))
     evaluations = {"training": scene}
     eval_labels = source_labels(["training"] + list(eval_scenario or []))[1:]
     for label, path in zip(eval_labels, eval_scenario or []):
         evaluations[label] = _scenario(path)  # unique names: a stem may repeat or be "training"
-    trainer = Trainer(rule_bases, scene, feedback=feedback, evaluation=evaluation_base, init=init,
-                      learn=learn, seed=seed, trials=trials, keep=keep,
-                      target=None if target_zmp_rms is None else (target_zmp_rms, target_zmp_rms))
+    trainer = build_trainer(rule_bases, scene, training, evaluation=evaluation_base)
     trainer.validate()
     out_dir = check_out_dir(out)
+    stale = earlier_rule_files(out_dir, names)
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
         trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
-    names = [f"rules/{label.replace(':', '_')}.yaml" for label in source_labels(rules)]
-    before, after = write_training(out_dir, trainer, names, evaluations)
+    before, after = write_training(out_dir, trainer, names, evaluations, replaces=stale)
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation
     if scenario and scenario != "-":
         inputs["scenario"] = scenario
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
-                   outputs=names + list(TRAINING_FILES), seed=seed)
+                   outputs=names + list(TRAINING_FILES), seed=seed, walk_seed=trainer.walk_seed_)
     for name in evaluations:
-        console.message(f"{name}: ZMP RMS {_mm(before[name])} before, {_mm(after[name])} after "
-                        "(sagittal/frontal)")
+        console.message(f"{name}: ZMP RMS {_zmp_text(before[name])} before, "
+                        f"{_zmp_text(after[name])} after (sagittal/frontal)")
+    falls = _falls(trainer.curve_, after)
+    if falls and fail_on_fall:
+        raise WorkError(falls)
+    if falls:
+        console.message(falls)
 
 
-def _mm(metrics: dict) -> str:
+def _falls(curve: list[dict], after: dict[str, dict]) -> str:
+    """What fell during training and after it, in a sentence ('' if nothing did)."""
+    parts = []
+    fell = [row["trial"] for row in curve if row["fell"]]
+    if fell:
+        parts.append(f"{len(fell)} of {len(curve)} training walks fell (walk "
+                     f"{', '.join(map(str, fell[:5]))}{', ...' if len(fell) > 5 else ''})")
+    after_fell = [name for name, metrics in after.items() if metrics["fell"]]
+    if after_fell:
+        parts.append(f"the trained rules fell on {', '.join(after_fell)}")
+    return "; ".join(parts)
+
+
+def _zmp_text(metrics: dict) -> str:
+    """A walk's ZMP RMS error per plane as the summary prints it: ``12.3/17.1 mm (fell)``."""
     if metrics["zmp_rms_x_m"] is None:
         return "undefined"
     fell = " (fell)" if metrics["fell"] else ""
     return f"{1000 * metrics['zmp_rms_x_m']:.1f}/{1000 * metrics['zmp_rms_y_m']:.1f} mm{fell}"
+
+
+# ----------------------------------------------------------------------------- examples
+@app.command()
+@_reports_errors
+def examples(
+    folder: str = typer.Argument(..., help="Folder to write rules/, data/, robots/ and sweeps/ "
+                                 "into (made if needed)."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace files there that differ "
+                                   "from the shipped ones (default: refuse, write nothing)."),
+):
+    """Write the shipped rules/, data/, robots/ and sweeps/ into a folder: the README's
+    examples run from there (an installed wheel carries them, but not in your folder).
+
+    Example: lnhd examples lnhd-examples
+    """
+    from lnhd_cli.shipped import SHIPPED, copy_examples
+
+    written, kept = copy_examples(folder, overwrite=overwrite, option="examples")
+    console.message(f"{written} file{'s' * (written != 1)} written into {folder} "
+                    f"({', '.join(f + '/' for f in SHIPPED)})"
+                    + (f", {kept} already there" if kept else "")
+                    + f"; run the README's examples from there: cd {folder}")
 
 
 # ----------------------------------------------------------------------------- pipeline
@@ -561,11 +886,12 @@ def pipeline(
     compare walks to a target from the drafts and from random starts, and measure
     everything on scenarios never used in training or tuning.
 
-    Example: lnhd pipeline --quick --out runs/quick
+    Example: lnhd pipeline --quick --out runs/pipeline-quick
     """
     import sys as _sys
+    import time
 
-    from lnhd_cli.artifacts import check_out_dir, write_manifest
+    from lnhd_cli.artifacts import check_out_dir, recording_writes, write_manifest
     from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES
     from lnhd_cli.learning.pipeline import (DRAFTS, SEEN, TRAINING, UNSEEN, run_pipeline,
                                             scenario_path)
@@ -578,11 +904,17 @@ def pipeline(
     if workers < 1:
         raise InputError("--workers must be at least 1")
     out_dir = check_out_dir(out)
-    with console.progress("training runs", 5 * n_seeds) as advance:
-        metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, quick=quick,
-                               workers=workers, advance=advance, message=console.message)
-    outputs = sorted(str(p.relative_to(out_dir)) for p in out_dir.rglob("*")
-                     if p.is_file() and p.name != "manifest.json")
+    started = time.monotonic()  # minutes of work: a line per stage and run, with the time so far
+    console.message(f"pipeline: {5 * n_seeds} training runs of {n_trials} walks, {workers} at a "
+                    f"time, into {out_dir}")
+    with console.progress("training runs", 5 * n_seeds, lines=True) as advance, \
+            recording_writes() as written:
+        metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, quick=quick, workers=workers,
+                               advance=advance, message=lambda text: console.message(
+                                   f"{text} ({console.elapsed(started)})"))
+    real_out = Path(os.path.realpath(out_dir))  # only what this run wrote, not what was there
+    outputs = sorted({str(p.relative_to(real_out)) for p in written
+                      if p.is_relative_to(real_out) and p.name != "manifest.json"})
     inputs = {name: str(shipped_path(path)) for name, path in EXPERT_SOURCES.items()}
     inputs.update({Path(path).stem: str(shipped_path(path)) for path in DRAFTS})
     inputs["evaluation"] = str(shipped_path("rules/evaluation.yaml"))
@@ -592,7 +924,8 @@ def pipeline(
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs, outputs=outputs,
                    seed=None)
     met = sum(g["met"] for g in metrics["goals"])
-    console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met")
+    console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met "
+                    f"({console.elapsed(started)})")
 
 
 # ----------------------------------------------------------------------------- sweep
@@ -615,35 +948,35 @@ def sweep(
 ):
     """Fuse, walk, train and walk again over a grid: which fusion beats the plain mean?
 
-    One point per combination of the file's operators, alphas, sources (expert,
-    data, both), seeds, feedback and training scenarios; every point walks the
-    evaluation scenarios before and after learning. A point that fails is
-    recorded and the sweep goes on (exit 1 at the end).
+    One point per combination of the file's operators, their parameters (alpha,
+    median_a, ...), sources (expert, data, both), seeds, feedback and training
+    scenarios; every point walks the evaluation scenarios before and after
+    learning. A grid over the file's max_points (10000) is refused. A point that
+    fails is recorded and the sweep goes on (exit 1 at the end).
 
     Example: lnhd sweep sweeps/fusion.yaml --quick --out runs/sweep-quick
     """
     import sys as _sys
 
-    from lnhd_cli.artifacts import check_out_dir, read_text, write_manifest
-    from lnhd_cli.learning.sweep import FIGURE, STATE, load_sweep, run_sweep
+    from lnhd_cli.artifacts import check_outputs, read_text, write_manifest
+    from lnhd_cli.learning.sweep import OUTPUTS, check_run, load_sweep, run_sweep, size
 
+    check_run(backend, workers)  # the options first, then the outputs, then the files
+    out_dir = check_outputs(folder=out, folder_files=[*OUTPUTS, "manifest.json"])
     if spec == "-":
         raise InputError("a sweep file names files relative to itself: give its path, not '-'")
     text, name = read_text(spec)
     plan = load_sweep(text, name, Path(spec).resolve().parent, quick=quick)
-    n_points = len(plan.points())
-    out_dir = check_out_dir(out)
-    with console.progress("sweep points", n_points) as advance:
+    with console.progress("sweep points", size(plan.spec)) as advance:
         counts = run_sweep(plan, out_dir, backend=backend, workers=workers, resume=resume,
                            advance=advance, message=console.warn)
-    outputs = ["results.csv", "summary.md", FIGURE, STATE]
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=plan.inputs,
-                   outputs=outputs, seed=None)
-    n = counts["points"]
-    console.message(f"{n} point{'s' * (n != 1)}: {counts['run']} run, {counts['skipped']} kept "
-                    f"from before, {counts['failed']} failed; summary: {out_dir / 'summary.md'}")
-    if counts["failed"]:
-        raise WorkError(f"{counts['failed']} of {counts['points']} points failed: their errors "
+                   outputs=list(OUTPUTS), seed=None)
+    n = counts.points
+    console.message(f"{n} point{'s' * (n != 1)}: {counts.run} run, {counts.skipped} kept "
+                    f"from before, {counts.failed} failed; summary: {out_dir / 'summary.md'}")
+    if counts.failed:
+        raise WorkError(f"{counts.failed} of {counts.points} points failed: their errors "
                         f"are in {out_dir / 'results.csv'}")
 
 

@@ -53,7 +53,7 @@ def test_invert_refuses_a_dr_and_an_unknown_control():
     dr = load_rule_base((ROOT / "rules/sagittal_expert.yaml").read_text())
     with pytest.raises(InputError, match="is a DR rule base: invert takes IR"):
         invert(dr, "DX")
-    with pytest.raises(InputError, match=r"--for v: not an input of sagittal-model \(inputs are X, swing\)"):
+    with pytest.raises(InputError, match=r"control v: not an input of sagittal-model \(inputs are X, swing\)"):
         invert(load_rule_base((ROOT / "rules/sagittal_model_ir.yaml").read_text()), "v")
 
 
@@ -139,7 +139,7 @@ def test_every_operator_keeps_its_class(vs, param):
         elif op.name == "owa":
             kwargs = {"weights": np.linspace(2, 1, len(v))}
         elif op.name == "median":
-            kwargs = {"a": param}
+            kwargs = {"median_a": param}
         result = float(op(v, **kwargs))
         if op.cls == CONJUNCTIVE:
             assert result <= v.min() + 1e-12, op.name
@@ -158,7 +158,7 @@ def test_operators_by_hand():
     assert get_operator("probsum")([0.5, 0.5]) == pytest.approx(0.75)
     assert get_operator("boundedsum")([0.7, 0.6]) == 1.0
     assert get_operator("harmonic")([0.5, 1.0]) == pytest.approx(2 / 3)
-    assert get_operator("median")([0.2, 0.9], a=0.5) == 0.5
+    assert get_operator("median")([0.2, 0.9], median_a=0.5) == 0.5
     assert get_operator("owa")([0.2, 0.9], weights=[0.75, 0.25]) == pytest.approx(0.725)
     with pytest.raises(InputError, match="unknown fusion operator 'avg'"):
         get_operator("avg")
@@ -200,7 +200,8 @@ def test_cli_errors_for_fuse_and_extract(run):
 
 
 def test_fuse_messages_are_sentences():
-    from lnhd_cli.knowledge.fuse import report_lines, source_labels
+    from lnhd_cli.cli import _fusion_messages as report_lines
+    from lnhd_cli.knowledge.fuse import source_labels
 
     _, report = fuse([EXPERT, DATA], ["expert", "data"], op="max")
     assert report_lines(report) == [
@@ -210,3 +211,34 @@ def test_fuse_messages_are_sentences():
     assert report_lines(report)[-1] == "1 uncovered cells filled"
     assert source_labels(["a/x.yaml", "-", "b/y.yaml"]) == ["x", "stdin", "y"]
     assert source_labels(["a/x.yaml", "b/x.yaml"]) == ["1:x", "2:x"]
+
+
+def test_the_report_lists_the_parameters_in_effect_under_their_names():
+    assert fuse([EXPERT, DATA], ["e", "d"], op="median")[1]["params"] == {"median_a": 0.5}
+    assert fuse([EXPERT, DATA], ["e", "d"], op="wavg")[1]["params"] == {"alpha": 0.5}
+    assert fuse([EXPERT, DATA], ["e", "d"], op="wavg", weights=[1, 3])[1]["params"] == {
+        "weights": [1.0, 3.0]}
+    assert fuse([EXPERT, DATA], ["e", "d"], op="max")[1]["params"] == {}
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"op": "max", "alpha": 0.3}, "alpha is used only by op wavg, not max"),
+    ({"op": "mean", "weights": [1, 1]}, "weights is used only by op wavg or owa, not mean"),
+    ({"op": "wavg", "alpha": 0.3, "weights": [1, 1]},
+     "alpha and weights both set wavg's weights: give one of them"),
+    ({"op": "wavg", "weights": [1]}, "weights 1: needs 2 numbers (one per rule base), got 1"),
+    ({"op": "owa", "weights": [0, 0]}, "weights 0,0: the weights need a positive sum"),
+    ({"op": "owa"}, "op owa needs weights (one per rule base, the largest DOB's first)"),
+    ({"op": "median", "median_a": 1.5}, "median_a 1.5: must be in [0, 1]"),
+    ({"op": "avg"}, "op avg: unknown fusion operator; use one of min, prod, lukasiewicz, max, "
+                    "probsum, boundedsum, mean, geometric, harmonic, quadratic, median, wavg, owa"),
+    ({"op": "max", "reliability": [1.0]},
+     "reliability was given 1 times for 2 rule bases: give one per rule base, in order"),
+    ({"op": "max", "fill": "zero"}, "fill zero: use nearest"),
+])
+def test_fusion_parameters_are_checked_in_one_place_naming_the_parameter(kwargs, message):
+    """What lnhd fuse says with the options' names (tests/test_bad_inputs.py), Python says with
+    the parameters' names."""
+    with pytest.raises(InputError) as info:
+        fuse([EXPERT, DATA], ["expert", "data"], **kwargs)
+    assert str(info.value) == message

@@ -15,15 +15,15 @@ column for every error; :meth:`RuleBase.to_yaml` writes the canonical form
 from __future__ import annotations
 
 import itertools
-import math
 import re
 from typing import Any, Iterator, Literal, Mapping
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
+from pydantic import ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number
+from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number, read_number
+from lnhd_cli.yamlio import StrictModel
 
 FORMAT_VERSION = 1
 AND_NORMS = ("min", "prod", "lukasiewicz")
@@ -32,11 +32,6 @@ AGGREGATIONS = ("max", "probsum", "sum")
 DEFUZZIFIERS = ("centroid", "bisector", "mom", "som", "lom", "wavg")
 WEIGHTINGS = ("multiply", "ignore")
 MIRRORS = ("foot",)
-MIRRORED_INPUTS = ("Y", "DY")  # the frontal inputs a `mirror: foot` output reflects
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
 
 
 def _lower(value):
@@ -44,7 +39,7 @@ def _lower(value):
 
 
 # --------------------------------------------------------------------------- file layer
-class VariableFile(_Strict):
+class VariableFile(StrictModel):
     """One input or output as written: a range, an optional unit and its terms."""
 
     range: tuple[float, float]
@@ -58,7 +53,7 @@ class VariableFile(_Strict):
                           "change sign")
 
 
-class Inference(_Strict):
+class Inference(StrictModel):
     """How rules combine (the ``inference:`` section); the defaults are those of docs/formats.md."""
 
     model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
@@ -74,7 +69,7 @@ class Inference(_Strict):
                                 mode="before")(_lower)
 
 
-class RuleMappingFile(_Strict):
+class RuleMappingFile(StrictModel):
     """A rule in mapping form: ``{if: {X: PM}, then: PS, dob: 0.8, meta: {...}}``."""
 
     if_: dict[str, str] = Field(alias="if")
@@ -83,7 +78,7 @@ class RuleMappingFile(_Strict):
     meta: dict[str, Any] | None = None
 
 
-class TableFile(_Strict):
+class TableFile(StrictModel):
     """The grid shorthand: one rule per cell of a rows x cols table of consequents."""
 
     rows: str
@@ -92,7 +87,7 @@ class TableFile(_Strict):
     dob_table: list[list[float]] | None = None
 
 
-class RuleBaseFile(_Strict):
+class RuleBaseFile(StrictModel):
     """A rule base as written in YAML (docs/formats.md, "Rule bases")."""
 
     lnhd: Literal[1]
@@ -119,7 +114,7 @@ class RuleBaseFile(_Strict):
 
 
 # --------------------------------------------------------------------------- model layer
-class Variable(_Strict):
+class Variable(StrictModel):
     """A linguistic variable: a range and named fuzzy-number terms, in order."""
 
     model_config = ConfigDict(extra="forbid", arbitrary_types_allowed=True, frozen=True)
@@ -145,8 +140,14 @@ class Variable(_Strict):
         return Variable(name=self.name, range=self.range, unit=self.unit, terms=terms,
                         mirror=self.mirror)
 
+    def scaled(self, factor: float) -> "Variable":
+        """The variable with its range and terms stretched by ``factor`` > 0 about 0."""
+        return Variable(name=self.name, range=(self.range[0] * factor, self.range[1] * factor),
+                        unit=self.unit, terms={k: t.scaled(factor) for k, t in self.terms.items()},
+                        mirror=self.mirror)
 
-class Rule(_Strict):
+
+class Rule(StrictModel):
     """IF antecedent (variable -> term, AND-ed) THEN output is consequent, with a DOB."""
 
     antecedent: dict[str, str]
@@ -171,7 +172,7 @@ def condition_text(antecedent: Mapping[str, str], conjunction: str = "AND") -> s
     return f" {conjunction} ".join(f"{var} is {term}" for var, term in antecedent.items())
 
 
-class RuleBase(_Strict):
+class RuleBase(StrictModel):
     """The normalized rule base every command reads, evaluates and writes."""
 
     model_config = ConfigDict(extra="forbid", arbitrary_types_allowed=True)
@@ -251,6 +252,15 @@ class RuleBase(_Strict):
         data = {name: getattr(self, name) for name in type(self).model_fields}
         data.update(changes)
         return RuleBase(**data)
+
+    def scaled(self, factors: Mapping[str, float], note: str = "") -> "RuleBase":
+        """A copy whose variables named in ``factors`` have their ranges and terms stretched
+        by that factor (rules, DOBs and the rest unchanged); ``note`` joins the description."""
+        inputs = {n: v.scaled(factors[n]) if n in factors else v for n, v in self.inputs.items()}
+        output = self.output.scaled(factors[self.output.name]) if self.output.name in factors \
+            else self.output
+        description = f"{self.description} {note}".strip() if note else self.description
+        return self.replace(inputs=inputs, output=output, description=description)
 
     # ----- writing ----------------------------------------------------------
     def to_file_dict(self) -> dict:
@@ -364,10 +374,10 @@ def parse_rule_text(text: str, output: str) -> Rule:
     dob = 1.0
     if match.group("with") is not None:
         try:
-            dob = float(match.group("with"))
-        except ValueError:
-            raise RuleBaseError(f"degree of belief '{match.group('with')}' is not a number") from None
-        if not math.isfinite(dob):
+            dob = read_number(match.group("with"))  # the one number rule (no '0.2_5', no '０.５')
+        except FuzzyNumberError as exc:
+            raise RuleBaseError(f"degree of belief {exc.message}") from None
+        if dob is None:
             raise RuleBaseError(f"degree of belief '{match.group('with')}' is not a finite number")
     return Rule(antecedent=antecedent, consequent=then.group(2), dob=dob)
 

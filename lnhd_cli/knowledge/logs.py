@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lnhd_cli.errors import DataError, FuzzyNumberError
-from lnhd_cli.fuzzy.numbers import (FuzzyNumber, TermBank, interval_possibility, parse_fuzzy_number,
-                                    possibility, read_number)
-from lnhd_cli.fuzzy.rulebase import MIRRORED_INPUTS, RuleBase, Variable
+from lnhd_cli.fuzzy.numbers import (FuzzyNumber, TermBank, interval_possibility, looks_like_number,
+                                    parse_fuzzy_number, possibility, read_number)
+from lnhd_cli.fuzzy.rulebase import RuleBase, Variable
 
 _NUMERIC_CHARS = {ord(c): None for c in "0123456789eE+-., \t\r\n"}
 _EMPTY_FIELD = re.compile(r"(?:(?<=,)|^)[ \t]*(?=,|\r?$)", re.M)
@@ -127,6 +127,7 @@ def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, 
     """
     if text.startswith("\ufeff"):
         text = text[1:]
+    text = _lf_line_breaks(text)
     meta = Metadata()
     offset, line_no = 0, 1
     while True:
@@ -163,6 +164,14 @@ def split_header(text: str, file: str) -> tuple[dict[str, str], list[str], str, 
     return meta, header, body, line_no + 1
 
 
+def _lf_line_breaks(text: str) -> str:
+    """Lines may end in LF, CRLF or a CR alone (old Mac software): a lone CR becomes LF, as
+    numpy's and the csv module's readers take it, so that line numbers count it too."""
+    if "\r" not in text or text.count("\r") == text.count("\r\n"):
+        return text
+    return re.sub(r"\r(?!\n)", "\n", text)
+
+
 def read_metadata(text: str, file: str) -> dict[str, str]:
     """The checked ``# key: value`` lines of a log (kind upper-cased), without reading its body."""
     meta = split_header(text, file)[0]
@@ -179,10 +188,10 @@ def _check_meta(meta: dict[str, str], file: str) -> None:
             raise DataError(f"metadata kind: {shown}", file=file, line=lines.get("kind"), column=1)
     if "reliability" in meta:
         try:
-            value = float(meta["reliability"])
-        except ValueError:
-            value = float("nan")
-        if not 0.0 <= value <= 1.0:
+            value = read_number(meta["reliability"])  # the one number rule: no '0.2_5', no '０.５'
+        except FuzzyNumberError:
+            value = None
+        if value is None or not 0.0 <= value <= 1.0:
             raise DataError(f"metadata reliability: '{meta['reliability']}' is not a number "
                             "in [0, 1]", file=file, line=lines.get("reliability"), column=1)
 
@@ -327,16 +336,15 @@ def read_log(text: str, file: str, rule_base: RuleBase, *, kind: str | None = No
 
 
 def _parse_cell(text: str, var: Variable, file: str, line: int, position: int):
-    if text[0] in "+-.0123456789" or text.lower() in ("inf", "infinity"):
+    # a cell that starts like a number (a digit of any script, a sign, a dot) can only be one:
+    # the one number rule says whether it is (no '1_0', no '１')
+    if text[0] in "+-." or text[0].isdecimal() or looks_like_number(text):
         try:
             value = read_number(text)
-        except FuzzyNumberError:
-            value = None  # not a plain number: an interval, a fuzzy number or an error below
-        else:
-            return (np.nan, np.nan) if value is None else (value, value)
-        if text.lower().lstrip("+-") in ("inf", "infinity") or _looks_numeric(text):
-            raise DataError(f"column {var.name}: '{text}' is not a finite number", file=file,
-                            line=line, column=position + 1)
+        except FuzzyNumberError as exc:
+            raise DataError(f"column {var.name}: {exc.message}", file=file, line=line,
+                            column=position + 1) from None
+        return (np.nan, np.nan) if value is None else (value, value)
     try:
         datum = parse_fuzzy_number(text, data=True)
     except FuzzyNumberError as exc:
@@ -355,14 +363,6 @@ def _parse_cell(text: str, var: Variable, file: str, line: int, position: int):
     return datum
 
 
-def _looks_numeric(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
 def _finish(file, meta, columns, rows, ignored) -> Log:
     usable = np.ones(rows, dtype=bool)
     for column in columns.values():
@@ -377,7 +377,9 @@ FOOT_COLUMN = "foot"  # the support-foot column a mirrored rule base's log must 
 def read_log_in_frame(text: str, file: str, rule_base: RuleBase, *, kind: str | None = None) -> Log:
     """:func:`read_log`, then, for a rule base whose output says ``mirror: foot``, rows of
     steps on the right foot (``foot`` < 0) reflected into the left-foot frame the rules
-    are written in: the frontal inputs (Y, DY) and the output change sign."""
+    are written in: the channels a mirror reflects (Y, DY) and the output change sign."""
+    from lnhd_cli.robot.channels import CHANNELS
+
     out = rule_base.output
     if out.mirror is None:
         return read_log(text, file, rule_base, kind=kind)
@@ -394,7 +396,7 @@ def read_log_in_frame(text: str, file: str, rule_base: RuleBase, *, kind: str | 
         raise DataError(f"column {FOOT_COLUMN}: the support foot must be a number (1 left, "
                         f"-1 right), not {side.fuzzy[row]}", file=file)
     right = side.low < 0
-    for name in [n for n in MIRRORED_INPUTS if n in rule_base.inputs] + [out.name]:
+    for name in [n for n in CHANNELS.mirrored if n in rule_base.inputs] + [out.name]:
         column = log.columns[name]
         low, high = column.low.copy(), column.high.copy()
         low[right], high[right] = -column.high[right], -column.low[right]
