@@ -732,7 +732,8 @@ BAD_COMBINATIONS = [
      "--rules is used only by --controller fuzzy, not demo"),
     (["simulate", "--controller", "pid", "--out", "run"], "--controller pid: use fuzzy, none or demo"),
     (["simulate", "--rules", "eval.yaml", "--rules", "fro.yaml", "--scenario", "short.yaml", "--out", "run"],
-     "eval.yaml:12:3: input E is not an observation channel: channels are X, DX, Y, DY, phase, foot"),
+     "eval.yaml:12:3: input E is not an observation channel: channels are X, DX, Y, DY, phase, foot, "
+     "IX, IY"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "numeric",
       "--evaluation", "eval.yaml", "--out", "run"], "--evaluation goes with --feedback fuzzy"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "praise", "--out", "run"],

@@ -71,7 +71,7 @@ def test_recorded_logs_load_through_extract(run, tmp_path):
     dd = run("extract", tmp_path / "dd.csv", "--schema", ROOT / "rules/sagittal_expert.yaml")
     assert dd.exit_code == 0, dd.stderr
     assert load_rule_base(dd.stdout).source == "data"
-    assert "columns not in the schema are ignored: Y, DY, sway" in dd.stderr
+    assert "columns not in the schema are ignored: IX, Y, DY, IY, sway" in dd.stderr
     id_ = run("extract", tmp_path / "id.csv", "--schema", ROOT / "rules/sagittal_model_ir.yaml")
     assert id_.exit_code == 0, id_.stderr
     assert load_rule_base(id_.stdout).kind == "IR"
@@ -187,7 +187,7 @@ def test_the_plan_gives_the_phase_and_the_support_foot():
 class _Obs:
     def __init__(self, y=0.0, phase=0.5, foot=1):
         self.zmp_error, self.zmp_error_change = np.array([0.0, y]), np.zeros(2)
-        self.phase, self.foot = phase, foot
+        self.phase, self.foot, self.time = phase, foot, 0.0
 
 
 def test_rule_bases_on_one_plane_add_and_a_mirror_reflects_right_foot_steps(tmp_path):
@@ -204,7 +204,7 @@ def test_rule_bases_on_one_plane_add_and_a_mirror_reflects_right_foot_steps(tmp_
 
 @pytest.mark.parametrize("old, new, key, message", [
     ("phase", "stride", "  stride:", "input stride is not an observation channel: channels are "
-                                     "X, DX, Y, DY, phase, foot"),
+                                     "X, DX, Y, DY, phase, foot, IX, IY"),
     ("sway", "lean", "  lean:", "output lean drives no plane: balance outputs are swing "
                                "(sagittal) and sway (frontal)"),
     ("kind: DR", "kind: IR", "kind: IR", "frontal-phase is an IR rule base: a balance controller "

@@ -31,21 +31,22 @@ def _documented_channel() -> Channel:
     return eval(blocks[1].strip().rstrip(","), namespace)
 
 
-IX = _documented_channel()
+IX4 = _documented_channel()
 TAU = 4.0  # s, its leak, as the docs say
-IX_RULES = rule_base_text({"IX": (-0.02, 0.02, ["N", "Z", "P"])},
+IX_RULES = rule_base_text({"IX4": (-0.02, 0.02, ["N", "Z", "P"])},
                           ("swing", (-0.005, 0.005, ["N", "Z", "P"])),
-                          ["IF IX is N THEN swing is N", "IF IX is Z THEN swing is Z",
-                           "IF IX is P THEN swing is P"])
+                          ["IF IX4 is N THEN swing is N", "IF IX4 is Z THEN swing is Z",
+                           "IF IX4 is P THEN swing is P"])
 
 
 def test_the_shipped_registry_gives_the_documented_order_bounds_and_log_columns():
-    assert list(CHANNELS) == ["X", "DX", "Y", "DY", "phase", "foot"]
+    assert list(CHANNELS) == ["X", "DX", "Y", "DY", "phase", "foot", "IX", "IY"]
     low, high = CHANNELS.bounds()
-    assert low.tolist() == pytest.approx([-0.2, -0.2, -0.2, -0.2, -1.0, -1.0])
-    assert high.tolist() == pytest.approx([0.2, 0.2, 0.2, 0.2, 1.0, 1.0])
+    assert low.tolist() == pytest.approx([-0.2, -0.2, -0.2, -0.2, -1.0, -1.0, -0.2, -0.2])
+    assert high.tolist() == pytest.approx([0.2, 0.2, 0.2, 0.2, 1.0, 1.0, 0.2, 0.2])
     assert CHANNELS.mirrored == ("Y", "DY")
-    assert log_columns("DD") == ["X", "DX", "swing", "Y", "DY", "sway", "phase", "foot"]
+    assert log_columns("DD") == ["X", "DX", "IX", "swing", "Y", "DY", "IY", "sway", "phase",
+                                 "foot"]
     assert log_columns("ID") == ["X", "swing", "X_next", "Y", "sway", "Y_next", "phase", "foot"]
     with pytest.raises(ValueError, match="registered already"):
         CHANNELS.register(Channel("X", "m", -1, 1, "again", read=lambda obs: 0.0))
@@ -58,8 +59,8 @@ def test_an_unregistered_channel_is_refused_with_its_line(run, tmp_path):
     path.write_text(IX_RULES)
     result = run("check", "--controller", path)
     assert result.exit_code == 2
-    assert result.stderr == (f"error: {path}:5:3: input IX is not an observation channel: "
-                             "channels are X, DX, Y, DY, phase, foot\n")
+    assert result.stderr == (f"error: {path}:5:3: input IX4 is not an observation channel: "
+                             "channels are X, DX, Y, DY, phase, foot, IX, IY\n")
 
 
 def test_a_registered_stateful_channel_reaches_checks_logs_env_and_learner(run, tmp_path):
@@ -68,17 +69,17 @@ def test_a_registered_stateful_channel_reaches_checks_logs_env_and_learner(run, 
     path = tmp_path / "ix.yaml"
     path.write_text(IX_RULES)
     base = load_rule_base(IX_RULES)
-    with CHANNELS.extended(IX):
+    with CHANNELS.extended(IX4):
         assert run("check", "--controller", path).exit_code == 0
         schema = json.loads(run("schema", "--controller").stdout)
-        assert "IX" in schema["properties"]["inputs"]["propertyNames"]["enum"]
-        assert "IX: leaky integral of X over 4 s, m s" in schema["properties"]["inputs"]["description"]
+        assert "IX4" in schema["properties"]["inputs"]["propertyNames"]["enum"]
+        assert "IX4: leaky integral of X over 4 s, m s" in schema["properties"]["inputs"]["description"]
         # two walks of one controller: the channel starts afresh at each walk's start
         controller = FuzzyController([base])
         walks = [CHANNELS.of_walk([obs for obs, _ in walk(SHORT, controller)[1]]) for _ in "ab"]
-        assert walks[0][0, CHANNELS.index("IX")] == 0.0
+        assert walks[0][0, CHANNELS.index("IX4")] == 0.0
         assert np.array_equal(walks[0], walks[1])
-        x, ix = walks[0][:, CHANNELS.index("X")], walks[0][:, CHANNELS.index("IX")]
+        x, ix = walks[0][:, CHANNELS.index("X")], walks[0][:, CHANNELS.index("IX4")]
         tick = 1.0 / SHORT.control_rate
         assert ix[1:] == pytest.approx(ix[:-1] + tick * (x[1:] - ix[:-1] / TAU))
         # the DD log records it among the sagittal columns, the ID log does not
@@ -90,21 +91,22 @@ def test_a_registered_stateful_channel_reaches_checks_logs_env_and_learner(run, 
         assert result.exit_code == 0, result.stderr
         rows = list(csv.reader(line for line in log.read_text().splitlines()
                                if not line.startswith("#")))
-        assert rows[0] == ["X", "DX", "IX", "swing", "Y", "DY", "sway", "phase", "foot"]
+        assert rows[0] == ["X", "DX", "IX", "IX4", "swing", "Y", "DY", "IY", "sway", "phase",
+                           "foot"]
         assert log_columns("ID") == ["X", "swing", "X_next", "Y", "sway", "Y_next", "phase", "foot"]
         # the environment's observation has it, bounded, reset with the walk
         env = BipedBalanceEnv(SHORT)
         try:
-            assert env.observation_space.shape == (7,) and env.observation_index["IX"] == 6
+            assert env.observation_space.shape == (9,) and env.observation_index["IX4"] == 8
             first, _ = env.reset(seed=1)
             for _ in range(30):
                 observed, *_ = env.step(np.zeros(2))
             again, _ = env.reset(seed=1)
-            assert first[6] == again[6] == 0.0 and observed[6] != 0.0
+            assert first[8] == again[8] == 0.0 and observed[8] != 0.0
         finally:
             env.close()
         # the learner reads it through the same wiring
         trainer = Trainer([base], SHORT, feedback="numeric", learn="all", trials=2, seed=0).fit()
         assert len(trainer.curve_) == 2
-    assert "IX" not in CHANNELS
+    assert "IX4" not in CHANNELS
     assert run("check", "--controller", path).exit_code == 2

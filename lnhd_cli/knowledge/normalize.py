@@ -12,7 +12,7 @@ DOB for every rule the fusion can choose:
 - **complete**: a cell the source leaves uncovered gets the consequent of its
   nearest covered cells (Chebyshev distance over term indices, their
   consequents' indices averaged with DOB weights and rounded half up, as
-  ``fuse --fill nearest`` does) with their mean DOB times ``COMPLETED`` per
+  filling a gap ``nearest`` does) with their mean DOB times ``COMPLETED`` per
   step of distance: a guess from the neighbours is believed less than a rule;
 - **graded**: per cell the source's belief in every term t of the output is
   its DOB times the possibility that its consequent and t name the same value,

@@ -33,8 +33,8 @@ SOURCES = ("expert", "data", "both")  # which knowledge a start is built from
 
 
 # the balance channels and outputs in metres, by plane: what a start for another robot scales
-SAGITTAL_METRES = ("X", "DX", "swing")
-FRONTAL_METRES = ("Y", "DY", "sway")
+SAGITTAL_METRES = ("X", "DX", "IX", "swing")
+FRONTAL_METRES = ("Y", "DY", "IY", "sway")
 
 
 def scaled_for_robot(rule_bases: list[RuleBase], robot) -> list[RuleBase]:

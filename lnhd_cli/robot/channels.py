@@ -13,6 +13,7 @@ and ``lnhd schema`` all read it. The shipped channels:
 | ``DX``, ``DY`` | their change over one control tick, m |
 | ``phase`` | the fraction of the current step: 0 when its double support begins, towards 1 at the next step's; ``STANDING_PHASE`` (-1) while the robot stands |
 | ``foot`` | the current step's support foot: 1 left, -1 right, 0 standing |
+| ``IX``, ``IY`` | leaky integrals of X and Y, time constant ``INTEGRAL_TIME`` (1 s), m s |
 
 A channel is computed at every control tick from the walker's
 :class:`~lnhd_cli.robot.sim.Observation`. A channel that keeps state over a
@@ -46,6 +47,7 @@ PLANE_OUTPUTS = {"swing": "sagittal", "sway": "frontal"}
 PLANES = ("sagittal", "frontal")
 
 Reader = Callable[[object], float]  # an Observation -> the channel's value at that tick
+INTEGRAL_TIME = 1.0  # s, the time constant of the leaky integrals IX and IY
 
 
 @dataclass(frozen=True)
@@ -164,6 +166,21 @@ class ChannelRegistry(Mapping):
             len(observations), len(self))
 
 
+class LeakyIntegral:
+    """The leaky integral of one plane's ZMP error over the walk so far, m s: a new one per
+    walk. dI/dt = e - I / tau, stepped once per control tick: a constant error e gives
+    I -> tau e, so with tau = 1 s the value reads as the error of the last second or so
+    (m). Where the ZMP is not measured the walker holds the last error, and so does I."""
+
+    def __init__(self, plane: int, tau: float = INTEGRAL_TIME):
+        self.plane, self.tau, self.value, self.time = plane, tau, 0.0, 0.0
+
+    def __call__(self, obs) -> float:
+        dt, self.time = obs.time - self.time, obs.time
+        self.value += dt * (obs.zmp_error[self.plane] - self.value / self.tau)
+        return self.value
+
+
 _SHIPPED = [
     Channel("X", "m", -OBS_LIMIT, OBS_LIMIT, "sagittal ZMP error",
             read=lambda obs: obs.zmp_error[0], plane="sagittal", logged_next=True),
@@ -178,6 +195,11 @@ _SHIPPED = [
             read=lambda obs: obs.phase),
     Channel("foot", "", -1.0, 1.0, "the current step's support foot: 1 left, -1 right, 0 standing",
             read=lambda obs: obs.foot),
+    # last, so that every earlier channel keeps its place in the observation vector
+    Channel("IX", "m s", -OBS_LIMIT, OBS_LIMIT, f"leaky integral of X, time constant "
+            f"{INTEGRAL_TIME:g} s", start=lambda: LeakyIntegral(0), plane="sagittal"),
+    Channel("IY", "m s", -OBS_LIMIT, OBS_LIMIT, f"leaky integral of Y, time constant "
+            f"{INTEGRAL_TIME:g} s", start=lambda: LeakyIntegral(1), plane="frontal"),
 ]
 CHANNELS = ChannelRegistry(_SHIPPED)
 
