@@ -475,7 +475,13 @@ def fuse(
     fill: Optional[str] = typer.Option(None, "--fill", help="'nearest' fills gaps from the "
                                        "nearest covered cells."),
     output: str = typer.Option("-", "-o", "--output", help="UFRB YAML ('-' for stdout)."),
-    report: Optional[str] = typer.Option(None, "--report", help="Write every decision as JSON."),
+    report: Optional[str] = typer.Option(None, "--report", help="Write every decision as JSON "
+                                         "(per rule: what each source said before and after "
+                                         "normalizing)."),
+    normalize: bool = typer.Option(True, "--normalize/--no-normalize", help="Normalize the "
+                                   "sources first (complete, consistent, a DOB for every term: "
+                                   "docs/method.md, \"Normalizing\"); --no-normalize fuses the "
+                                   "rules as written."),
     **parameters,
 ):
     """Fuse expert and data rule bases into one uniform rule base (UFRB).
@@ -496,7 +502,7 @@ def fuse(
     bases = [_load_rules(path)[0] for path in rules]
     labels = source_labels(rules)
     fused, done = fuse_rules(bases, labels, op=op, reliability=reliability, fill=fill,
-                             **parameters)
+                             normalize=normalize, **parameters)
     for line in _fusion_messages(done):
         console.message(line)
     atomic_write(output, fused.to_yaml())

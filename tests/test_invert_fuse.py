@@ -78,7 +78,7 @@ def dobs(rule_base):
 
 
 def test_fuse_with_max():
-    fused, report = fuse([EXPERT, DATA], ["expert", "data"], op="max")
+    fused, report = fuse([EXPERT, DATA], ["expert", "data"], op="max", normalize=False)
     assert dobs(fused)[(("L", "L"), "L")] == 0.8 and dobs(fused)[(("H", "H"), "H")] == 1.0
     assert fused.source == "fused"
     assert report["rules"][0] == {"if": {"X": "L", "Y": "L"}, "then": "L", "op": "max", "dob": 0.8,
@@ -93,13 +93,50 @@ def test_weighted_mean_alpha(alpha, expected):
 
 
 def test_a_conflict_keeps_the_highest_fused_dob_and_is_reported():
-    fused, report = fuse([EXPERT, DATA], ["expert", "data"], op="max")
+    fused, report = fuse([EXPERT, DATA], ["expert", "data"], op="max", normalize=False)
     rule = [r for r in fused.rules if r.antecedent == {"X": "L", "Y": "H"}]
     assert len(rule) == 1 and rule[0].consequent == "L" and rule[0].dob == 0.9
     assert report["conflicts"] == [{"if": {"X": "L", "Y": "H"}, "chosen": "L", "candidates": [
         {"then": "L", "dob": 0.9, "sources": {"expert": 0.9, "data": None}},
         {"then": "H", "dob": 0.5, "sources": {"expert": None, "data": 0.5}}]}]
     assert rule[0].meta["conflict"] == ["H"]
+
+
+def test_normalized_sources_give_every_operator_a_dob_from_each_and_say_what_they_said():
+    # where the expert says L (0.9) and the data H (0.5), normalized each also half allows
+    # the other's term (Poss(L, H) = 0.5): min now sees 0.9 and 0.25 for L, 0.45 and 0.5
+    # for H, and keeps H; without normalizing each consequent keeps its one DOB and L wins
+    plain, _ = fuse([EXPERT, DATA], ["expert", "data"], op="min", normalize=False)
+    fused, report = fuse([EXPERT, DATA], ["expert", "data"], op="min")
+    cell = {"X": "L", "Y": "H"}
+    assert [(r.consequent, r.dob) for r in plain.rules if r.antecedent == cell] == [("L", 0.9)]
+    [rule] = [r for r in fused.rules if r.antecedent == cell]
+    assert (rule.consequent, rule.dob) == ("H", pytest.approx(0.45))
+    [decision] = [d for d in report["rules"] if d["if"] == cell]
+    assert decision["before"] == {"expert": {"then": "L", "dob": 0.9, "how": "rule"},
+                                  "data": {"then": "H", "dob": 0.5, "how": "rule"}}
+    assert decision["sources"] == {"expert": pytest.approx(0.45), "data": 0.5}
+    assert report["normalized"] is True and fused.meta["normalized"] is True
+    assert [c["then"] for c in report["conflicts"][0]["candidates"]] == ["H", "L"]
+    # the cell no source covers stays a gap; max still keeps the expert's L there
+    assert report["gaps"] == [{"X": "H", "Y": "L"}]
+    assert fuse([EXPERT, DATA], ["expert", "data"], op="max")[0].rules[1].consequent == "L"
+
+
+def test_a_source_is_completed_from_its_neighbours_where_another_source_has_a_rule():
+    from lnhd_cli.knowledge.normalize import normalize
+
+    sparse = base(["IF X is L AND Y is L THEN u is H WITH 0.8"])
+    full = base(["IF X is L AND Y is L THEN u is L", "IF X is H AND Y is H THEN u is H"])
+    graded, said = normalize(sparse, {("L", "L"), ("H", "H")})
+    assert said[("H", "H")] == {"then": "H", "dob": pytest.approx(0.4), "how": "completed",
+                                "distance": 1}  # 0.8 x 0.5 per step of distance
+    assert ("L", "H") not in said  # a cell not asked for is not completed
+    assert {(tuple(r.antecedent.values()), r.consequent): r.dob for r in graded.rules} == \
+        pytest.approx({(("L", "L"), "H"): 0.8, (("L", "L"), "L"): 0.4,
+                       (("H", "H"), "H"): 0.4, (("H", "H"), "L"): 0.2})
+    _, report = fuse([full, sparse], ["full", "sparse"], op="mean")
+    assert report["rules"][1]["before"]["sparse"]["how"] == "completed"
 
 
 def test_gaps_are_reported_and_filled_only_when_asked():
@@ -203,7 +240,7 @@ def test_fuse_messages_are_sentences():
     from lnhd_cli.cli import _fusion_messages as report_lines
     from lnhd_cli.knowledge.fuse import source_labels
 
-    _, report = fuse([EXPERT, DATA], ["expert", "data"], op="max")
+    _, report = fuse([EXPERT, DATA], ["expert", "data"], op="max", normalize=False)
     assert report_lines(report) == [
         "conflict where X is L AND Y is H: L (0.9), H (0.5); kept L",
         "1 uncovered cells left open (--fill nearest fills them)"]
@@ -242,3 +279,20 @@ def test_fusion_parameters_are_checked_in_one_place_naming_the_parameter(kwargs,
     with pytest.raises(InputError) as info:
         fuse([EXPERT, DATA], ["expert", "data"], **kwargs)
     assert str(info.value) == message
+
+
+def test_fuse_report_says_per_rule_what_each_source_said_before_and_after(run, tmp_path):
+    (tmp_path / "expert.yaml").write_text(EXPERT.to_yaml())
+    (tmp_path / "data.yaml").write_text(DATA.to_yaml())
+    files = [tmp_path / "expert.yaml", tmp_path / "data.yaml"]
+    result = run("fuse", *files, "--op", "min", "--report", tmp_path / "r.json")
+    assert result.exit_code == 0, result.stderr
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert all(set(d["before"]) == {"expert", "data"} for d in report["rules"])
+    assert report["rules"][1]["then"] == "H" and report["rules"][1]["op"] == "min"
+    plain = run("fuse", *files, "--op", "min", "--no-normalize", "--report", tmp_path / "p.json")
+    assert plain.exit_code == 0, plain.stderr
+    report = json.loads((tmp_path / "p.json").read_text())
+    assert report["normalized"] is False and "before" not in report["rules"][0]
+    assert [d["op"] for d in report["rules"]] == ["min", "min", "kept"]  # L: the expert only
+    assert load_rule_base(plain.stdout).rules[2].consequent == "L"

@@ -1,13 +1,19 @@
 """Fusion of rule bases into one uniform fuzzy rule base (UFRB).
 
 Sources are rule bases over the same variables and terms (checked: a mismatch
-names the variable and term). Each source's DOBs are first multiplied by its
-reliability. Then, per antecedent (its full key, inputs left out included):
+names the variable and term). By default each source is first *normalized*
+(:mod:`lnhd_cli.knowledge.normalize`: complete, consistent, and a DOB for every
+output term of every cell), so that every operator sees a DOB from every
+source; ``normalize=False`` fuses the rules as written (the behaviour before
+issue 15). Each source's DOBs are then multiplied by its reliability. Then, per
+antecedent (its full key, inputs left out included):
 
 - a (antecedent, consequent) given by several sources gets the fusion operator
-  applied to their DOBs; one given by a single source keeps that DOB;
-- several consequents for one antecedent are a conflict: the one of highest
-  fused DOB is kept (ties: the earlier source), and the conflict is reported;
+  applied to their DOBs; one given by a single source keeps that DOB (without
+  normalizing only: normalized, every source gives every one);
+- the consequent of highest fused DOB is kept (ties: the earlier source's); an
+  antecedent where the sources said different consequents (normalized: before
+  grading) is a conflict, and reported;
 - antecedent cells no rule covers are gaps: reported, and with
   ``fill="nearest"`` given a rule from the nearest covered cells of the grid
   (Chebyshev distance over term indices): their consequent indices averaged
@@ -25,6 +31,7 @@ from lnhd_cli import fields
 from lnhd_cli.errors import InputError, MismatchError
 from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
 from lnhd_cli.knowledge.fusion import OPERATORS, FusionOperator, get_operator
+from lnhd_cli.knowledge.normalize import normalize as normalized
 
 FILL_METHODS = ("nearest",)
 NAMED_SOURCES = 3  # a fused rule base is named after its sources up to this many
@@ -95,14 +102,15 @@ def check_fusion(n_sources: int, *, op: str, reliability: list[float] | None = N
 
 def fuse(bases: list[RuleBase], labels: list[str], *, op: str = "max",
          reliability: list[float] | None = None, fill: str | None = None,
-         **params) -> tuple[RuleBase, dict]:
+         normalize: bool = True, **params) -> tuple[RuleBase, dict]:
     """Fuse two or more rule bases; returns the UFRB and a report of every decision.
 
     ``labels`` name the sources in the report (see :func:`source_labels`); ``op`` is a
     fusion operator of :mod:`lnhd_cli.knowledge.fusion` and ``params`` its parameters by
     name (``alpha`` or ``weights`` for wavg, ``weights`` for owa, ``median_a`` for median;
     :func:`check_fusion` checks them); ``reliability`` holds one factor per source for its
-    DOBs; ``fill="nearest"`` fills the uncovered cells.
+    DOBs; ``fill="nearest"`` fills the uncovered cells; ``normalize`` normalizes the
+    sources first (the report then says, per rule, what each source said before).
     """
     operator, params, reliability = check_fusion(len(bases), op=op, reliability=reliability,
                                                  fill=fill, **params)
@@ -110,8 +118,16 @@ def fuse(bases: list[RuleBase], labels: list[str], *, op: str = "max",
         raise InputError("source labels must be unique")
     check_same_variables(bases, labels)
     names = bases[0].input_names
-    table = _dobs_by_antecedent(bases, reliability, names)
+    said = None
+    if normalize:
+        covered = set().union(*(base.best_rules() for base in bases))  # the same cells for all
+        graded, said = zip(*(normalized(base, covered) for base in bases))
+        table = _dobs_by_antecedent(list(graded), reliability, names)
+    else:
+        table = _dobs_by_antecedent(bases, reliability, names)
     decisions = [_decide(key, table[key], operator, params, labels, names) for key in table]
+    if said is not None:
+        decisions = [_before(d, key, said, labels) for d, key in zip(decisions, table)]
     rules = [d.rule for d in decisions]
     fused = bases[0].replace(
         name="+".join(b.name for b in bases) if len(bases) <= NAMED_SOURCES else f"fused-{len(bases)}",
@@ -122,7 +138,7 @@ def fuse(bases: list[RuleBase], labels: list[str], *, op: str = "max",
     filled = _fill_nearest(fused, gaps) if fill == "nearest" and gaps else []
     conflicts = [d.conflict for d in decisions if d.conflict is not None]
     report = {
-        "op": operator.name, "class": operator.cls,
+        "op": operator.name, "class": operator.cls, "normalized": normalize,
         "params": {k: v for k, v in params.items() if v is not None},
         "sources": [{"label": lb, "name": b.name, "rules": len(b.rules), "reliability": r}
                     for lb, b, r in zip(labels, bases, reliability)],
@@ -132,6 +148,7 @@ def fuse(bases: list[RuleBase], labels: list[str], *, op: str = "max",
     }
     fused = fused.replace(rules=rules + filled,
                           meta={"fused_from": labels, "op": operator.name,
+                                "normalized": normalize,
                                 "conflicts": len(conflicts), "gaps": gaps, "filled": len(filled)})
     return fused, report
 
@@ -186,6 +203,30 @@ def _decide(key, by_consequent, operator, params, labels, names) -> _Decision:
     rule = Rule(antecedent=antecedent, consequent=consequent,
                 dob=min(1.0, max(0.0, fused_dob)), meta=meta)
     return _Decision(rule, decision, conflict)
+
+
+def _before(decision: _Decision, key: tuple, said: tuple[dict, ...], labels) -> _Decision:
+    """A decision over normalized sources, with what each source said at the cell before
+    normalizing (its consequent, DOB and whether a rule or its neighbours said it); a
+    conflict is a cell where they said different consequents."""
+    before = {label: (None if key not in beliefs else
+                      {"then": beliefs[key]["then"], "dob": round(beliefs[key]["dob"], 12),
+                       "how": beliefs[key]["how"]})
+              for label, beliefs in zip(labels, said)}
+    decision.decision["before"] = before
+    decision.rule.meta["before"] = {label: None if b is None else f"{b['then']} {b['dob']:.6g}"
+                                    + (" (completed)" if b["how"] == "completed" else "")
+                                    for label, b in before.items()}
+    proposed = list(dict.fromkeys(b["then"] for b in before.values() if b is not None))
+    if len(proposed) > 1 or decision.rule.consequent not in proposed:
+        fused = {c["then"]: c for c in decision.conflict["candidates"]}
+        decision.conflict["candidates"] = [fused[t] for t in
+                                           dict.fromkeys([decision.rule.consequent, *proposed])]
+        decision.rule.meta["conflict"] = [t for t in proposed if t != decision.rule.consequent]
+    else:
+        decision.conflict = None
+        decision.rule.meta.pop("conflict", None)
+    return decision
 
 
 def _fuse_present(operator, dobs, present, params):

@@ -9,7 +9,8 @@ DOB for every rule the fusion can choose:
 - **consistent**: one consequent per antecedent cell, the source's rule of
   highest DOB there (the first on ties); a rule leaving an input out covers
   every term of it;
-- **complete**: a cell the source leaves uncovered gets the consequent of its
+- **complete**: a cell the source leaves uncovered (of the cells to complete,
+  in a fusion those some source covers) gets the consequent of its
   nearest covered cells (Chebyshev distance over term indices, their
   consequents' indices averaged with DOB weights and rounded half up, as
   filling a gap ``nearest`` does) with their mean DOB times ``COMPLETED`` per
@@ -40,10 +41,10 @@ def term_similarity(base: RuleBase) -> np.ndarray:
     return np.array([[possibility(a, b) for b in shapes] for a in shapes])
 
 
-def cell_beliefs(base: RuleBase) -> dict[tuple[str, ...], dict]:
+def cell_beliefs(base: RuleBase, cells=None) -> dict[tuple[str, ...], dict]:
     """Per full antecedent cell: the source's consequent, DOB and how it got there
     (``rule``: its own rule; ``completed``: from the nearest covered cells, with the
-    distance)."""
+    distance); ``cells``: those to complete (default: every cell of the grid)."""
     names = base.input_names
     out_terms = base.output.term_names
     best = base.best_rules()
@@ -56,8 +57,9 @@ def cell_beliefs(base: RuleBase) -> dict[tuple[str, ...], dict]:
     index = {n: {t: k for k, t in enumerate(base.inputs[n].term_names)} for n in names}
     covered = [cell for cell in base.cells() if cell in best]
     coords = np.array([[index[n][t] for n, t in zip(names, c)] for c in covered])
+    wanted = set(base.cells() if cells is None else cells)
     for cell in base.cells():
-        if cell in best:
+        if cell in best or cell not in wanted:
             continue
         point = np.array([index[n][t] for n, t in zip(names, cell)])
         distance = np.abs(coords - point).max(axis=1)
@@ -72,13 +74,14 @@ def cell_beliefs(base: RuleBase) -> dict[tuple[str, ...], dict]:
     return beliefs
 
 
-def normalize(base: RuleBase) -> tuple[RuleBase, dict]:
-    """The source complete, consistent and graded (see the module); returns it and its cell
-    beliefs (what it said at each cell before grading)."""
+def normalize(base: RuleBase, cells=None) -> tuple[RuleBase, dict]:
+    """The source complete (over ``cells``, default every cell of the grid), consistent and
+    graded (see the module); returns it and its cell beliefs (what it said at each cell
+    before grading)."""
     similarity = term_similarity(base)
     out_terms = base.output.term_names
     names = base.input_names
-    beliefs = cell_beliefs(base)
+    beliefs = cell_beliefs(base, cells)
     rules = []
     for cell in base.cells():
         said = beliefs.get(cell)
