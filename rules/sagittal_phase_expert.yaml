@@ -1,6 +1,9 @@
 # Expert gait-phase rules, sagittal plane: a FIRST DRAFT, written from intuition
 # about walking before any tuning on the robot (and left untuned: the learner
-# starts from it, fused with the demonstrator's data).
+# starts from it, fused with the data).
+# The output's words were widened to seven terms, 5 mm apart, over its whole range
+# (issue 15), so that rules from data can say what the robot did up to +-15 mm; the
+# draft's rules keep their words (PS now 5 mm where it was 4, PM 10 where it was 8).
 #
 # phase is the fraction of the current step: 0 when its double support begins,
 # towards 1 when the next one begins; -1 while the robot stands.
@@ -11,7 +14,8 @@
 # - Mid single support: the ZMP sits on the support foot; leave it alone.
 # - Late in single support the body is about to fall onto the swing foot:
 #   hold the hip back a little.
-# - Standing: no phase correction (the error map does the work).
+# - Standing: no phase rule (the integral rules, sagittal_integral_expert.yaml,
+#   take the standing offset).
 # These rules add to the error map's hip shift (rules/sagittal_expert.yaml).
 lnhd: 1
 name: sagittal-phase
@@ -22,7 +26,6 @@ inputs:
   phase:
     range: [-1, 1]
     terms:
-      Standing: tri(-1.5, -1, -0.5)
       Double: tri(-0.25, 0, 0.25)
       Early: tri(0, 0.25, 0.5)
       Mid: tri(0.25, 0.5, 0.75)
@@ -32,14 +35,10 @@ outputs:
   swing:
     range: [-0.015, 0.015]
     unit: m
-    terms:
-      NS: tri(-0.008, -0.004, 0)
-      ZE: tri(-0.004, 0, 0.004)
-      PS: tri(0, 0.004, 0.008)
+    terms: [NB, NM, NS, ZE, PS, PM, PB]   # 5 mm apart over the range
 inference:
   defuzzifier: wavg
 rules:
-  - IF phase is Standing THEN swing is ZE
   - IF phase is Double THEN swing is ZE
   - IF phase is Early THEN swing is PS
   - IF phase is Mid THEN swing is ZE
