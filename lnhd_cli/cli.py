@@ -756,6 +756,9 @@ def train(
     fail_on_fall: bool = typer.Option(False, "--fail-on-fall", help="Exit 1 (after writing "
                                       "everything) if a training walk, or a walk of the "
                                       "trained rules, fell."),
+    record_dd: Optional[str] = typer.Option(None, "--record-dd", help="Write the kept rules' "
+                                            "walk on the training scenario (no exploration) as "
+                                            "a DD log: experience for lnhd extract."),
 ):
     """Improve balance rules by fuzzy reinforcement learning (GARIC-style actor-critic).
 
@@ -778,7 +781,7 @@ def train(
     given = bool(rules or more_rules)
     rules = _default_rules((rules or []) + (more_rules or []))
     names = rule_file_names(rules)
-    check_outputs(folder=out, folder_dirs=["rules"],
+    check_outputs({"--record-dd": record_dd}, folder=out, folder_dirs=["rules"],
                   folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json", *names])
     options.finite(target, "--target-zmp-rms", low=0.0, low_open=True)  # mm, as printed
     training = TrainingOptions(
@@ -811,6 +814,10 @@ def train(
     with console.progress(f"training ({feedback} feedback)", trials) as advance:
         trainer.fit(checkpoint=out_dir / "checkpoint.json", resume=resume, advance=advance)
     before, after = write_training(out_dir, trainer, names, evaluations, replaces=stale)
+    if record_dd:
+        from lnhd_cli.learning.train import record_kept_walk
+
+        record_kept_walk(trainer, record_dd)
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation

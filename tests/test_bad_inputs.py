@@ -119,6 +119,8 @@ FILE_OUTPUTS = {
                              "--out", "run", "--record-dd"],
     "simulate --record-id": ["simulate", "--controller", "none", "--scenario", "short.yaml",
                              "--out", "run", "--record-id"],
+    "train --record-dd": ["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--learn", "all",
+                          "--trials", "1", "--out", "run", "--record-dd"],
 }
 BAD_FILE_TARGETS = [
     (".", "{opt} .: names a folder, not a file"),

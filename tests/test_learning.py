@@ -166,7 +166,8 @@ def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did
                         "sensor_noise: {zmp_std: 0.002}\nseed: 7\n")  # noisy: the seed matters
     out = tmp_path / "train"
     result = run("--quiet", "train", "--trials", "3", "--seed", "1", "--scenario", scenario,
-                 "--eval-scenario", scenario, "--keep", "last", "--out", out)
+                 "--eval-scenario", scenario, "--keep", "last", "--out", out,
+                 "--record-dd", tmp_path / "experience.csv")
     assert result.exit_code == 0, result.stderr
     names = ["sagittal", "frontal", "sagittal_phase", "frontal_phase"]
     for name in [f"rules/{n}.yaml" for n in names] + [
@@ -192,8 +193,15 @@ def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did
     curve = (out / "learning_curve.csv").read_text().splitlines()
     assert curve[-1].split(",")[1] == "0"  # the last walk explores nothing: --keep last walks it
     walked = run("--quiet", "simulate", "--rules", *sorted((out / "rules").glob("*.yaml")),
-                 "--scenario", scenario, "--out", tmp_path / "walk")
+                 "--scenario", scenario, "--out", tmp_path / "walk", "--record-dd",
+                 tmp_path / "walked.csv")
     assert walked.exit_code == 0, walked.stderr
+    # --record-dd: the kept walk as a DD log, the one simulate records of the written rules
+    experience = (tmp_path / "experience.csv").read_text().splitlines()
+    assert experience[:2] == ["# kind: DD", "# source: lnhd train, the kept walk (3 of 3), "
+                              "seed 1, learn phase, init rules"]
+    assert experience[3:] == (tmp_path / "walked.csv").read_text().splitlines()[3:]
+    assert experience[3] == "X,DX,IX,swing,Y,DY,IY,sway,phase,foot"
     again = json.loads((tmp_path / "walk/metrics.json").read_text())
     last = curve[-1].split(",")
     assert (again["zmp_rms_x_m"], again["zmp_rms_y_m"]) == (float(last[2]), float(last[3]))

@@ -34,7 +34,8 @@ from lnhd_cli.robot.gait import SETTLE
 from lnhd_cli.robot.scenario import Scenario
 
 __all__ = ["Trainer", "TrainingOptions", "build_trainer", "Callback", "ProgressCallback",
-           "CheckpointCallback", "score", "reached", "write_training", "evaluate"]
+           "CheckpointCallback", "score", "reached", "write_training", "evaluate",
+           "record_kept_walk"]
 
 CURVE_COLUMNS = ["trial", "explored", "zmp_rms_x_m", "zmp_rms_y_m", "mean_reward", "fell", "steps",
                  "sigma_m"]
@@ -500,6 +501,20 @@ def write_training(out: Path, trainer: Trainer, rule_files: list[str],
                           f"Learning curve ({t.feedback} feedback, seed {t.seed}), walks without "
                           "exploration")
     return before, after
+
+
+def record_kept_walk(trainer: Trainer, path: str) -> dict:
+    """The DD log of the kept rules' walk (without exploration) on the training scenario
+    into ``path`` (``-``: standard output): experience as data for ``lnhd extract``, the
+    same log ``lnhd simulate --rules OUT/rules/*.yaml --record-dd`` records on that
+    scenario. Returns the walk's metrics."""
+    from lnhd_cli.robot.simulate import record_logs, walk
+
+    walker, ticks = walk(trainer.scenario, FuzzyController(trainer.learned_rule_bases_))
+    record_logs(ticks, dd=path, id_=None, source=(
+        f"lnhd train, the kept walk ({trainer.kept_trial_} of {len(trainer.curve_)}), seed "
+        f"{trainer.seed}, learn {trainer.learn}, init {trainer.init}"))
+    return walker.metrics()
 
 
 def evaluate(rule_bases: list[RuleBase], scenarios: dict[str, Scenario]) -> dict[str, dict]:
