@@ -341,7 +341,8 @@ def infer(
 @app.command()
 @_reports_errors
 def extract(
-    data: str = typer.Argument(..., help="Sensor log CSV ('-' for stdin)."),
+    data: List[str] = typer.Argument(..., help="Sensor log CSV ('-' for stdin); several logs "
+                                     "with the same kind and reliability are pooled."),
     schema: str = typer.Option(..., "--schema", help="Rule base giving the variables and terms."),
     kind: Optional[str] = typer.Option(None, "--kind", help="DD or ID (default: the log's "
                                        "'# kind:' line, else the schema's DR -> DD, IR -> ID)."),
@@ -352,7 +353,8 @@ def extract(
     output: str = typer.Option("-", "-o", "--output", help="NFRB YAML ('-' for stdout)."),
     report: Optional[str] = typer.Option(None, "--report", help="Write the extraction report JSON."),
 ):
-    """Extract a rule base with degrees of belief (NFRB) from a DD or ID log.
+    """Extract a rule base with degrees of belief (NFRB) from a DD or ID log (or several,
+    their rows pooled).
 
     Example: lnhd extract data/sagittal_dd_synthetic.csv --schema rules/sagittal_expert.yaml
     -o nfrb.yaml
@@ -368,10 +370,10 @@ def extract(
     for name in ("threshold", "aggregate"):
         options.refuse(f"--{name}", "is used only by --method heuristic",
                        when=method == "direct" and options.given(name))
-    _single_stdin([data, schema])
+    _single_stdin([*data, schema])
     schema_base, _ = _load_rules(schema)
-    text, name = read_text(data)
-    extractor, warnings = extract_log(text, name, schema_base, schema_file=schema, kind=kind,
+    logs = [read_text(path) for path in data]
+    extractor, warnings = extract_log(logs, None, schema_base, schema_file=schema, kind=kind,
                                       method=method, threshold=threshold, aggregate=aggregate)
     for warning in warnings:
         console.warn(warning)
@@ -817,7 +819,8 @@ def train(
     if record_dd:
         from lnhd_cli.learning.train import record_kept_walk
 
-        record_kept_walk(trainer, record_dd)
+        record_kept_walk(trainer, record_dd, "stdin" if scenario == "-" else
+                         scenario or "the default scenario")
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation

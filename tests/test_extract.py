@@ -165,3 +165,33 @@ def test_infer_table_renames_a_clashing_output_column_and_counts_unfired_rows():
     assert done.warnings == ["in.csv already has a column u; the result is written as u_inferred",
                              "no rule fired (or an input was missing) on 1 of 2 rows: their "
                              "output cell is empty"]
+
+
+def test_several_logs_are_pooled_row_after_row_when_they_agree(run, tmp_path):
+    rows = ["0.1,0.2", "0.2,0.1", "0.3,0.9", "0,0", "0.4,0.4", "0.9,0.8", "0.7,0.6", "0.6,0.3"]
+    (tmp_path / "schema.yaml").write_text(SCHEMA.to_yaml())
+    (tmp_path / "all.csv").write_text("# kind: DD\nX,u\n" + "\n".join(rows) + "\n")
+    (tmp_path / "a.csv").write_text("# kind: DD\nX,u\n" + "\n".join(rows[:3]) + "\n")
+    (tmp_path / "b.csv").write_text("# kind: DD\nu,X\n" + "\n".join(
+        ",".join(reversed(r.split(","))) for r in rows[3:]) + "\n")  # columns by name
+    one = run("extract", tmp_path / "all.csv", "--schema", tmp_path / "schema.yaml")
+    two = run("extract", tmp_path / "a.csv", tmp_path / "b.csv", "--schema", tmp_path / "schema.yaml")
+    assert one.exit_code == two.exit_code == 0, two.stderr
+    pooled, alone = load_rule_base(two.stdout), load_rule_base(one.stdout)
+    assert pooled.rules == alone.rules and pooled.rules
+    assert pooled.meta["extracted_from"] == f"{tmp_path / 'a.csv'} + {tmp_path / 'b.csv'}"
+    (tmp_path / "c.csv").write_text("# kind: DD\n# reliability: 0.5\nX,u\n0.5,0.5\n")
+    bad = run("extract", tmp_path / "a.csv", tmp_path / "c.csv", "--schema", tmp_path / "schema.yaml")
+    assert bad.exit_code == 2 and bad.stdout == ""
+    assert bad.stderr == (f"error: {tmp_path / 'c.csv'}: reliability 0.5 differs from "
+                          f"{tmp_path / 'a.csv'}'s 1.0: logs are pooled only when they agree "
+                          "(extract them apart and fuse the rule bases, with a reliability each)\n")
+
+
+def test_a_log_without_the_columns_a_rule_base_needs_is_exit_2_and_writes_nothing(run, tmp_path):
+    log = tmp_path / "dd.csv"
+    log.write_text("# kind: DD\nX,DX,swing,phase,foot\n0.001,0,0.002,0.5,1\n")
+    out = tmp_path / "nfrb.yaml"
+    result = run("extract", log, "--schema", ROOT / "rules/sagittal_integral_expert.yaml", "-o", out)
+    assert result.exit_code == 2 and not out.exists()
+    assert result.stderr.count("\n") == 1 and "IX" in result.stderr, result.stderr

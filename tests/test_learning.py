@@ -22,6 +22,33 @@ EVALUATION = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
 START = [load_rule_base((ROOT / "rules/start" / f"{n}.yaml").read_text())
          for n in ("sagittal", "frontal", "sagittal_phase", "frontal_phase")]
 SHORT = Scenario(duration=2.0, gait={"steps": 2}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
+# the expert's knowledge before any data: the tuned error maps and the untuned phase drafts
+EXPERT = [load_rule_base((ROOT / "rules" / f"{n}_expert.yaml").read_text())
+          for n in ("sagittal", "frontal", "sagittal_phase", "frontal_phase")]
+# a phase rule base with a term four rules share (NS ZE PS at -4, 0, 4 mm)
+SHARED_TERMS = load_rule_base("""
+lnhd: 1
+name: sagittal-phase
+kind: DR
+inputs:
+  phase:
+    range: [-1, 1]
+    terms: {Standing: 'tri(-1.5, -1, -0.5)', Double: 'tri(-0.25, 0, 0.25)',
+            Early: 'tri(0, 0.25, 0.5)', Mid: 'tri(0.25, 0.5, 0.75)', Late: 'tri(0.5, 0.75, 1)',
+            End: 'tri(0.75, 1, 1.25)'}
+outputs:
+  swing:
+    range: [-0.015, 0.015]
+    terms: {NS: 'tri(-0.008, -0.004, 0)', ZE: 'tri(-0.004, 0, 0.004)', PS: 'tri(0, 0.004, 0.008)'}
+inference: {defuzzifier: wavg}
+rules:
+  - IF phase is Standing THEN swing is ZE
+  - IF phase is Double THEN swing is ZE
+  - IF phase is Early THEN swing is PS
+  - IF phase is Mid THEN swing is ZE
+  - IF phase is Late THEN swing is NS
+  - IF phase is End THEN swing is ZE
+""")
 
 
 def test_rule_shares_are_the_derivative_of_wavg_in_each_centre():
@@ -40,7 +67,7 @@ def test_rule_shares_are_the_derivative_of_wavg_in_each_centre():
 
 
 def test_a_learned_rule_base_names_its_moved_terms_by_place_and_loads_back_unchanged(run, tmp_path):
-    actor = RuleBaseActor(START[2])  # NS ZE PS at -4, 0, 4 mm; ZE is shared by four rules
+    actor = RuleBaseActor(SHARED_TERMS)  # NS ZE PS at -4, 0, 4 mm; ZE is shared by four rules
     centres = actor.centres_.copy()
     # Double (ZE) up 1.1 mm, Early (PS) down 0.7 mm, Mid (ZE) and End (ZE) both to +15 mm
     centres[[1, 2, 3, 5]] += [0.0011, -0.0007, 0.015, 0.015]
@@ -83,7 +110,7 @@ def test_the_response_model_identifies_a_smooth_lagged_plant():
 
 def _linear_walks(feedback: FeedbackSignal, settings: LearnerSettings, walks: int):
     """The agent on a plant whose ZMP error is e0 + h * (phase offsets): its own closed loop."""
-    base = START[2]
+    base = SHARED_TERMS  # its Standing rule takes the walk's first ticks
     actor = RuleBaseActor(base)
     wiring = Wiring.of(base)
     ticks = 300
@@ -143,7 +170,7 @@ def test_resume_reaches_the_same_result_as_an_uninterrupted_run(tmp_path):
 @pytest.mark.parametrize("seed", [0, 1])
 def test_a_short_training_run_beats_its_start_on_the_biped(seed):
     scenario = Scenario(duration=3.0, gait={"steps": 4}, payload={"mass": 0.3, "offset": [0.03, 0, 0]})
-    trainer = Trainer(START, scenario, evaluation=EVALUATION, trials=5, seed=seed).fit()
+    trainer = Trainer(EXPERT, scenario, evaluation=EVALUATION, trials=5, seed=seed).fit()
     start = score(trainer.curve_[0])
     greedy = [score(r) for r in trainer.curve_ if not r["explored"]]
     assert trainer.curve_[trainer.kept_trial_ - 1]["explored"] == 0
@@ -169,7 +196,8 @@ def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did
                  "--eval-scenario", scenario, "--keep", "last", "--out", out,
                  "--record-dd", tmp_path / "experience.csv")
     assert result.exit_code == 0, result.stderr
-    names = ["sagittal", "frontal", "sagittal_phase", "frontal_phase"]
+    names = ["sagittal", "frontal", "sagittal_phase", "frontal_phase", "sagittal_integral",
+             "frontal_integral"]
     for name in [f"rules/{n}.yaml" for n in names] + [
             "learning_curve.csv", "critic.json", "metrics.json", "learning_curve.png",
             "manifest.json", "checkpoint.json", "rules_diff.md"]:
@@ -188,7 +216,9 @@ def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did
     assert (out / "learning_curve.csv").read_text().splitlines()[0] == \
         "trial,explored,zmp_rms_x_m,zmp_rms_y_m,mean_reward,fell,steps,sigma_m"
     metrics = json.loads((out / "metrics.json").read_text())
-    assert metrics["learned_rule_bases"] == ["rules/sagittal_phase.yaml", "rules/frontal_phase.yaml"]
+    assert metrics["learned_rule_bases"] == ["rules/sagittal_phase.yaml", "rules/frontal_phase.yaml",
+                                             "rules/sagittal_integral.yaml",
+                                             "rules/frontal_integral.yaml"]
     assert (out / "rules/sagittal.yaml").read_text() == (ROOT / "rules/start/sagittal.yaml").read_text()
     curve = (out / "learning_curve.csv").read_text().splitlines()
     assert curve[-1].split(",")[1] == "0"  # the last walk explores nothing: --keep last walks it
@@ -198,8 +228,8 @@ def test_train_writes_every_rule_base_and_simulate_walks_them_as_the_learner_did
     assert walked.exit_code == 0, walked.stderr
     # --record-dd: the kept walk as a DD log, the one simulate records of the written rules
     experience = (tmp_path / "experience.csv").read_text().splitlines()
-    assert experience[:2] == ["# kind: DD", "# source: lnhd train, the kept walk (3 of 3), "
-                              "seed 1, learn phase, init rules"]
+    assert experience[:2] == ["# kind: DD", f"# source: lnhd train on {scenario}, the kept walk "
+                              "(3 of 3), seed 1, learn phase, init rules"]
     assert experience[3:] == (tmp_path / "walked.csv").read_text().splitlines()[3:]
     assert experience[3] == "X,DX,IX,swing,Y,DY,IY,sway,phase,foot"
     again = json.loads((tmp_path / "walk/metrics.json").read_text())

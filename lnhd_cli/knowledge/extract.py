@@ -28,7 +28,7 @@ import numpy as np
 
 from lnhd_cli.errors import DataError, InputError, mention
 from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
-from lnhd_cli.knowledge.logs import Log, read_log_in_frame, read_metadata
+from lnhd_cli.knowledge.logs import Log, pooled, read_log_in_frame, read_metadata
 
 METHODS = ("direct", "heuristic")
 AGGREGATES = ("sum", "mean", "max")
@@ -158,22 +158,29 @@ def check_log_kind(schema: RuleBase, declared: str | None, requested: str | None
     return []
 
 
-def extract_log(text: str, file: str, schema: RuleBase, *, schema_file: str,
-                kind: str | None = None, method: str = "direct", threshold: float = 0.5,
-                aggregate: str = "sum") -> tuple[RuleExtractor, list[str]]:
+def extract_log(text: str | list[tuple[str, str]], file: str | None, schema: RuleBase, *,
+                schema_file: str, kind: str | None = None, method: str = "direct",
+                threshold: float = 0.5, aggregate: str = "sum") -> tuple[RuleExtractor, list[str]]:
     """``lnhd extract`` as one call: read the log text against ``schema`` (in the
-    left-foot frame where its output says ``mirror: foot``) and fit.
+    left-foot frame where its output says ``mirror: foot``) and fit. ``text`` may be a
+    list of (text, file) logs instead, pooled into one (:func:`~lnhd_cli.knowledge.logs.pooled`).
 
     Returns the fitted :class:`RuleExtractor` and the warnings for the user, who sees
     them only once the extraction succeeded (an error stays one line).
     """
-    declared = read_metadata(text, file).get("kind")
-    warnings = check_log_kind(schema, declared, kind, log_file=file, schema_file=schema_file)
-    log = read_log_in_frame(text, file, schema, kind=kind)
-    extractor = RuleExtractor(method=method, threshold=threshold, aggregate=aggregate).fit(log, schema)
-    if log.ignored_columns:
-        warnings.append(f"{file}: columns not in the schema are ignored: "
-                        f"{', '.join(log.ignored_columns)}")
+    sources = [(text, file)] if isinstance(text, str) else list(text)
+    warnings, logs = [], []
+    for log_text, log_file in sources:
+        declared = read_metadata(log_text, log_file).get("kind")
+        warnings += check_log_kind(schema, declared, kind, log_file=log_file,
+                                   schema_file=schema_file)
+        log = read_log_in_frame(log_text, log_file, schema, kind=kind)
+        if log.ignored_columns:
+            warnings.append(f"{log_file}: columns not in the schema are ignored: "
+                            f"{', '.join(log.ignored_columns)}")
+        logs.append(log)
+    extractor = RuleExtractor(method=method, threshold=threshold, aggregate=aggregate).fit(
+        pooled(logs), schema)
     return extractor, warnings
 
 

@@ -111,6 +111,39 @@ class Log:
         return float(self.meta.get("reliability", 1.0))
 
 
+def pooled(logs: list[Log]) -> Log:
+    """Several logs read against one rule base as one log: their rows one after another.
+
+    The logs must agree on their kind and reliability (a reliability is a log's, not a
+    row's: logs that differ are extracted apart and fused with their reliabilities).
+    """
+    if len(logs) == 1:
+        return logs[0]
+    first = logs[0]
+    for log in logs[1:]:
+        for what, mine, theirs in (("kind", first.kind, log.kind),
+                                   ("reliability", first.reliability, log.reliability)):
+            if mine != theirs:
+                raise DataError(f"{what} {theirs} differs from {first.file}'s {mine}: logs are "
+                                "pooled only when they agree (extract them apart and fuse the "
+                                "rule bases, with a reliability each)", file=log.file)
+    columns = {}
+    for name in first.columns:
+        fuzzy, offset = {}, 0
+        for log in logs:
+            fuzzy.update({row + offset: datum for row, datum in log.columns[name].fuzzy.items()})
+            offset += log.rows_read
+        low = np.concatenate([log.columns[name].low for log in logs])
+        crisp = all(log.columns[name].low is log.columns[name].high for log in logs)
+        high = low if crisp else np.concatenate([log.columns[name].high for log in logs])
+        columns[name] = Column(name, low, high, fuzzy)  # crisp: one array, the fast path
+    return Log(file=" + ".join(log.file for log in logs), meta=dict(first.meta), columns=columns,
+               rows_read=sum(log.rows_read for log in logs),
+               rows_missing=sum(log.rows_missing for log in logs),
+               ignored_columns=list(dict.fromkeys(c for log in logs for c in log.ignored_columns)),
+               usable=np.concatenate([log.usable for log in logs]))
+
+
 class Metadata(dict):
     """``# key: value`` lines as a mapping; ``lines`` gives each key's line number."""
 

@@ -503,17 +503,17 @@ def write_training(out: Path, trainer: Trainer, rule_files: list[str],
     return before, after
 
 
-def record_kept_walk(trainer: Trainer, path: str) -> dict:
+def record_kept_walk(trainer: Trainer, path: str, scenario: str = "the training scenario") -> dict:
     """The DD log of the kept rules' walk (without exploration) on the training scenario
     into ``path`` (``-``: standard output): experience as data for ``lnhd extract``, the
     same log ``lnhd simulate --rules OUT/rules/*.yaml --record-dd`` records on that
-    scenario. Returns the walk's metrics."""
+    scenario (``scenario`` names it in the log's source line). Returns the walk's metrics."""
     from lnhd_cli.robot.simulate import record_logs, walk
 
     walker, ticks = walk(trainer.scenario, FuzzyController(trainer.learned_rule_bases_))
     record_logs(ticks, dd=path, id_=None, source=(
-        f"lnhd train, the kept walk ({trainer.kept_trial_} of {len(trainer.curve_)}), seed "
-        f"{trainer.seed}, learn {trainer.learn}, init {trainer.init}"))
+        f"lnhd train on {scenario}, the kept walk ({trainer.kept_trial_} of "
+        f"{len(trainer.curve_)}), seed {trainer.seed}, learn {trainer.learn}, init {trainer.init}"))
     return walker.metrics()
 
 
