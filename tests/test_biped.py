@@ -194,11 +194,11 @@ def test_rule_bases_on_one_plane_add_and_a_mirror_reflects_right_foot_steps(tmp_
     phase = load_rule_base((ROOT / "rules/frontal_phase_expert.yaml").read_text())
     error_map = load_rule_base((ROOT / "rules/frontal_expert.yaml").read_text())
     alone = FuzzyController([phase])
-    assert alone(_Obs(phase=0.5, foot=1)) == pytest.approx((0.0, 0.008))  # Mid: PM, left foot
-    assert alone(_Obs(phase=0.5, foot=-1)) == pytest.approx((0.0, -0.008))  # reflected
+    assert alone(_Obs(phase=0.5, foot=1)) == pytest.approx((0.0, 0.010))  # Mid: PM, left foot
+    assert alone(_Obs(phase=0.5, foot=-1)) == pytest.approx((0.0, -0.010))  # reflected
     both = FuzzyController([error_map, phase])
     map_only = FuzzyController([error_map])(_Obs(y=0.004, phase=0.5, foot=1))[1]
-    assert both(_Obs(y=0.004, phase=0.5, foot=1))[1] == pytest.approx(map_only + 0.008)
+    assert both(_Obs(y=0.004, phase=0.5, foot=1))[1] == pytest.approx(map_only + 0.010)
     assert [wiring.plane for _, wiring in both.parts] == [1, 1]  # both frontal
 
 

@@ -53,7 +53,7 @@ def rows(path):
     ("sweep:\n  seed: [0, 1, 0]\n", "3:16", "sweep.seed.2: 0 is given twice"),
     ("sweep:\n  op: [prod, product]\n", "3:14", "sweep.op.1: prod is given twice"),
     ("sweep:\n  sources: [expert, nobody]\n", "3:21", "sweep.sources.1: Input should be "
-     "'expert', 'data' or 'both'"),
+     "'expert', 'data', 'both', 'experience', 'expert+experience' or 'lnhd'"),
     ("sweep:\n  opp: [mean]\n", "3:3", "sweep.opp: unknown field"),
     ("trials: -1\n", "2:1", "trials: Input should be greater than or equal to 0"),
     ("evaluate: [short.yaml, nope.yaml]\n", "2:24", "evaluate.1: no such file: nope.yaml"),
@@ -188,12 +188,18 @@ def test_start_rule_bases_by_source():
     from lnhd_cli.knowledge.start import build_start, start_paths, start_rule_bases
 
     parts = build_start()
-    fused = start_rule_bases(parts, "both")
-    assert [b.to_yaml() for b in fused] == [open(p).read() for p in start_paths()]
+    default = start_rule_bases(parts, "lnhd")
+    assert [b.to_yaml() for b in default] == [open(p).read() for p in start_paths()]
+    # the default start: the maps with the demonstrator's rules, the rest with experience
+    assert [b.to_yaml() for b in default[:2]] == [b.to_yaml() for b in start_rule_bases(
+        parts, "both")[:2]]
+    assert [b.to_yaml() for b in default[2:]] == [b.to_yaml() for b in start_rule_bases(
+        parts, "expert+experience")[2:]]
     assert start_rule_bases(parts, "expert")[0] is parts[0].expert
     assert start_rule_bases(parts, "data")[0] is parts[0].nfrb
+    assert start_rule_bases(parts, "experience")[0] is parts[0].experience
     other = start_rule_bases(parts, "both", op="wavg", alpha=0.9)
-    assert [b.to_yaml() for b in other] != [b.to_yaml() for b in fused]
+    assert [b.to_yaml() for b in other] != [b.to_yaml() for b in start_rule_bases(parts, "both")]
 
 
 def test_shipped_sweep_validates():

@@ -1,11 +1,23 @@
 """The default LNHD start: the shipped expert rules fused with rules from the shipped logs.
 
-Per rule base of the controller (the error map and the gait-phase rules, per
-plane): the NFRB extracted (Wang-Mendel) from the demonstrator's DD log against
-the expert's rule base, fused with it by the weighted mean (alpha 0.5). The
-results are shipped in ``rules/start/`` (remade by ``python rules/make_start.py``,
-the same steps as shell commands) and are what ``lnhd simulate`` and
-``lnhd train`` use when given no rule bases.
+Six parts, per plane: the error map, the gait-phase rules and the integral rules
+(docs/learning.md). Each grows from the expert's rule base (:data:`EXPERT_SOURCES`)
+and the data that knows that part (:data:`DEFAULT_DATA`):
+
+- the error maps from the **demonstrator** (``data/biped_demo_dd.csv``: a map of
+  the error, walking the payload scenario), fused by the normalized weighted mean
+  with alpha 0.5;
+- the phase and integral rules from **experience** (``data/experience/*_dd.csv``:
+  lnhd's own walks, the kept rules of 25 walks of learning on each scenario that is
+  not held out, pooled), fused by the normalized weighted mean with alpha 0.25 (the
+  robot's experience weighs three times the expert's untuned drafts).
+
+Every NFRB is extracted by heuristic matching (:data:`EXTRACTION`) against the
+expert's rule base, frontal rows in the support-foot frame. The results are shipped
+in ``rules/start/`` (remade by ``python rules/make_start.py``, the same steps as the
+shell commands docs/learning.md gives) and are what ``lnhd simulate`` and ``lnhd
+train`` use when given no rule bases. :func:`start_rule_bases` gives the other starts
+of the same parts (each source alone, the expert with one source).
 """
 
 from __future__ import annotations
@@ -17,19 +29,35 @@ from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase, load_rule_base
 from lnhd_cli.knowledge.extract import RuleExtractor
 from lnhd_cli.knowledge.fuse import fuse
-from lnhd_cli.knowledge.logs import read_log_in_frame
+from lnhd_cli.knowledge.logs import pooled, read_log_in_frame
 from lnhd_cli.shipped import shipped_path
 
 DEMONSTRATION = "data/biped_demo_dd.csv"
+EXPERIENCE = "data/experience"  # every *_dd.csv in it, pooled
 # name in rules/start/ -> the expert's rule base it grows from
 EXPERT_SOURCES = {
     "sagittal": "rules/sagittal_expert.yaml",
     "frontal": "rules/frontal_expert.yaml",
     "sagittal_phase": "rules/sagittal_phase_expert.yaml",
     "frontal_phase": "rules/frontal_phase_expert.yaml",
+    "sagittal_integral": "rules/sagittal_integral_expert.yaml",
+    "frontal_integral": "rules/frontal_integral_expert.yaml",
 }
-FUSION = {"op": "wavg", "alpha": 0.5}
-SOURCES = ("expert", "data", "both")  # which knowledge a start is built from
+# the data each part of the default start fuses with its expert's rules, and how
+DEFAULT_DATA = {"sagittal": "demonstration", "frontal": "demonstration",
+                "sagittal_phase": "experience", "frontal_phase": "experience",
+                "sagittal_integral": "experience", "frontal_integral": "experience"}
+FUSIONS = {"demonstration": {"op": "wavg", "alpha": 0.5},
+           "experience": {"op": "wavg", "alpha": 0.25}}
+FUSION = FUSIONS["demonstration"]  # a sweep's expert + data start without an operator of its own
+EXTRACTION = {"method": "heuristic", "aggregate": "sum", "threshold": 0.5}
+# which knowledge a start is built from: data = the demonstrator's, both = expert + demonstrator
+SOURCES = ("expert", "data", "both", "experience", "expert+experience", "lnhd")
+
+
+def experience_logs() -> list[str]:
+    """The shipped experience logs, in name order."""
+    return [str(p) for p in sorted(shipped_path(EXPERIENCE).glob("*_dd.csv"))]
 
 
 # the balance channels and outputs in metres, by plane: what a start for another robot scales
@@ -67,46 +95,71 @@ def start_paths() -> list[str]:
 
 @dataclass
 class StartPart:
-    """One part of the start: the expert's rule base, its NFRB, the fused UFRB and both reports."""
+    """One part of the start: the expert's rule base, the NFRB of each data source, the
+    fused UFRB of the default start and the reports."""
 
     name: str
     expert: RuleBase
-    nfrb: RuleBase
-    ufrb: RuleBase
-    extraction: dict
-    fusion: dict
+    nfrb: RuleBase  # from the demonstrator's log
+    experience: RuleBase  # from the experience logs
+    ufrb: RuleBase  # the default start's: the expert fused with DEFAULT_DATA[name]
+    extraction: dict  # the demonstrator's extraction report
+    experience_extraction: dict
+    fusion: dict  # the default start's fusion report
+
+    def data(self, source: str) -> RuleBase:
+        """The NFRB of ``source`` (``demonstration`` or ``experience``)."""
+        return self.nfrb if source == "demonstration" else self.experience
+
+
+def _extracted(texts: list[tuple[str, str]], expert: RuleBase) -> RuleExtractor:
+    logs = [read_log_in_frame(text, file, expert) for text, file in texts]
+    return RuleExtractor(**EXTRACTION).fit(pooled(logs), expert)
 
 
 def build_start(expert_paths: dict[str, str] | None = None, demonstration: str | None = None,
-                **fusion) -> list[StartPart]:
-    """Extract and fuse every part of the start from the shipped (or given) files; ``fusion``
-    is the operator ``op`` and its parameters (default :data:`FUSION`)."""
+                experience: list[str] | None = None, **fusion) -> list[StartPart]:
+    """Extract and fuse every part of the start from the shipped (or given) files.
+    ``fusion``: the operator ``op`` and its parameters for every part (default: per data
+    source, :data:`FUSIONS`)."""
     expert_paths = expert_paths or {k: str(shipped_path(v)) for k, v in EXPERT_SOURCES.items()}
-    log_path = demonstration or str(shipped_path(DEMONSTRATION))
-    log_text = read_text(log_path)[0]
+    demo = [read_text(demonstration or str(shipped_path(DEMONSTRATION)))]
+    lived = [read_text(path) for path in (experience or experience_logs())]
     parts = []
     for name, path in expert_paths.items():
         expert = load_rule_base(read_text(path)[0], path)
-        log = read_log_in_frame(log_text, log_path, expert)
-        extractor = RuleExtractor().fit(log, expert)
-        fused, report = fuse_part(expert, extractor.rule_base_, **(fusion or FUSION))
-        parts.append(StartPart(name, expert, extractor.rule_base_, fused, extractor.report_, report))
+        nfrb, learned = _extracted(demo, expert), _extracted(lived, expert)
+        source = DEFAULT_DATA.get(name, "demonstration")
+        data = nfrb if source == "demonstration" else learned
+        fused, report = fuse_part(expert, data.rule_base_, source, **(fusion or FUSIONS[source]))
+        parts.append(StartPart(name, expert, nfrb.rule_base_, learned.rule_base_, fused,
+                               nfrb.report_, learned.report_, report))
     return parts
 
 
-def fuse_part(expert: RuleBase, nfrb: RuleBase, *, op: str, **params) -> tuple[RuleBase, dict]:
-    """One part's UFRB: the expert's rules (first) fused with the NFRB (second) by ``op``
-    with its parameters."""
-    return fuse([expert, nfrb], ["expert", "data"], op=op, **params)
+def fuse_part(expert: RuleBase, nfrb: RuleBase, source: str = "data", *, op: str,
+              **params) -> tuple[RuleBase, dict]:
+    """One part's UFRB: the expert's rules (first) fused with an NFRB (second, labelled
+    ``source``) by ``op`` with its parameters, the sources normalized."""
+    return fuse([expert, nfrb], ["expert", source], op=op, **params)
 
 
 def start_rule_bases(parts: list[StartPart], sources: str, **fusion) -> list[RuleBase]:
-    """A start from ``parts``: the experts' rules alone, the NFRBs alone, or both fused by
-    ``fusion`` (the operator ``op`` and its parameters; default :data:`FUSION`)."""
+    """A start from ``parts``: the experts' rules alone (``expert``), an NFRB alone
+    (``data``: the demonstrator's; ``experience``), the expert fused with one of them
+    (``both``: with the demonstrator's; ``expert+experience``) by ``fusion`` (the operator
+    ``op`` and its parameters; default: that source's in :data:`FUSIONS`), or the default
+    start (``lnhd``)."""
     if sources == "expert":
         return [part.expert for part in parts]
     if sources == "data":
         return [part.nfrb for part in parts]
-    if sources == "both":
-        return [fuse_part(part.expert, part.nfrb, **(fusion or FUSION))[0] for part in parts]
+    if sources == "experience":
+        return [part.experience for part in parts]
+    if sources == "lnhd":
+        return [part.ufrb for part in parts]
+    if sources in ("both", "expert+experience"):
+        source = "demonstration" if sources == "both" else "experience"
+        return [fuse_part(part.expert, part.data(source), source,
+                          **(fusion or FUSIONS[source]))[0] for part in parts]
     raise InputError(f"unknown sources '{sources}': use {', '.join(SOURCES)}")

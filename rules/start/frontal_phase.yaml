@@ -2,12 +2,11 @@ lnhd: 1
 name: frontal-phase+frontal-phase-nfrb
 kind: DR
 source: fused
-description: Uniform rule base fused from expert, data with wavg.
+description: Uniform rule base fused from expert, experience with wavg.
 inputs:
   phase:
     range: [-1.0, 1.0]
     terms:
-      Standing: tri(-1.5, -1, -0.5)
       Double: tri(-0.25, 0, 0.25)
       Early: tri(0, 0.25, 0.5)
       Mid: tri(0.25, 0.5, 0.75)
@@ -19,9 +18,13 @@ outputs:
     unit: m
     mirror: foot
     terms:
-      ZE: tri(-0.004, 0, 0.004)
-      PS: tri(0, 0.004, 0.008)
-      PM: tri(0.004, 0.008, 0.012)
+      NB: tri(-0.015, -0.015, -0.01)
+      NM: tri(-0.015, -0.01, -0.005)
+      NS: tri(-0.01, -0.005, 0)
+      ZE: tri(-0.005, 0, 0.005)
+      PS: tri(0, 0.005, 0.01)
+      PM: tri(0.005, 0.01, 0.015)
+      PB: tri(0.01, 0.015, 0.015)
 inference:
   and: min
   implication: min
@@ -30,59 +33,70 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- if: {phase: Standing}
-  then: ZE
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-    conflict: [PM]
 - if: {phase: Double}
-  then: ZE
-  dob: 1.0
+  then: PB
+  dob: 0.27940470557109987
   meta:
     sources:
-      expert: 1.0
-      data: null
-    op: kept
-    conflict: [PM]
-- if: {phase: Early}
-  then: PM
-  dob: 0.9666666666666672
-  meta:
-    sources:
-      expert: 1.0
-      data: 0.933333333333
+      expert: 0.0
+      experience: 0.372539607428
     op: wavg
-- if: {phase: Mid}
-  then: PM
-  dob: 1.0
-  meta:
-    sources:
-      expert: 1.0
-      data: null
-    op: kept
-- if: {phase: Late}
+    conflict: [ZE]
+    before:
+      expert: ZE 1
+      experience: PB 0.37254
+- if: {phase: Early}
   then: PS
-  dob: 1.0
+  dob: 0.5653814408695912
   meta:
     sources:
-      expert: 1.0
-      data: null
-    op: kept
+      expert: 0.5
+      experience: 0.587175254493
+    op: wavg
+    conflict: [PM]
+    before:
+      expert: PM 1
+      experience: PS 0.587175
+- if: {phase: Mid}
+  then: NS
+  dob: 0.75
+  meta:
+    sources:
+      expert: 0.0
+      experience: 1.0
+    op: wavg
+    conflict: [PM]
+    before:
+      expert: PM 1
+      experience: NS 1
+- if: {phase: Late}
+  then: NM
+  dob: 0.6627551500963301
+  meta:
+    sources:
+      expert: 0.0
+      experience: 0.883673533462
+    op: wavg
+    conflict: [PS]
+    before:
+      expert: PS 1
+      experience: NM 0.883674
 - if: {phase: End}
-  then: ZE
-  dob: 1.0
+  then: NB
+  dob: 0.4490016416004142
   meta:
     sources:
-      expert: 1.0
-      data: null
-    op: kept
+      expert: 0.0
+      experience: 0.598668855467
+    op: wavg
+    conflict: [ZE]
+    before:
+      expert: ZE 1
+      experience: NB 0.598669
 meta:
-  fused_from: [expert, data]
+  fused_from: [expert, experience]
   op: wavg
-  conflicts: 2
+  normalized: true
+  conflicts: 5
   gaps: []
   filled: 0
