@@ -888,19 +888,23 @@ def examples(
 def pipeline(
     out: str = typer.Option("runs/pipeline", "--out", help="Folder for report.md and the rest."),
     quick: bool = typer.Option(False, "--quick", help="Seconds, not minutes: short walks, "
-                               "1 seed, 3 walks per run, 1 held-out scenario."),
-    seeds: Optional[int] = typer.Option(None, "--seeds", help="Seeds per configuration "
-                                        "(default 5, quick 1)."),
-    trials: Optional[int] = typer.Option(None, "--trials", help="Walks per training run "
-                                         "(default 25, quick 3)."),
+                               "1 seed, few walks per run, 1 held-out scenario."),
+    seeds: Optional[int] = typer.Option(None, "--seeds", help="Seeds per comparison "
+                                        "(default 10, quick 1)."),
+    trials: Optional[int] = typer.Option(None, "--trials", help="Walks per transfer run on the "
+                                         "training scenario (default 25, quick 3)."),
+    task_walks: Optional[int] = typer.Option(None, "--task-walks", help="Walks per run on each "
+                                             "held-out task (default 10, quick 2)."),
     workers: int = typer.Option(2, "--workers", help="Training processes at a time."),
 ):
     """The whole chain on the shipped rules and data, ending in report.md.
 
-    Build the LNHD start (NFRBs from the demonstrator's log fused with the expert
-    rules), walk it, train it with numeric and fuzzy feedback over several seeds,
-    compare walks to a target from the drafts and from random starts, and measure
-    everything on scenarios never used in training or tuning.
+    Build the LNHD start (the expert's rules fused with NFRBs from the demonstrator's log and
+    from lnhd's experience logs), train every start (the LNHD start, each source alone, the
+    expert with one source, random rules) on each held-out task itself and measure what
+    learning costs there (walks to a target, cost of the first walks, falls, with bootstrap
+    intervals), then train the LNHD start on the training scenario and walk it on scenarios
+    never used in training or tuning.
 
     Example: lnhd pipeline --quick --out runs/pipeline-quick
     """
@@ -908,33 +912,36 @@ def pipeline(
     import time
 
     from lnhd_cli.artifacts import check_out_dir, recording_writes, write_manifest
-    from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES
-    from lnhd_cli.learning.pipeline import (DRAFTS, SEEN, TRAINING, UNSEEN, run_pipeline,
-                                            scenario_path)
+    from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, experience_logs
+    from lnhd_cli.learning.pipeline import (SEEN, TASK_WALKS, TRAINING, UNSEEN, count_runs,
+                                            run_pipeline, scenario_path)
     from lnhd_cli.shipped import shipped_path
 
-    n_seeds = seeds if seeds is not None else (1 if quick else 5)
+    n_seeds = seeds if seeds is not None else (1 if quick else 10)
     n_trials = trials if trials is not None else (3 if quick else 25)
-    if n_seeds < 1 or n_trials < 1:
-        raise InputError("--seeds and --trials must be at least 1")
+    n_walks = task_walks if task_walks is not None else (2 if quick else TASK_WALKS)
+    if n_seeds < 1 or n_trials < 1 or n_walks < 1:
+        raise InputError("--seeds, --trials and --task-walks must be at least 1")
     if workers < 1:
         raise InputError("--workers must be at least 1")
     out_dir = check_out_dir(out)
     started = time.monotonic()  # minutes of work: a line per stage and run, with the time so far
-    console.message(f"pipeline: {5 * n_seeds} training runs of {n_trials} walks, {workers} at a "
-                    f"time, into {out_dir}")
-    with console.progress("training runs", 5 * n_seeds, lines=True) as advance, \
+    runs = count_runs(n_seeds, quick)
+    console.message(f"pipeline: {runs} training runs ({n_walks} walks on a held-out task, "
+                    f"{n_trials} on {TRAINING}), {workers} at a time, into {out_dir}")
+    with console.progress("training runs", runs, lines=True) as advance, \
             recording_writes() as written:
-        metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, quick=quick, workers=workers,
-                               advance=advance, message=lambda text: console.message(
+        metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, task_walks=n_walks,
+                               quick=quick, workers=workers, advance=advance,
+                               message=lambda text: console.message(
                                    f"{text} ({console.elapsed(started)})"))
     real_out = Path(os.path.realpath(out_dir))  # only what this run wrote, not what was there
     outputs = sorted({str(p.relative_to(real_out)) for p in written
                       if p.is_relative_to(real_out) and p.name != "manifest.json"})
     inputs = {name: str(shipped_path(path)) for name, path in EXPERT_SOURCES.items()}
-    inputs.update({Path(path).stem: str(shipped_path(path)) for path in DRAFTS})
     inputs["evaluation"] = str(shipped_path("rules/evaluation.yaml"))
     inputs["demonstration"] = str(shipped_path(DEMONSTRATION))
+    inputs.update({f"experience_{Path(p).stem}": p for p in experience_logs()})
     for name in (TRAINING, *UNSEEN, *SEEN):
         inputs[f"scenario_{name}"] = str(scenario_path(name))
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs, outputs=outputs,

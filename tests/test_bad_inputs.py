@@ -550,7 +550,10 @@ BAD_OPTION_NUMBERS = [
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "0", "--out", "run"],
      "--target-zmp-rms 0: must be in (0, inf]"),
     (["pipeline", "--workers", "0", "--out", "run"], "--workers must be at least 1"),
-    (["pipeline", "--seeds", "0", "--out", "run"], "--seeds and --trials must be at least 1"),
+    (["pipeline", "--seeds", "0", "--out", "run"],
+     "--seeds, --trials and --task-walks must be at least 1"),
+    (["pipeline", "--task-walks", "0", "--out", "run"],
+     "--seeds, --trials and --task-walks must be at least 1"),
 ]
 
 

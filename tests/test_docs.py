@@ -22,7 +22,7 @@ COMMANDS = sorted(typer.main.get_command(app).commands)
 SHORT_SCENARIO = "lnhd: 1\nduration: 1.5\ngait: {steps: 1}\n"
 CHEAP = {
     "train": ["--trials", "1", "--scenario", "short.yaml"],
-    "pipeline": ["--quick", "--seeds", "1", "--trials", "1", "--workers", "1"],
+    "pipeline": ["--quick", "--seeds", "1", "--trials", "1", "--task-walks", "1", "--workers", "1"],
 }
 
 
@@ -89,22 +89,32 @@ def pipeline_report_is_complete(out, messages):
     import re
 
     report = (out / "report.md").read_text()
-    for needle in ("## Goals", "## ZMP RMS error on scenarios never used in training or tuning",
-                   "| error map UFRB |", "| after RL, fuzzy feedback |", "## Walks to a fixed target",
-                   "## The learned gait-phase rules", "zmp_fuzzy_rl.png", "### sagittal-phase\n\n"
-                   "A: LNHD start; B: after fuzzy RL. Values of swing in 1e-3 m",
-                   "| rule (A / B) | IF | THEN in A | THEN in B |"):
-        assert needle in report
+    for needle in ("## Goals", "## Learning on a new task, as a robot pays for it",
+                   "### heldout_stride\n\nTarget ", "| LNHD start (expert + demonstrator + "
+                   "experience) |", "## The fused start against each single source",
+                   "## Transfer: trained on one scenario, walked on scenarios never used",
+                   "| error-map UFRB |", "| after fuzzy RL on payload |",
+                   "## The learned gait-phase and integral rules", "zmp_fuzzy_rl.png",
+                   "### sagittal-phase\n\nA: LNHD start; B: after fuzzy RL. Values of swing in "
+                   "1e-3 m", "| rule (A / B) | IF | THEN in A | THEN in B |"):
+        assert needle in report, needle
     for name in ("zmp_before.png", "zmp_numeric_rl.png", "zmp_fuzzy_rl.png", "learning_curves.png",
                  "phase_rules.png", "metrics.json", "manifest.json", "ufrb_sagittal_phase.yaml",
-                 "nfrb_frontal.yaml", "learned_fuzzy/frontal_phase.yaml"):
+                 "nfrb_demonstration_frontal.yaml", "nfrb_experience_sagittal_integral.yaml",
+                 "learned_fuzzy/frontal_phase.yaml"):
         assert (out / name).exists(), name
     metrics = json.loads((out / "metrics.json").read_text())
     assert all(part["same_as_shipped"] for part in metrics["integration"].values())
-    assert len(metrics["goals"]) == 4 and all(isinstance(g["met"], bool) for g in metrics["goals"])
+    assert all(isinstance(g["met"], bool) for g in metrics["goals"])
     assert [g["id"] for g in metrics["goals"]] == [  # the quick run walks one unseen scenario
-        "unseen-heldout_stride", "fuzzy-feedback-sagittal", "fuzzy-feedback-frontal",
-        "walks-to-target"]
+        "learning-pays", "learning-safe", "fusion-pays", "transfer-heldout_stride",
+        "standing-heldout_stride", "fuzzy-feedback-sagittal", "fuzzy-feedback-frontal", "time"]
+    table = metrics["tasks"]["heldout_stride"]
+    assert [s["id"] for s in metrics["starts"]] == ["lnhd", "expert", "demonstrator", "experience",
+                                                    "expert+demonstrator", "expert+experience",
+                                                    "random"]
+    assert set(table["measures"]) == {s["id"] for s in metrics["starts"]}
+    assert set(table["against_random"]["lnhd"]) == {"walks", "cost"}
     # the manifest lists what this run wrote, and only that
     listed = set(json.loads((out / "manifest.json").read_text())["outputs"])
     made = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()}
@@ -112,9 +122,9 @@ def pipeline_report_is_complete(out, messages):
     # stderr is not a terminal here: a line per training run, with the time so far
     lines = messages[-1].splitlines()
     runs = [l for l in lines if l.startswith("training runs: ")]
-    assert len(runs) == 5 and all(re.fullmatch(r"training runs: \d of 5 done \(\d+ (min \d\d )?s\)", l)
+    assert len(runs) == 9 and all(re.fullmatch(r"training runs: \d of 9 done \(\d+ (min \d\d )?s\)", l)
                                   for l in runs), lines
-    assert lines[0].startswith("pipeline: 5 training runs of 1 walks") and lines[-1].startswith("report: ")
+    assert lines[0].startswith("pipeline: 9 training runs (") and lines[-1].startswith("report: ")
 
 
 BEFORE = {"pipeline": stray_file_in_the_out_folder}

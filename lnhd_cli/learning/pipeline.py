@@ -1,30 +1,31 @@
 """``lnhd pipeline``: the whole method on the shipped files, ending in report.md.
 
-1. integrate: per rule base of the controller (error map and gait-phase rules,
-   per plane) the NFRB from the demonstrator's log, fused with the expert's
-   rules into the UFRB (:mod:`lnhd_cli.knowledge.start`);
-2. baselines: the error-map UFRB alone (the controller before gait-phase
-   rules existed: the comparison row) and the untrained LNHD start walk every
-   scenario;
-3. train: fuzzy RL with numeric and with fuzzy feedback from the LNHD start
-   on the training scenario over several seeds, and, for the walks-to-target
-   comparison, from the expert's drafts and from random starts, a few
-   processes at a time;
-4. evaluate: the trained rules walk scenarios never used in training or
+1. integrate: per part of the controller (error map, gait-phase and integral rules,
+   per plane) the NFRBs of the demonstrator's log and of lnhd's experience logs,
+   and the default start fused from them and the expert's rules
+   (:mod:`lnhd_cli.knowledge.start`);
+2. baselines: the error-map UFRB (the comparison row, and the base of every target)
+   walks every scenario;
+3. learning as a robot pays for it: every start of :func:`plan_starts` (the default
+   start, each source alone, the expert with one source, random rules) trained with
+   fuzzy feedback on each held-out task itself, several seeds, ``task_walks`` walks
+   each: walks to a fixed target, the cost of the first walks, falls;
+4. transfer: the default start trained on the training scenario with fuzzy and with
+   numeric feedback, its rules then walked on scenarios never used in training or
    tuning (``robots/scenarios/heldout_*.yaml``), without exploration;
-5. report: tables per scenario and seed, the goals, ZMP plots, the learned
-   phase rules, the learning curves.
+5. report: every comparison with the difference of the means and its 95 % bootstrap
+   interval over seeds (a finding only where the interval excludes 0), the goals,
+   ZMP plots, the learned phase rules, the learning curves.
 
 Each step is a function of its own, called in turn by :func:`run_pipeline`. What
-varies is data: the starts of training runs (:func:`plan_starts`, a
-:class:`Start` each), the goals (:data:`GOALS`, functions giving
-:class:`Goal` values with ids) and the report's sections (:data:`SECTIONS`,
-functions of the metrics giving Markdown lines); a new start, goal or section is
-one entry there.
+varies is data: the starts (:func:`plan_starts`, a :class:`KnowledgeStart` each),
+the goals (:data:`GOALS`, functions giving :class:`Goal` values with ids) and the
+report's sections (:data:`SECTIONS`); a new start, goal or section is one entry there.
 """
 
 from __future__ import annotations
 
+import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -33,24 +34,30 @@ import numpy as np
 
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.fuzzy.rulebase import RuleBase, load_rule_base
-from lnhd_cli.learning.measures import millimetres
+from lnhd_cli.learning.measures import (FALL_COST, bootstrap_difference, learning_cost,
+                                        millimetres, verdict, walks_to_target, zmp_score)
 from lnhd_cli.robot.scenario import Scenario, load_scenario
 from lnhd_cli.shipped import shipped_path
 
 TRAINING = "payload"
 UNSEEN = ("heldout_stride", "heldout_load", "heldout_shove", "heldout_downhill")
-# walked while the learner was designed (validation_*: held out until its first version
-# was measured on them): reported apart, no evidence of transfer
+# walked while the learner and the knowledge were designed: reported apart, no evidence
 SEEN = ("default", "push", "validation_gait", "validation_payload", "validation_push",
         "validation_slope")
-PUSH_TYPE = ("heldout_shove",)
-TARGET_FACTOR = 0.85  # the walks-to-target target: this times the error-map UFRB's error
-RANDOM_BUDGET = 5  # the random start gets this many times the training budget
-DRAFTS = ("rules/sagittal_expert_draft.yaml", "rules/frontal_expert_draft.yaml",
-          "rules/sagittal_phase_expert.yaml", "rules/frontal_phase_expert.yaml")
-GOAL_UNSEEN, GOAL_PUSH = 0.25, 0.40  # fractions below the error-map UFRB
+TARGET_FACTOR = 0.8  # the target on a task: this times the error-map UFRB's error there
+TASK_WALKS = 10  # walks of learning per run on each held-out task: the cost's window
+GOAL_WALKS = 1 / 3  # the LNHD start reaches the target in at most this share of random's walks
+GOAL_COST = 0.30  # ... at a cost at least this much lower over the first TASK_WALKS walks
+GOAL_TASKS = 3  # ... on at least this many held-out tasks
+GOAL_FUSION_TASKS = 2  # the fused start beats each single source on at least this many
+GOAL_TRANSFER = 0.30  # transfer: at least this far below the error-map UFRB, per plane
+GOAL_STANDING = 0.005  # m: standing-phase error after transfer, payload-type scenarios
+GOAL_MINUTES, GOAL_QUICK_SECONDS = 10, 30
 QUICK = {"duration": 2.0, "gait": {"steps": 2}}
-BASELINES = {"error-map": "error map UFRB", "lnhd-start": "LNHD start, before RL"}
+LNHD = "lnhd"  # the default start's id; RANDOM the random start's
+RANDOM = "random"
+SINGLE_SOURCES = ("expert", "demonstrator", "experience")
+START_IDS = (LNHD, *SINGLE_SOURCES, "expert+demonstrator", "expert+experience", RANDOM)
 
 
 def scenario_path(name: str) -> Path:
@@ -71,6 +78,15 @@ def shortened(scene: Scenario) -> Scenario:
     return scene.with_changes(duration=min(scene.duration, QUICK["duration"]), gait=QUICK["gait"],
                               pushes=[p.model_copy(update={"at": min(p.at, 1.2)})
                                       for p in scene.pushes])
+
+
+def push_type(scene: Scenario) -> bool:
+    return bool(scene.pushes)
+
+
+def payload_type(scene: Scenario) -> bool:
+    """A payload the gait planner does not know of, and no push."""
+    return scene.payload.mass > 0 and not scene.pushes
 
 
 @dataclass
@@ -98,87 +114,93 @@ class Scenarios:
 
 
 # ----------------------------------------------------------------------------- 1. integrate
-def integrate(out: Path) -> tuple[list, dict]:
-    """The LNHD start; writes its NFRBs, UFRBs and fusion reports; returns (UFRBs, table)."""
-    from lnhd_cli.knowledge.start import build_start, start_paths
+def integrate(out: Path) -> tuple[list, list, dict]:
+    """The parts of the start; writes their NFRBs, UFRBs and fusion reports; returns (parts,
+    the default start's UFRBs, the table)."""
+    from lnhd_cli.knowledge.start import DEFAULT_DATA, build_start, start_paths
 
     parts = build_start()
     table = {}
     for part, shipped in zip(parts, start_paths()):
-        atomic_write(out / f"nfrb_{part.name}.yaml", part.nfrb.to_yaml())
+        atomic_write(out / f"nfrb_demonstration_{part.name}.yaml", part.nfrb.to_yaml())
+        atomic_write(out / f"nfrb_experience_{part.name}.yaml", part.experience.to_yaml())
         atomic_write(out / f"ufrb_{part.name}.yaml", part.ufrb.to_yaml())
         write_json(out / f"fuse_{part.name}.json", part.fusion)
-        table[part.name] = {"nfrb_rules": len(part.nfrb.rules),
-                            "unreached": len(part.extraction["unreached"]),
+        table[part.name] = {"data": DEFAULT_DATA[part.name],
+                            "demonstration_rules": len(part.nfrb.rules),
+                            "experience_rules": len(part.experience.rules),
                             "ufrb_rules": len(part.ufrb.rules),
                             "conflicts": len(part.fusion["conflicts"]),
                             "gaps": len(part.fusion["gaps"]),
                             "same_as_shipped": Path(shipped).read_text() == part.ufrb.to_yaml()}
-    return [p.ufrb for p in parts], table
+    return parts, [p.ufrb for p in parts], table
 
 
 def error_map(start: list[RuleBase]) -> list[RuleBase]:
-    """The start without its gait-phase rules: the comparison row."""
+    """The start without its gait-phase and integral rules: the comparison row."""
     return [b for b in start if "phase" not in b.inputs]
 
 
 # ----------------------------------------------------------------------------- 2. baselines
-def walk_baselines(start: list[RuleBase], scenarios: Scenarios) -> dict[str, dict[str, dict]]:
-    """Baseline id -> scenario -> the walk's metrics, for the rules before any learning."""
-    from lnhd_cli.learning.train import evaluate
-
-    rules = {"error-map": error_map(start), "lnhd-start": start}
-    return {key: evaluate(rules[key], scenarios.everywhere) for key in BASELINES}
+def walk_baselines(start: list[RuleBase], scenarios: Scenarios) -> dict[str, dict]:
+    """Scenario -> the error-map UFRB's walk there (metrics and the standing split)."""
+    return evaluate_split(error_map(start), scenarios.everywhere)
 
 
-def walks_target(baselines: dict) -> tuple[float, float]:
-    """The walks-to-target target: TARGET_FACTOR times the error-map UFRB's error."""
-    reference = baselines["error-map"][TRAINING]
-    return (TARGET_FACTOR * reference["zmp_rms_x_m"], TARGET_FACTOR * reference["zmp_rms_y_m"])
+def evaluate_split(rule_bases: list[RuleBase], scenarios: dict[str, Scenario]) -> dict[str, dict]:
+    """Walk each scenario without exploration: its metrics with the standing split."""
+    from lnhd_cli.learning.measures import phase_split
+    from lnhd_cli.robot.controllers import FuzzyController
+    from lnhd_cli.robot.gait import SETTLE
+    from lnhd_cli.robot.simulate import walk
+
+    walked = {}
+    for name, scenario in scenarios.items():
+        walker, ticks = walk(scenario, FuzzyController(rule_bases))
+        walked[name] = {**walker.metrics(), **phase_split(ticks, SETTLE)}
+    return walked
+
+
+def task_target(baseline: dict) -> tuple[float, float]:
+    """The target on a task: TARGET_FACTOR times the error-map UFRB's error there."""
+    return (TARGET_FACTOR * baseline["zmp_rms_x_m"], TARGET_FACTOR * baseline["zmp_rms_y_m"])
 
 
 # ----------------------------------------------------------------------------- 3-4. training
 @dataclass(frozen=True)
-class Start:
-    """Where training runs begin (one per seed) and how they learn.
-
-    ``row``: the row of the scenario tables that shows its trained rules (None: not
-    shown); ``evaluate``: its trained rules walk the evaluation scenarios;
-    ``to_target``: its runs stop at the walks-to-target target.
-    """
+class KnowledgeStart:
+    """A start of the learning comparison: its rule bases, how they start, which sources."""
 
     id: str
     label: str
+    sources: str  # what it is built from, as the report says it
     rules: list[RuleBase]
-    feedback: str
-    trials: int
     init: str = "rules"
-    learn: str = "phase"
-    evaluate: bool = True
-    to_target: bool = False
-    row: str | None = None
 
 
-def plan_starts(start: list[RuleBase], trials: int, quick: bool) -> list[Start]:
-    """The LNHD start with both feedbacks, and for the walks-to-target comparison the
-    expert's drafts and random starts (the latter given RANDOM_BUDGET times the walks).
-    Their order is that of every table and figure."""
-    drafts = [load_rule_base(shipped_path(p).read_text(), p) for p in DRAFTS]
-    random_trials = trials * (1 if quick else RANDOM_BUDGET)
-    walked = not quick  # seconds, not minutes: only the LNHD runs walk the other scenarios
+def plan_starts(parts: list) -> list[KnowledgeStart]:
+    """The default start, each source alone, the expert with one source, and random rules
+    of the same structure (every consequent drawn uniformly on its output's range). All of
+    them learn every rule base. Their order is that of every table."""
+    from lnhd_cli.knowledge.start import start_rule_bases
+
+    rules = {s: start_rule_bases(parts, s) for s in ("lnhd", "expert", "data", "experience",
+                                                     "both", "expert+experience")}
     return [
-        Start("lnhd-numeric", "LNHD start, numeric feedback", start, "numeric", trials,
-              row="after RL, numeric feedback"),
-        Start("lnhd-fuzzy", "LNHD start, fuzzy feedback", start, "fuzzy", trials,
-              row="after RL, fuzzy feedback"),
-        Start("draft", "expert's drafts (no data), fuzzy", drafts, "fuzzy", trials,
-              evaluate=walked, row="after fuzzy RL from the expert's drafts"),
-        Start("random-phase", "error-map UFRB + random phase rules, fuzzy", start, "fuzzy",
-              trials, init="random", evaluate=walked,
-              row="after fuzzy RL from random phase rules"),
-        Start("random-all", "random (every rule random, all learned), fuzzy", start, "fuzzy",
-              random_trials, init="random", learn="all", evaluate=walked, to_target=True,
-              row="after fuzzy RL from random rules (until the target)"),
+        KnowledgeStart(LNHD, "LNHD start (expert + demonstrator + experience)",
+                       "error maps: expert + demonstrator; phase and integral rules: expert + "
+                       "experience", rules["lnhd"]),
+        KnowledgeStart("expert", "expert only", "the expert's rules", rules["expert"]),
+        KnowledgeStart("demonstrator", "demonstrator data only", "NFRBs of the demonstrator's "
+                       "log", rules["data"]),
+        KnowledgeStart("experience", "experience only", "NFRBs of the experience logs",
+                       rules["experience"]),
+        KnowledgeStart("expert+demonstrator", "expert + demonstrator", "every part: expert + "
+                       "demonstrator (normalized wavg, alpha 0.5)", rules["both"]),
+        KnowledgeStart("expert+experience", "expert + experience", "every part: expert + "
+                       "experience (normalized wavg, alpha 0.25)", rules["expert+experience"]),
+        KnowledgeStart(RANDOM, "random", "the expert's rule bases, every consequent random",
+                       rules["expert"], init="random"),
     ]
 
 
@@ -187,6 +209,7 @@ class TrainingJob:
     """One training run as plain data, for a process of its own."""
 
     start: str
+    task: str  # the scenario it trains on
     rules: list[str]  # YAML
     evaluation: str  # fuzzy feedback's rule base, YAML
     scenario: dict
@@ -195,7 +218,6 @@ class TrainingJob:
     learn: str
     seed: int
     trials: int
-    target: tuple[float, float] | None
     evaluate: dict[str, dict] | None  # scenarios its trained rules walk
 
 
@@ -204,6 +226,7 @@ class TrainingRun:
     """What a training run gives back: its curve, the rules kept and their walks."""
 
     start: str
+    task: str
     feedback: str
     seed: int
     curve: list[dict]
@@ -215,30 +238,44 @@ class TrainingRun:
 
 def train_run(job: TrainingJob) -> TrainingRun:
     """One training run in a process of its own, then its evaluation walks; plain data."""
-    from lnhd_cli.learning.train import TrainingOptions, build_trainer, evaluate
+    from lnhd_cli.learning.train import TrainingOptions, build_trainer
 
     rules = [load_rule_base(text) for text in job.rules]
-    evaluation = load_rule_base(job.evaluation)
     scenario = Scenario.model_validate(job.scenario)
     options = TrainingOptions(feedback=job.feedback, init=job.init, learn=job.learn,
-                              seed=job.seed, trials=job.trials, target=job.target)
-    trainer = build_trainer(rules, scenario, options, evaluation=evaluation).fit()
-    run = TrainingRun(job.start, job.feedback, job.seed, trainer.curve_, trainer.kept_trial_,
-                      [rb.to_yaml() for rb in trainer.learned_rule_bases_])
+                              seed=job.seed, trials=job.trials)
+    trainer = build_trainer(rules, scenario, options,
+                            evaluation=load_rule_base(job.evaluation)).fit()
+    run = TrainingRun(job.start, job.task, job.feedback, job.seed, trainer.curve_,
+                      trainer.kept_trial_, [rb.to_yaml() for rb in trainer.learned_rule_bases_])
     if job.evaluate:
         scenes = {name: Scenario.model_validate(s) for name, s in job.evaluate.items()}
-        run.evaluation = evaluate(trainer.learned_rule_bases_, scenes)
+        run.evaluation = evaluate_split(trainer.learned_rule_bases_, scenes)
     return run
 
 
-def training_jobs(starts: list[Start], scenarios: Scenarios, evaluation_text: str, seeds: int,
-                  target: tuple[float, float]) -> list[TrainingJob]:
-    evaluate = {n: s.model_dump() for n, s in scenarios.evaluated.items()}
-    return [TrainingJob(start.id, [rb.to_yaml() for rb in start.rules], evaluation_text,
-                        scenarios.training.model_dump(), start.feedback, start.init,
-                        start.learn, seed, start.trials, target if start.to_target else None,
-                        evaluate if start.evaluate else None)
-            for start in starts for seed in range(seeds)]
+def task_jobs(starts: list[KnowledgeStart], scenarios: Scenarios, evaluation: str, seeds: int,
+              walks: int) -> list[TrainingJob]:
+    """Every start trained on each held-out task itself, every seed, fuzzy feedback."""
+    return [TrainingJob(start.id, task, [rb.to_yaml() for rb in start.rules], evaluation,
+                        scene.model_dump(), "fuzzy", start.init, "all", seed, walks, None)
+            for task, scene in scenarios.unseen.items() for start in starts
+            for seed in range(seeds)]
+
+
+def transfer_jobs(start: list[RuleBase], scenarios: Scenarios, evaluation: str, seeds: int,
+                  trials: int) -> list[TrainingJob]:
+    """The default start trained on the training scenario with each feedback (its learned
+    rule bases those that read the phase), walked on the evaluation scenarios (numeric
+    feedback: the unseen ones only)."""
+    texts = [rb.to_yaml() for rb in start]
+    jobs = []
+    for feedback, walked in (("fuzzy", scenarios.evaluated), ("numeric", scenarios.unseen)):
+        evaluate = {n: s.model_dump() for n, s in walked.items()}
+        jobs += [TrainingJob(LNHD, TRAINING, texts, evaluation, scenarios.training.model_dump(),
+                             feedback, "rules", "phase", seed, trials, evaluate)
+                 for seed in range(seeds)]
+    return jobs
 
 
 def run_jobs(jobs: list[TrainingJob], workers: int, advance=None) -> list[TrainingRun]:
@@ -259,45 +296,85 @@ def _mm_array(metrics: list[dict], key: str) -> np.ndarray:
 
 
 def row(name: str, runs: list[dict], reference: dict) -> dict:
-    """Mean, spread, per-seed figures and change against ``reference`` of some walks."""
+    """Mean, spread, per-seed figures and change against ``reference`` of some walks, and
+    their standing-phase error."""
     xs, ys = _mm_array(runs, "zmp_rms_x_m"), _mm_array(runs, "zmp_rms_y_m")
     rx, ry = millimetres(reference["zmp_rms_x_m"]), millimetres(reference["zmp_rms_y_m"])
+    standing = np.array([[np.nan if v is None else millimetres(v) for v in m["standing_m"]]
+                         for m in runs])
     return {"controller": name, "x_mm": xs.round(2).tolist(), "y_mm": ys.round(2).tolist(),
             "fell": [bool(m["fell"]) for m in runs], "x_mean": float(np.mean(xs)),
             "x_std": float(np.std(xs)), "y_mean": float(np.mean(ys)), "y_std": float(np.std(ys)),
-            "x_change": float(np.mean(xs) / rx - 1), "y_change": float(np.mean(ys) / ry - 1)}
+            "x_change": float(np.mean(xs) / rx - 1), "y_change": float(np.mean(ys) / ry - 1),
+            "standing_mm": np.nanmean(standing, axis=0).round(2).tolist(),
+            "standing_share": float(np.mean([m["standing_share"] for m in runs]))}
 
 
-def scenario_tables(names, baselines: dict, runs: list[TrainingRun],
-                    starts: list[Start]) -> dict[str, dict[str, dict]]:
-    """Scenario -> row id (a baseline's or a start's) -> :func:`row`, against the error map."""
-    shown = [s for s in starts if s.row]
+TRANSFER_ROWS = {"fuzzy": "after fuzzy RL on payload", "numeric": "after numeric RL on payload"}
+
+
+def transfer_tables(names, baselines: dict, start_walks: dict, runs: list[TrainingRun]) -> dict:
+    """Scenario -> row id -> :func:`row`: the error map, the default start before learning,
+    and after learning on the training scenario, against the error map."""
     tables = {}
     for name in names:
-        reference = baselines["error-map"][name]
-        rows = {key: row(BASELINES[key], [baselines[key][name]], reference) for key in BASELINES}
-        for start in shown:
-            walks = [r.evaluation[name] for r in runs if r.start == start.id and r.evaluation]
+        reference = baselines[name]
+        rows = {"error-map": row("error-map UFRB", [reference], reference),
+                "before": row("LNHD start, before learning", [start_walks[name]], reference)}
+        for feedback, label in TRANSFER_ROWS.items():
+            walks = [r.evaluation[name] for r in runs if r.task == TRAINING
+                     and r.feedback == feedback and r.evaluation and name in r.evaluation]
             if walks:
-                rows[start.id] = row(start.row, walks, reference)
+                rows[feedback] = row(label, walks, reference)
         tables[name] = rows
     return tables
 
 
-def walks_to_target(runs: list[TrainingRun], starts: list[Start], target) -> dict:
-    """Per start: the first walk without exploration that reached the target, per seed."""
-    from lnhd_cli.learning.train import reached as within
+def start_measures(runs: list[TrainingRun], target, walks: int) -> dict:
+    """Per seed (in seed order): walks to the target (None: not within ``walks``), the cost
+    of the first ``walks`` walks (m), falls, the first walk's error (m)."""
+    runs = sorted(runs, key=lambda r: r.seed)
+    return {"walks": [walks_to_target(r.curve, target) for r in runs],
+            "cost": [learning_cost(r.curve, walks) for r in runs],
+            "falls": [sum(row["fell"] for row in r.curve) for r in runs],
+            "first": [[r.curve[0]["zmp_rms_x_m"], r.curve[0]["zmp_rms_y_m"]] for r in runs]}
 
-    table = {}
-    for start in starts:
-        mine = [r for r in runs if r.start == start.id]
-        firsts = [next((row["trial"] for row in r.curve if not row["explored"]
-                        and within(row, target)), None) for r in mine]
-        reached = [f for f in firsts if f is not None]
-        table[start.id] = {"label": start.label, "budget": start.trials, "per_seed": firsts,
-                           "reached": len(reached), "runs": len(mine),
-                           "mean": float(np.mean(reached)) if reached else None}
-    return table
+
+def censored(walks: list[int | None], budget: int) -> np.ndarray:
+    """Walks to the target with a run that never got there counted as ``budget + 1``."""
+    return np.array([budget + 1 if w is None else w for w in walks], dtype=float)
+
+
+def compare(mine: dict, theirs: dict, budget: int, rng) -> dict:
+    """Walks to the target and cost of two starts on one task: differences of the means with
+    their 95 % bootstrap intervals (seeds paired), the ratio of the means, the verdicts."""
+    out = {}
+    for key, a, b in (("walks", censored(mine["walks"], budget), censored(theirs["walks"], budget)),
+                      ("cost", np.array(mine["cost"]), np.array(theirs["cost"]))):
+        difference, low, high = bootstrap_difference(a, b, rng)
+        out[key] = {"difference": difference, "low": low, "high": high,
+                    "ratio": float(a.mean() / b.mean()), "verdict": verdict(low, high)}
+    return out
+
+
+def task_tables(starts: list[KnowledgeStart], scenarios: Scenarios, baselines: dict,
+                runs: list[TrainingRun], walks: int) -> dict:
+    """Held-out task -> its target, per start the measures, and the comparisons: every start
+    against random, and the default start against each single source."""
+    rng = np.random.default_rng(0)  # the bootstrap's resamples: the same tables every run
+    tables = {}
+    for task in scenarios.unseen:
+        target = task_target(baselines[task])
+        measures = {s.id: start_measures([r for r in runs if r.task == task and r.start == s.id],
+                                         target, walks) for s in starts}
+        tables[task] = {
+            "target_m": list(target), "push_type": push_type(scenarios.unseen[task]),
+            "measures": measures,
+            "against_random": {s.id: compare(measures[s.id], measures[RANDOM], walks, rng)
+                               for s in starts if s.id != RANDOM},
+            "against_sources": {s: compare(measures[LNHD], measures[s], walks, rng)
+                                for s in SINGLE_SOURCES}}
+    return tables
 
 
 def phase_rule_table(start: list, learned: list[list]) -> list[dict]:
@@ -311,7 +388,8 @@ def phase_rule_table(start: list, learned: list[list]) -> list[dict]:
         start_centres = Engine(base).rule_centre
         seeds = [Engine(run[index]).rule_centre for run in learned]
         for r, rule in enumerate(base.rules):
-            rows.append({"rule_base": base.name.split("+")[0], "when": rule.antecedent["phase"],
+            rows.append({"rule_base": base.name.split("+")[0],
+                         "when": " AND ".join(f"{k} is {v}" for k, v in rule.antecedent.items()),
                          "start_mm": round(1000 * float(start_centres[r]), 1),
                          "learned_mm": [round(1000 * float(s[r]), 1) for s in seeds]})
     return rows
@@ -329,20 +407,22 @@ def phase_rule_diffs(start: list, learned: list) -> dict[str, dict]:
 class Measured:
     """Everything the goals and the report read."""
 
-    unseen: dict[str, dict[str, dict]]  # scenario -> row id -> row
+    tasks: dict  # held-out task -> task_tables' entry
+    unseen: dict[str, dict[str, dict]]  # scenario -> row id -> row (transfer)
     seen: dict[str, dict[str, dict]]
-    reach: dict[str, dict]  # start id -> walks to target
+    payload_type: list[str]  # the unseen scenarios with a payload and no push
     phase_rules: list[dict]
     phase_rule_diffs: dict[str, dict]  # seed 0's learned phase rules against the start
 
 
-def measure(start: list[RuleBase], scenarios: Scenarios, baselines: dict,
-            runs: list[TrainingRun], starts: list[Start], target) -> Measured:
-    fuzzy = [r.learned_bases for r in runs if r.start == "lnhd-fuzzy"]
-    return Measured(scenario_tables(scenarios.unseen, baselines, runs, starts),
-                    scenario_tables(scenarios.seen, baselines, runs, starts),
-                    walks_to_target(runs, starts, target), phase_rule_table(start, fuzzy),
-                    phase_rule_diffs(start, fuzzy[0]))
+def measure(start: list[RuleBase], starts: list[KnowledgeStart], scenarios: Scenarios,
+            baselines: dict, start_walks: dict, runs: list[TrainingRun], walks: int) -> Measured:
+    fuzzy = [r.learned_bases for r in runs if r.task == TRAINING and r.feedback == "fuzzy"]
+    return Measured(task_tables(starts, scenarios, baselines, runs, walks),
+                    transfer_tables(scenarios.unseen, baselines, start_walks, runs),
+                    transfer_tables(scenarios.seen, baselines, start_walks, runs),
+                    [n for n, s in scenarios.unseen.items() if payload_type(s)],
+                    phase_rule_table(start, fuzzy), phase_rule_diffs(start, fuzzy[0]))
 
 
 # ----------------------------------------------------------------------------- 5. goals
@@ -359,17 +439,58 @@ class Goal:
         return {"id": self.id, "goal": self.goal, "figure": self.figure, "met": self.met}
 
 
-def unseen_goals(m: Measured) -> list[Goal]:
-    """Per unseen scenario: fuzzy RL well below the error-map UFRB in each plane, no falls."""
+def _pays(c: dict) -> bool:
+    """A comparison with random meets the learning goal: a third of the walks, 30 % lower cost,
+    both intervals excluding 0."""
+    return (c["walks"]["ratio"] <= GOAL_WALKS and c["walks"]["high"] < 0
+            and c["cost"]["ratio"] <= 1 - GOAL_COST and c["cost"]["high"] < 0)
+
+
+def learning_goals(m: Measured, walks: int) -> list[Goal]:
+    """The LNHD start against random on each held-out task, trained on that task."""
+    paying = [t for t, table in m.tasks.items() if _pays(table["against_random"][LNHD])]
+    falls = sum(sum(table["measures"][LNHD]["falls"]) for table in m.tasks.values())
+    random_falls = sum(sum(table["measures"][RANDOM]["falls"]) for table in m.tasks.values())
+    figures = "; ".join(f"{t}: walks x{c['walks']['ratio']:.2f}, cost {100 * (c['cost']['ratio'] - 1):+.0f} %"
+                        for t, table in m.tasks.items() for c in [table["against_random"][LNHD]])
+    need = min(GOAL_TASKS, len(m.tasks))
+    return [Goal("learning-pays", f"new task, trained on it, LNHD start against random: at most "
+                 f"1/3 of the walks to the target and at least {100 * GOAL_COST:.0f} % lower "
+                 f"cost over the first {walks} walks, intervals excluding 0, on at least {need} "
+                 f"of {len(m.tasks)} held-out tasks", f"{len(paying)} of {len(m.tasks)} ({figures})",
+                 len(paying) >= need),
+            Goal("learning-safe", "0 falls during learning from the LNHD start (the random "
+                 "start's counted)", f"LNHD start {falls} falls, random start {random_falls}",
+                 falls == 0)]
+
+
+def fusion_goals(m: Measured) -> list[Goal]:
+    """The fused start against each single source: lower cost, interval excluding 0."""
+    better = [t for t, table in m.tasks.items()
+              if all(c["cost"]["high"] < 0 for c in table["against_sources"].values())]
+    need = min(GOAL_FUSION_TASKS, len(m.tasks))
+    return [Goal("fusion-pays", f"the fused LNHD start costs less than each single source "
+                 f"({', '.join(SINGLE_SOURCES)}) by more than the interval on at least {need} "
+                 f"of {len(m.tasks)} held-out tasks", f"on {len(better)}: "
+                 f"{', '.join(better) or 'none'}", len(better) >= need)]
+
+
+def transfer_goals(m: Measured) -> list[Goal]:
+    """After fuzzy RL on the training scenario: far below the error map, standing offsets
+    removed on the payload-type scenarios."""
     goals = []
     for name, rows in m.unseen.items():
-        r = rows["lnhd-fuzzy"]
-        bound = GOAL_PUSH if name in PUSH_TYPE else GOAL_UNSEEN
-        goals.append(Goal(
-            f"unseen-{name}", f"{name}: fuzzy RL at least {100 * bound:.0f} % below the "
-            "error-map UFRB in each plane, no falls",
-            f"{100 * r['x_change']:+.0f} % / {100 * r['y_change']:+.0f} %, {sum(r['fell'])} falls",
-            r["x_change"] <= -bound and r["y_change"] <= -bound and not any(r["fell"])))
+        r = rows["fuzzy"]
+        goals.append(Goal(f"transfer-{name}", f"{name}: fuzzy RL on {TRAINING} at least "
+                          f"{100 * GOAL_TRANSFER:.0f} % below the error-map UFRB in each plane, "
+                          "no falls", f"{100 * r['x_change']:+.0f} % / {100 * r['y_change']:+.0f} %, "
+                          f"{sum(r['fell'])} falls", r["x_change"] <= -GOAL_TRANSFER
+                          and r["y_change"] <= -GOAL_TRANSFER and not any(r["fell"])))
+    for name in m.payload_type:
+        s = m.unseen[name]["fuzzy"]["standing_mm"]
+        goals.append(Goal(f"standing-{name}", f"{name} (payload-type): standing-phase error "
+                          f"after transfer at most {millimetres(GOAL_STANDING):.0f} mm per plane",
+                          f"{s[0]:.1f} / {s[1]:.1f} mm", max(s) <= millimetres(GOAL_STANDING)))
     return goals
 
 
@@ -377,36 +498,30 @@ def feedback_goals(m: Measured) -> list[Goal]:
     """Fuzzy feedback at least as good as numeric, per plane, over seeds and unseen scenarios."""
     goals = []
     for plane, key in (("sagittal", "x_mean"), ("frontal", "y_mean")):
-        f = np.mean([rows["lnhd-fuzzy"][key] for rows in m.unseen.values()])
-        n = np.mean([rows["lnhd-numeric"][key] for rows in m.unseen.values()])
+        f = np.mean([rows["fuzzy"][key] for rows in m.unseen.values()])
+        n = np.mean([rows["numeric"][key] for rows in m.unseen.values()])
         goals.append(Goal(f"fuzzy-feedback-{plane}", f"fuzzy feedback at least as good as "
                           f"numeric, {plane}, mean over seeds and unseen scenarios",
                           f"fuzzy {f:.1f} mm, numeric {n:.1f} mm", bool(f <= n)))
     return goals
 
 
-def target_goal(m: Measured) -> list[Goal]:
-    """The LNHD start reaches the target in at most a fifth of the random start's walks."""
-    lnhd, random_all = m.reach["lnhd-fuzzy"], m.reach["random-all"]
-    if lnhd["mean"] is None:
-        met, figure = False, "the LNHD start did not reach the target"
-    elif random_all["reached"] == 0:
-        met = lnhd["reached"] == lnhd["runs"]
-        figure = (f"LNHD start {lnhd['mean']:.1f} walks ({lnhd['reached']}/{lnhd['runs']} seeds); "
-                  f"random start never within {random_all['budget']} walks")
-    else:
-        met = lnhd["reached"] == lnhd["runs"] and lnhd["mean"] * 5 <= random_all["mean"]
-        figure = f"LNHD start {lnhd['mean']:.1f} walks, random start {random_all['mean']:.1f}"
-    return [Goal("walks-to-target", "the LNHD start reaches the target in at most a fifth of "
-                 "the random start's walks", figure, bool(met))]
+GOALS = (learning_goals, fusion_goals, transfer_goals, feedback_goals)
 
 
-GOALS = (unseen_goals, feedback_goals, target_goal)
-
-
-def goals(m: Measured) -> list[Goal]:
+def goals(m: Measured, walks: int) -> list[Goal]:
     """Each goal of the learning issue (:data:`GOALS`), with the figure that decides it."""
-    return [goal for check in GOALS for goal in check(m)]
+    return [goal for check in GOALS
+            for goal in (check(m, walks) if check is learning_goals else check(m))]
+
+
+def time_goal(seconds: float, quick: bool) -> Goal:
+    """The pipeline's own wall time against its budget."""
+    budget = GOAL_QUICK_SECONDS if quick else 60 * GOAL_MINUTES
+    goal = (f"the quick pipeline within {GOAL_QUICK_SECONDS} s" if quick else
+            f"the pipeline within {GOAL_MINUTES} minutes")
+    return Goal("time", goal + " (this run's wall time, on this machine as loaded)",
+                f"{seconds:.0f} s", seconds <= budget)
 
 
 # ----------------------------------------------------------------------------- 5. figures
@@ -417,10 +532,10 @@ def phase_rule_figure(path: Path, start: list, learned: dict[str, list[list]], t
 
     plt = pyplot()
     phase = np.linspace(0.0, 0.999, 200)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
-    planes = [(i, b) for i, b in enumerate(start) if "phase" in b.inputs]
+    planes = [(i, b) for i, b in enumerate(start) if b.input_names == ["phase"]]
+    fig, axes = plt.subplots(1, len(planes), figsize=(10, 3.8), squeeze=False)
     colours = {"numeric": "#2471a3", "fuzzy": "#c0392b"}
-    for ax, (index, base) in zip(axes, planes):
+    for ax, (index, base) in zip(axes[0], planes):
         for feedback, runs in learned.items():
             curves = np.array([1000 * Engine(r[index])(phase[:, None]) for r in runs])
             for c in curves:
@@ -434,26 +549,53 @@ def phase_rule_figure(path: Path, start: list, learned: dict[str, list[list]], t
         ax.set_ylabel(f"{base.output.name} offset (mm)" + (", left-foot frame" if base.output.mirror else ""))
         ax.set_title(base.name.split("+")[0])
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
+    axes[0][0].legend(fontsize=7)
     fig.suptitle(title)
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
+def task_curve_figure(path: Path, starts: list[KnowledgeStart], runs: list[TrainingRun],
+                      tasks: dict) -> None:
+    """Per held-out task, each start's mean walk score over the seeds, walk by walk (a fall
+    drawn at its cost), and the task's target."""
+    from lnhd_cli.robot.plots import pyplot, save_figure
+
+    plt = pyplot()
+    fig, axes = plt.subplots(1, len(tasks), figsize=(4 * len(tasks), 3.6), squeeze=False)
+    for ax, (task, table) in zip(axes[0], tasks.items()):
+        for start in starts:
+            mine = [r.curve for r in runs if r.task == task and r.start == start.id]
+            cost = [[FALL_COST if row["fell"] or row["zmp_rms_x_m"] is None else
+                     zmp_score(row["zmp_rms_x_m"], row["zmp_rms_y_m"]) for row in c] for c in mine]
+            ax.plot(range(1, len(cost[0]) + 1), 1000 * np.mean(cost, axis=0), marker=".",
+                    label=start.label, lw=2.2 if start.id in (LNHD, RANDOM) else 1.0)
+        ax.axhline(1000 * zmp_score(*table["target_m"]), color="grey", ls=":", lw=1)
+        ax.set_title(task)
+        ax.set_xlabel("walk")
+        ax.set_ylabel("mean ZMP RMS error of the walk (mm)")
+        ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=6)
+    fig.suptitle("Learning on each held-out task itself: the walk's error, mean over seeds "
+                 f"(a fall counts {millimetres(FALL_COST):.0f} mm; dotted: the target)")
     fig.tight_layout()
     save_figure(fig, path)
 
 
 def shown_scenario(unseen: dict[str, Scenario]) -> str:
     """The unseen scenario the ZMP figures walk: a push-type one where there is one."""
-    return "heldout_shove" if "heldout_shove" in unseen else next(iter(unseen))
+    return next((n for n, s in unseen.items() if push_type(s)), next(iter(unseen)))
 
 
-def _by_feedback(runs: list[TrainingRun]) -> dict[str, list[TrainingRun]]:
-    """The LNHD start's runs per feedback, numeric first."""
-    return {fb: [r for r in runs if r.start == f"lnhd-{fb}"] for fb in ("numeric", "fuzzy")}
+def _transfer_runs(runs: list[TrainingRun]) -> dict[str, list[TrainingRun]]:
+    """The default start's runs on the training scenario per feedback, numeric first."""
+    return {fb: sorted((r for r in runs if r.task == TRAINING and r.feedback == fb),
+                       key=lambda r: r.seed) for fb in ("numeric", "fuzzy")}
 
 
-def draw_figures(out: Path, start: list[RuleBase], scenarios: Scenarios, runs: list[TrainingRun],
-                 starts: list[Start], reference: dict, seeds: int, trials: int) -> None:
+def draw_figures(out: Path, start: list[RuleBase], starts: list[KnowledgeStart],
+                 scenarios: Scenarios, runs: list[TrainingRun], tasks: dict, trials: int) -> None:
     """One unseen push-type scenario walked before and after, the phase rules, the curves."""
-    from lnhd_cli.learning.train import learning_curve_figure
     from lnhd_cli.robot.controllers import FuzzyController
     from lnhd_cli.robot.plots import zmp_figure
     from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS
@@ -465,73 +607,66 @@ def draw_figures(out: Path, start: list[RuleBase], scenarios: Scenarios, runs: l
                [("error-map UFRB", walk(scene, FuzzyController(error_map(start)))[0].trajectory()),
                 ("LNHD start", walk(scene, FuzzyController(start))[0].trajectory())],
                TRAJECTORY_COLUMNS, f"Before learning ({shown}, never trained on)")
-    by_feedback = _by_feedback(runs)
-    for feedback, mine in by_feedback.items():
+    transfer = _transfer_runs(runs)
+    for feedback, mine in transfer.items():
         zmp_figure(out / f"zmp_{feedback}_rl.png",
-                   [(f"after RL, {feedback} feedback",
+                   [(f"after RL on {TRAINING}, {feedback} feedback",
                      walk(scene, FuzzyController(mine[0].learned_bases))[0].trajectory())],
                    TRAJECTORY_COLUMNS, f"After RL with {feedback} feedback (seed 0, {shown})")
     phase_rule_figure(out / "phase_rules.png", start,
-                      {fb: [r.learned_bases for r in mine] for fb, mine in by_feedback.items()},
-                      f"Gait-phase rules before and after {trials} training walks")
-    learning_curve_figure(out / "learning_curves.png", mean_curves(runs, starts),
-                          f"{TRAINING} (training), walks without exploration, mean over {seeds} seeds "
-                          "(runs stop at the target where it ends them)",
-                          reference=reference)
-
-
-def mean_curves(runs: list[TrainingRun], starts: list[Start]) -> dict[str, list[dict]]:
-    """Per start: the learning curve averaged over its seeds (a run that stopped at the
-    target drops out of the mean from then on)."""
-    curves = {}
-    for start in starts:
-        mine = [r for r in runs if r.start == start.id]
-        length = max(len(r.curve) for r in mine)
-        curves[start.label] = [
-            {"trial": t + 1, "explored": max(r.curve[t]["explored"] for r in going),
-             "zmp_rms_x_m": float(np.mean([_v(r.curve[t]["zmp_rms_x_m"]) for r in going])),
-             "zmp_rms_y_m": float(np.mean([_v(r.curve[t]["zmp_rms_y_m"]) for r in going]))}
-            for t in range(length) for going in [[r for r in mine if len(r.curve) > t]]]
-    return curves
+                      {fb: [r.learned_bases for r in mine] for fb, mine in transfer.items()},
+                      f"Gait-phase rules before and after {trials} training walks on {TRAINING}")
+    task_curve_figure(out / "learning_curves.png", starts, runs, tasks)
 
 
 def write_learned(out: Path, start: list[RuleBase], runs: list[TrainingRun]) -> None:
-    """The rules the LNHD start learned with each feedback (seed 0)."""
-    for feedback, mine in _by_feedback(runs).items():
+    """The rules the default start learned on the training scenario with each feedback (seed 0)."""
+    for feedback, mine in _transfer_runs(runs).items():
         for base, text in zip(start, mine[0].learned):
             atomic_write(out / f"learned_{feedback}" / f"{_file_name(base.name)}.yaml", text)
 
 
 # ----------------------------------------------------------------------------- the run
-def run_pipeline(out: Path, *, seeds: int = 5, trials: int = 25, quick: bool = False,
-                 workers: int = 2, advance=None, message=print) -> dict:
+def run_pipeline(out: Path, *, seeds: int = 10, trials: int = 25, task_walks: int = TASK_WALKS,
+                 quick: bool = False, workers: int = 2, advance=None, message=print) -> dict:
     """Every step above; writes report.md and metrics.json into ``out``; returns the metrics."""
+    started = time.monotonic()
     scenarios = Scenarios.shipped(quick)
-    start, integration = integrate(out)
-    parts = ", ".join(f"{name} {table['ufrb_rules']} rules" for name, table in integration.items())
-    message(f"LNHD start: {parts}")
+    parts, start, integration = integrate(out)
+    parts_text = ", ".join(f"{n} {t['ufrb_rules']} rules" for n, t in integration.items())
+    message(f"LNHD start: {parts_text}")
     baselines = walk_baselines(start, scenarios)
-    target = walks_target(baselines)
-    starts = plan_starts(start, trials, quick)
-    evaluation_text = shipped_path("rules/evaluation.yaml").read_text()
-    runs = run_jobs(training_jobs(starts, scenarios, evaluation_text, seeds, target), workers,
-                    advance)
-    measured = measure(start, scenarios, baselines, runs, starts, target)
-    draw_figures(out, start, scenarios, runs, starts, baselines["error-map"][TRAINING], seeds,
-                 trials)
+    start_walks = evaluate_split(start, scenarios.evaluated)
+    starts = plan_starts(parts)
+    evaluation = shipped_path("rules/evaluation.yaml").read_text()
+    jobs = (task_jobs(starts, scenarios, evaluation, seeds, task_walks)
+            + transfer_jobs(start, scenarios, evaluation, seeds, trials))
+    runs = run_jobs(jobs, workers, advance)
+    measured = measure(start, starts, scenarios, baselines, start_walks, runs, task_walks)
+    draw_figures(out, start, starts, scenarios, runs, measured.tasks, trials)
     write_learned(out, start, runs)
-    metrics = {"integration": integration, "training_scenario": TRAINING, "quick": quick,
-               "seeds": seeds, "trials": trials, "target_zmp_rms_m": list(target),
-               "target_factor": TARGET_FACTOR, "baselines_on_training": {
-                   BASELINES[k]: v[TRAINING] for k, v in baselines.items()},
+    achieved = [g.as_json() for g in goals(measured, task_walks)]
+    seconds = time.monotonic() - started
+    metrics = {"integration": integration, "starts": [{"id": s.id, "label": s.label,
+                                                       "sources": s.sources, "init": s.init}
+                                                      for s in starts],
+               "training_scenario": TRAINING, "quick": quick, "seeds": seeds, "trials": trials,
+               "task_walks": task_walks, "target_factor": TARGET_FACTOR,
+               "fall_cost_m": FALL_COST, "tasks": measured.tasks,
                "unseen": _listed(measured.unseen), "seen_in_tuning": _listed(measured.seen),
-               "walks_to_target": measured.reach, "phase_rules": measured.phase_rules,
+               "payload_type": measured.payload_type, "phase_rules": measured.phase_rules,
                "shown_scenario": shown_scenario(scenarios.unseen),
-               "phase_rule_diffs": measured.phase_rule_diffs,
-               "goals": [g.as_json() for g in goals(measured)]}
+               "phase_rule_diffs": measured.phase_rule_diffs, "wall_time_s": seconds,
+               "goals": achieved + [time_goal(seconds, quick).as_json()]}
     write_json(out / "metrics.json", metrics)
     atomic_write(out / "report.md", report(metrics))
     return metrics
+
+
+def count_runs(seeds: int, quick: bool) -> int:
+    """Training runs of a pipeline: every start on every unseen task, and the transfer runs
+    (each feedback)."""
+    return seeds * (len(UNSEEN[:1] if quick else UNSEEN) * len(START_IDS) + 2)
 
 
 def _listed(tables: dict[str, dict[str, dict]]) -> dict[str, list[dict]]:
@@ -542,21 +677,15 @@ def _file_name(name: str) -> str:
     return name.split("+")[0].replace("-", "_")
 
 
-def _v(value):
-    return np.nan if value is None else value
-
-
 # ----------------------------------------------------------------------------- 5. report
-def _table(rows: list[dict]) -> list[str]:
-    lines = ["| controller | sagittal (mm) | frontal (mm) | change vs error-map UFRB | falls |",
-             "| --- | --- | --- | --- | --- |"]
-    for r in rows:
-        spread = len(r["x_mm"]) > 1
-        x = f"{r['x_mean']:.1f}" + (f" +- {r['x_std']:.1f}" if spread else "")
-        y = f"{r['y_mean']:.1f}" + (f" +- {r['y_std']:.1f}" if spread else "")
-        lines.append(f"| {r['controller']} | {x} | {y} | {100 * r['x_change']:+.0f} % / "
-                     f"{100 * r['y_change']:+.0f} % | {sum(r['fell'])}/{len(r['fell'])} |")
-    return lines
+def _mm(value) -> str:
+    return "-" if value is None else f"{millimetres(value):.1f}"
+
+
+def _interval(c: dict, unit: str, scale: float = 1.0) -> str:
+    """``-2.1 [-3.0, -1.2] walks (-40 %; lower)``: a difference, its interval, its verdict."""
+    return (f"{scale * c['difference']:+.1f} [{scale * c['low']:+.1f}, {scale * c['high']:+.1f}]"
+            f"{unit} ({100 * (c['ratio'] - 1):+.0f} %; {c['verdict']})")
 
 
 def _title(m: dict) -> list[str]:
@@ -574,23 +703,91 @@ def _goals_section(m: dict) -> list[str]:
 
 def _integration_section(m: dict) -> list[str]:
     lines = ["", "## Knowledge integration (the LNHD start)", "",
-             "| rule base | NFRB rules | cells the data never reached | UFRB rules | conflicts | "
-             "gaps | equals rules/start/ |", "| --- | --- | --- | --- | --- | --- | --- |"]
+             "| rule base | fused with | demonstrator NFRB rules | experience NFRB rules | UFRB "
+             "rules | conflicts | gaps | equals rules/start/ |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for name, s in m["integration"].items():
-        lines.append(f"| {name} | {s['nfrb_rules']} | {s['unreached']} | {s['ufrb_rules']} | "
-                     f"{s['conflicts']} | {s['gaps']} | {'yes' if s['same_as_shipped'] else 'no'} |")
-    return lines + [
-        "", "NFRB: Wang-Mendel extraction from `data/biped_demo_dd.csv` (the demonstrator "
-        "walking the payload scenario; frontal phase rules read in the left-foot frame). "
-        "UFRB: each expert rule base fused with its NFRB by the weighted mean, alpha 0.5. "
-        "The *error-map UFRB* is the controller without gait-phase rules: the comparison row."]
+        lines.append(f"| {name} | {s['data']} | {s['demonstration_rules']} | "
+                     f"{s['experience_rules']} | {s['ufrb_rules']} | {s['conflicts']} | "
+                     f"{s['gaps']} | {'yes' if s['same_as_shipped'] else 'no'} |")
+    lines += ["", "NFRBs: heuristic extraction (sum) from `data/biped_demo_dd.csv` (the "
+              "demonstrator) and from the pooled `data/experience/*_dd.csv` (lnhd's own walks on "
+              "the scenarios that are not held out), frontal rows in the support-foot frame. "
+              "UFRB: the expert's rule base fused with one NFRB after normalizing both "
+              "(docs/method.md, \"Fusion\"). The *error-map UFRB* (the two error maps alone) is "
+              "the comparison row and the base of every target.", "", "The starts compared below:",
+              "", "| start | built from | its rules start |", "| --- | --- | --- |"]
+    lines += [f"| {s['label']} | {s['sources']} | {'drawn at random' if s['init'] == 'random' else 'as built'} |"
+              for s in m["starts"]]
+    return lines
 
 
-def _unseen_section(m: dict) -> list[str]:
-    lines = ["", "## ZMP RMS error on scenarios never used in training or tuning", "",
-             f"Trained on `{m['training_scenario']}.yaml` for {m['trials']} walks per run; "
-             f"{m['seeds']} seeds; mean +- standard deviation over seeds; walks without "
-             "exploration.", ""]
+def _learning_section(m: dict) -> list[str]:
+    labels = {s["id"]: s["label"] for s in m["starts"]}
+    lines = ["", "## Learning on a new task, as a robot pays for it", "",
+             f"Each start trained with fuzzy feedback on each held-out task itself, every rule "
+             f"base learned, {m['seeds']} seeds, {m['task_walks']} walks per run. *Walks to the "
+             f"target*: the first walk without exploration at or below {m['target_factor']} x the "
+             "error-map UFRB's ZMP RMS error on that task in both planes (a run that never gets "
+             f"there counts {m['task_walks'] + 1}). *Cost*: the mean over the first "
+             f"{m['task_walks']} walks (exploring ones too) of each walk's mean ZMP RMS error over "
+             f"the two planes; a walk that falls costs {millimetres(m['fall_cost_m']):.0f} mm. "
+             "Against random: the difference of the means, its 95 % bootstrap interval (seeds "
+             "resampled, paired, 10,000 times), the change of the mean and the verdict "
+             "(\"no measurable difference\" when the interval holds 0).", ""]
+    for task, t in m["tasks"].items():
+        tx, ty = (millimetres(v) for v in t["target_m"])
+        lines += [f"### {task}{' (push-type)' if t['push_type'] else ''}", "",
+                  f"Target {tx:.1f} / {ty:.1f} mm.", "",
+                  "| start | first walk (mm) | reached | walks to target | cost (mm) | falls | "
+                  "walks against random | cost against random (mm) |",
+                  "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+        for sid, ms in t["measures"].items():
+            first = np.array([[np.nan if v is None else v for v in f] for f in ms["first"]])
+            walks = censored(ms["walks"], m["task_walks"])
+            c = t["against_random"].get(sid)
+            lines.append(
+                f"| {labels[sid]} | {millimetres(np.nanmean(first[:, 0])):.1f} / "
+                f"{millimetres(np.nanmean(first[:, 1])):.1f} | "
+                f"{sum(w is not None for w in ms['walks'])}/{len(ms['walks'])} | "
+                f"{walks.mean():.1f} | {millimetres(np.mean(ms['cost'])):.1f} | "
+                f"{sum(ms['falls'])} | {'-' if c is None else _interval(c['walks'], '')} | "
+                f"{'-' if c is None else _interval(c['cost'], '', 1000)} |")
+        lines.append("")
+    return lines
+
+
+def _fusion_section(m: dict) -> list[str]:
+    lines = ["## The fused start against each single source", "",
+             "Cost of the first walks (mm): the LNHD start's minus the source's, with its 95 % "
+             "bootstrap interval (from the runs above).", "",
+             "| task | " + " | ".join(f"against {s} only" for s in SINGLE_SOURCES) + " |",
+             "| --- |" + " --- |" * len(SINGLE_SOURCES)]
+    for task, t in m["tasks"].items():
+        lines.append(f"| {task} | " + " | ".join(
+            _interval(t["against_sources"][s]["cost"], "", 1000) for s in SINGLE_SOURCES) + " |")
+    return lines
+
+
+def _table(rows: list[dict]) -> list[str]:
+    lines = ["| controller | sagittal (mm) | frontal (mm) | change vs error-map UFRB | "
+             "standing-phase error (mm) | falls |", "| --- | --- | --- | --- | --- | --- |"]
+    for r in rows:
+        spread = len(r["x_mm"]) > 1
+        x = f"{r['x_mean']:.1f}" + (f" +- {r['x_std']:.1f}" if spread else "")
+        y = f"{r['y_mean']:.1f}" + (f" +- {r['y_std']:.1f}" if spread else "")
+        st = " / ".join("-" if v != v else f"{v:.1f}" for v in r["standing_mm"])
+        lines.append(f"| {r['controller']} | {x} | {y} | {100 * r['x_change']:+.0f} % / "
+                     f"{100 * r['y_change']:+.0f} % | {st} | {sum(r['fell'])}/{len(r['fell'])} |")
+    return lines
+
+
+def _transfer_section(m: dict) -> list[str]:
+    lines = ["", "## Transfer: trained on one scenario, walked on scenarios never used", "",
+             f"The LNHD start trained on `{m['training_scenario']}.yaml` for {m['trials']} walks "
+             f"per run (its phase and integral rules learned), {m['seeds']} seeds; mean +- "
+             "standard deviation over seeds; walks without exploration. Standing-phase error: "
+             "the ZMP RMS error while the robot stands (the phase channel at -1), per plane.", ""]
     for name, rows in m["unseen"].items():
         lines += [f"### {name}", ""] + _table(rows) + [""]
         for r in rows:
@@ -604,42 +801,26 @@ def _unseen_section(m: dict) -> list[str]:
 
 
 def _seen_section(m: dict) -> list[str]:
-    lines = ["## Scenarios walked while the learner was designed", "",
+    lines = ["## Scenarios walked while the learner and the knowledge were designed", "",
              "Not held out (the design looked at these), so they are no evidence of transfer.", ""]
     for name, rows in m["seen_in_tuning"].items():
         lines += [f"### {name}", ""] + _table(rows) + [""]
     return lines
 
 
-def _target_section(m: dict) -> list[str]:
-    tx, ty = (1000 * v for v in m["target_zmp_rms_m"])
-    lines = ["## Walks to a fixed target", "",
-             f"Target: a walk without exploration on the training scenario with ZMP RMS error at "
-             f"most {tx:.1f} mm sagittal and {ty:.1f} mm frontal ({m['target_factor']} x the "
-             "error-map UFRB's own error there). Every walk counts, exploring or not.", "",
-             "| start | budget (walks) | reached | mean walks (where reached) | per seed |",
-             "| --- | --- | --- | --- | --- |"]
-    for r in m["walks_to_target"].values():
-        mean = "-" if r["mean"] is None else f"{r['mean']:.1f}"
-        per = ", ".join("-" if v is None else str(v) for v in r["per_seed"])
-        lines.append(f"| {r['label']} | {r['budget']} | {r['reached']}/{r['runs']} | {mean} | {per} |")
-    return lines + ["", "PPO from scratch on the same environment: `python benchmarks/ppo.py` "
-                    "(`pip install -e '.[baselines]'`); its figures are in the README."]
-
-
 def _paths_section(m: dict) -> list[str]:
-    return ["", f"## ZMP paths ({m['shown_scenario']}, never trained on)", "",
+    return [f"## ZMP paths ({m['shown_scenario']}, never trained on)", "",
             "![before learning](zmp_before.png)", "",
             "![after RL with numeric feedback](zmp_numeric_rl.png)", "",
             "![after RL with fuzzy feedback](zmp_fuzzy_rl.png)"]
 
 
 def _phase_section(m: dict) -> list[str]:
-    lines = ["", "## The learned gait-phase rules", "",
-             "Consequent centre (hip-shift offset, mm) of each phase rule, at the start and after "
-             "fuzzy RL, per seed. Frontal offsets are in the left-foot frame (positive: towards "
-             "the support foot).", "", "| rule base | IF phase is | start | learned, per seed |",
-             "| --- | --- | --- | --- |"]
+    lines = ["", "## The learned gait-phase and integral rules", "",
+             f"Consequent centre (hip-shift offset, mm) of each rule that reads the phase, at the "
+             f"start and after fuzzy RL on {m['training_scenario']}, per seed. Frontal phase "
+             "offsets are in the left-foot frame (positive: towards the support foot).", "",
+             "| rule base | IF | start | learned, per seed |", "| --- | --- | --- | --- |"]
     for r in m["phase_rules"]:
         lines.append(f"| {r['rule_base']} | {r['when']} | {r['start_mm']:+.1f} | "
                      f"{', '.join(f'{v:+.1f}' for v in r['learned_mm'])} |")
@@ -651,7 +832,7 @@ def phase_rule_diff_lines(diffs: dict[str, dict]) -> list[str]:
     """The report's tables of :func:`phase_rule_diffs`."""
     from lnhd_cli.knowledge.diff import diff_markdown
 
-    lines = ["", "Seed 0's learned phase rules against the start, as `lnhd diff START LEARNED` "
+    lines = ["", "Seed 0's learned rules against the start, as `lnhd diff START LEARNED` "
              "prints them (term names: docs/learning.md, \"Names of learned terms\"):", ""]
     for name, diff in diffs.items():
         lines += [f"### {name}", "", diff_markdown(diff).rstrip("\n"), ""]
@@ -659,13 +840,15 @@ def phase_rule_diff_lines(diffs: dict[str, dict]) -> list[str]:
 
 
 def _curves_section(m: dict) -> list[str]:
-    return ["", "## Learning curves (training scenario)", "",
-            "![learning curves](learning_curves.png)", ""]
+    return ["", "## Learning curves (each held-out task)", "",
+            "![learning curves](learning_curves.png)", "",
+            "PPO from scratch on the same environment: `python benchmarks/ppo.py` "
+            "(`pip install -e '.[baselines]'`); its figures are in the README.", ""]
 
 
 # the report's sections in order, each the metrics -> its Markdown lines
-SECTIONS = (_title, _goals_section, _integration_section, _unseen_section, _seen_section,
-            _target_section, _paths_section, _phase_section, _curves_section)
+SECTIONS = (_title, _goals_section, _integration_section, _learning_section, _fusion_section,
+            _transfer_section, _seen_section, _paths_section, _phase_section, _curves_section)
 
 
 def report(m: dict) -> str:

@@ -49,8 +49,9 @@ DAMAGED = "not a checkpoint of lnhd train (damaged or foreign)"
 
 def reached(metrics: dict, target: tuple[float, float] | None) -> bool:
     """A walk without a fall at or below the target ZMP RMS error in both planes."""
-    return (target is not None and not metrics["fell"] and metrics["zmp_rms_x_m"] is not None
-            and metrics["zmp_rms_x_m"] <= target[0] and metrics["zmp_rms_y_m"] <= target[1])
+    from lnhd_cli.learning.measures import within
+
+    return target is not None and within(metrics, target)
 
 
 def reads_phase(base: RuleBase) -> bool:
