@@ -8,7 +8,10 @@
 
 A *start* is ``NAME=DIR[:INIT[:LEARN]]``: every ``*.yaml`` balance rule base in DIR
 (sorted), ``INIT`` rules|random (default rules), ``LEARN`` phase|all (default all).
-A *task* is a scenario name in robots/scenarios/ (or a path).
+A *task* is a scenario name in robots/scenarios/ (or a path). Experience logs are made by
+``bash data/record_experience.sh`` (``lnhd train --record-dd``); ``build`` makes a start
+from the expert's rule bases and pooled logs, ``walk`` walks starts, ``learn`` and ``table``
+compare them.
 
 ``learn``: per start, task and seed, ``lnhd train``'s learner (fuzzy feedback) trained
 on the task itself for ``--walks`` walks, never stopped early. Per run:
@@ -87,27 +90,25 @@ def error_map_texts() -> list[str]:
 
 
 def walk_split(bases, scenario, seed=None) -> dict:
-    """A walk without exploration: ZMP RMS (mm) over all scored ticks and over the standing
-    ticks (phase -1), the standing share of the scored time, the fall."""
+    """A walk without exploration: ZMP RMS (mm) over all scored ticks, while standing
+    (phase -1) and while walking, the standing share of the scored time, the fall."""
+    from lnhd_cli.learning.measures import phase_split
     from lnhd_cli.robot.controllers import FuzzyController
     from lnhd_cli.robot.gait import SETTLE
     from lnhd_cli.robot.simulate import walk
 
     walker, ticks = walk(scenario, FuzzyController(bases), seed=seed)
-    obs = [o for o, _ in ticks][1:]
-    error = np.array([o.zmp_error for o in obs])
-    scored = np.array([o.zmp_defined and o.time >= SETTLE for o in obs])
-    standing = scored & np.array([o.phase < 0 for o in obs])
+    split = phase_split(ticks, SETTLE)
     metrics = walker.metrics()
-
-    def rms(mask):
-        return (1000 * np.sqrt((error[mask] ** 2).mean(axis=0))).tolist() if mask.any() else [None, None]
-
-    return {"all_mm": rms(scored), "standing_mm": rms(standing), "walking_mm": rms(scored & ~standing),
+    after = [o for o, _ in ticks][1:]
+    error = np.array([o.zmp_error for o in after])
+    standing = np.array([o.zmp_defined and o.time >= SETTLE and o.phase < 0 for o in after])
+    mm = lambda pair: [None if v is None else 1000 * v for v in pair]
+    return {"all_mm": mm([metrics["zmp_rms_x_m"], metrics["zmp_rms_y_m"]]),
+            "standing_mm": mm(split["standing_m"]), "walking_mm": mm(split["walking_m"]),
             "standing_mean_mm": (1000 * error[standing].mean(axis=0)).tolist() if standing.any() else None,
-            "standing_share": float(standing.sum() / max(1, scored.sum())), "fell": bool(metrics["fell"]),
-            "metrics_mm": [None if metrics[k] is None else 1000 * metrics[k]
-                           for k in ("zmp_rms_x_m", "zmp_rms_y_m")]}
+            "standing_share": split["standing_share"], "fell": bool(metrics["fell"]),
+            "metrics_mm": mm([metrics["zmp_rms_x_m"], metrics["zmp_rms_y_m"]])}
 
 
 # ----------------------------------------------------------------------------- one run
@@ -140,16 +141,19 @@ def reference(task: str) -> dict:
 
 # ----------------------------------------------------------------------------- measures
 def measures(result: dict, target_mm, walks: int, cost_walks: int, fall_cost: float) -> dict:
-    curve = result["curve"]
-    first = next((i + 1 for i, r in enumerate(curve) if not r["explored"] and not r["fell"]
-                  and r["x_mm"] is not None and r["x_mm"] <= target_mm[0]
-                  and r["y_mm"] <= target_mm[1]), None)
-    costs = [fall_cost if r["fell"] or r["x_mm"] is None else 0.5 * (r["x_mm"] + r["y_mm"])
-             for r in curve[:cost_walks]]
+    """The library's measures (lnhd_cli.learning.measures) of one run's curve."""
+    from lnhd_cli.learning.measures import learning_cost, walks_to_target
+
+    curve = [{"trial": i + 1, "explored": r["explored"], "fell": r["fell"],
+              "zmp_rms_x_m": None if r["x_mm"] is None else r["x_mm"] / 1000,
+              "zmp_rms_y_m": None if r["y_mm"] is None else r["y_mm"] / 1000}
+             for i, r in enumerate(result["curve"])]
+    first = walks_to_target(curve, [t / 1000 for t in target_mm])
     return {"walks": first if first is not None else walks + 1, "reached": first is not None,
-            "cost": float(np.mean(costs)), "falls": int(sum(r["fell"] for r in curve)),
-            "first_mm": [curve[0]["x_mm"], curve[0]["y_mm"]],
-            "last_mm": [curve[-1]["x_mm"], curve[-1]["y_mm"]]}
+            "cost": 1000 * learning_cost(curve, cost_walks, fall_cost / 1000),
+            "falls": int(sum(r["fell"] for r in curve)),
+            "first_mm": [result["curve"][0]["x_mm"], result["curve"][0]["y_mm"]],
+            "last_mm": [result["curve"][-1]["x_mm"], result["curve"][-1]["y_mm"]]}
 
 
 def bootstrap(a: np.ndarray, b: np.ndarray, rng, paired=True) -> tuple[float, float, float]:
@@ -240,49 +244,6 @@ def cmd_table(args) -> None:
                 args.cost_walks, args.fall_cost)
 
 
-def experience_job(job: dict) -> dict:
-    """Train on one task, keep the best rules, walk them without exploration and log the walk."""
-    from lnhd_cli.learning.train import Trainer
-    from lnhd_cli.fuzzy.rulebase import load_rule_base
-    from lnhd_cli.robot.controllers import FuzzyController
-    from lnhd_cli.robot.simulate import csv_text, walk
-
-    scenario = load_task(job["task"])
-    evaluation = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
-    trainer = Trainer(rule_bases(job["texts"]), scenario, feedback="fuzzy", evaluation=evaluation,
-                      init="rules", learn=job["learn"], seed=job["seed"], trials=job["walks"]).fit()
-    walker, ticks = walk(scenario, FuzzyController(trainer.learned_rule_bases_))
-    rows = []
-    for obs, command in ticks[:-1]:
-        if obs.zmp_defined:
-            rows.append((obs.zmp_error[0], obs.zmp_error_change[0], command[0], obs.zmp_error[1],
-                         obs.zmp_error_change[1], command[1], obs.phase, obs.foot,
-                         obs.zmp_error_integral[0], obs.zmp_error_integral[1]))
-    log = csv_text(["X", "DX", "swing", "Y", "DY", "sway", "phase", "foot", "IX", "IY"], rows,
-                   {"kind": "DD", "source": f"lnhd's own walk on {job['task']}", "reliability": "1.0"})
-    return {"task": job["task"], "learned": [b.to_yaml() for b in trainer.learned_rule_bases_],
-            "files": [Path(f).name for f in job["files"]], "log": log,
-            "metrics": walker.metrics(), "curve": trainer.curve_}
-
-
-def cmd_experience(args) -> None:
-    start = parse_start(args.start)
-    jobs = [{"task": t, "texts": start["texts"], "files": start["files"], "learn": start["learn"],
-             "seed": args.seed, "walks": args.walks} for t in args.task]
-    out = Path(args.out)
-    with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        for r in pool.map(experience_job, jobs):
-            folder = out / r["task"]
-            folder.mkdir(parents=True, exist_ok=True)
-            for name, text in zip(r["files"], r["learned"]):
-                (folder / name).write_text(text)
-            (out / f"{r['task']}_dd.csv").write_text(r["log"])
-            m = r["metrics"]
-            print(f"{r['task']}: kept rules {1000 * m['zmp_rms_x_m']:.1f} / {1000 * m['zmp_rms_y_m']:.1f} mm, "
-                  f"first walk {1000 * r['curve'][0]['zmp_rms_x_m']:.1f} / "
-                  f"{1000 * r['curve'][0]['zmp_rms_y_m']:.1f} mm", flush=True)
-
-
 def pooled_log(files: list[str]) -> str:
     """Several DD logs with the same columns as one (metadata of the first)."""
     texts = [Path(f).read_text() for f in files]
@@ -358,13 +319,8 @@ def cmd_build(args) -> None:
             kwargs = {"alpha": args.alpha} if args.op == "wavg" and len(bases) == 2 else {}
             if args.op == "wavg" and len(bases) > 2:
                 kwargs = {"weights": [1.0] * len(bases)}
-            if args.normalize:
-                from lnhd_cli.knowledge.normalize import normalize
-                bases = [normalize(b)[0] for b in bases]
             result, report = fuse(bases, labels, op=args.op, fill="nearest" if args.fill else None,
-                                  **kwargs)
-            if args.normalize:  # one rule per cell; the grading's bookkeeping is not kept
-                result = result.replace(rules=[r.model_copy(update={"meta": None}) for r in result.rules])
+                                  normalize=args.normalize, **kwargs)
         (out / path.name).write_text(result.to_yaml())
         print(f"{path.stem}: {len(result.rules)} rules", file=sys.stderr)
 
@@ -419,14 +375,6 @@ def main(argv=None):
     walk.add_argument("--as-learned", action="store_true", help="every rule base with wavg, as the "
                       "learner walks it (--learn all)")
     walk.set_defaults(func=cmd_walk)
-    exp = sub.add_parser("experience")
-    exp.add_argument("--task", action="append", required=True)
-    exp.add_argument("--start", required=True)
-    exp.add_argument("--seed", type=int, default=0)
-    exp.add_argument("--walks", type=int, default=25)
-    exp.add_argument("--workers", type=int, default=2)
-    exp.add_argument("--out", required=True)
-    exp.set_defaults(func=cmd_experience)
     build = sub.add_parser("build")
     build.add_argument("--expert", required=True, help="folder of the expert's rule bases (the schemas)")
     build.add_argument("--log", action="append", default=[], help="comma-separated DD logs pooled "
