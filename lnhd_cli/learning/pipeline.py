@@ -41,9 +41,9 @@ from lnhd_cli.shipped import shipped_path
 
 TRAINING = "payload"
 UNSEEN = ("heldout_stride", "heldout_load", "heldout_shove", "heldout_downhill")
-# walked while the learner and the knowledge were designed: reported apart, no evidence
-SEEN = ("default", "push", "validation_gait", "validation_payload", "validation_push",
-        "validation_slope")
+# walked while the learner and the knowledge were designed (and in the experience logs): no
+# evidence of transfer, so the pipeline no longer walks them (its ten minutes go to UNSEEN)
+SEEN: tuple[str, ...] = ()
 TARGET_FACTOR = 0.8  # the target on a task: this times the error-map UFRB's error there
 TASK_WALKS = 10  # walks of learning per run on each held-out task: the cost's window
 GOAL_WALKS = 1 / 3  # the LNHD start reaches the target in at most this share of random's walks
@@ -801,6 +801,8 @@ def _transfer_section(m: dict) -> list[str]:
 
 
 def _seen_section(m: dict) -> list[str]:
+    if not m["seen_in_tuning"]:
+        return []
     lines = ["## Scenarios walked while the learner and the knowledge were designed", "",
              "Not held out (the design looked at these), so they are no evidence of transfer.", ""]
     for name, rows in m["seen_in_tuning"].items():
