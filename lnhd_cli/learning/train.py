@@ -35,7 +35,8 @@ from lnhd_cli.robot.legs import load_robot
 from lnhd_cli.robot.scenario import Scenario
 
 __all__ = ["Trainer", "TrainingOptions", "build_trainer", "Callback", "ProgressCallback",
-           "CheckpointCallback", "score", "reached", "write_training", "evaluate"]
+           "CheckpointCallback", "score", "reached", "write_training", "evaluate",
+           "record_kept_walk"]
 
 CURVE_COLUMNS = ["trial", "explored", "zmp_rms_x_m", "zmp_rms_y_m", "mean_reward", "fell", "steps",
                  "sigma_m"]
@@ -49,8 +50,9 @@ DAMAGED = "not a checkpoint of lnhd train (damaged or foreign)"
 
 def reached(metrics: dict, target: tuple[float, float] | None) -> bool:
     """A walk without a fall at or below the target ZMP RMS error in both planes."""
-    return (target is not None and not metrics["fell"] and metrics["zmp_rms_x_m"] is not None
-            and metrics["zmp_rms_x_m"] <= target[0] and metrics["zmp_rms_y_m"] <= target[1])
+    from lnhd_cli.learning.measures import within
+
+    return target is not None and within(metrics, target)
 
 
 def reads_phase(base: RuleBase) -> bool:
@@ -501,6 +503,20 @@ def write_training(out: Path, trainer: Trainer, rule_files: list[str],
                           f"Learning curve ({t.feedback} feedback, seed {t.seed}), walks without "
                           "exploration")
     return before, after
+
+
+def record_kept_walk(trainer: Trainer, path: str, scenario: str = "the training scenario") -> dict:
+    """The DD log of the kept rules' walk (without exploration) on the training scenario
+    into ``path`` (``-``: standard output): experience as data for ``lnhd extract``, the
+    same log ``lnhd simulate --rules OUT/rules/*.yaml --record-dd`` records on that
+    scenario (``scenario`` names it in the log's source line). Returns the walk's metrics."""
+    from lnhd_cli.robot.simulate import record_logs, walk
+
+    walker, ticks = walk(trainer.scenario, FuzzyController(trainer.learned_rule_bases_))
+    record_logs(ticks, dd=path, id_=None, source=(
+        f"lnhd train on {scenario}, the kept walk ({trainer.kept_trial_} of "
+        f"{len(trainer.curve_)}), seed {trainer.seed}, learn {trainer.learn}, init {trainer.init}"))
+    return walker.metrics()
 
 
 def evaluate(rule_bases: list[RuleBase], scenarios: dict[str, Scenario]) -> dict[str, dict]:
