@@ -2,7 +2,7 @@
 for each robot against no control, and 25 walks of fuzzy RL on its payload scenario.
 
     python benchmarks/robots.py [--robot NAME ...] [--trials 25] [--seed S ...]
-                                [--set KEY=VALUE ...] [--out runs/robots]
+                                [--set KEY=VALUE ...] [--out runs/robots] [--results FILE]
 
 NAME is a test robot of tests/robots/ (made by robots/make_test_robots.py): its
 ``NAME_default.yaml`` and ``NAME_payload.yaml`` scenarios are walked with the same
@@ -15,7 +15,9 @@ mean. ``--set`` goes to
 ``lnhd train``. Goals: no fall in 8 steps, the start below no control in both planes; RL
 at least 25 % below its start in both planes. The five robots walked by default are the
 goal's; ``mini`` (the shipped biped at 0.6 of its size) was made later, to check the
-learner's settings against a robot of another scale.
+learner's settings against a robot of another scale. ``--results FILE`` writes the table
+as a results file (docs/cli.md, "Results files"; docs/biped.md quotes
+docs/results/robots.md).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import argparse
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -74,6 +77,72 @@ def percent(values) -> str:
     return " / ".join(f"{v:+.0f} %" for v in values)
 
 
+DESCRIPTIONS = {"kid": "kid (9.2 kg, legs 0.32 m, 16 x 9 cm feet, arms, head)",
+                "offset": "offset (numerical IK, two-box feet)",
+                "order": "order (roll before yaw, cylinder feet)",
+                "meshfoot": "meshfoot (mesh soles on fixed links)",
+                "reach": "reach (robot file, arms held forward)",
+                "mini": "mini (the shipped biped at 0.6 of its size, 0.89 kg)",
+                "biped": "the shipped biped"}
+
+
+def robot_files(name: str) -> list[str]:
+    """The test robot's files (its URDF or robot file, scenarios, meshes): what its figures
+    read besides the shipped files."""
+    if name == "biped":
+        return []
+    folder = ROOT / "tests/robots"
+    files = {p for p in folder.iterdir() if p.name.startswith(name)}
+    for urdf in [p for p in files if p.suffix == ".urdf"]:
+        files |= {folder / ref for ref in re.findall(r'filename="([^"]+)"', urdf.read_text())}
+    return sorted(p.relative_to(ROOT).as_posix() for p in files if p.is_file())
+
+
+def measure(name: str, seeds: list[int], args, out: Path) -> dict:
+    start = walk(scenario(name, "default"), "fuzzy", out / f"{name}-start")
+    bare = walk(scenario(name, "default"), "none", out / f"{name}-none")
+    runs = [train(name, seed, args, out) for seed in seeds]
+    return {"start": start, "bare": bare, "runs": runs,
+            "changes": [change(b, a) for b, a, _ in runs]}
+
+
+def row(name: str, m: dict, seeds: list[int]) -> str:
+    before, after, reward = m["runs"][0]
+    start, changes = m["start"], m["changes"]
+    text = (f"| {DESCRIPTIONS[name]} | {mm(start)} | {mm(m['bare'])} | {start['steps_taken']}, "
+            f"{'fell' if start['fell'] else 'no'} | {mm(before)} | {mm(after)} | "
+            f"{percent(changes[0])} | {reward[0]:.2f} to {reward[1]:.2f} |")
+    if len(seeds) > 1:
+        text += "".join(f" {percent(c)} |" for c in changes)
+        text += f" {percent(sum(c[k] for c in changes) / len(changes) for k in (0, 1))} |"
+    return text
+
+
+def header(args, seeds: list[int]) -> list[str]:
+    more = "".join(f" seed {s} |" for s in seeds) + " mean |" if len(seeds) > 1 else ""
+    return ["| robot | start, default walk | no control | steps, fell | RL start (payload) | "
+            f"after {args.trials} walks | change, seed {seeds[0]} | reinforcement, seed "
+            f"{seeds[0]} |{more}", "| --- " * (8 + (len(seeds) + 1 if len(seeds) > 1 else 0)) + "|"]
+
+
+def notes(found: dict[str, dict], seeds: list[int]) -> str:
+    """What the table says against the goals: falls, the start against no control, a quarter."""
+    below = [n for n, m in found.items() if all(
+        m["start"][k] < m["bare"][k] for k in ("zmp_rms_x_m", "zmp_rms_y_m"))]
+    fell = [n for n, m in found.items() if m["start"]["fell"]]
+    quarter = [n for n, m in found.items() if max(m["changes"][0]) <= -25]
+    short = {n: m["changes"][0][0] for n, m in found.items() if n not in quarter}
+    text = (f"The start walked the default scenario {'without a fall' if not fell else 'and fell'} "
+            f"on {len(found) - len(fell)} of {len(found)} robots"
+            f"{' (fell: ' + ', '.join(fell) + ')' if fell else ''}, below no control in both "
+            f"planes on {len(below)} of them. Learning cut the error by at least a quarter in both "
+            f"planes with seed {seeds[0]} on {', '.join(quarter) or 'none'}")
+    if short:
+        text += (f", not on {', '.join(short)} (sagittal {min(short.values()):+.0f} % to "
+                 f"{max(short.values()):+.0f} %)")
+    return text + "."
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot", action="append", default=None, choices=ROBOTS + MORE)
@@ -81,27 +150,42 @@ def main():
     parser.add_argument("--seed", action="append", type=int, default=None)
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--out", default="runs/robots")
+    parser.add_argument("--results", default=None, metavar="FILE",
+                        help="write the table as a results file (docs/cli.md, \"Results files\")")
     args = parser.parse_args()
     seeds = args.seed or [0]
     out = (ROOT / args.out).resolve()
     print(f"load average: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
-    more = "".join(f" seed {s} |" for s in seeds) + " mean |" if len(seeds) > 1 else ""
-    print("| robot | start, default walk | no control | steps, fell | RL start (payload) | "
-          f"after {args.trials} walks | change | reinforcement |{more}")
-    print("| --- " * (8 + (len(seeds) + 1 if len(seeds) > 1 else 0)) + "|")
+    lines = header(args, seeds)
+    print("\n".join(lines))
+    found = {}
     for name in args.robot or ROBOTS:
-        start = walk(scenario(name, "default"), "fuzzy", out / f"{name}-start")
-        bare = walk(scenario(name, "default"), "none", out / f"{name}-none")
-        runs = [train(name, seed, args, out) for seed in seeds]
-        before, after, reward = runs[0]
-        changes = [change(b, a) for b, a, _ in runs]
-        row = (f"| {name} | {mm(start)} | {mm(bare)} | {start['steps_taken']}, "
-               f"{'fell' if start['fell'] else 'no'} | {mm(before)} | {mm(after)} | "
-               f"{percent(changes[0])} | {reward[0]:.2f} to {reward[1]:.2f} |")
-        if len(seeds) > 1:
-            row += "".join(f" {percent(c)} |" for c in changes)
-            row += f" {percent(sum(c[k] for c in changes) / len(changes) for k in (0, 1))} |"
-        print(row, flush=True)
+        found[name] = measure(name, seeds, args, out)
+        lines.append(row(name, found[name], seeds))
+        print(lines[-1], flush=True)
+    if args.results:
+        write_robot_results(args, seeds, lines, notes(found, seeds))
+
+
+def write_robot_results(args, seeds: list[int], lines: list[str], said: str) -> None:
+    sys.path.insert(0, str(ROOT))
+    from lnhd_cli.results import Block, write_results
+
+    robots = args.robot or list(ROBOTS)
+    command = " ".join(["python benchmarks/robots.py", *(f"--robot {r}" for r in robots),
+                        *(f"--seed {s}" for s in seeds), *(f"--set {k}" for k in args.set),
+                        *([f"--trials {args.trials}"] if args.trials != 25 else []),
+                        "--results", args.results])
+    write_results(args.results, "robots", command, [Block("table", "\n".join(lines)),
+                                                    Block("notes", said)],
+                  options={"robots": robots, "seeds": seeds, "set": args.set, "trials": args.trials},
+                  sources=["benchmarks/robots.py", *(f for r in robots for f in robot_files(r))],
+                  title="The start and learning on robots lnhd has not seen",
+                  intro="ZMP RMS error in mm, sagittal / frontal: `lnhd simulate` of each "
+                        "robot's default scenario with the start made for it and with "
+                        "`--controller none`, and `lnhd train` on its payload scenario (each "
+                        "seed's change, and their mean); reinforcement: the mean fuzzy "
+                        "evaluation of the first and the kept walk.")
 
 
 if __name__ == "__main__":

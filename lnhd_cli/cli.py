@@ -934,6 +934,7 @@ def pipeline(
             recording_writes() as written:
         metrics = run_pipeline(out_dir, seeds=n_seeds, trials=n_trials, task_walks=n_walks,
                                quick=quick, workers=workers, advance=advance,
+                               command=_pipeline_command(out, quick, seeds, trials, task_walks),
                                message=lambda text: console.message(
                                    f"{text} ({console.elapsed(started)})"))
     real_out = Path(os.path.realpath(out_dir))  # only what this run wrote, not what was there
@@ -950,6 +951,17 @@ def pipeline(
     met = sum(g["met"] for g in metrics["goals"])
     console.message(f"report: {out_dir / 'report.md'}; {met} of {len(metrics['goals'])} goals met "
                     f"({console.elapsed(started)})")
+
+
+def _pipeline_command(out: str, quick: bool, seeds, trials, task_walks) -> str:
+    """The pipeline's command line as its results file names it (the options that choose its
+    figures; --workers does not)."""
+    import shlex
+
+    words = ["lnhd", "pipeline", "--out", out] + (["--quick"] if quick else [])
+    for option, value in (("--seeds", seeds), ("--trials", trials), ("--task-walks", task_walks)):
+        words += [option, str(value)] if value is not None else []
+    return shlex.join(words)
 
 
 # ----------------------------------------------------------------------------- sweep
@@ -980,6 +992,7 @@ def sweep(
 
     Example: lnhd sweep sweeps/fusion.yaml --quick --out runs/sweep-quick
     """
+    import shlex
     import sys as _sys
 
     from lnhd_cli.artifacts import check_outputs, read_text, write_manifest
@@ -993,7 +1006,10 @@ def sweep(
     plan = load_sweep(text, name, Path(spec).resolve().parent, quick=quick)
     with console.progress("sweep points", size(plan.spec)) as advance:
         counts = run_sweep(plan, out_dir, backend=backend, workers=workers, resume=resume,
-                           advance=advance, message=console.warn)
+                           advance=advance, message=console.warn,
+                           command=shlex.join(["lnhd", "sweep", spec, "--out", out]
+                                              + (["--quick"] if quick else [])),
+                           options=_sweep_options(plan, quick))
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=plan.inputs,
                    outputs=list(OUTPUTS), seed=None)
     n = counts.points
@@ -1002,6 +1018,16 @@ def sweep(
     if counts.failed:
         raise WorkError(f"{counts.failed} of {counts.points} points failed: their errors "
                         f"are in {out_dir / 'results.csv'}")
+
+
+def _sweep_options(plan, quick: bool) -> dict:
+    """What chooses a sweep's figures, for its results file: the sweep file as loaded, quick,
+    and the bytes of every file it reads (the shipped ones are fingerprinted anyway)."""
+    import hashlib
+
+    read = {role: hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+            for role, path in sorted(plan.inputs.items()) if Path(path).is_file()}
+    return {"sweep": plan.spec.model_dump(mode="json"), "quick": quick, "files": read}
 
 
 def main():

@@ -11,6 +11,7 @@ from conftest import ROOT
 
 from lnhd_cli.learning import sweep as sw
 from lnhd_cli.learning.pipeline import QUICK
+from lnhd_cli.results import read_results
 
 SHORT = "lnhd: 1\nduration: 1.0\ngait: {steps: 2}\n"  # a 1 s walk: the tests' scenario
 
@@ -225,6 +226,11 @@ def test_one_and_two_workers_give_the_same_results_and_resume_skips(run, folder)
     assert run("sweep", path, "--out", two, "--workers", 2).exit_code == 0
     for name in ("results.csv", "points.json", "summary.md", "fusion.png"):
         assert (one / name).read_bytes() == (two / name).read_bytes(), name
+    # results.md: the same figures and fingerprint; its header names each run's own --out
+    mine, theirs = (read_results((f / "results.md").read_text()) for f in (one, two))
+    assert mine.fingerprint == theirs.fingerprint and mine.blocks == theirs.blocks
+    assert list(mine.blocks) == ["no-learning-starts", "no-learning-answer"]
+    assert mine.command == f"lnhd sweep {path} --out {one}"
     table = rows(one / "results.csv")
     assert [(r["sources"], r["op"], r["scenario"]) for r in table] == [
         ("expert", "", "short"), ("expert", "", "other"), ("both", "mean", "short"),
@@ -232,7 +238,8 @@ def test_one_and_two_workers_give_the_same_results_and_resume_skips(run, folder)
     assert all(float(r["zmp_rms_x_before_mm"]) > 0 and r["zmp_rms_x_after_mm"] == ""
                and r["walks"] == "2" and r["error"] == "" for r in table)
     manifest = json.loads((one / "manifest.json").read_text())
-    assert set(manifest["outputs"]) == {"results.csv", "summary.md", "fusion.png", "points.json"}
+    assert set(manifest["outputs"]) == {"results.csv", "summary.md", "results.md", "fusion.png",
+                                        "points.json"}
     assert manifest["inputs"]["sweep"]["path"] == str(path)
 
     # one point lost (as if interrupted): --resume runs that one only, to the same rows

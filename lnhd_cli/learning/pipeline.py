@@ -34,6 +34,7 @@ import numpy as np
 
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.fuzzy.rulebase import RuleBase, load_rule_base
+from lnhd_cli.learning.pipeline_results import write_pipeline_results
 from lnhd_cli.learning.measures import (FALL_COST, bootstrap_difference, learning_cost,
                                         millimetres, verdict, walks_to_target, zmp_score)
 from lnhd_cli.robot.scenario import Scenario, load_scenario
@@ -628,8 +629,10 @@ def write_learned(out: Path, start: list[RuleBase], runs: list[TrainingRun]) -> 
 
 # ----------------------------------------------------------------------------- the run
 def run_pipeline(out: Path, *, seeds: int = 10, trials: int = 25, task_walks: int = TASK_WALKS,
-                 quick: bool = False, workers: int = 2, advance=None, message=print) -> dict:
-    """Every step above; writes report.md and metrics.json into ``out``; returns the metrics."""
+                 quick: bool = False, workers: int = 2, advance=None, message=print,
+                 command: str = "lnhd pipeline") -> dict:
+    """Every step above; writes report.md, metrics.json and results.md (the figures README.md
+    quotes, made by ``command``) into ``out``; returns the metrics."""
     started = time.monotonic()
     scenarios = Scenarios.shipped(quick)
     parts, start, integration = integrate(out)
@@ -660,6 +663,7 @@ def run_pipeline(out: Path, *, seeds: int = 10, trials: int = 25, task_walks: in
                "goals": achieved + [time_goal(seconds, quick).as_json()]}
     write_json(out / "metrics.json", metrics)
     atomic_write(out / "report.md", report(metrics))
+    write_pipeline_results(out / "results.md", metrics, command)
     return metrics
 
 

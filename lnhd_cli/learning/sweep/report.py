@@ -260,3 +260,53 @@ def figure(path: Path, rows: list[dict], trials: int) -> None:
         ax.legend(fontsize=8)
     fig.tight_layout()
     save_figure(fig, path)
+
+
+# ----------------------------------------------------------------------------- results.md
+SOURCES = ["lnhd_cli/learning/sweep/report.py", "lnhd_cli/learning/sweep/point.py",
+           "lnhd_cli/learning/sweep/grid.py"]  # what writes the figures beyond the probe's code
+
+
+def _merged(configs: dict[tuple, dict[str, Cell]], stages) -> list[tuple[list[tuple], list[str]]]:
+    """The starts with their figures as printed, starts that print the same figures on one row."""
+    rows: dict[tuple, list[tuple]] = {}
+    for config, cells in configs.items():
+        printed = tuple(_fmt(cells[s].mean, cells[s].spread if s == "after" else None)
+                        for s in stages)
+        rows.setdefault(printed, []).append(config)
+    return [(members, list(printed)) for printed, members in rows.items()]
+
+
+def results_blocks(rows: list[dict], sweep: Sweep) -> list:
+    """Per training scenario and feedback: the table of starts (``TRAIN-FEEDBACK-starts``) and
+    the answer (``TRAIN-FEEDBACK-answer``), for the results file README.md quotes."""
+    from lnhd_cli.results import Block
+
+    stages = ("before", "after") if sweep.trials else ("before",)
+    blocks = []
+    for (train, feedback), configs in aggregate(rows).items():
+        key = "-".join(str(part) for part in (train, feedback) if part) or "no-learning"
+        lines = ["| start |" + "".join(f" {s} learning (mm) |" for s in stages),
+                 "|" + " --- |" * (1 + len(stages))]
+        lines += [f"| {', '.join(label(c) for c in members)} | " + " | ".join(printed) + " |"
+                  for members, printed in _merged(configs, stages)]
+        falls = sum(cells[s].falls for cells in configs.values() for s in stages)
+        failed = sum(cells["before"].failed for cells in configs.values())
+        note = ("No walk fell" if not falls else f"{falls} walks fell") + (
+            f"; {failed} points failed." if failed else ".")
+        blocks += [Block(f"{key}-starts", "\n".join(lines) + "\n\n" + note),
+                   Block(f"{key}-answer", " ".join(answer(configs, s) for s in stages))]
+    return blocks
+
+
+def write_results_file(path: Path, rows: list[dict], sweep: Sweep, command: str,
+                       options: dict) -> None:
+    """``results.md``: :func:`results_blocks` with the fingerprint of the code and ``options``."""
+    from lnhd_cli.results import write_results
+
+    write_results(path, "sweep", command, results_blocks(rows, sweep), options=options,
+                  sources=SOURCES, title=f"The answer of `lnhd sweep {Path(sweep.file).name}`",
+                  intro="Score: the mean of the sagittal and frontal ZMP RMS error (mm), mean "
+                        "over the evaluation scenarios and the seeds, after learning ± its "
+                        "standard deviation over seeds; starts with the same figures share a "
+                        "row. `summary.md` beside it has the scores per scenario and the plot.")

@@ -20,7 +20,7 @@ from lnhd_cli.learning.sweep.spec import Sweep
 
 STATE = "points.json"
 FIGURE = "fusion.png"
-OUTPUTS = ("results.csv", "summary.md", FIGURE, STATE)
+OUTPUTS = ("results.csv", "summary.md", "results.md", FIGURE, STATE)
 
 
 @dataclass(frozen=True)
@@ -45,9 +45,11 @@ def check_run(backend: str, workers: int | None) -> None:
 
 
 def run_sweep(sweep: Sweep, out: Path, *, backend: str = "local", workers: int | None = None,
-              resume: bool = False, advance=None, message=None) -> Counts:
+              resume: bool = False, advance=None, message=None, command: str = "lnhd sweep",
+              options: dict | None = None) -> Counts:
     """Every point not already finished; writes points.json after each, then results.csv,
-    summary.md and the figure."""
+    summary.md, results.md (the figures README.md quotes, made by ``command`` with the
+    ``options`` that chose them: see :mod:`lnhd_cli.results`) and the figure."""
     check_run(backend, workers)
     jobs = list(grid.jobs(sweep))
     finished = _finished(out / STATE, jobs) if resume else {}
@@ -71,6 +73,7 @@ def run_sweep(sweep: Sweep, out: Path, *, backend: str = "local", workers: int |
     rows = report.result_rows(ordered, sweep.trials, list(sweep.evaluate))
     atomic_write(out / "results.csv", report.results_csv(rows))
     atomic_write(out / "summary.md", report.summary_markdown(rows, sweep, FIGURE))
+    report.write_results_file(out / "results.md", rows, sweep, command, options or {})
     report.figure(out / FIGURE, rows, sweep.trials)
     return Counts(points=len(jobs), run=len(todo), skipped=len(jobs) - len(todo),
                   failed=sum(1 for r in ordered if r.error))

@@ -1,0 +1,506 @@
+"""Results files: the figures a command produces, with the fingerprint of the code and the
+inputs that produced them, so that README.md and docs/ can quote them and a test can tell
+when a quoted figure is no longer what the code gives (docs/cli.md, "Results files").
+
+A results file is Markdown::
+
+    <!-- lnhd results: NAME; command: CMD; fingerprint: SHA256 -->
+    <!-- fingerprint of: probe PART D, ...; inputs I; sources PATH D, ...; options {JSON} -->
+    # ...prose...
+    <!-- block: ID -->
+    ...a table or a paragraph...
+    <!-- /block -->
+
+(a block whose figures depend on the machine, a wall time, is ``<!-- block: ID; machine
+-->``). A file that quotes a block holds it verbatim between ``<!-- quote:
+docs/results/NAME.md#ID -->`` and ``<!-- /quote -->``; figures that cannot be checked stand
+between ``<!-- unchecked: machine -->`` (speed) or ``<!-- unchecked: history COMMIT -->``
+(a measurement of code that is gone, labelled with its commit) and ``<!-- /unchecked -->``.
+
+The fingerprint (:func:`fingerprint`) is the sha256 of four parts: a behavioural probe of
+the code (:func:`probe`: the default start built from its sources, short walks of every
+shipped scenario, a short training run, the engine on every shipped rule base), the bytes of
+the shipped inputs, the source of the modules that write the figures, and the options that
+choose them (seeds, walks). ``python -m lnhd_cli.results refresh FILE...`` copies the blocks
+into the quotes; ``check FILE...`` lists what is out of date.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import itertools
+import json
+import re
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+RESULTS_FOLDER = "docs/results"
+PROBE_SECONDS = 1.5  # each probe walk's length (s)
+PROBE_TRAINING = {"scenario": "payload", "trials": 3, "seed": 0, "feedback": "fuzzy",
+                  "learn": "all"}
+PROBE_GRID = 7  # points per input of the engine probe (the range and a tenth beyond each end)
+DIGITS = 8  # significant digits of a probed figure: far finer than any quoted one
+
+HEADER = re.compile(r"^<!-- lnhd results: (?P<name>[\w.-]+); command: (?P<command>.+?); "
+                    r"fingerprint: (?P<fingerprint>[0-9a-f]{64}) -->$")
+PARTS = re.compile(r"^<!-- fingerprint of: probe (?P<probe>[a-z]+ [0-9a-f]+(, [a-z]+ [0-9a-f]+)*); "
+                   r"inputs (?P<inputs>[0-9a-f]+|none); "
+                   r"sources (?P<sources>.*?); options (?P<options>\{.*\}) -->$")
+BLOCK = re.compile(r"^<!-- block: (?P<id>[\w.-]+)(?P<machine>; machine)? -->$")
+BLOCK_END = "<!-- /block -->"
+QUOTE = re.compile(r"^<!-- quote: (?P<path>[\w./-]+\.md)#(?P<id>[\w.-]+) -->$")
+QUOTE_END = "<!-- /quote -->"
+UNCHECKED = re.compile(r"^<!-- unchecked: (?P<reason>machine|history [0-9a-f]{7,40}) -->$")
+UNCHECKED_END = "<!-- /unchecked -->"
+
+
+# ----------------------------------------------------------------------------- fingerprint
+def _number(value) -> str:
+    """A figure as the probe records it: DIGITS significant digits (a last-bit difference
+    between machines does not count)."""
+    if value is None or isinstance(value, (bool, int, str)):
+        return str(value)
+    return f"{float(value):.{DIGITS}g}"
+
+
+def _probe_walks(start) -> list[str]:
+    """The default start on every shipped scenario, PROBE_SECONDS long: its figures."""
+    from lnhd_cli.knowledge.start import scaled_for_robot
+    from lnhd_cli.robot.controllers import FuzzyController
+    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.scenario import load_scenario
+    from lnhd_cli.robot.simulate import walk
+    from lnhd_cli.shipped import shipped_path
+
+    lines = []
+    for path in sorted(shipped_path("robots/scenarios").glob("*.yaml")):
+        scene = load_scenario(path.read_text(), str(path), path.parent)
+        scene = scene.with_changes(duration=min(scene.duration, PROBE_SECONDS))
+        walker, _ = walk(scene, FuzzyController(scaled_for_robot(start, load_robot(scene.robot))))
+        m = walker.metrics()
+        lines.append(path.name + " " + " ".join(_number(m[k]) for k in (
+            "zmp_rms_x_m", "zmp_rms_y_m", "zmp_peak_x_m", "zmp_peak_y_m", "fell", "steps_taken",
+            "distance_walked_m")))
+    return lines
+
+
+def _probe_training(start) -> list[str]:
+    """A short training run from the default start: its learning curve and learned rules."""
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.learning.train import TrainingOptions, build_trainer
+    from lnhd_cli.robot.scenario import load_scenario
+    from lnhd_cli.shipped import shipped_path
+
+    p = PROBE_TRAINING
+    path = shipped_path(f"robots/scenarios/{p['scenario']}.yaml")
+    scene = load_scenario(path.read_text(), str(path), path.parent).with_changes(
+        duration=PROBE_SECONDS)
+    evaluation = load_rule_base(shipped_path("rules/evaluation.yaml").read_text())
+    options = TrainingOptions(feedback=p["feedback"], learn=p["learn"], seed=p["seed"],
+                              trials=p["trials"])
+    trainer = build_trainer(start, scene, options, evaluation=evaluation).fit()
+    lines = [" ".join(f"{k}={_number(v)}" for k, v in sorted(row.items())) for row in trainer.curve_]
+    return lines + [f"kept {trainer.kept_trial_}"] + [b.to_yaml() for b in trainer.learned_rule_bases_]
+
+
+def _probe_engine() -> list[str]:
+    """Every shipped rule base on a fixed grid of its inputs (clipping included)."""
+    import numpy as np
+
+    from lnhd_cli.fuzzy.engine import Engine
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.shipped import shipped_files, shipped_path
+
+    lines = []
+    for name in shipped_files():
+        if not (name.startswith("rules/") and name.endswith(".yaml")):
+            continue
+        base = load_rule_base(shipped_path(name).read_text(), name)
+        axes = [np.linspace(lo - 0.1 * (hi - lo), hi + 0.1 * (hi - lo), PROBE_GRID)
+                for lo, hi in (v.range for v in base.inputs.values())]
+        grid = np.array(list(itertools.product(*axes)))
+        lines.append(name + " " + " ".join(_number(v) for v in Engine(base)(grid)))
+    return lines
+
+
+@functools.lru_cache(maxsize=1)
+def _probe_start() -> tuple:
+    """The default start built from its sources (``knowledge/start.py``), not read from
+    ``rules/start/``: a change in extraction or fusion shows even before the files are remade."""
+    from lnhd_cli.knowledge.start import build_start
+
+    return tuple(part.ufrb for part in build_start())
+
+
+# what the probe runs, by part: a results file names the parts its figures rest on
+PROBES = {
+    "start": lambda: [b.to_yaml() for b in _probe_start()],
+    "walks": lambda: _probe_walks(list(_probe_start())),
+    "training": lambda: _probe_training(list(_probe_start())),
+    "engine": _probe_engine,
+}
+
+
+PROBE_SAYS = {"start": "the default start built from its sources is other rules",
+              "walks": "the default start walks the shipped scenarios otherwise",
+              "training": "a short training run learns otherwise",
+              "engine": "a shipped rule base infers otherwise"}
+
+
+@functools.lru_cache(maxsize=None)
+def probe(kind: str) -> str:
+    """The digest of one part of the behavioural probe (:data:`PROBES`), computed once per
+    process (all four about 2 s of CPU): ``start`` the default start built from its sources,
+    ``walks`` short walks of every shipped scenario with it, ``training`` a short training run
+    from it, ``engine`` every shipped rule base on a grid of its inputs."""
+    return hashlib.sha256("\n".join(PROBES[kind]()).encode()).hexdigest()
+
+
+@functools.lru_cache(maxsize=1)
+def inputs_digest() -> str:
+    """The digest of every shipped input (rules/, data/, robots/, sweeps/), names and bytes."""
+    from lnhd_cli.shipped import shipped_files, shipped_root
+
+    digest = hashlib.sha256()
+    root = shipped_root()
+    for name in shipped_files():
+        digest.update(f"{name}\n{hashlib.sha256((root / name).read_bytes()).hexdigest()}\n".encode())
+    return digest.hexdigest()
+
+
+def source_root() -> Path:
+    """The folder that holds ``lnhd_cli/`` (the repository in a development install): the
+    sources a results file names are relative to it."""
+    return Path(__file__).resolve().parent.parent
+
+
+def source_digest(path: str) -> str:
+    """The sha256 of one source file (a path relative to :func:`source_root`)."""
+    from lnhd_cli.errors import WorkError
+
+    full = source_root() / path
+    if not full.is_file():
+        raise WorkError(f"source {path} of a results file is missing ({full})")
+    return hashlib.sha256(full.read_bytes()).hexdigest()
+
+
+def canonical_options(options: dict) -> str:
+    return json.dumps(options, sort_keys=True, separators=(", ", ": "))
+
+
+@dataclass(frozen=True)
+class Fingerprint:
+    """The fingerprint of a results file and the parts it is made of (each a sha256)."""
+
+    probe: dict[str, str]  # part of the probe (PROBES) the figures rest on -> its digest
+    inputs: str  # "none" where the figures read no shipped file
+    sources: dict[str, str]  # path -> digest
+    options: str  # canonical JSON
+
+    @property
+    def value(self) -> str:
+        text = "\n".join([*(f"{k} {d}" for k, d in self.probe.items()), self.inputs,
+                          *(f"{p} {d}" for p, d in self.sources.items()), self.options])
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def parts_line(self) -> str:
+        sources = ", ".join(f"{p} {d[:12]}" for p, d in self.sources.items())
+        probe = ", ".join(f"{k} {d[:12]}" for k, d in self.probe.items())
+        return (f"<!-- fingerprint of: probe {probe}; inputs {self.inputs[:12]}; "
+                f"sources {sources}; options {self.options} -->")
+
+
+def fingerprint(options: dict, sources: list[str], probes: tuple[str, ...] = tuple(PROBES),
+                inputs: bool = True) -> Fingerprint:
+    """The current code's fingerprint for figures chosen by ``options`` (plain JSON data),
+    written by the modules ``sources`` (paths relative to :func:`source_root`), resting on the
+    parts ``probes`` of the probe and, with ``inputs``, on the shipped files."""
+    probes = tuple(sorted(probes))
+    unknown = set(probes) - set(PROBES)
+    if unknown or not probes:
+        raise ValueError(f"probes must be some of {', '.join(PROBES)}, not {sorted(unknown)}")
+    return Fingerprint({kind: probe(kind) for kind in probes}, inputs_digest() if inputs else "none",
+                       {p: source_digest(p) for p in sources}, canonical_options(options))
+
+
+# ----------------------------------------------------------------------------- writing
+@dataclass(frozen=True)
+class Block:
+    """One named block of figures: Markdown lines (a table or a paragraph)."""
+
+    id: str
+    text: str
+    machine: bool = False  # its figures depend on the machine (a wall time)
+
+
+def results_text(name: str, command: str, blocks: list[Block], *, options: dict,
+                 sources: list[str], title: str, intro: str = "",
+                 probes: tuple[str, ...] = tuple(PROBES), inputs: bool = True) -> str:
+    """A results file (the module doc's format) for figures ``command`` produced; the rest as
+    :func:`fingerprint` takes it."""
+    print_ = fingerprint(options, sources, probes, inputs)
+    lines = [f"<!-- lnhd results: {name}; command: {command}; fingerprint: {print_.value} -->",
+             print_.parts_line(), "", f"# {title}", "",
+             f"Written by `{command}`. README.md and docs/ quote its blocks; docs/cli.md "
+             "(\"Results files\") says how to remake and check them.", ""]
+    if intro:
+        lines += [intro, ""]
+    for block in blocks:
+        lines += [f"<!-- block: {block.id}{'; machine' if block.machine else ''} -->", "",
+                  block.text.strip("\n"), "", BLOCK_END, ""]
+    return "\n".join(lines)
+
+
+def write_results(path: str | Path, name: str, command: str, blocks: list[Block], **more) -> None:
+    """Write :func:`results_text` to ``path`` atomically."""
+    from lnhd_cli.artifacts import atomic_write
+
+    atomic_write(path, results_text(name, command, blocks, **more))
+
+
+# ----------------------------------------------------------------------------- reading
+@dataclass
+class Results:
+    """A results file read back: its header, what the fingerprint covered, its blocks."""
+
+    name: str
+    command: str
+    fingerprint: str
+    probe: dict[str, str]  # part of the probe -> digest prefix
+    inputs: str
+    sources: dict[str, str]  # path -> digest prefix
+    options: dict
+    blocks: dict[str, Block] = field(default_factory=dict)
+
+
+def _inner(lines: list[str]) -> str:
+    """The lines between two markers, without the blank lines at either end."""
+    text = "\n".join(lines).strip("\n")
+    return "\n".join(line.rstrip() for line in text.split("\n"))
+
+
+def read_results(text: str, file: str = "<results>") -> Results:
+    """A results file's header and blocks; a malformed one is a WorkError naming the line."""
+    from lnhd_cli.errors import WorkError
+
+    lines = text.split("\n")
+    head = HEADER.match(lines[0]) if lines else None
+    parts = PARTS.match(lines[1]) if len(lines) > 1 else None
+    if not head or not parts:
+        raise WorkError(f"{file}:1: not a results file (no '<!-- lnhd results: ... -->' header "
+                        "and fingerprint line)")
+    sources = dict(item.rsplit(" ", 1) for item in parts["sources"].split(", ") if item)
+    results = Results(head["name"], head["command"], head["fingerprint"],
+                      dict(item.split(" ") for item in parts["probe"].split(", ")), parts["inputs"],
+                      sources,
+                      json.loads(parts["options"]))
+    opened, start = None, 0
+    for number, line in enumerate(lines, 1):
+        if (match := BLOCK.match(line)) is not None:
+            if opened is not None:
+                raise WorkError(f"{file}:{number}: block {match['id']} opens inside block {opened['id']}")
+            opened, start = match, number
+        elif line == BLOCK_END:
+            if opened is None:
+                raise WorkError(f"{file}:{number}: {BLOCK_END} without a block")
+            results.blocks[opened["id"]] = Block(opened["id"], _inner(lines[start:number - 1]),
+                                                 bool(opened["machine"]))
+            opened = None
+    if opened is not None:
+        raise WorkError(f"{file}:{start}: block {opened['id']} is not closed")
+    return results
+
+
+def read_blocks(path: str | Path) -> dict[str, Block]:
+    """The blocks of a results file, by id."""
+    return read_results(Path(path).read_text(), str(path)).blocks
+
+
+@dataclass(frozen=True)
+class Region:
+    """A marked region of a quoting file: a quote of a block, or unchecked figures."""
+
+    kind: str  # quote | unchecked
+    start: int  # line of the opening marker (1-based)
+    end: int  # line of the closing marker
+    text: str  # what stands between them (blank lines at the ends dropped)
+    path: str = ""  # a quote's results file, relative to the repository
+    id: str = ""  # ... and its block
+    reason: str = ""  # an unchecked region's: machine, or history COMMIT
+
+
+def regions(text: str, file: str = "<doc>") -> list[Region]:
+    """Every quote and unchecked region of a Markdown file, in order (markers on lines of
+    their own, not nested); a marker out of place is a WorkError naming its line."""
+    from lnhd_cli.errors import WorkError
+
+    found, opened, start = [], None, 0
+    lines = text.split("\n")
+    for number, line in enumerate(lines, 1):
+        match = QUOTE.match(line) or UNCHECKED.match(line)
+        if match is not None or line.startswith(("<!-- quote:", "<!-- unchecked:")):
+            if match is None:
+                raise WorkError(f"{file}:{number}: malformed marker: {line}")
+            if opened is not None:
+                raise WorkError(f"{file}:{number}: a marker inside the region of line {start}")
+            opened, start = match, number
+        elif line in (QUOTE_END, UNCHECKED_END):
+            kind = "quote" if line == QUOTE_END else "unchecked"
+            if opened is None or ("path" in opened.groupdict()) != (kind == "quote"):
+                raise WorkError(f"{file}:{number}: {line} closes no {kind}")
+            found.append(Region(kind, start, number, _inner(lines[start:number - 1]),
+                                **({"path": opened["path"], "id": opened["id"]} if kind == "quote"
+                                   else {"reason": opened["reason"]})))
+            opened = None
+    if opened is not None:
+        raise WorkError(f"{file}:{start}: the region opened here is not closed")
+    return found
+
+
+# ----------------------------------------------------------------------------- checking
+REFRESH = "python -m lnhd_cli.results refresh README.md docs/*.md"
+
+
+def stale_parts(results: Results) -> list[str]:
+    """What differs between the code that wrote ``results`` and the current code: empty when
+    the fingerprint is the current code's."""
+    unknown = set(results.probe) - set(PROBES)
+    if unknown:
+        return [f"the probe's parts {', '.join(sorted(unknown))} (they no longer exist)"]
+    now = fingerprint(results.options, list(results.sources), tuple(results.probe),
+                      results.inputs != "none")
+    if now.value == results.fingerprint:
+        return []
+    differ = [f"the probe's {kind} ({PROBE_SAYS[kind]})" for kind, old in results.probe.items()
+              if not now.probe[kind].startswith(old)]
+    differ += ["the shipped inputs (rules/, data/, robots/, sweeps/)"] if not now.inputs.startswith(
+        results.inputs) else []
+    differ += [f"the source of {path}" for path, old in results.sources.items()
+               if not now.sources[path].startswith(old)]
+    return differ or ["the fingerprint (the header was edited)"]
+
+
+def check_results_file(path: Path, shown: str) -> list[str]:
+    """Problems of one committed results file: a fingerprint that is not the current code's."""
+    results = read_results(path.read_text(), shown)
+    differ = stale_parts(results)
+    if not differ:
+        return []
+    return [f"{shown}: its figures are not what the current code gives ({'; '.join(differ)} "
+            f"changed): remake it with `{results.command}` (copying the results.md it writes to "
+            f"{shown}), then run `{REFRESH}`"]
+
+
+def check_quotes(text: str, shown: str, root: Path, pending: set[str] = frozenset()) -> list[str]:
+    """Problems of one quoting file: a quote that is not its block verbatim, of a block or
+    results file that does not exist (files in ``pending`` are not made yet: skipped)."""
+    problems = []
+    for region in regions(text, shown):
+        if region.kind != "quote" or region.path in pending:
+            continue
+        where = f"{shown}:{region.start}: quote of {region.path}#{region.id}"
+        if not (root / region.path).is_file():
+            problems.append(f"{where}: no such results file")
+            continue
+        block = read_blocks(root / region.path).get(region.id)
+        if block is None:
+            problems.append(f"{where}: no such block in {region.path}")
+        elif block.text != region.text:
+            problems.append(f"{where}: differs from the block (run `{REFRESH}`)")
+    return problems
+
+
+FIGURE = re.compile(r"\d\.\d|\d ?mm\b|\d ?%")
+
+
+def unquoted_tables(text: str, file: str = "<doc>") -> list[tuple[int, str]]:
+    """Markdown tables with figures (decimals, mm, %) outside every quote and unchecked
+    region: (line, header row) each."""
+    inside = set()
+    for region in regions(text, file):
+        inside.update(range(region.start, region.end + 1))
+    tables, lines = [], text.split("\n")
+    number = 0
+    while number < len(lines):
+        if lines[number].lstrip().startswith("|") and number + 1 not in inside:
+            first = number
+            while number < len(lines) and lines[number].lstrip().startswith("|"):
+                number += 1
+            if any(FIGURE.search(row) for row in lines[first + 2:number]):
+                tables.append((first + 1, lines[first].strip()))
+        number += 1
+    return tables
+
+
+def refresh(path: Path, root: Path) -> tuple[bool, list[str]]:
+    """Copy into ``path`` every quoted block from its results file (those not made yet are left
+    as they are); returns (changed, the results files not found)."""
+    from lnhd_cli.artifacts import atomic_write
+    from lnhd_cli.errors import WorkError
+
+    text = path.read_text()
+    lines, missing = text.split("\n"), []
+    for region in reversed(regions(text, str(path))):
+        if region.kind != "quote":
+            continue
+        if not (root / region.path).is_file():
+            missing.append(region.path)
+            continue
+        block = read_blocks(root / region.path).get(region.id)
+        if block is None:
+            raise WorkError(f"{path}:{region.start}: no block {region.id} in {region.path}")
+        lines[region.start:region.end - 1] = ["", *block.text.split("\n"), ""]
+    new = "\n".join(lines)
+    if new != text:
+        atomic_write(path, new)
+    return new != text, sorted(set(missing))
+
+
+def compare(fresh: Results, committed: Results) -> list[str]:
+    """The blocks whose figures differ between two results files of one command (machine
+    blocks aside): what a rerun on a fresh clone should not show."""
+    ids = dict.fromkeys([*committed.blocks, *fresh.blocks])
+    return [i for i in ids if not (committed.blocks.get(i) or fresh.blocks.get(i)).machine
+            and (committed.blocks.get(i) is None or fresh.blocks.get(i) is None
+                 or committed.blocks[i].text != fresh.blocks[i].text)]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m lnhd_cli.results refresh|check|compare ...`` (docs/cli.md, "Results files")."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m lnhd_cli.results", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="action", required=True)
+    sub.add_parser("refresh", help="copy the blocks into the quotes").add_argument("files", nargs="+")
+    sub.add_parser("check", help="stale results files and quotes").add_argument("files", nargs="+")
+    pair = sub.add_parser("compare", help="the blocks that differ between two results files")
+    pair.add_argument("fresh")
+    pair.add_argument("committed")
+    args = parser.parse_args(argv)
+    root = Path.cwd()
+    if args.action == "compare":
+        differ = compare(read_results(Path(args.fresh).read_text(), args.fresh),
+                         read_results(Path(args.committed).read_text(), args.committed))
+        for block in differ:
+            print(f"block {block} differs", file=sys.stderr)
+        return 1 if differ else 0
+    problems = []
+    for name in args.files:
+        path = Path(name)
+        if args.action == "refresh":
+            changed, missing = refresh(path, root)
+            print(f"{name}: {'refreshed' if changed else 'up to date'}"
+                  + (f"; not made yet: {', '.join(missing)}" if missing else ""), file=sys.stderr)
+        elif path.read_text().startswith("<!-- lnhd results:"):
+            problems += check_results_file(path, name)
+        else:
+            problems += check_quotes(path.read_text(), name, root)
+    for problem in problems:
+        print(problem, file=sys.stderr)
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
