@@ -360,7 +360,7 @@ def regions(text: str, file: str = "<doc>") -> list[Region]:
 
 
 # ----------------------------------------------------------------------------- checking
-REFRESH = "python -m lnhd_cli.results refresh README.md docs/*.md"
+REFRESH = "python -m lnhd_cli.results refresh"
 
 
 def stale_parts(results: Results) -> list[str]:
@@ -412,12 +412,16 @@ def check_quotes(text: str, shown: str, root: Path, pending: set[str] = frozense
     return problems
 
 
-FIGURE = re.compile(r"\d\.\d|\d ?mm\b|\d ?%")
+# a measured figure: millimetres, a percentage, a sagittal / frontal pair, a ratio (x0.10);
+# a table of parameters (0.002, alpha 0.5, a formula) holds none of these
+FIGURE = re.compile(r"\d ?mm\b|\d ?%|\d\.\d+ / [-+]?\d|\bx\d+\.\d")
+UNIT = re.compile(r"\(mm\)|\bmm\b|%")  # a header that gives the unit of plain decimals below it
+DECIMAL = re.compile(r"\d\.\d")
 
 
 def unquoted_tables(text: str, file: str = "<doc>") -> list[tuple[int, str]]:
-    """Markdown tables with figures (decimals, mm, %) outside every quote and unchecked
-    region: (line, header row) each."""
+    """Markdown tables with measured figures (:data:`FIGURE`) outside every quote and
+    unchecked region: (line, header row) each."""
     inside = set()
     for region in regions(text, file):
         inside.update(range(region.start, region.end + 1))
@@ -428,10 +432,34 @@ def unquoted_tables(text: str, file: str = "<doc>") -> list[tuple[int, str]]:
             first = number
             while number < len(lines) and lines[number].lstrip().startswith("|"):
                 number += 1
-            if any(FIGURE.search(row) for row in lines[first + 2:number]):
+            body = lines[first + 2:number]
+            if any(FIGURE.search(row) for row in body) or (
+                    UNIT.search(lines[first]) and any(DECIMAL.search(row) for row in body)):
                 tables.append((first + 1, lines[first].strip()))
         number += 1
     return tables
+
+
+def quoting_files(root: Path) -> list[Path]:
+    """The files whose figures are checked: README.md and docs/*.md."""
+    return [root / "README.md", *sorted((root / "docs").glob("*.md"))]
+
+
+def check_repository(root: Path) -> list[str]:
+    """Every problem of the repository at ``root`` (what ``tests/test_results.py`` asserts is
+    empty): each committed results file (``docs/results/*.md``) whose fingerprint is not the
+    current code's, each quote in README.md and docs/*.md that is not its block verbatim or
+    quotes a block that does not exist, and each table of measured figures there that stands
+    in no quote and no unchecked region."""
+    problems = []
+    for path in sorted((root / RESULTS_FOLDER).glob("*.md")):
+        problems += check_results_file(path, path.relative_to(root).as_posix())
+    for path in quoting_files(root):
+        shown, text = path.relative_to(root).as_posix(), path.read_text()
+        problems += check_quotes(text, shown, root)
+        problems += [f"{shown}:{line}: a table of measured figures in no quote and no unchecked "
+                     f"region: {header}" for line, header in unquoted_tables(text, shown)]
+    return problems
 
 
 def refresh(path: Path, root: Path) -> tuple[bool, list[str]]:
@@ -471,32 +499,46 @@ def main(argv: list[str] | None = None) -> int:
     """``python -m lnhd_cli.results refresh|check|compare ...`` (docs/cli.md, "Results files")."""
     import argparse
 
+    from lnhd_cli.errors import LnhdError
+
     parser = argparse.ArgumentParser(prog="python -m lnhd_cli.results", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="action", required=True)
-    sub.add_parser("refresh", help="copy the blocks into the quotes").add_argument("files", nargs="+")
-    sub.add_parser("check", help="stale results files and quotes").add_argument("files", nargs="+")
+    sub.add_parser("refresh", help="copy the blocks into the quotes (default: README.md and "
+                   "docs/*.md)").add_argument("files", nargs="*")
+    sub.add_parser("check", help="stale results files and quotes (default: the whole "
+                   "repository, as the test suite checks it)").add_argument("files", nargs="*")
     pair = sub.add_parser("compare", help="the blocks that differ between two results files")
     pair.add_argument("fresh")
     pair.add_argument("committed")
     args = parser.parse_args(argv)
-    root = Path.cwd()
+    try:
+        return _act(args, Path.cwd())
+    except LnhdError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return error.exit_code
+
+
+def _act(args, root: Path) -> int:
     if args.action == "compare":
         differ = compare(read_results(Path(args.fresh).read_text(), args.fresh),
                          read_results(Path(args.committed).read_text(), args.committed))
         for block in differ:
             print(f"block {block} differs", file=sys.stderr)
         return 1 if differ else 0
-    problems = []
-    for name in args.files:
-        path = Path(name)
-        if args.action == "refresh":
-            changed, missing = refresh(path, root)
-            print(f"{name}: {'refreshed' if changed else 'up to date'}"
-                  + (f"; not made yet: {', '.join(missing)}" if missing else ""), file=sys.stderr)
-        elif path.read_text().startswith("<!-- lnhd results:"):
-            problems += check_results_file(path, name)
-        else:
-            problems += check_quotes(path.read_text(), name, root)
+    if args.action == "check" and not args.files:
+        problems = check_repository(root)
+    else:
+        problems = []
+        for path in map(Path, args.files) if args.files else quoting_files(root):
+            name = str(path.relative_to(root) if path.is_absolute() else path)
+            if args.action == "refresh":
+                changed, missing = refresh(path, root)
+                print(f"{name}: {'refreshed' if changed else 'up to date'}"
+                      + (f"; not made yet: {', '.join(missing)}" if missing else ""), file=sys.stderr)
+            elif path.read_text().startswith("<!-- lnhd results:"):
+                problems += check_results_file(path, name)
+            else:
+                problems += check_quotes(path.read_text(), name, root)
     for problem in problems:
         print(problem, file=sys.stderr)
     return 1 if problems else 0

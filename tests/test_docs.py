@@ -115,6 +115,15 @@ def pipeline_report_is_complete(out, messages):
                                                     "random"]
     assert set(table["measures"]) == {s["id"] for s in metrics["starts"]}
     assert set(table["against_random"]["lnhd"]) == {"walks", "cost"}
+    # results.md: the figures README.md quotes, named by block, with the command that made them
+    from lnhd_cli.results import read_results
+
+    figures = read_results((out / "results.md").read_text())
+    assert figures.command.startswith("lnhd pipeline --out ") and " --quick " in figures.command
+    assert list(figures.blocks) == ["goals", "time", "learning", "learning-notes", "fusion",
+                                    "transfer", "transfer-notes"]
+    assert figures.blocks["time"].machine and not figures.blocks["learning"].machine
+    assert figures.blocks["learning"].text.splitlines()[2].startswith("| heldout_stride | ")
     # the manifest lists what this run wrote, and only that
     listed = set(json.loads((out / "manifest.json").read_text())["outputs"])
     made = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()}
