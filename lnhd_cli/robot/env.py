@@ -9,6 +9,13 @@
   error's magnitude (m), defuzzified into [-1, 1], and -1 at a fall;
 - terminated at a fall; truncated when the walk's time is over.
 
+With a ``base_controller`` (any controller of :mod:`lnhd_cli.robot.controllers`) the
+action is a *residual* within ``±residual_bound``: the walker is commanded the base
+controller's hip shifts on the same tick's observation plus the action, clipped to
+``±MAX_SHIFT`` as the walker clips; a zero action walks the base controller exactly as
+``lnhd simulate`` does. ``walk_seed`` fixes every walk's sensor noise (``lnhd train``
+walks the scenario's own seed); without it each reset draws the noise from ``np_random``.
+
 The same :class:`FeedbackSignal` scores the walks of ``lnhd train``.
 """
 
@@ -85,11 +92,21 @@ class BipedBalanceEnv(gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, scenario: Scenario | None = None, feedback: str = "numeric",
-                 evaluation: RuleBase | None = None):
+                 evaluation: RuleBase | None = None, *, base_controller=None,
+                 residual_bound: float = MAX_SHIFT, walk_seed: int | None = None):
         super().__init__()
+        if not 0.0 < residual_bound <= MAX_SHIFT:
+            raise InputError(f"must lie in (0, {MAX_SHIFT:g}] m; it is {residual_bound:g}",
+                             field="residual_bound")
+        if walk_seed is not None and walk_seed < 0:
+            raise InputError("must be 0 or more", field="walk_seed")
         self.scenario = scenario or Scenario()
         self.feedback = FeedbackSignal(feedback, evaluation)
-        self.action_space = spaces.Box(-MAX_SHIFT, MAX_SHIFT, shape=(2,), dtype=np.float32)
+        self.base_controller = base_controller
+        self.walk_seed = walk_seed
+        self.action_bound = residual_bound if base_controller is not None else MAX_SHIFT
+        self.action_space = spaces.Box(-self.action_bound, self.action_bound, shape=(2,),
+                                       dtype=np.float32)
         low, high = CHANNELS.bounds()
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
         self.observation_index = {name: i for i, name in enumerate(CHANNELS)}
@@ -106,20 +123,27 @@ class BipedBalanceEnv(gym.Env):
         super().reset(seed=seed)
         if self.walker is not None:
             self.walker.close()
-        walk_seed = int(self.np_random.integers(0, 2**31 - 1))
-        self.walker = Walker(self.scenario, seed=walk_seed)
+        walk_seed = int(self.np_random.integers(0, 2**31 - 1))  # drawn either way: seeding stays
+        self.walker = Walker(self.scenario, seed=walk_seed if self.walk_seed is None else self.walk_seed)
         self._channels = CHANNELS.reader()  # channels that keep state start the walk afresh
         self.last = self.walker.reset()
+        if self.base_controller is not None:
+            self.base_controller.reset()
         return self._observe(self.last), {"time": 0.0}
 
     def step(self, action):
-        action = np.clip(np.asarray(action, dtype=float), -MAX_SHIFT, MAX_SHIFT)
+        action = np.clip(np.asarray(action, dtype=float), -self.action_bound, self.action_bound)
+        if self.base_controller is not None:
+            base = np.asarray(self.base_controller(self.last), dtype=float)
+            action = np.clip(base + action, -MAX_SHIFT, MAX_SHIFT)
         obs = self.walker.step(float(action[0]), float(action[1]))
         self.last = obs
         reward = self.feedback(obs)
         terminated = bool(obs.fell)
         truncated = bool(obs.done and not obs.fell)
         info = {"time": obs.time, "zmp_defined": obs.zmp_defined, "in_support": obs.in_support}
+        if self.base_controller is not None:
+            info["base_command"] = (float(base[0]), float(base[1]))
         return self._observe(obs), float(reward), terminated, truncated, info
 
     def close(self):
