@@ -1,28 +1,73 @@
-"""PPO from scratch on the biped: walks to a ZMP error on held-out scenarios.
+"""PPO on the biped, from scratch or as a bounded residual on the LNHD start.
 
     pip install torch==2.13.0   # first, a CPU build: plain torch on Linux pulls CUDA
     pip install -e '.[baselines]'
-    python benchmarks/ppo.py [--walks 480] [--eval-every 24] [--seed 0] \
-        [--targets targets.json] [--json ppo.json]
+
+Transfer (the default): train on one scenario, walk the held-out ones.
+
+    python benchmarks/ppo.py [--residual [--residual-bound 5]] [--walks 480] [--eval-every 24] \
+        [--seed 0] [--targets targets.json] [--json ppo.json]
     python benchmarks/ppo.py --replay ppo.json --targets targets.json
 
-Stable-Baselines3 PPO, default ``MlpPolicy``, observations normalised by
-``VecNormalize``, learns on ``BipedBalanceEnv`` (one episode is one walk of the
-training scenario, by default robots/scenarios/payload.yaml) with the fuzzy
-reward of rules/evaluation.yaml. The policy acts in [-1, 1]; a rescale maps that
-to the two hip shifts within the env's bound, because a Gaussian policy with a
-unit initial spread would otherwise sit at the bound all the time.
+Learning measured as a robot pays for it (issue 15, item 6): trained on each held-out
+task itself, several seeds, the measures of the pipeline's learning measurement.
 
-Every ``--eval-every`` training walks (and once before the first) the
-deterministic policy walks each ``--eval`` scenario once (seed 0, the same
-noise every time), with the observation statistics frozen. The table gives
-the sagittal / frontal ZMP RMS error per scenario; a fall is marked ``F``.
-A target (x_mm, y_mm) per scenario, from ``--target-x-mm/--target-y-mm`` or a
-``--targets`` JSON file ``{"heldout_shove": [x_mm, y_mm], ...}``, gives the first
-evaluated walk count at which PPO walked that scenario without a fall within
-both figures, and within each on its own (0: the untrained policy already did).
-``--replay`` prints an earlier run's figures against new targets, without
-training. One run takes about 15-25 min on 2 shared cores (torch on one thread).
+    python benchmarks/ppo.py --measure --residual [--seeds 10] [--walks 100] [--eval-every 2] \
+        [--n-steps 512] [--workers 2] --json runs/ppo/residual.json --markdown runs/ppo/residual.md
+    python benchmarks/ppo.py --table runs/ppo/residual.json [runs/ppo/scratch.json] \
+        [--compare FUZZY.json[:START]] [--markdown table.md]
+
+Stable-Baselines3 PPO, default ``MlpPolicy``, observations normalised by
+``VecNormalize``, learns on ``BipedBalanceEnv`` (one episode is one walk) with the
+fuzzy reward of rules/evaluation.yaml. The policy acts in [-1, 1].
+
+- From scratch, a rescale maps the action to the two hip shifts within the env's
+  bound (+-20 mm), because a Gaussian policy with a unit initial spread would
+  otherwise sit at the bound all the time.
+- ``--residual``: the env's command is the LNHD start's hip shifts (rules/start/, the
+  fuzzy controller on the same observation; ``--start-rules`` for others) plus the
+  action times ``--residual-bound`` mm, clipped to +-20 mm as the walker clips. The
+  last layer of the policy's mean is zeroed, so the deterministic policy starts at a
+  zero residual: walk 1 is the start itself, as ``lnhd simulate`` walks it.
+
+Transfer: every ``--eval-every`` training walks (and once before the first) the
+deterministic policy walks each ``--eval`` scenario once (seed 0, the same noise
+every time), with the observation statistics frozen. The table gives the sagittal /
+frontal ZMP RMS error per scenario; a fall is marked ``F``. A target (x_mm, y_mm) per
+scenario, from ``--target-x-mm/--target-y-mm`` or a ``--targets`` JSON file
+``{"heldout_shove": [x_mm, y_mm], ...}``, gives the first evaluated walk count at
+which PPO walked that scenario without a fall within both figures, and within each
+on its own (0: the untrained policy already did). ``--replay`` prints an earlier
+run's figures against new targets, without training.
+
+``--measure``: for each ``--eval`` task and each of ``--seeds`` seeds, PPO learns on
+that task, every walk with the task's own sensor noise (its ``seed``, as ``lnhd train``
+walks). Every walk the robot makes is counted, in order: walk 1 is the deterministic
+policy (an *evaluation walk*, no exploration), then ``--eval-every`` training walks
+(the stochastic policy, the walks PPO learns from) and one evaluation walk, again and
+again, for ``--walks`` training walks; the last walk is an evaluation walk. By default
+100 training walks, an evaluation walk after every 2 (151 walks a run: six times the
+fuzzy learner's 25, and two thirds of them learned from, where the fuzzy learner
+learns from every walk), and ``--n-steps`` 512, about one walk of a task (420-450
+ticks), so PPO updates about as often as the fuzzy learner (after every walk) rather
+than once in five walks (SB3's 2048). Per run:
+
+- walks to the target: the number of the first evaluation walk without a fall at or
+  below the target in both planes, the target being ``TARGET_FACTOR`` (0.8) x the
+  error-map UFRB's ZMP RMS error on that task (rules/start/sagittal.yaml +
+  frontal.yaml walked by ``lnhd simulate``); a run that never gets there counts as
+  its walk count + 1 (censored; the table says how many reached);
+- cost: the mean over the first ``COST_WALKS`` (10) walks, training and evaluation
+  walks alike, of the walk's mean ZMP RMS error over the two planes (mm); a walk that
+  falls costs ``FALL_COST_MM`` (100 mm) instead;
+- falls during learning: over all walks.
+
+The tables give per task the mean over seeds with its 95 % bootstrap interval
+(seeds resampled, 10,000 resamples, percentile). ``--compare`` reads per-seed learning
+curves of fuzzy RL (benchmarks/knowledge.py's ``learn`` JSON: ``results`` with
+``task``, ``start``, ``seed`` and ``curve`` rows ``x_mm, y_mm, explored, fell``) and
+gives PPO - fuzzy RL with its interval (unpaired: PPO's seeds and the learner's are
+different random streams), "no measurable difference" when the interval holds 0.
 """
 
 from __future__ import annotations
@@ -31,14 +76,25 @@ import argparse
 import json
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_EVAL = [f"robots/scenarios/heldout_{name}.yaml" for name in ("stride", "load", "shove", "downhill")]
+ERROR_MAP = ["rules/start/sagittal.yaml", "rules/start/frontal.yaml"]  # the error-map UFRB
+
+# The measures of issue 15 item 6, to the issue's definitions (as benchmarks/knowledge.py
+# has them); swap for lnhd_cli.learning's when the pipeline's learning measurement lands.
+TARGET_FACTOR = 0.8  # the target: this times the error-map UFRB's ZMP RMS error, per plane
+FALL_COST_MM = 100.0  # what a fallen walk costs
+COST_WALKS = 10  # the cost is the mean over this many first walks
+RESAMPLES = 10_000  # bootstrap resamples
 
 
+# ----------------------------------------------------------------------------- set-up
 def load_scenario_file(path: Path):
     from lnhd_cli.robot.scenario import load_scenario
 
@@ -51,24 +107,83 @@ def resolve(path: str) -> Path:
     return given if given.exists() or given.is_absolute() else ROOT / given
 
 
-def make_env(scenario, evaluation):
-    """The env PPO sees: actions in [-1, 1], walk metrics in the info of a walk's last tick."""
-    import gymnasium as gym
+def load_rules(paths: list[str]):
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+
+    return [load_rule_base(resolve(p).read_text(), str(resolve(p))) for p in paths]
+
+
+def start_rule_paths(given: list[str] | None) -> list[str]:
+    from lnhd_cli.knowledge.start import start_paths
+
+    return list(given) if given else start_paths()
+
+
+class WalkMetrics(gym.Wrapper):
+    """A walk's metrics in the info of its last tick: the vector env resets a finished walk
+    before a callback sees it, so its figures are kept here."""
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if terminated or truncated:
+            info = dict(info, walk_metrics=self.env.unwrapped.walker.metrics())
+        return obs, reward, terminated, truncated, info
+
+
+class UnitResidual(gym.ActionWrapper):
+    """Actions in [-1, 1] as the residual env's +-bound, in float64: exactly 0 stays 0."""
+
+    def __init__(self, env):
+        super().__init__(env)
+        self.bound = float(env.unwrapped.action_bound)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+
+    def action(self, action):
+        return self.bound * np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+
+
+def make_env(scenario, evaluation, start=None, bound_m=None, walk_seed=None):
+    """The env PPO sees: actions in [-1, 1]; with ``start`` (rule bases) a residual of at
+    most ``bound_m`` on the fuzzy controller of those rules."""
     from gymnasium.wrappers import RescaleAction
 
+    from lnhd_cli.robot.controllers import FuzzyController
     from lnhd_cli.robot.env import BipedBalanceEnv
 
-    class WalkMetrics(gym.Wrapper):
-        # the vector env resets a finished walk before a callback sees it, so keep its figures here
-        def step(self, action):
-            obs, reward, terminated, truncated, info = self.env.step(action)
-            if terminated or truncated:
-                info = dict(info, walk_metrics=self.env.unwrapped.walker.metrics())
-            return obs, reward, terminated, truncated, info
+    if start is None:
+        unit = np.ones(2, dtype=np.float32)
+        return WalkMetrics(RescaleAction(BipedBalanceEnv(scenario, feedback="fuzzy", evaluation=evaluation,
+                                                         walk_seed=walk_seed), -unit, unit))
+    env = BipedBalanceEnv(scenario, feedback="fuzzy", evaluation=evaluation,
+                          base_controller=FuzzyController(start), residual_bound=bound_m,
+                          walk_seed=walk_seed)
+    return WalkMetrics(UnitResidual(env))
 
-    unit = np.ones(2, dtype=np.float32)
-    return WalkMetrics(RescaleAction(BipedBalanceEnv(scenario, feedback="fuzzy", evaluation=evaluation),
-                                     -unit, unit))
+
+def make_model(venv, *, seed: int, n_steps: int, residual: bool):
+    """SB3 PPO with its defaults but ``n_steps``; a residual policy's mean starts at exactly 0."""
+    import torch
+    from stable_baselines3 import PPO
+
+    model = PPO("MlpPolicy", venv, n_steps=n_steps, seed=seed, verbose=0, device="cpu")
+    if residual:
+        with torch.no_grad():
+            model.policy.action_net.weight.zero_()
+            model.policy.action_net.bias.zero_()
+    return model
+
+
+def import_baselines():
+    try:
+        import stable_baselines3  # noqa: F401
+        import torch  # noqa: F401
+    except ImportError as exc:
+        sys.exit(f"error: {exc.name} is missing: pip install -e '.[baselines]' (torch's CPU build first)")
+
+
+def versions() -> dict:
+    return {"stable_baselines3": __import__("stable_baselines3").__version__,
+            "torch": __import__("torch").__version__}
 
 
 def greedy_walk(model, normalizer, env) -> dict:
@@ -85,6 +200,22 @@ def mm(value) -> float | None:
     return None if value is None else round(1000.0 * value, 2)
 
 
+def walk_row(metrics: dict, exact: bool = False, **more) -> dict:
+    """A walk's ZMP RMS errors in mm (rounded to 0.01 mm for the transfer tables; ``exact``
+    for the measures, whose targets compare them) and its fall."""
+    to_mm = (lambda v: None if v is None else 1000.0 * v) if exact else mm
+    return {**more, "zmp_rms_x_mm": to_mm(metrics["zmp_rms_x_m"]), "zmp_rms_y_mm": to_mm(metrics["zmp_rms_y_m"]),
+            "fell": bool(metrics["fell"])}
+
+
+def method_text(args) -> str:
+    start = (f"residual of at most {args.residual_bound:g} mm on the start ({', '.join(args.start_names)})"
+             if args.residual else "from scratch, actions rescaled to [-1, 1]")
+    return (f"stable-baselines3 PPO, MlpPolicy, VecNormalize (obs{', reward' if args.norm_reward else ''}), "
+            f"n_steps {args.n_steps}, {start}")
+
+
+# ----------------------------------------------------------------------------- transfer
 def read_targets(args, names: list[str]) -> dict[str, list[float | None]]:
     """Targets in mm per eval scenario name, from --targets and/or --target-x-mm/--target-y-mm."""
     targets: dict[str, list[float | None]] = {}
@@ -142,71 +273,43 @@ def print_reach(reach: dict, walks: int) -> None:
         print(f"{name:18s} {tx + '/' + ty:>14s} {cells[0]:>26s} {cells[1]:>24s} {cells[2]:>24s}")
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--walks", type=int, default=480, help="training walks")
-    parser.add_argument("--eval-every", type=int, default=24, help="training walks between evaluations")
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--train", default="robots/scenarios/payload.yaml", help="training scenario")
-    parser.add_argument("--eval", nargs="+", default=DEFAULT_EVAL, help="held-out scenarios")
-    parser.add_argument("--evaluation", default="rules/evaluation.yaml", help="reward rule base")
-    parser.add_argument("--target-x-mm", type=float, action="append",
-                        help="sagittal target, one per --eval scenario in order (or one for all)")
-    parser.add_argument("--target-y-mm", type=float, action="append",
-                        help="frontal target, one per --eval scenario in order (or one for all)")
-    parser.add_argument("--targets", help="JSON file: scenario name -> [x_mm, y_mm] (null: any)")
-    parser.add_argument("--n-steps", type=int, default=2048, help="PPO ticks per update")
-    parser.add_argument("--norm-reward", action="store_true",
-                        help="also normalise rewards in VecNormalize (default: observations only)")
-    parser.add_argument("--threads", type=int, default=1, help="torch threads")
-    parser.add_argument("--json", help="write every figure to this file")
-    parser.add_argument("--replay", metavar="PPO_JSON",
-                        help="no training: print the table of an earlier --json run against the targets given")
-    args = parser.parse_args()
-    if args.walks < 1 or args.eval_every < 1:
-        sys.exit("error: --walks and --eval-every must be at least 1")
-    if args.replay:
-        replay(args)
-        return
+def transfer_setup(args):
+    """The training env (normalised), its model, the held-out envs and their targets."""
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    try:
-        import torch
-        from stable_baselines3 import PPO
-        from stable_baselines3.common.callbacks import BaseCallback
-        from stable_baselines3.common.monitor import Monitor
-        from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
-    except ImportError as exc:
-        sys.exit(f"error: {exc.name} is missing: pip install -e '.[baselines]' (torch's CPU build first)")
-
-    from lnhd_cli.fuzzy.rulebase import load_rule_base
-
-    torch.set_num_threads(args.threads)
-    evaluation_path = resolve(args.evaluation)
-    evaluation = load_rule_base(evaluation_path.read_text(), str(evaluation_path))
-    train_path = resolve(args.train)
-    train_scenario = load_scenario_file(train_path)
+    evaluation = load_rules([args.evaluation])[0]
+    train_scenario = load_scenario_file(resolve(args.train))
     eval_paths = [resolve(p) for p in args.eval]
     names = [p.stem for p in eval_paths]
     if len(set(names)) != len(names):
         sys.exit("error: two --eval scenarios share a name")
-    eval_envs = {name: make_env(load_scenario_file(p), evaluation) for name, p in zip(names, eval_paths)}
-    targets = read_targets(args, names)
-
-    venv = VecNormalize(DummyVecEnv([lambda: Monitor(make_env(train_scenario, evaluation))]),
+    start = (lambda: load_rules(args.start_rules)) if args.residual else (lambda: None)
+    bound = args.residual_bound / 1000.0
+    eval_envs = {name: make_env(load_scenario_file(p), evaluation, start(), bound)
+                 for name, p in zip(names, eval_paths)}
+    venv = VecNormalize(DummyVecEnv([lambda: Monitor(make_env(train_scenario, evaluation, start(), bound))]),
                         norm_obs=True, norm_reward=args.norm_reward)
-    model = PPO("MlpPolicy", venv, n_steps=args.n_steps, seed=args.seed, verbose=0, device="cpu")
+    model = make_model(venv, seed=args.seed, n_steps=args.n_steps, residual=args.residual)
+    return train_scenario, eval_envs, read_targets(args, names), venv, model
 
+
+def run_transfer(args) -> None:
+    """Train on --train, walk every --eval scenario greedily every --eval-every walks."""
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    torch.set_num_threads(args.threads)
+    train_scenario, eval_envs, targets, venv, model = transfer_setup(args)
+    names = list(eval_envs)
     started = time.perf_counter()
     evaluations, training = [], []
     eval_seconds = [0.0]
 
     def evaluate(walks: int):
         t0 = time.perf_counter()
-        row = {"walks": walks, "ticks": int(model.num_timesteps), "scenarios": {}}
-        for name, env in eval_envs.items():
-            m = greedy_walk(model, venv, env)
-            row["scenarios"][name] = {"zmp_rms_x_mm": mm(m["zmp_rms_x_m"]),
-                                      "zmp_rms_y_mm": mm(m["zmp_rms_y_m"]), "fell": bool(m["fell"])}
+        row = {"walks": walks, "ticks": int(model.num_timesteps),
+               "scenarios": {name: walk_row(greedy_walk(model, venv, env)) for name, env in eval_envs.items()}}
         eval_seconds[0] += time.perf_counter() - t0
         row["wall_s"] = round(time.perf_counter() - started, 1)
         row["train_wall_s"] = round(row["wall_s"] - eval_seconds[0], 1)
@@ -218,46 +321,40 @@ def main():
             for done, info in zip(self.locals["dones"], self.locals["infos"]):
                 if not done:
                     continue
-                m = info["walk_metrics"]
-                training.append({"walk": len(training) + 1, "return": float(info["episode"]["r"])
-                                 if "episode" in info else None, "ticks": int(self.num_timesteps),
-                                 "zmp_rms_x_mm": mm(m["zmp_rms_x_m"]), "zmp_rms_y_mm": mm(m["zmp_rms_y_m"]),
-                                 "fell": bool(m["fell"])})
+                training.append(walk_row(info["walk_metrics"], walk=len(training) + 1,
+                                         ticks=int(self.num_timesteps),
+                                         **{"return": float(info["episode"]["r"]) if "episode" in info else None}))
                 if len(training) % args.eval_every == 0 or len(training) == args.walks:
                     evaluate(len(training))
                 if len(training) >= args.walks:
                     return False
             return True
 
-    print(f"PPO (SB3 MlpPolicy, VecNormalize obs{' + reward' if args.norm_reward else ''}, "
-          f"n_steps {args.n_steps}, seed {args.seed}) on {args.train}, fuzzy reward; "
+    print(f"PPO ({method_text(args)}, seed {args.seed}) on {args.train}, fuzzy reward; "
           f"greedy walks on: {', '.join(names)}", flush=True)
     print(header(names), flush=True)
     evaluate(0)
-    # a generous tick budget: the callback stops learning at the walk count
-    budget = args.walks * int(np.ceil(train_scenario.duration * train_scenario.control_rate) + 10)
-    model.learn(total_timesteps=budget, callback=EveryKWalks())
+    model.learn(total_timesteps=tick_budget(train_scenario, args.walks), callback=EveryKWalks())
     total = time.perf_counter() - started
-
     reach = first_reaching(evaluations, names, targets)
     print(f"\n{len(training)} training walks, {model.num_timesteps} ticks, wall {total:.0f} s "
           f"(training {total - eval_seconds[0]:.0f} s, evaluation walks {eval_seconds[0]:.0f} s)")
     if reach:
         print_reach(reach, len(training))
-
     if args.json:
         from lnhd_cli.artifacts import write_json
 
         write_json(args.json, {
-            "method": "stable-baselines3 PPO, MlpPolicy, VecNormalize (obs"
-                      + (", reward" if args.norm_reward else "") + "), actions rescaled to [-1, 1]",
-            "versions": {"stable_baselines3": __import__("stable_baselines3").__version__,
-                         "torch": torch.__version__},
-            "seed": args.seed, "n_steps": args.n_steps, "training_scenario": args.train,
-            "eval_scenarios": dict(zip(names, args.eval)), "walks": len(training),
-            "ticks": int(model.num_timesteps), "wall_s": round(total, 1),
+            "method": method_text(args), "versions": versions(), "seed": args.seed, "n_steps": args.n_steps,
+            "training_scenario": args.train, "eval_scenarios": dict(zip(names, args.eval)),
+            "walks": len(training), "ticks": int(model.num_timesteps), "wall_s": round(total, 1),
             "train_wall_s": round(total - eval_seconds[0], 1), "evaluations": evaluations,
             "training_walks": training, "targets": reach})
+
+
+def tick_budget(scenario, walks: int) -> int:
+    """A generous tick budget: the callbacks stop learning at the walk count."""
+    return walks * int(np.ceil(scenario.duration * scenario.control_rate) + 10)
 
 
 def replay(args) -> None:
@@ -284,6 +381,370 @@ def format_row(row: dict, names: list[str]) -> str:
         text = "-" if c["zmp_rms_x_mm"] is None else f"{c['zmp_rms_x_mm']:.1f}/{c['zmp_rms_y_mm']:.1f}"
         cells.append(f"{text + (' F' if c['fell'] else ''):>25s}")
     return f"{row['walks']:5d} {row['wall_s']:7.1f} " + " ".join(cells)
+
+
+# ----------------------------------------------------------------------------- measure: one run
+def learn_on_task(job: dict) -> dict:
+    """One seed's PPO on one task (plain data in and out, for a process pool): every walk
+    the robot makes, in order, each ``{"walk", "kind": "eval"|"train", ...}``."""
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    torch.set_num_threads(job["threads"])
+    scenario = load_scenario_file(Path(job["task"]))
+    evaluation = load_rules([job["evaluation"]])[0]
+    start = (lambda: load_rules(job["start_rules"])) if job["residual"] else (lambda: None)
+    bound = job["residual_bound_mm"] / 1000.0
+    eval_env = make_env(scenario, evaluation, start(), bound, walk_seed=scenario.seed)
+    venv = VecNormalize(DummyVecEnv([lambda: Monitor(make_env(scenario, evaluation, start(), bound,
+                                                              walk_seed=scenario.seed))]),
+                        norm_obs=True, norm_reward=job["norm_reward"])
+    model = make_model(venv, seed=job["seed"], n_steps=job["n_steps"], residual=job["residual"])
+    walks: list[dict] = []
+    started = time.perf_counter()
+
+    def evaluate():
+        walks.append(walk_row(greedy_walk(model, venv, eval_env), True, walk=len(walks) + 1, kind="eval",
+                              ticks=int(model.num_timesteps)))
+
+    class Alternate(BaseCallback):
+        trained = 0
+
+        def _on_step(self) -> bool:
+            for done, info in zip(self.locals["dones"], self.locals["infos"]):
+                if not done:
+                    continue
+                self.trained += 1
+                walks.append(walk_row(info["walk_metrics"], True, walk=len(walks) + 1, kind="train",
+                                      ticks=int(self.num_timesteps)))
+                if self.trained % job["eval_every"] == 0 or self.trained == job["walks"]:
+                    evaluate()
+                if self.trained >= job["walks"]:
+                    return False
+            return True
+
+    evaluate()
+    model.learn(total_timesteps=tick_budget(scenario, job["walks"]), callback=Alternate())
+    eval_env.close()
+    venv.close()
+    return {"task": Path(job["task"]).stem, "seed": job["seed"], "walks": walks,
+            "wall_s": round(time.perf_counter() - started, 1)}
+
+
+def error_map_reference(task: str) -> dict:
+    """The error-map UFRB's walk on the task (the target's base), with the task's noise."""
+    from lnhd_cli.robot.controllers import FuzzyController
+    from lnhd_cli.robot.simulate import walk
+
+    walker, _ = walk(load_scenario_file(Path(task)), FuzzyController(load_rules(ERROR_MAP)))
+    return walk_row(walker.metrics(), True)
+
+
+# ----------------------------------------------------------------------------- measures
+def walk_cost(row: dict) -> float:
+    """What one walk costs (mm): the mean of its two planes' ZMP RMS, a fall FALL_COST_MM."""
+    if row["fell"] or row["zmp_rms_x_mm"] is None:
+        return FALL_COST_MM
+    return 0.5 * (row["zmp_rms_x_mm"] + row["zmp_rms_y_mm"])
+
+
+def at_target(row: dict, target_mm: list[float]) -> bool:
+    return (not row["fell"] and row["zmp_rms_x_mm"] is not None
+            and row["zmp_rms_x_mm"] <= target_mm[0] and row["zmp_rms_y_mm"] <= target_mm[1])
+
+
+def run_measures(walks: list[dict], target_mm: list[float]) -> dict:
+    """The measures of one run from its walks in order (``kind`` eval: without exploration)."""
+    first = next((r["walk"] for r in walks if r["kind"] == "eval" and at_target(r, target_mm)), None)
+    evals = [r for r in walks if r["kind"] == "eval"]
+    return {"walks_to_target": first if first is not None else len(walks) + 1,
+            "reached": first is not None,
+            "cost": float(np.mean([walk_cost(r) for r in walks[:COST_WALKS]])),
+            "falls": int(sum(r["fell"] for r in walks)), "total_walks": len(walks),
+            "first_mm": [evals[0]["zmp_rms_x_mm"], evals[0]["zmp_rms_y_mm"]],
+            "last_mm": [evals[-1]["zmp_rms_x_mm"], evals[-1]["zmp_rms_y_mm"]],
+            "best_mm": min(([r["zmp_rms_x_mm"], r["zmp_rms_y_mm"]] for r in evals if not r["fell"]),
+                           key=lambda v: v[0] + v[1], default=[None, None])}
+
+
+def fuzzy_walks(curve: list[dict]) -> list[dict]:
+    """A fuzzy learner's curve rows (x_mm, y_mm, explored, fell) as walks in this file's form."""
+    return [{"walk": i + 1, "kind": "train" if r["explored"] else "eval", "zmp_rms_x_mm": r["x_mm"],
+             "zmp_rms_y_mm": r["y_mm"], "fell": bool(r["fell"])} for i, r in enumerate(curve)]
+
+
+def bootstrap_mean(values, rng) -> list[float]:
+    """[mean, low, high]: the mean over seeds and its 95 % percentile bootstrap interval."""
+    values = np.asarray(values, dtype=float)
+    means = values[rng.integers(0, len(values), size=(RESAMPLES, len(values)))].mean(axis=1)
+    return [float(values.mean()), *(float(v) for v in np.percentile(means, [2.5, 97.5]))]
+
+
+def bootstrap_difference(a, b, rng) -> list[float]:
+    """[mean(a) - mean(b), low, high], the groups resampled independently (unpaired)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    diffs = (a[rng.integers(0, len(a), size=(RESAMPLES, len(a)))].mean(axis=1)
+             - b[rng.integers(0, len(b), size=(RESAMPLES, len(b)))].mean(axis=1))
+    return [float(a.mean() - b.mean()), *(float(v) for v in np.percentile(diffs, [2.5, 97.5]))]
+
+
+def verdict(interval: list[float]) -> str:
+    _, lo, hi = interval
+    return "no measurable difference" if lo <= 0 <= hi else ("PPO lower" if hi < 0 else "PPO higher")
+
+
+MEASURES = ("walks_to_target", "cost", "falls")
+
+
+def summarise(per_seed: list[dict], rng) -> dict:
+    """Mean and interval over seeds of every measure; reached and falls counted."""
+    out = {key: bootstrap_mean([m[key] for m in per_seed], rng) for key in MEASURES}
+    out["reached"] = int(sum(m["reached"] for m in per_seed))
+    out["seeds"] = len(per_seed)
+    out["falls_total"] = int(sum(m["falls"] for m in per_seed))
+    for key in ("first_mm", "last_mm"):
+        values = np.array([[np.nan if v is None else v for v in m[key]] for m in per_seed])
+        out[key] = [round(float(v), 2) for v in np.nanmean(values, axis=0)] if len(values) else None
+    return out
+
+
+# ----------------------------------------------------------------------------- measure: runs
+ACCOUNTING = ("every walk the robot makes is counted, in order: walk 1 is the deterministic policy "
+              "(an evaluation walk), then {every} training walk(s) of the stochastic policy and one "
+              "evaluation walk, repeated for {walks} training walks ({total} walks in all); walks to "
+              "the target count up to the first evaluation walk at the target, training walks "
+              "included; the cost covers the first {cost} walks of either kind; falls count over all")
+
+
+def measure_jobs(args) -> list[dict]:
+    settings = {"walks": args.walks, "eval_every": args.eval_every, "residual": args.residual,
+                "residual_bound_mm": args.residual_bound, "start_rules": args.start_rules,
+                "evaluation": str(resolve(args.evaluation)), "n_steps": args.n_steps,
+                "norm_reward": args.norm_reward, "threads": args.threads}
+    return [dict(settings, task=str(resolve(task)), seed=seed)
+            for task in args.eval for seed in range(args.seed, args.seed + args.seeds)]
+
+
+def label_of(data: dict) -> str:
+    s = data["settings"]
+    return f"PPO residual (+-{s['residual_bound_mm']:g} mm) on the start" if s["residual"] else "PPO from scratch"
+
+
+def run_measure(args) -> None:
+    """--measure: PPO trained on each task itself, --seeds seeds; JSON and Markdown tables."""
+    from lnhd_cli.artifacts import write_json
+
+    jobs = measure_jobs(args)
+    tasks = list(dict.fromkeys(j["task"] for j in jobs))
+    total = 1 + args.walks + -(-args.walks // args.eval_every)
+    data = {"method": method_text(args), "versions": versions(), "settings": {
+                k: v for k, v in jobs[0].items() if k not in ("task", "seed")},
+            "seeds": list(range(args.seed, args.seed + args.seeds)),
+            "accounting": ACCOUNTING.format(every=args.eval_every, walks=args.walks, total=total,
+                                            cost=COST_WALKS),
+            "measures": {"target_factor": TARGET_FACTOR, "fall_cost_mm": FALL_COST_MM,
+                         "cost_walks": COST_WALKS, "resamples": RESAMPLES, "error_map": ERROR_MAP},
+            "references": {}, "runs": []}
+    if args.resume and args.json and Path(args.json).exists():
+        data = resumed(data, json.loads(Path(args.json).read_text()), args.json)
+    done = {(r["task"], r["seed"]) for r in data["runs"]}
+    todo = [j for j in jobs if (Path(j["task"]).stem, j["seed"]) not in done]
+    print(f"PPO --measure ({data['method']}): {len(tasks)} tasks x {args.seeds} seeds, {total} walks "
+          f"a run; {len(todo)} runs to do, {args.workers} at a time", file=sys.stderr, flush=True)
+    started = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        for task, ref in zip(tasks, pool.map(error_map_reference, tasks)):
+            target = [TARGET_FACTOR * ref[k] for k in ("zmp_rms_x_mm", "zmp_rms_y_mm")]
+            data["references"][Path(task).stem] = dict(ref, target_mm=target)
+        for i, run in enumerate(pool.map(learn_on_task, todo), 1):
+            data["runs"].append(run)
+            m = run_measures(run["walks"], data["references"][run["task"]]["target_mm"])
+            print(f"[{i}/{len(todo)}, {time.perf_counter() - started:.0f} s] {run['task']} seed {run['seed']}: "
+                  f"walks to target {m['walks_to_target']}{'' if m['reached'] else ' (not reached)'}, "
+                  f"cost {m['cost']:.2f} mm, falls {m['falls']}, {run['wall_s']:.0f} s",
+                  file=sys.stderr, flush=True)
+            if args.json:  # after every run: a long measurement can be read, or resumed
+                write_json(args.json, data)
+    data["runs"].sort(key=lambda r: (tasks.index(next(t for t in tasks if Path(t).stem == r["task"])),
+                                     r["seed"]))
+    finish([data], args, write=args.json)
+
+
+def resumed(fresh: dict, saved: dict, path: str) -> dict:
+    """The saved runs of an earlier --json, if it measured the same way."""
+    if saved.get("settings") != fresh["settings"] or saved.get("measures") != fresh["measures"]:
+        sys.exit(f"error: {path}: measured with other settings; --resume needs the same ones")
+    fresh["runs"] = [r for r in saved["runs"] if r["seed"] in fresh["seeds"]]
+    return fresh
+
+
+# ----------------------------------------------------------------------------- tables
+def read_compare(spec: str) -> tuple[str, dict]:
+    """--compare FILE[:START]: per task, the fuzzy learner's per-seed walks (its curves)."""
+    path, _, start = spec.partition(":")
+    data = json.loads(Path(path).read_text())
+    results = data.get("results")
+    if not isinstance(results, list):
+        sys.exit(f"error: {path}: no 'results' list of learning curves (benchmarks/knowledge.py learn)")
+    starts = list(dict.fromkeys(r["start"] for r in results))
+    start = start or ("lnhd" if "lnhd" in starts else starts[0])
+    if start not in starts:
+        sys.exit(f"error: {path}: no start named {start} (starts: {', '.join(starts)})")
+    per_task: dict[str, list] = {}
+    for r in sorted((r for r in results if r["start"] == start), key=lambda r: r["seed"]):
+        per_task.setdefault(Path(r["task"]).stem, []).append(fuzzy_walks(r["curve"]))
+    return f"fuzzy RL from {start} ({path})", per_task
+
+
+def task_table(task: str, ppo: list[dict], compare: tuple[str, dict] | None, rng) -> tuple[dict, list[str]]:
+    """One task's summaries (JSON) and Markdown lines: a row per PPO file, then fuzzy RL's."""
+    ref = ppo[0]["references"][task]
+    target = ref["target_mm"]
+    rows = {}
+    for data in ppo:
+        per_seed = [run_measures(r["walks"], target) for r in data["runs"] if r["task"] == task]
+        rows[label_of(data)] = dict(summarise(per_seed, rng), walks_per_run=per_seed[0]["total_walks"],
+                                    per_seed={k: [m[k] for m in per_seed] for k in MEASURES})
+    fuzzy = None
+    if compare and compare[1].get(task):
+        per_seed = [run_measures(w, target) for w in compare[1][task]]
+        fuzzy = dict(summarise(per_seed, rng), walks_per_run=per_seed[0]["total_walks"],
+                     per_seed={k: [m[k] for m in per_seed] for k in MEASURES})
+        for label, row in list(rows.items()):
+            row["vs_fuzzy"] = {k: bootstrap_difference(row["per_seed"][k], fuzzy["per_seed"][k], rng)
+                               for k in MEASURES}
+        rows[compare[0]] = fuzzy
+    lines = [f"### {task}: error-map UFRB {ref['zmp_rms_x_mm']:.1f} / {ref['zmp_rms_y_mm']:.1f} mm, "
+             f"target {target[0]:.1f} / {target[1]:.1f} mm", "",
+             "| start | walks a run | first walk (mm) | reached | walks to target | cost, first "
+             f"{COST_WALKS} walks (mm) | falls (all seeds) | last evaluation walk (mm)"
+             + (" | walks, PPO - fuzzy RL | cost, PPO - fuzzy RL | falls, PPO - fuzzy RL |" if fuzzy else " |"),
+             "| --- " * (8 + (3 if fuzzy else 0)) + "|"]
+    for label, row in rows.items():
+        cells = [label, str(row["walks_per_run"]), pair(row["first_mm"]), f"{row['reached']}/{row['seeds']}",
+                 interval(row["walks_to_target"]), interval(row["cost"], 2), str(row["falls_total"]),
+                 pair(row["last_mm"])]
+        if fuzzy:
+            cells += ([f"{interval(row['vs_fuzzy'][k], 2 if k == 'cost' else 1, sign=True)}; "
+                       f"{verdict(row['vs_fuzzy'][k])}" for k in MEASURES] if "vs_fuzzy" in row else ["-"] * 3)
+        lines.append("| " + " | ".join(cells) + " |")
+    return rows, lines
+
+
+def interval(values: list[float], digits: int = 1, sign: bool = False) -> str:
+    f = f"{{:{'+' if sign else ''}.{digits}f}}"
+    return f"{f.format(values[0])} [{f.format(values[1])}, {f.format(values[2])}]"
+
+
+def pair(values) -> str:
+    return "-" if values is None or values[0] is None else f"{values[0]:.1f} / {values[1]:.1f}"
+
+
+def finish(ppo: list[dict], args, write: str | None) -> None:
+    """The tables of one or more --measure results (and --compare): stdout, --markdown, JSON."""
+    from lnhd_cli.artifacts import atomic_write, write_json
+
+    rng = np.random.default_rng(0)
+    compare = read_compare(args.compare) if args.compare else None
+    tasks = list(ppo[0]["references"])
+    lines = [f"PPO on each task itself, {len(ppo[0]['seeds'])} seeds; mean over seeds [95 % bootstrap "
+             f"interval, {RESAMPLES} resamples]. Target: {TARGET_FACTOR:g} x the error-map UFRB's ZMP RMS "
+             f"error in both planes, on a walk without exploration; a fall costs {FALL_COST_MM:g} mm; a run "
+             "that never reaches the target counts as its walks + 1.", ""]
+    for data in ppo:
+        lines += [f"- {label_of(data)}: {data['method']}; {data['accounting']}.", ""]
+    tables = {}
+    for task in tasks:
+        tables[task], task_lines = task_table(task, ppo, compare, rng)
+        lines += task_lines + [""]
+    text = "\n".join(lines).rstrip("\n") + "\n"
+    print(text, end="")
+    if args.markdown:
+        atomic_write(args.markdown, text)
+    if write:
+        for data in ppo:
+            data["summary"] = {task: {k: v for k, v in tables[task][label_of(data)].items()}
+                               for task in tasks}
+            if compare:
+                for task in tasks:
+                    data["summary"][task]["compared_with"] = compare[0]
+        write_json(write, ppo[0] if len(ppo) == 1 else {"tables": tables})
+
+
+def run_table(args) -> None:
+    ppo = [json.loads(Path(p).read_text()) for p in args.table]
+    finish(ppo, args, write=args.json)
+
+
+# ----------------------------------------------------------------------------- command line
+def parse(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--walks", type=int, help="training walks (default 480; --measure: 100)")
+    parser.add_argument("--eval-every", type=int, help="training walks between evaluation walks "
+                        "(default 24; --measure: 2)")
+    parser.add_argument("--seed", type=int, default=0, help="the (first) seed")
+    parser.add_argument("--train", default="robots/scenarios/payload.yaml", help="training scenario")
+    parser.add_argument("--eval", nargs="+", default=DEFAULT_EVAL, help="held-out scenarios (--measure: the tasks)")
+    parser.add_argument("--evaluation", default="rules/evaluation.yaml", help="reward rule base")
+    parser.add_argument("--residual", action="store_true", help="learn a residual on the start's hip shifts")
+    parser.add_argument("--residual-bound", type=float, default=5.0, metavar="MM",
+                        help="the residual's bound per plane, mm (default 5)")
+    parser.add_argument("--start-rules", nargs="+", help="the start's rule bases (default: rules/start/)")
+    parser.add_argument("--target-x-mm", type=float, action="append",
+                        help="sagittal target, one per --eval scenario in order (or one for all)")
+    parser.add_argument("--target-y-mm", type=float, action="append",
+                        help="frontal target, one per --eval scenario in order (or one for all)")
+    parser.add_argument("--targets", help="JSON file: scenario name -> [x_mm, y_mm] (null: any)")
+    parser.add_argument("--n-steps", type=int, help="PPO ticks per update (default 2048; --measure: 512)")
+    parser.add_argument("--norm-reward", action="store_true",
+                        help="also normalise rewards in VecNormalize (default: observations only)")
+    parser.add_argument("--threads", type=int, default=1, help="torch threads")
+    parser.add_argument("--json", help="write every figure to this file")
+    parser.add_argument("--replay", metavar="PPO_JSON",
+                        help="no training: print the table of an earlier --json run against the targets given")
+    parser.add_argument("--measure", action="store_true", help="train on each --eval task itself "
+                        "(issue 15 item 6's measures), --seeds seeds")
+    parser.add_argument("--seeds", type=int, default=10, help="--measure: seeds per task")
+    parser.add_argument("--workers", type=int, default=1, help="--measure: runs at a time")
+    parser.add_argument("--resume", action="store_true", help="--measure: keep the runs --json holds")
+    parser.add_argument("--table", nargs="+", metavar="MEASURE_JSON",
+                        help="no training: the tables of earlier --measure --json files")
+    parser.add_argument("--compare", metavar="FILE[:START]", help="fuzzy RL's per-seed learning curves")
+    parser.add_argument("--markdown", help="write the --measure tables to this file")
+    args = parser.parse_args(argv)
+    for name, transfer, measure in (("walks", 480, 100), ("eval_every", 24, 2), ("n_steps", 2048, 512)):
+        if getattr(args, name) is None:
+            setattr(args, name, measure if args.measure else transfer)
+    if min(args.walks, args.eval_every, args.seeds, args.workers, args.n_steps, args.threads) < 1:
+        sys.exit("error: --walks, --eval-every, --seeds, --workers, --n-steps and --threads must be at least 1")
+    if not 0 < args.residual_bound <= 20:
+        sys.exit("error: --residual-bound must lie in (0, 20] mm")
+    args.start_rules = [str(resolve(p)) for p in start_rule_paths(args.start_rules)]
+    args.start_names = [Path(p).stem for p in args.start_rules]
+    return args
+
+
+def check_outputs(args) -> None:
+    """Refuse, before any work, outputs whose folder does not exist and a --compare that does not read."""
+    for option, path in (("--json", args.json), ("--markdown", args.markdown)):
+        if path and not Path(path).resolve().parent.is_dir():
+            sys.exit(f"error: {option} {path}: no such folder")
+    if args.compare:
+        read_compare(args.compare)
+
+
+def main(argv=None):
+    args = parse(argv)
+    check_outputs(args)
+    if args.replay:
+        replay(args)
+    elif args.table:
+        run_table(args)
+    else:
+        import_baselines()
+        run_measure(args) if args.measure else run_transfer(args)
 
 
 if __name__ == "__main__":
