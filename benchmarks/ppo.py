@@ -26,7 +26,8 @@ fuzzy reward of rules/evaluation.yaml. The policy acts in [-1, 1].
   otherwise sit at the bound all the time.
 - ``--residual``: the env's command is the LNHD start's hip shifts (rules/start/, the
   fuzzy controller on the same observation; ``--start-rules`` for others) plus the
-  action times ``--residual-bound`` mm, clipped to +-20 mm as the walker clips. The
+  action times ``--residual-bound`` mm, clipped to the walker's bounds (+-20 mm on the
+  shipped biped) as the walker clips. The
   last layer of the policy's mean is zeroed, so the deterministic policy starts at a
   zero residual: walk 1 is the start itself, as ``lnhd simulate`` walks it.
 
@@ -135,7 +136,7 @@ class UnitResidual(gym.ActionWrapper):
 
     def __init__(self, env):
         super().__init__(env)
-        self.bound = float(env.unwrapped.action_bound)
+        self.bound = np.asarray(env.unwrapped.action_bound, dtype=float)  # per plane
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
 
     def action(self, action):

@@ -94,8 +94,8 @@ def test_without_a_base_controller_the_action_is_the_command_and_walk_seed_fixes
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    ({"residual_bound": 0.0}, "residual_bound must lie in (0, 0.02] m; it is 0"),
-    ({"residual_bound": 0.03}, "residual_bound must lie in (0, 0.02] m; it is 0.03"),
+    ({"residual_bound": 0.0}, "residual_bound must be a positive number of metres; it is 0"),
+    ({"residual_bound": float("nan")}, "residual_bound must be a positive number of metres; it is nan"),
     ({"walk_seed": -1}, "walk_seed must be 0 or more"),
 ])
 def test_bad_residual_settings_are_refused_by_name(kwargs, message):

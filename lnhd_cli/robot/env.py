@@ -1,6 +1,7 @@
 """The biped as a ``gymnasium.Env``: one episode is one walk of the scenario.
 
-- action: the two hip shifts (sagittal, frontal) in metres, within ``±MAX_SHIFT``;
+- action: the two hip shifts (sagittal, frontal) in metres, within the walker's bounds
+  (``±MAX_SHIFT`` on the shipped biped, in proportion to the sole on another robot);
 - observation (float32): the registered channels (:data:`~lnhd_cli.robot.channels.CHANNELS`)
   in their order, clipped to their bounds (shipped: X, DX, Y, DY in m within
   ±``OBS_LIMIT``; phase; foot); ``OBSERVATION_INDEX`` maps a name to its place;
@@ -10,10 +11,10 @@
 - terminated at a fall; truncated when the walk's time is over.
 
 With a ``base_controller`` (any controller of :mod:`lnhd_cli.robot.controllers`) the
-action is a *residual* within ``±residual_bound``: the walker is commanded the base
-controller's hip shifts on the same tick's observation plus the action, clipped to
-``±MAX_SHIFT`` as the walker clips; a zero action walks the base controller exactly as
-``lnhd simulate`` does. ``walk_seed`` fixes every walk's sensor noise (``lnhd train``
+action is a *residual* within ``±residual_bound`` (m, at most the walker's bound per
+plane; None: the walker's): the walker is commanded the base controller's hip shifts
+on the same tick's observation plus the action, clipped to the walker's bounds as it
+clips; a zero action walks the base controller exactly as ``lnhd simulate`` does. ``walk_seed`` fixes every walk's sensor noise (``lnhd train``
 walks the scenario's own seed); without it each reset draws the noise from ``np_random``.
 
 The same :class:`FeedbackSignal` scores the walks of ``lnhd train``.
@@ -34,7 +35,8 @@ from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import RuleBase
 from lnhd_cli.robot.channels import CHANNELS, OBS_LIMIT  # noqa: F401 (OBS_LIMIT: re-exported)
 from lnhd_cli.robot.scenario import Scenario
-from lnhd_cli.robot.sim import MAX_SHIFT, Walker
+from lnhd_cli.robot.legs import load_robot
+from lnhd_cli.robot.sim import Walker, shift_bounds
 
 FEEDBACKS = ("numeric", "fuzzy")
 SLOPE_STEP = 1e-6  # m, central difference of the evaluation (exact between its kinks)
@@ -93,10 +95,10 @@ class BipedBalanceEnv(gym.Env):
 
     def __init__(self, scenario: Scenario | None = None, feedback: str = "numeric",
                  evaluation: RuleBase | None = None, *, base_controller=None,
-                 residual_bound: float = MAX_SHIFT, walk_seed: int | None = None):
+                 residual_bound: float | None = None, walk_seed: int | None = None):
         super().__init__()
-        if not 0.0 < residual_bound <= MAX_SHIFT:
-            raise InputError(f"must lie in (0, {MAX_SHIFT:g}] m; it is {residual_bound:g}",
+        if residual_bound is not None and not 0.0 < residual_bound < float("inf"):
+            raise InputError(f"must be a positive number of metres; it is {residual_bound:g}",
                              field="residual_bound")
         if walk_seed is not None and walk_seed < 0:
             raise InputError("must be 0 or more", field="walk_seed")
@@ -104,9 +106,12 @@ class BipedBalanceEnv(gym.Env):
         self.feedback = FeedbackSignal(feedback, evaluation)
         self.base_controller = base_controller
         self.walk_seed = walk_seed
-        self.action_bound = residual_bound if base_controller is not None else MAX_SHIFT
-        self.action_space = spaces.Box(-self.action_bound, self.action_bound, shape=(2,),
-                                       dtype=np.float32)
+        self._bound = np.array(shift_bounds(load_robot(self.scenario.robot)))  # per plane
+        # the action's bound per plane: the walker's, or the residual's within it
+        self.action_bound = (np.minimum(residual_bound, self._bound)
+                             if base_controller is not None and residual_bound is not None else self._bound)
+        self.action_space = spaces.Box(-self.action_bound.astype(np.float32),
+                                       self.action_bound.astype(np.float32), dtype=np.float32)
         low, high = CHANNELS.bounds()
         self.observation_space = spaces.Box(low=low, high=high, dtype=np.float32)
         self.observation_index = {name: i for i, name in enumerate(CHANNELS)}
@@ -135,7 +140,7 @@ class BipedBalanceEnv(gym.Env):
         action = np.clip(np.asarray(action, dtype=float), -self.action_bound, self.action_bound)
         if self.base_controller is not None:
             base = np.asarray(self.base_controller(self.last), dtype=float)
-            action = np.clip(base + action, -MAX_SHIFT, MAX_SHIFT)
+            action = np.clip(base + action, -self._bound, self._bound)
         obs = self.walker.step(float(action[0]), float(action[1]))
         self.last = obs
         reward = self.feedback(obs)

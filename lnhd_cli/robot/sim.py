@@ -18,8 +18,10 @@ contact force) the error of the last tick is held and the trajectory says NaN.
 
 from __future__ import annotations
 
+import atexit
 import math
 import os
+import shutil
 import tempfile
 import time as wallclock
 from dataclasses import dataclass, field
@@ -30,18 +32,23 @@ import numpy as np
 from lnhd_cli.errors import ScenarioError, SimulationError
 from lnhd_cli.robot import zmp as zmp_tools
 from lnhd_cli.robot.bullet import pybullet
-from lnhd_cli.robot.gait import SETTLE, GaitPlan, plan_gait
-from lnhd_cli.robot.model import LEG_JOINTS, SIDES, leg_ik, read_geometry, rot_y
+from lnhd_cli.robot.gait import SETTLE, GaitPlan, check_gait, plan_gait
+from lnhd_cli.robot.ik import solvers
+from lnhd_cli.robot.legs import load_robot
+from lnhd_cli.robot.model import SIDES, rot_y
 from lnhd_cli.robot.scenario import Scenario
 
 MAX_SHIFT = 0.02  # m, hard bound of a balance hip shift
 RATE_LIMIT = 0.15  # m/s, fastest change of a hip shift
 SHIFT_LAG = 0.2  # s, time constant with which the hip shift follows its command
 FALL_TILT = 0.6  # rad of trunk roll or pitch
-FALL_HEIGHT = 0.16  # m, trunk centre above the ground
-MOTOR_FORCE = 20.0  # N m
+FALL_HEIGHT = 0.5  # of the standing trunk height: the trunk centre below this has fallen
 _UPRIGHT = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
 FOOT_FRICTION = 1.0
+
+MAX_IDLE_CLIENTS = 2  # pybullet connections kept for the next walkers of this process
+_IDLE_CLIENTS: list[int] = []
+PAYLOAD = "payload"  # the payload link's name (lnhd_payload if the robot has a payload link)
 
 TRAJECTORY_COLUMNS = [
     "time", "zmp_ref_x", "zmp_ref_y", "zmp_x", "zmp_y", "zmp_error_x", "zmp_error_y",
@@ -77,18 +84,67 @@ class RunRecord:
     wall_time: float = 0.0
 
 
-def _with_payload(robot: str, mass: float, offset) -> str:
-    """URDF text of the robot with the payload as a link fixed to the trunk."""
-    text = Path(robot).read_text()
+def shift_bounds(model) -> tuple[float, float]:
+    """The hip shifts' bounds (m, sagittal and frontal) on a :class:`legs.Robot`: ``MAX_SHIFT``
+    in proportion to its sole's length and width (the shipped biped's: ``MAX_SHIFT``)."""
+    scale = model.scale
+    return MAX_SHIFT * scale[0], MAX_SHIFT * scale[1]
+
+
+def _with_payload(model, mass: float, offset) -> str:
+    """URDF text of the robot with the payload as a link fixed to the trunk (meshes named by
+    absolute paths: the copy lives elsewhere)."""
+    text = Path(model.urdf).read_text(encoding="utf-8")
+    if model.tree.has_meshes:
+        text = _absolute_meshes(text, Path(model.urdf).resolve().parent)
     if mass <= 0:
         return text
     r = 0.02
     inertia = 0.4 * mass * r * r
-    link = (f'  <link name="payload"><inertial><origin xyz="0 0 0"/><mass value="{mass}"/>'
+    name = PAYLOAD if PAYLOAD not in model.tree.links else f"lnhd_{PAYLOAD}"
+    link = (f'  <link name="{name}"><inertial><origin xyz="0 0 0"/><mass value="{mass}"/>'
             f'<inertia ixx="{inertia}" ixy="0" ixz="0" iyy="{inertia}" iyz="0" izz="{inertia}"/>'
-            f'</inertial></link>\n  <joint name="payload_mount" type="fixed"><parent link="trunk"/>'
-            f'<child link="payload"/><origin xyz="{offset[0]} {offset[1]} {offset[2]}"/></joint>\n')
+            f'</inertial></link>\n  <joint name="{name}_mount" type="fixed"><parent '
+            f'link="{model.trunk}"/><child link="{name}"/><origin xyz="{offset[0]} {offset[1]} '
+            f'{offset[2]}"/></joint>\n')
     return text.replace("</robot>", link + "</robot>")
+
+
+_LOADABLE: dict[str, str] = {}  # URDF text -> a file of this process holding it
+_LOADABLE_HOME: list = []  # [the process that made the folder, the folder]
+MAX_LOADABLE = 16
+
+
+def _loadable(text: str) -> str:
+    """A file holding the URDF ``text`` for loadURDF: written once per process and text (a
+    walk writing and removing its own costs more than its world's set-up), removed at exit
+    (a forked worker makes its own folder and leaves its parent's alone)."""
+    if not _LOADABLE_HOME or _LOADABLE_HOME[0] != os.getpid() or len(_LOADABLE) >= MAX_LOADABLE:
+        if _LOADABLE_HOME and _LOADABLE_HOME[0] == os.getpid():
+            shutil.rmtree(_LOADABLE_HOME[1], ignore_errors=True)
+        _LOADABLE.clear()
+        _LOADABLE_HOME[:] = [os.getpid(), tempfile.mkdtemp(prefix="lnhd-robots-")]
+        atexit.register(_remove_loadable, *_LOADABLE_HOME)
+    if text not in _LOADABLE:
+        path = os.path.join(_LOADABLE_HOME[1], f"robot{len(_LOADABLE)}.urdf")
+        Path(path).write_text(text, encoding="utf-8")
+        _LOADABLE[text] = path
+    return _LOADABLE[text]
+
+
+def _remove_loadable(pid: int, folder: str) -> None:
+    if os.getpid() == pid:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _absolute_meshes(text: str, folder: Path) -> str:
+    import re
+
+    from lnhd_cli.robot.urdf import mesh_path
+
+    def absolute(match):
+        return f'{match.group(1)}"{mesh_path(match.group(2), folder, "mesh")}"'
+    return re.sub(r'(<mesh\b[^>]*?\bfilename=)"([^"]*)"', absolute, text)
 
 
 class Walker:
@@ -98,24 +154,31 @@ class Walker:
         self.scenario = scenario
         self.lag = lag
         self.seed = scenario.seed if seed is None else seed
-        self.geometry = read_geometry(scenario.robot)
+        self.model = load_robot(scenario.robot)
+        self.geometry = self.model.geometry
+        check_gait(scenario, self.model)
+        self._solvers = solvers(self.model)
+        self._solve_left, self._solve_right = self._solvers["left"], self._solvers["right"]
+        self.max_shift = shift_bounds(self.model)
+        scale = self.model.scale
+        self._rate_limit = (RATE_LIMIT * scale[0], RATE_LIMIT * scale[1])
         self.dt = scenario.physics.timestep
         self.substeps = max(1, int(round(1.0 / (scenario.control_rate * self.dt))))
         self.tick = self.substeps * self.dt
         self._p = pybullet()
         self._client = None
-        self._urdf_file = None
         self.plan: GaitPlan | None = None
 
     # ------------------------------------------------------------------ world
     def close(self):
-        """Disconnect from pybullet and remove the temporary URDF (safe to call twice)."""
+        """Leave the pybullet world (kept for the next walker: a world is built anew at every
+        reset, and connecting costs more than a short walk's set-up; safe to call twice)."""
         if self._client is not None:
-            self._p.disconnect(physicsClientId=self._client)
+            if len(_IDLE_CLIENTS) < MAX_IDLE_CLIENTS:
+                _IDLE_CLIENTS.append(self._client)
+            else:
+                self._p.disconnect(physicsClientId=self._client)
             self._client = None
-        if self._urdf_file and os.path.exists(self._urdf_file):
-            os.unlink(self._urdf_file)
-            self._urdf_file = None
 
     def __del__(self):
         try:
@@ -126,7 +189,7 @@ class Walker:
     def _build_world(self):
         p, sc = self._p, self.scenario
         if self._client is None:
-            self._client = p.connect(p.DIRECT)
+            self._client = _IDLE_CLIENTS.pop() if _IDLE_CLIENTS else p.connect(p.DIRECT)
         cid = self._client
         p.resetSimulation(physicsClientId=cid)
         p.setPhysicsEngineParameter(fixedTimeStep=self.dt, deterministicOverlappingPairs=1,
@@ -137,12 +200,9 @@ class Walker:
         self.ground = p.createMultiBody(0, plane, baseOrientation=p.getQuaternionFromEuler(
             [0, -slope, 0]), physicsClientId=cid)
         p.changeDynamics(self.ground, -1, lateralFriction=sc.physics.friction, physicsClientId=cid)
-        if self._urdf_file is None:
-            handle, self._urdf_file = tempfile.mkstemp(suffix=".urdf", prefix="lnhd-biped-")
-            os.close(handle)
-        Path(self._urdf_file).write_text(_with_payload(sc.robot, sc.payload.mass, sc.payload.offset))
+        urdf = _loadable(_with_payload(self.model, sc.payload.mass, sc.payload.offset))
         try:
-            self.robot = p.loadURDF(self._urdf_file, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
+            self.robot = p.loadURDF(urdf, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
                                     physicsClientId=cid)
         except p.error as exc:
             raise ScenarioError(f"robot {sc.robot}: pybullet cannot load it ({exc})") from None
@@ -151,39 +211,40 @@ class Walker:
             info = p.getJointInfo(self.robot, j, physicsClientId=cid)
             self.joints[info[1].decode()] = j
             self.links[info[12].decode()] = j
-        self.leg_ids = {s: [self.joints[f"{s}_{n}"] for n in LEG_JOINTS] for s in SIDES}
-        self.all_ids = self.leg_ids["left"] + self.leg_ids["right"]
-        self.foot_links = {s: self.links[f"{s}_foot"] for s in SIDES}
-        for s in SIDES:
-            p.changeDynamics(self.robot, self.foot_links[s], lateralFriction=FOOT_FRICTION,
-                             physicsClientId=cid)
+        self._set_up_joints()
         for name in {push.link for push in sc.pushes}:
             if name not in self.links:
                 raise ScenarioError(f"pushes: unknown link '{name}': links are "
                                     f"{', '.join(self.links)}")
 
-    def _targets(self, k: int, shift: np.ndarray) -> np.ndarray:
-        plan = self.plan
-        k = min(k, len(plan.time) - 1)
-        com = self._com_path[k]
-        x = com[0] - self._com_offset_x + shift[0]
-        y = com[1] - self._com_offset_y + shift[1]
-        trunk = (x, y, self.trunk_height + x * self._slope_tan)
-        feet = {"left": self._feet_path["left"][k], "right": self._feet_path["right"][k]}
-        return self._ik(trunk, feet, self._foot_rot)
+    def _set_up_joints(self) -> None:
+        """Leg and held joints, motor forces, the feet and their friction."""
+        p, cid, m = self._p, self._client, self.model
+        legs = [name for s in SIDES for name in m.legs[s].joints]
+        self.leg_ids = {s: [self.joints[n] for n in m.legs[s].joints] for s in SIDES}
+        self.all_ids = self.leg_ids["left"] + self.leg_ids["right"]
+        self.held_ids = [self.joints[n] for n in m.held]
+        self._held_q = list(m.held.values())
+        self._motor_ids = self.all_ids + self.held_ids
+        self._motor_forces = [m.forces[n] for n in legs + list(m.held)]
+        self.foot_links = {s: self.links[m.legs[s].foot] for s in SIDES}
+        self._foot_side = {self.links[name]: s for s in SIDES for name in m.legs[s].foot_links}
+        self._sole_points = {s: m.legs[s].sole.points for s in SIDES}
+        for link in self._foot_side:
+            p.changeDynamics(self.robot, link, lateralFriction=FOOT_FRICTION, physicsClientId=cid)
 
     def _ik(self, trunk, feet, foot_rot) -> list[float]:
-        return (leg_ik(self.geometry, "left", trunk, _UPRIGHT, feet["left"], foot_rot)
-                + leg_ik(self.geometry, "right", trunk, _UPRIGHT, feet["right"], foot_rot))
+        return (self._solve_left(trunk, _UPRIGHT, feet["left"], foot_rot)
+                + self._solve_right(trunk, _UPRIGHT, feet["right"], foot_rot))
 
     def _pose(self, base) -> None:
         """Put the robot at rest: trunk at ``base``, feet flat at their start."""
         p, cid, g = self._p, self._client, self.geometry
-        feet = {s: np.array([0.0, g.hip_offset[s][1], g.sole]) for s in SIDES}
+        feet = {s: np.array([0.0, g.stance_y(s), g.sole]) for s in SIDES}
         q = self._ik(base, feet, self._foot_rot if self.plan is not None else _UPRIGHT)
         p.resetBasePositionAndOrientation(self.robot, base.tolist(), [0, 0, 0, 1],
                                           physicsClientId=cid)
-        for j, angle in zip(self.all_ids, q):
+        for j, angle in zip(self._motor_ids, q + self._held_q):
             p.resetJointState(self.robot, j, angle, physicsClientId=cid)
 
     def _com(self) -> np.ndarray:
@@ -193,7 +254,7 @@ class Walker:
         moment = mass * np.array(p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)[0])
         total = mass
         for j in range(p.getNumJoints(self.robot, physicsClientId=cid)):
-            if j == self.links.get("payload"):
+            if j == self._payload_link:
                 continue
             m = p.getDynamicsInfo(self.robot, j, physicsClientId=cid)[0]
             moment += m * np.array(p.getLinkState(self.robot, j, computeForwardKinematics=True,
@@ -205,6 +266,10 @@ class Walker:
         """Build the world, plan the gait, stand the robot at its start; the first observation."""
         sc = self.scenario
         self._build_world()
+        self._payload_link = self.links.get(PAYLOAD if PAYLOAD not in self.model.tree.links
+                                            else f"lnhd_{PAYLOAD}")
+        for solve in self._solvers.values():
+            getattr(solve, "reset", lambda: None)()
         self.rng = np.random.default_rng(self.seed)
         g = self.geometry
         # trunk centre above the ankles with the knees bent: hip-ankle 0.875 of the leg
@@ -218,9 +283,14 @@ class Walker:
         self.plan = plan_gait(sc, g, float(self.com_offset[2] + self.trunk_height))
         self._slope_tan = math.tan(self.plan.slope)
         self._foot_rot = rot_y(-self.plan.slope).tolist()
-        # plain lists for the per-step hot path
-        self._com_path = self.plan.com.tolist()
-        self._feet_path = {s: self.plan.feet[s].tolist() for s in SIDES}
+        # plain lists and floats for the per-step hot path
+        self._com_path, self._feet_left, self._feet_right = self.plan.as_lists()
+        self._last_k = len(self.plan.time) - 1
+        self._trunk_z = float(self.trunk_height)
+        self._fall_z = FALL_HEIGHT * self._trunk_z
+        self._follow = self.dt / self.lag
+        self._step_limits = [(i, self._rate_limit[i] * self.dt, -(self._rate_limit[i] * self.dt))
+                             for i in (0, 1)]
         self._com_offset_x, self._com_offset_y = float(self.com_offset[0]), float(self.com_offset[1])
         self.shift = [0.0, 0.0]
         self.command = [0.0, 0.0]
@@ -243,32 +313,22 @@ class Walker:
             raise SimulationError("step() before reset()")
         if self.done:
             raise SimulationError("the run is over: reset() to start another")
-        command = np.array([swing_x, swing_y], dtype=float)
-        finite = np.isfinite(command)
-        if not finite.all():  # held at 0, and counted in the metrics (a controller's NaN is news)
-            self.commands_not_finite += int((~finite).sum())
-            command = np.where(finite, command, 0.0)
-        self.command = [float(v) for v in np.clip(command, -MAX_SHIFT, MAX_SHIFT)]
-        cop_sum, cop_n = np.zeros(2), 0
-        forces = {s: 0.0 for s in SIDES}
-        for _ in range(self.substeps):
-            self._follow_command()
-            self._drive_joints()
-            self._apply_pushes(self.k * self.dt)
-            self._p.stepSimulation(physicsClientId=self._client)
-            self.k += 1
-            cop = self._read_contacts(forces)
-            if cop is not None:
-                cop_sum += cop
-                cop_n += 1
-        k_ref = min(self.k, len(self.plan.time) - 1)
+        command = (float(swing_x), float(swing_y))
+        if not (math.isfinite(command[0]) and math.isfinite(command[1])):
+            # held at 0, and counted in the metrics (a controller's NaN is news)
+            self.commands_not_finite += sum(not math.isfinite(v) for v in command)
+        self.command = [min(max(v, -b), b) if math.isfinite(v) else 0.0
+                        for v, b in zip(command, self.max_shift)]
+        forces = {"left": 0.0, "right": 0.0}
+        cop_x, cop_y, cop_n = self._physics_steps(forces)
+        k_ref = min(self.k, self._last_k)
         t = self.k * self.dt
-        zmp, defined = self._measure_zmp(cop_sum, cop_n, self.plan.zmp_ref[k_ref])
+        zmp, defined = self._measure_zmp(cop_x, cop_y, cop_n, self.plan.zmp_ref[k_ref])
         in_support = bool(defined and zmp_tools.inside(self._support_polygon(forces), (zmp[0], zmp[1])))
         pos, roll, pitch = self._trunk()
         self._check_fall(pos, roll, pitch)
         self._log(t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support)
-        self.done = self.record.fell or self.k >= len(self.plan.time) - 1
+        self.done = self.record.fell or self.k >= self._last_k
         if self.done:
             self.record.wall_time = wallclock.perf_counter() - self._started
         plan = self.plan
@@ -277,19 +337,44 @@ class Walker:
                            in_support, self.record.fell, self.done)
 
     # the pieces of a tick, in the order ``step`` runs them
-    def _follow_command(self) -> None:
-        """The hip shifts follow their command through the lag, rate-limited (one physics step)."""
-        step_limit = RATE_LIMIT * self.dt
-        follow = self.dt / self.lag
-        for i in (0, 1):
-            move = (self.command[i] - self.shift[i]) * follow
-            self.shift[i] += max(-step_limit, min(step_limit, move))
-
-    def _drive_joints(self) -> None:
-        q = self._targets(self.k, self.shift)
-        self._p.setJointMotorControlArray(self.robot, self.all_ids, self._p.POSITION_CONTROL,
-                                          targetPositions=q, forces=[MOTOR_FORCE] * 12,
-                                          physicsClientId=self._client)
+    def _physics_steps(self, forces: dict) -> tuple[float, float, int]:
+        """The tick's physics steps, each: the hip shifts follow their command through the lag,
+        rate-limited; the IK targets of step ``k`` go to the motors; pushes; stepSimulation;
+        the contacts. Returns the sum of the steps' centres of pressure (x, y) and how many
+        there were. One loop with its names bound: it is the walk's hot path."""
+        p, cid, robot, pushes = self._p, self._client, self.robot, self.scenario.pushes
+        follow, step_limits, shift, command = self._follow, self._step_limits, self.shift, self.command
+        com_path, last_k, ox, oy = self._com_path, self._last_k, self._com_offset_x, self._com_offset_y
+        trunk_z, slope_tan, foot_rot = self._trunk_z, self._slope_tan, self._foot_rot
+        solve_left, solve_right = self._solve_left, self._solve_right
+        feet_left, feet_right, held = self._feet_left, self._feet_right, self._held_q
+        motors, mode, motor_forces = self._motor_ids, p.POSITION_CONTROL, self._motor_forces
+        cop_x = cop_y = 0.0
+        cop_n = 0
+        for _ in range(self.substeps):
+            for i, step_limit, low in step_limits:  # move clipped to +-step_limit, as max(min())
+                move = (command[i] - shift[i]) * follow
+                move = move if move < step_limit else step_limit
+                shift[i] += move if move > low else low
+            k = min(self.k, last_k)
+            com = com_path[k]
+            x = com[0] - ox + shift[0]
+            y = com[1] - oy + shift[1]
+            trunk = (x, y, trunk_z + x * slope_tan)
+            q = (solve_left(trunk, _UPRIGHT, feet_left[k], foot_rot)
+                 + solve_right(trunk, _UPRIGHT, feet_right[k], foot_rot))
+            p.setJointMotorControlArray(robot, motors, mode, targetPositions=q + held if held else q,
+                                        forces=motor_forces, physicsClientId=cid)
+            if pushes:
+                self._apply_pushes(self.k * self.dt)
+            p.stepSimulation(physicsClientId=cid)
+            self.k += 1
+            cop = self._read_contacts(forces)
+            if cop is not None:
+                cop_x += cop[0]
+                cop_y += cop[1]
+                cop_n += 1
+        return cop_x, cop_y, cop_n
 
     def _apply_pushes(self, t: float) -> None:
         p, cid = self._p, self._client
@@ -301,25 +386,32 @@ class Walker:
                 p.applyExternalForce(self.robot, link, push.force, where, p.WORLD_FRAME,
                                      physicsClientId=cid)
 
-    def _read_contacts(self, forces: dict) -> np.ndarray | None:
-        """This physics step's centre of pressure; adds the feet's forces; a fall if another
-        link touches the ground."""
+    def _read_contacts(self, forces: dict) -> tuple[float, float] | None:
+        """This physics step's centre of pressure (None under ``MIN_FORCE``, as
+        :func:`zmp.contact_cop`); adds the feet's forces; a fall if another link touches."""
         contacts = self._p.getContactPoints(self.robot, self.ground, physicsClientId=self._client)
-        cop, _ = zmp_tools.contact_cop(contacts)
+        foot_side, substeps = self._foot_side, self.substeps
+        total = mx = my = 0.0
         for c in contacts:
-            link = c[3]
-            if link == self.foot_links["left"]:
-                forces["left"] += c[9] / self.substeps
-            elif link == self.foot_links["right"]:
-                forces["right"] += c[9] / self.substeps
+            fz = c[9]
+            if fz > 0.0:
+                position = c[6]  # on the ground body
+                total += fz
+                mx += fz * position[0]
+                my += fz * position[1]
+            side = foot_side.get(c[3])
+            if side is not None:
+                forces[side] += fz / substeps
             elif not self.record.fell:
-                self._fall(f"{self._link_name(link)} touched the ground")
-        return cop
+                self._fall(f"{self._link_name(c[3])} touched the ground")
+        if total < zmp_tools.MIN_FORCE:
+            return None
+        return mx / total, my / total
 
-    def _measure_zmp(self, cop_sum: np.ndarray, cop_n: int, ref: np.ndarray):
+    def _measure_zmp(self, cop_x: float, cop_y: float, cop_n: int, ref: np.ndarray):
         """The tick's mean COP with sensor noise, and the error (held where undefined)."""
         defined = cop_n > 0
-        zmp = cop_sum / cop_n if defined else np.full(2, np.nan)
+        zmp = np.array([cop_x / cop_n, cop_y / cop_n]) if defined else np.full(2, np.nan)
         if defined and self.scenario.sensor_noise.zmp_std > 0:
             zmp = zmp + self.rng.normal(0.0, self.scenario.sensor_noise.zmp_std, 2)
         self.last_error = self.error.copy()
@@ -341,7 +433,7 @@ class Walker:
             return
         if abs(roll) > FALL_TILT or abs(pitch) > FALL_TILT:
             self._fall(f"trunk tilted {math.degrees(max(abs(roll), abs(pitch))):.0f} degrees")
-        elif pos[2] - self.plan.ground_z(pos[0]) < FALL_HEIGHT:
+        elif pos[2] - pos[0] * self._slope_tan < self._fall_z:
             self._fall("trunk fell below its height limit")
 
     def _log(self, t, k_ref, zmp, defined, pos, roll, pitch, forces, in_support) -> None:
@@ -364,16 +456,18 @@ class Walker:
         self.record.fall_time = self.k * self.dt
         self.record.fall_reason = reason
 
-    def _support_polygon(self, forces) -> np.ndarray:
-        p, cid, g = self._p, self._client, self.geometry
+    def _support_polygon(self, forces) -> list[tuple[float, float]]:
+        """The convex hull of the soles of the feet pressing on the ground (world x, y)."""
+        p = self._p
+        sides = [side for side in SIDES if forces[side] > zmp_tools.SUPPORT_FORCE]
+        if not sides:
+            return []
+        states = p.getLinkStates(self.robot, [self.foot_links[side] for side in sides],
+                                 physicsClientId=self._client)
         corners = []
-        for side in SIDES:
-            if forces[side] > zmp_tools.SUPPORT_FORCE:
-                state = p.getLinkState(self.robot, self.foot_links[side], physicsClientId=cid)
-                m = p.getMatrixFromQuaternion(state[5])
-                rot = (m[0:3], m[3:6], m[6:9])
-                corners += zmp_tools.sole_corners(state[4], rot, g.foot_size, g.foot_centre_x,
-                                                  g.sole)
+        for side, state in zip(sides, states):
+            corners += zmp_tools.sole_corners(state[4], p.getMatrixFromQuaternion(state[5]),
+                                              self._sole_points[side])
         return zmp_tools.convex_hull(corners)
 
     # ------------------------------------------------------------------ results

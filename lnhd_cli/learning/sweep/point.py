@@ -92,10 +92,16 @@ def _walk_point(job: Job, result: PointResult, scratch: Path) -> None:
 
 
 def _robots_here(robots: dict[str, str], scratch: Path) -> dict[str, str]:
-    """Each robot path of the job -> a path on this machine with that URDF text (the same
-    path where the file is there and unchanged; otherwise a copy in ``scratch``)."""
+    """Each robot path of the job -> a path on this machine with that text (the same path
+    where the file is there and unchanged; otherwise a copy in ``scratch``). A robot file
+    is copied, naming its URDF's copy, where its URDF is copied."""
+    from lnhd_cli.robot.legs import is_urdf
+
     here = {}
-    for index, (path, text) in enumerate(sorted(robots.items())):
+    files = sorted(robots.items(), key=lambda item: not is_urdf(*item))  # URDFs first, by path
+    for index, (path, text) in enumerate(files):
+        if not is_urdf(path, text):
+            text = _naming_urdf(text, path, here)
         try:
             same = Path(path).read_text() == text
         except (OSError, UnicodeDecodeError):
@@ -108,6 +114,18 @@ def _robots_here(robots: dict[str, str], scratch: Path) -> dict[str, str]:
             path_here = path
         here[path] = path_here
     return here
+
+
+def _naming_urdf(text: str, path: str, here: dict[str, str]) -> str:
+    """A robot file's text, its ``urdf:`` naming the URDF's copy where that was copied."""
+    from lnhd_cli import yamlio
+
+    data, _ = yamlio.load_with_marks(text, file=path)
+    urdf = Path(data["urdf"])
+    urdf = str(urdf if urdf.is_absolute() else Path(path).resolve().parent / urdf)
+    if here.get(urdf, urdf) == urdf:
+        return text
+    return yamlio.dump({**data, "urdf": here[urdf]})
 
 
 def _kept(metrics: dict[str, dict]) -> dict[str, WalkMeasure]:
