@@ -15,6 +15,7 @@ column for every error; :meth:`RuleBase.to_yaml` writes the canonical form
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from typing import Any, Iterator, Literal, Mapping
 
@@ -22,7 +23,8 @@ from pydantic import ConfigDict, Field, PrivateAttr, field_validator, model_vali
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number, read_number
+from lnhd_cli.fuzzy.numbers import (SHAPES, FuzzyNumber, format_number, parse_fuzzy_number,
+                                    read_number, term_kinds, term_notation_pattern)
 from lnhd_cli.yamlio import StrictModel
 
 FORMAT_VERSION = 1
@@ -31,6 +33,7 @@ IMPLICATIONS = ("min", "prod")
 AGGREGATIONS = ("max", "probsum", "sum")
 DEFUZZIFIERS = ("centroid", "bisector", "mom", "som", "lom", "wavg")
 WEIGHTINGS = ("multiply", "ignore")
+MAX_CELLS = 1_000_000  # antecedent cells lnhd enumerates (check, fusion, inversion, .fis gaps)
 MIRRORS = ("foot",)
 
 
@@ -46,7 +49,7 @@ class VariableFile(StrictModel):
     unit: str | None = None
     terms: list[str] | dict[str, str] = Field(
         description="Either a list of names (evenly spaced triangles over the range, "
-                    "shoulders at the ends) or a mapping name -> fuzzy number, e.g. tri(a, b, c)")
+                    "shoulders at the ends) or a mapping name -> fuzzy number")
     mirror: Literal[MIRRORS] | None = Field(  # type: ignore[valid-type]
         None, description="Outputs only. 'foot': the rules are written for a step on the left "
                           "foot; on the right foot the frontal inputs (Y, DY) and this output "
@@ -201,6 +204,12 @@ class RuleBase(StrictModel):
             check_range(var.name, *var.range, path=(section, var.name, "range"))
             if not var.terms:
                 raise RuleBaseError(f"{var.name} has no terms", path=(section, var.name, "terms"))
+            for term_name, term in var.terms.items():
+                try:
+                    term.check_place(var is self.output, len(self.inputs), self.inference.defuzzifier)
+                except FuzzyNumberError as exc:
+                    raise RuleBaseError(f"term {term_name} of {var.name}: {exc.message}",
+                                        path=(section, var.name, "terms", term_name)) from None
         for index, rule in enumerate(self.rules):
             _check_rule(rule, self.inputs, self.output, ("rules", index))
         return self
@@ -224,8 +233,25 @@ class RuleBase(StrictModel):
         """Inputs and the output by name."""
         return {**self.inputs, self.output.name: self.output}
 
+    def check_grid(self) -> None:
+        """A located :class:`RuleBaseError` unless the grid of antecedent cells, and the cells
+        the rules cover, are few enough to enumerate (at most :data:`MAX_CELLS` in all)."""
+        counts = [len(v.terms) for v in self.inputs.values()]
+        cells = math.prod(counts)
+        covered = sum(math.prod(len(v.terms) for n, v in self.inputs.items() if n not in r.antecedent)
+                      for r in self.rules)
+        if cells > MAX_CELLS:
+            raise self.error(f"{len(counts)} inputs of {' x '.join(map(str, counts))} terms make "
+                             f"{cells:,} antecedent cells: lnhd enumerates at most {MAX_CELLS:,} "
+                             "(their grid would not fit in memory)", ("inputs",))
+        if cells + covered > MAX_CELLS:
+            raise self.error(f"the rules cover {covered:,} antecedent cells (a rule that leaves an "
+                             f"input out covers each of its terms): lnhd enumerates at most "
+                             f"{MAX_CELLS:,}", ("rules",))
+
     def cells(self) -> list[tuple[str, ...]]:
         """Every antecedent cell of the grid (one term per input), in term order."""
+        self.check_grid()
         return list(itertools.product(*(v.term_names for v in self.inputs.values())))
 
     def cells_of(self, rule: Rule) -> Iterator[tuple[str, ...]]:
@@ -235,6 +261,7 @@ class RuleBase(StrictModel):
 
     def best_rules(self) -> dict[tuple[str, ...], int]:
         """Every covered full cell -> index of the covering rule of highest DOB (first on ties)."""
+        self.check_grid()
         best: dict[tuple[str, ...], int] = {}
         for index, rule in enumerate(self.rules):
             for cell in self.cells_of(rule):
@@ -279,8 +306,12 @@ class RuleBase(StrictModel):
         return doc
 
     def to_yaml(self) -> str:
-        """The canonical YAML text: loading and writing it again gives the same bytes."""
-        return yamlio.dump(self.to_file_dict())
+        """The canonical YAML text: loading and writing it again gives the same bytes. Every
+        rule is on one line of its own (docs/formats.md, "Rule bases")."""
+        doc = self.to_file_dict()
+        rules, meta = doc.pop("rules"), doc.pop("meta", None)
+        rules_text = "rules: []\n" if not rules else "rules:\n" + yamlio.dump_lines(rules)
+        return yamlio.dump(doc) + rules_text + (yamlio.dump({"meta": meta}) if meta else "")
 
 
 def _variable_doc(var: Variable) -> dict:
@@ -504,6 +535,10 @@ def load_rule_base(text: str, file: str = "<rules>") -> RuleBase:
 def rule_base_json_schema() -> dict:
     """The JSON Schema (draft 2020-12) of the rule-base YAML (``lnhd schema``)."""
     schema = RuleBaseFile.model_json_schema(by_alias=True)
+    terms = schema["$defs"]["VariableFile"]["properties"]["terms"]
+    terms["anyOf"][1]["additionalProperties"]["pattern"] = term_notation_pattern()
+    terms["description"] += ": " + ", ".join(f"{kind}({SHAPES[kind].signature})"
+                                              for kind in term_kinds())
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     schema["title"] = "lnhd rule base (format v1)"
     return schema
