@@ -119,6 +119,8 @@ FILE_OUTPUTS = {
                              "--out", "run", "--record-dd"],
     "simulate --record-id": ["simulate", "--controller", "none", "--scenario", "short.yaml",
                              "--out", "run", "--record-id"],
+    "train --record-dd": ["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--learn", "all",
+                          "--trials", "1", "--out", "run", "--record-dd"],
 }
 BAD_FILE_TARGETS = [
     (".", "{opt} .: names a folder, not a file"),
@@ -548,7 +550,10 @@ BAD_OPTION_NUMBERS = [
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--target-zmp-rms", "0", "--out", "run"],
      "--target-zmp-rms 0: must be in (0, inf]"),
     (["pipeline", "--workers", "0", "--out", "run"], "--workers must be at least 1"),
-    (["pipeline", "--seeds", "0", "--out", "run"], "--seeds and --trials must be at least 1"),
+    (["pipeline", "--seeds", "0", "--out", "run"],
+     "--seeds, --trials and --task-walks must be at least 1"),
+    (["pipeline", "--task-walks", "0", "--out", "run"],
+     "--seeds, --trials and --task-walks must be at least 1"),
 ]
 
 
@@ -732,7 +737,8 @@ BAD_COMBINATIONS = [
      "--rules is used only by --controller fuzzy, not demo"),
     (["simulate", "--controller", "pid", "--out", "run"], "--controller pid: use fuzzy, none or demo"),
     (["simulate", "--rules", "eval.yaml", "--rules", "fro.yaml", "--scenario", "short.yaml", "--out", "run"],
-     "eval.yaml:12:3: input E is not an observation channel: channels are X, DX, Y, DY, phase, foot"),
+     "eval.yaml:12:3: input E is not an observation channel: channels are X, DX, Y, DY, phase, foot, "
+     "IX, IY"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "numeric",
       "--evaluation", "eval.yaml", "--out", "run"], "--evaluation goes with --feedback fuzzy"),
     (["train", "--rules", "sag.yaml", "--rules", "fro.yaml", "--feedback", "praise", "--out", "run"],
@@ -752,7 +758,7 @@ LEARNER_SETTINGS = [  # checked before any file is read or written
     (["--set", "sigma0=-1"], "--set sigma0: Input should be greater than 0"),
     (["--set", "sigmaO=0.1"], "--set sigmaO: not a setting of the garic learner (its settings: "
      "sigma0, sigma_min, explore_every, step, max_step, response_time, ridge, smoothness, "
-     "error_floor, sam_rate, baseline_rate, anchor_best)"),
+     "error_floor, sam_rate, baseline_rate, anchor_best, scale_to_robot)"),
     (["--set", "explore_every=1.5"], "--set explore_every: expected a whole number, got 1.5"),
     (["--set", "step=half"], "--set step: expected a number, got 'half'"),
     (["--set", "step=inf"], "--set step: expected a number, got 'inf'"),
