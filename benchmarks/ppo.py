@@ -12,10 +12,11 @@ Transfer (the default): train on one scenario, walk the held-out ones.
 Learning measured as a robot pays for it (issue 15, item 6): trained on each held-out
 task itself, several seeds, the measures of the pipeline's learning measurement.
 
-    python benchmarks/ppo.py --measure --residual [--seeds 10] [--walks 100] [--eval-every 2] \
-        [--n-steps 512] [--workers 2] --json runs/ppo/residual.json --markdown runs/ppo/residual.md
+    python benchmarks/ppo.py --measure --residual [--seeds 10] [--walks 100] [--eval-every 1] \
+        [--n-steps 512] [--workers 2] --json runs/ppo/residual.json --markdown runs/ppo/residual.md \
+        [--compare runs/pipeline/metrics.json[:START]]
     python benchmarks/ppo.py --table runs/ppo/residual.json [runs/ppo/scratch.json] \
-        [--compare FUZZY.json[:START]] [--markdown table.md]
+        [--compare runs/pipeline/metrics.json[:START]] [--markdown table.md]
 
 Stable-Baselines3 PPO, default ``MlpPolicy``, observations normalised by
 ``VecNormalize``, learns on ``BipedBalanceEnv`` (one episode is one walk) with the
@@ -46,29 +47,33 @@ that task, every walk with the task's own sensor noise (its ``seed``, as ``lnhd 
 walks). Every walk the robot makes is counted, in order: walk 1 is the deterministic
 policy (an *evaluation walk*, no exploration), then ``--eval-every`` training walks
 (the stochastic policy, the walks PPO learns from) and one evaluation walk, again and
-again, for ``--walks`` training walks; the last walk is an evaluation walk. By default
-100 training walks, an evaluation walk after every 2 (151 walks a run: six times the
-fuzzy learner's 25, and two thirds of them learned from, where the fuzzy learner
-learns from every walk), and ``--n-steps`` 512, about one walk of a task (420-450
-ticks), so PPO updates about as often as the fuzzy learner (after every walk) rather
-than once in five walks (SB3's 2048). Per run:
+again, for ``--walks`` training walks; the last walk is an evaluation walk. The curve
+is written as ``lnhd train``'s (``explored`` 1 for a training walk), and measured by the
+pipeline's own functions and constants (lnhd_cli.learning.measures and .pipeline):
 
 - walks to the target: the number of the first evaluation walk without a fall at or
-  below the target in both planes, the target being ``TARGET_FACTOR`` (0.8) x the
-  error-map UFRB's ZMP RMS error on that task (rules/start/sagittal.yaml +
-  frontal.yaml walked by ``lnhd simulate``); a run that never gets there counts as
-  its walk count + 1 (censored; the table says how many reached);
-- cost: the mean over the first ``COST_WALKS`` (10) walks, training and evaluation
-  walks alike, of the walk's mean ZMP RMS error over the two planes (mm); a walk that
-  falls costs ``FALL_COST_MM`` (100 mm) instead;
-- falls during learning: over all walks.
+  below ``TARGET_FACTOR`` (0.8) x the error-map UFRB's ZMP RMS error on that task in
+  both planes (the start's rule bases without phase and integral rules, walked with the
+  task's noise); over the pipeline's window (its first ``TASK_WALKS`` = 10 walks, a run
+  not there counting 11) and over the whole run (a run that never gets there counting
+  its walks + 1);
+- cost: the mean over the first ``TASK_WALKS`` walks, training and evaluation walks
+  alike, of the walk's mean ZMP RMS error over the two planes; a fall costs
+  ``FALL_COST`` (100 mm);
+- falls during learning, in the window and over the whole run.
+
+By default 100 training walks, an evaluation walk after each (201 walks a run, 20 times
+the pipeline's 10; walks without exploration on every second walk, as the fuzzy
+learner's), and ``--n-steps`` 512, about one walk of a task (420-450 ticks), so PPO
+updates about as often as the fuzzy learner (after every walk) rather than once in five
+walks (SB3's 2048).
 
 The tables give per task the mean over seeds with its 95 % bootstrap interval
-(seeds resampled, 10,000 resamples, percentile). ``--compare`` reads per-seed learning
-curves of fuzzy RL (benchmarks/knowledge.py's ``learn`` JSON: ``results`` with
-``task``, ``start``, ``seed`` and ``curve`` rows ``x_mm, y_mm, explored, fell``) and
-gives PPO - fuzzy RL with its interval (unpaired: PPO's seeds and the learner's are
-different random streams), "no measurable difference" when the interval holds 0.
+(seeds resampled, 10,000 resamples, percentile). ``--compare`` reads the pipeline's
+``metrics.json`` (``lnhd pipeline --out DIR``: per task and start the per-seed walks to
+the target, cost and falls) and gives PPO - fuzzy RL over the window both measured, with
+its interval (unpaired: PPO's seeds and the learner's are different random streams),
+"no measurable difference" when the interval holds 0.
 """
 
 from __future__ import annotations
@@ -83,16 +88,13 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
+# the pipeline's measures and constants, so that the figures compare with its learning measurement
+from lnhd_cli.learning.measures import (FALL_COST, NO_DIFFERENCE, RESAMPLES, learning_cost, millimetres,
+                                        verdict, walks_to_target)
+from lnhd_cli.learning.pipeline import TARGET_FACTOR, TASK_WALKS, censored, error_map, task_target
+
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_EVAL = [f"robots/scenarios/heldout_{name}.yaml" for name in ("stride", "load", "shove", "downhill")]
-ERROR_MAP = ["rules/start/sagittal.yaml", "rules/start/frontal.yaml"]  # the error-map UFRB
-
-# The measures of issue 15 item 6, to the issue's definitions (as benchmarks/knowledge.py
-# has them); swap for lnhd_cli.learning's when the pipeline's learning measurement lands.
-TARGET_FACTOR = 0.8  # the target: this times the error-map UFRB's ZMP RMS error, per plane
-FALL_COST_MM = 100.0  # what a fallen walk costs
-COST_WALKS = 10  # the cost is the mean over this many first walks
-RESAMPLES = 10_000  # bootstrap resamples
 
 
 # ----------------------------------------------------------------------------- set-up
@@ -201,11 +203,9 @@ def mm(value) -> float | None:
     return None if value is None else round(1000.0 * value, 2)
 
 
-def walk_row(metrics: dict, exact: bool = False, **more) -> dict:
-    """A walk's ZMP RMS errors in mm (rounded to 0.01 mm for the transfer tables; ``exact``
-    for the measures, whose targets compare them) and its fall."""
-    to_mm = (lambda v: None if v is None else 1000.0 * v) if exact else mm
-    return {**more, "zmp_rms_x_mm": to_mm(metrics["zmp_rms_x_m"]), "zmp_rms_y_mm": to_mm(metrics["zmp_rms_y_m"]),
+def walk_row(metrics: dict, **more) -> dict:
+    """A walk of the transfer tables: its ZMP RMS errors in mm (0.01 mm) and its fall."""
+    return {**more, "zmp_rms_x_mm": mm(metrics["zmp_rms_x_m"]), "zmp_rms_y_mm": mm(metrics["zmp_rms_y_m"]),
             "fell": bool(metrics["fell"])}
 
 
@@ -385,9 +385,16 @@ def format_row(row: dict, names: list[str]) -> str:
 
 
 # ----------------------------------------------------------------------------- measure: one run
+def curve_row(metrics: dict, trial: int, explored: bool, ticks: int) -> dict:
+    """A walk as a row of a learning curve, as ``lnhd train`` writes it (metres)."""
+    return {"trial": trial, "explored": int(explored), "zmp_rms_x_m": metrics["zmp_rms_x_m"],
+            "zmp_rms_y_m": metrics["zmp_rms_y_m"], "fell": int(bool(metrics["fell"])), "ticks": ticks}
+
+
 def learn_on_task(job: dict) -> dict:
-    """One seed's PPO on one task (plain data in and out, for a process pool): every walk
-    the robot makes, in order, each ``{"walk", "kind": "eval"|"train", ...}``."""
+    """One seed's PPO on one task (plain data in and out, for a process pool): its curve, every
+    walk the robot makes in order, ``explored`` 1 for a training walk (the stochastic policy),
+    0 for an evaluation walk (the deterministic one)."""
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.monitor import Monitor
@@ -403,12 +410,12 @@ def learn_on_task(job: dict) -> dict:
                                                               walk_seed=scenario.seed))]),
                         norm_obs=True, norm_reward=job["norm_reward"])
     model = make_model(venv, seed=job["seed"], n_steps=job["n_steps"], residual=job["residual"])
-    walks: list[dict] = []
+    curve: list[dict] = []
     started = time.perf_counter()
 
     def evaluate():
-        walks.append(walk_row(greedy_walk(model, venv, eval_env), True, walk=len(walks) + 1, kind="eval",
-                              ticks=int(model.num_timesteps)))
+        curve.append(curve_row(greedy_walk(model, venv, eval_env), len(curve) + 1, False,
+                               int(model.num_timesteps)))
 
     class Alternate(BaseCallback):
         trained = 0
@@ -418,8 +425,7 @@ def learn_on_task(job: dict) -> dict:
                 if not done:
                     continue
                 self.trained += 1
-                walks.append(walk_row(info["walk_metrics"], True, walk=len(walks) + 1, kind="train",
-                                      ticks=int(self.num_timesteps)))
+                curve.append(curve_row(info["walk_metrics"], len(curve) + 1, True, int(self.num_timesteps)))
                 if self.trained % job["eval_every"] == 0 or self.trained == job["walks"]:
                     evaluate()
                 if self.trained >= job["walks"]:
@@ -430,50 +436,43 @@ def learn_on_task(job: dict) -> dict:
     model.learn(total_timesteps=tick_budget(scenario, job["walks"]), callback=Alternate())
     eval_env.close()
     venv.close()
-    return {"task": Path(job["task"]).stem, "seed": job["seed"], "walks": walks,
+    return {"task": Path(job["task"]).stem, "seed": job["seed"], "curve": curve,
             "wall_s": round(time.perf_counter() - started, 1)}
 
 
-def error_map_reference(task: str) -> dict:
-    """The error-map UFRB's walk on the task (the target's base), with the task's noise."""
+def error_map_reference(job: dict) -> dict:
+    """The error-map UFRB's walk on the task (the target's base, as the pipeline walks it) and
+    the target."""
     from lnhd_cli.robot.controllers import FuzzyController
     from lnhd_cli.robot.simulate import walk
 
-    walker, _ = walk(load_scenario_file(Path(task)), FuzzyController(load_rules(ERROR_MAP)))
-    return walk_row(walker.metrics(), True)
+    walker, _ = walk(load_scenario_file(Path(job["task"])),
+                     FuzzyController(error_map(load_rules(job["start_rules"]))))
+    metrics = {k: walker.metrics()[k] for k in ("zmp_rms_x_m", "zmp_rms_y_m", "fell")}
+    return dict(metrics, target_m=list(task_target(metrics)))
 
 
 # ----------------------------------------------------------------------------- measures
-def walk_cost(row: dict) -> float:
-    """What one walk costs (mm): the mean of its two planes' ZMP RMS, a fall FALL_COST_MM."""
-    if row["fell"] or row["zmp_rms_x_mm"] is None:
-        return FALL_COST_MM
-    return 0.5 * (row["zmp_rms_x_mm"] + row["zmp_rms_y_mm"])
+def run_measures(curve: list[dict], target) -> dict:
+    """The measures of one run from its curve (lnhd_cli.learning.measures'), over the whole
+    run and over the pipeline's window of its first TASK_WALKS walks."""
+    window = curve[:TASK_WALKS]
+    kept = [r for r in curve if not r["explored"]]
+    return {"walks_to_target": walks_to_target(curve, target),
+            "window_walks_to_target": walks_to_target(window, target),
+            "cost_m": learning_cost(curve, TASK_WALKS), "falls": int(sum(r["fell"] for r in curve)),
+            "window_falls": int(sum(r["fell"] for r in window)), "total_walks": len(curve),
+            "first_m": [curve[0]["zmp_rms_x_m"], curve[0]["zmp_rms_y_m"]],
+            "last_m": [kept[-1]["zmp_rms_x_m"], kept[-1]["zmp_rms_y_m"]]}
 
 
-def at_target(row: dict, target_mm: list[float]) -> bool:
-    return (not row["fell"] and row["zmp_rms_x_mm"] is not None
-            and row["zmp_rms_x_mm"] <= target_mm[0] and row["zmp_rms_y_mm"] <= target_mm[1])
-
-
-def run_measures(walks: list[dict], target_mm: list[float]) -> dict:
-    """The measures of one run from its walks in order (``kind`` eval: without exploration)."""
-    first = next((r["walk"] for r in walks if r["kind"] == "eval" and at_target(r, target_mm)), None)
-    evals = [r for r in walks if r["kind"] == "eval"]
-    return {"walks_to_target": first if first is not None else len(walks) + 1,
-            "reached": first is not None,
-            "cost": float(np.mean([walk_cost(r) for r in walks[:COST_WALKS]])),
-            "falls": int(sum(r["fell"] for r in walks)), "total_walks": len(walks),
-            "first_mm": [evals[0]["zmp_rms_x_mm"], evals[0]["zmp_rms_y_mm"]],
-            "last_mm": [evals[-1]["zmp_rms_x_mm"], evals[-1]["zmp_rms_y_mm"]],
-            "best_mm": min(([r["zmp_rms_x_mm"], r["zmp_rms_y_mm"]] for r in evals if not r["fell"]),
-                           key=lambda v: v[0] + v[1], default=[None, None])}
-
-
-def fuzzy_walks(curve: list[dict]) -> list[dict]:
-    """A fuzzy learner's curve rows (x_mm, y_mm, explored, fell) as walks in this file's form."""
-    return [{"walk": i + 1, "kind": "train" if r["explored"] else "eval", "zmp_rms_x_mm": r["x_mm"],
-             "zmp_rms_y_mm": r["y_mm"], "fell": bool(r["fell"])} for i, r in enumerate(curve)]
+def pipeline_measures(measures: dict, walks: int) -> list[dict]:
+    """A start's per-seed figures in the pipeline's metrics.json in run_measures' form."""
+    return [{"walks_to_target": w, "window_walks_to_target": w if w is None or w <= TASK_WALKS else None,
+             "cost_m": c, "falls": f, "window_falls": f, "total_walks": walks, "first_m": first,
+             "last_m": None}
+            for w, c, f, first in zip(measures["walks"], measures["cost"], measures["falls"],
+                                      measures["first"])]
 
 
 def bootstrap_mean(values, rng) -> list[float]:
@@ -483,40 +482,60 @@ def bootstrap_mean(values, rng) -> list[float]:
     return [float(values.mean()), *(float(v) for v in np.percentile(means, [2.5, 97.5]))]
 
 
-def bootstrap_difference(a, b, rng) -> list[float]:
-    """[mean(a) - mean(b), low, high], the groups resampled independently (unpaired)."""
+def bootstrap_unpaired(a, b, rng) -> list[float]:
+    """[mean(a) - mean(b), low, high], each group's seeds resampled on their own: PPO's seed k
+    and the fuzzy learner's seed k are different random streams, so nothing pairs them
+    (lnhd_cli.learning.measures.bootstrap_difference pairs starts of one learner by seed)."""
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     diffs = (a[rng.integers(0, len(a), size=(RESAMPLES, len(a)))].mean(axis=1)
              - b[rng.integers(0, len(b), size=(RESAMPLES, len(b)))].mean(axis=1))
     return [float(a.mean() - b.mean()), *(float(v) for v in np.percentile(diffs, [2.5, 97.5]))]
 
 
-def verdict(interval: list[float]) -> str:
-    _, lo, hi = interval
-    return "no measurable difference" if lo <= 0 <= hi else ("PPO lower" if hi < 0 else "PPO higher")
+def said(interval: list[float]) -> str:
+    word = verdict(interval[1], interval[2])
+    return word if word == NO_DIFFERENCE else f"PPO {word}"
 
 
-MEASURES = ("walks_to_target", "cost", "falls")
+def compared_figures(per_seed: list[dict]) -> dict[str, np.ndarray]:
+    """The figures a comparison takes, per seed: walks to the target within the window (a run
+    not there counted TASK_WALKS + 1), the cost (mm), the falls in the window."""
+    return {"window_walks_to_target": censored([m["window_walks_to_target"] for m in per_seed], TASK_WALKS),
+            "cost_mm": np.array([millimetres(m["cost_m"]) for m in per_seed]),
+            "window_falls": np.array([m["window_falls"] for m in per_seed], dtype=float)}
+
+
+COMPARED = ("window_walks_to_target", "cost_mm", "window_falls")
 
 
 def summarise(per_seed: list[dict], rng) -> dict:
-    """Mean and interval over seeds of every measure; reached and falls counted."""
-    out = {key: bootstrap_mean([m[key] for m in per_seed], rng) for key in MEASURES}
-    out["reached"] = int(sum(m["reached"] for m in per_seed))
-    out["seeds"] = len(per_seed)
-    out["falls_total"] = int(sum(m["falls"] for m in per_seed))
-    for key in ("first_mm", "last_mm"):
-        values = np.array([[np.nan if v is None else v for v in m[key]] for m in per_seed])
-        out[key] = [round(float(v), 2) for v in np.nanmean(values, axis=0)] if len(values) else None
+    """Means over seeds with their intervals; reached and falls counted; the per-seed figures."""
+    figures = compared_figures(per_seed)
+    own = np.array([m["total_walks"] + 1 if m["walks_to_target"] is None else m["walks_to_target"]
+                    for m in per_seed], dtype=float)
+    out = {key: bootstrap_mean(values, rng) for key, values in figures.items()}
+    out["walks_to_target"] = bootstrap_mean(own, rng)
+    out["reached"] = int(sum(m["walks_to_target"] is not None for m in per_seed))
+    out["window_reached"] = int(sum(m["window_walks_to_target"] is not None for m in per_seed))
+    out.update(seeds=len(per_seed), walks_per_run=per_seed[0]["total_walks"],
+               falls_total=int(sum(m["falls"] for m in per_seed)),
+               window_falls_total=int(sum(m["window_falls"] for m in per_seed)),
+               per_seed={key: values.tolist() for key, values in figures.items()})
+    for key in ("first_m", "last_m"):
+        rows = [m[key] for m in per_seed if m[key] is not None]
+        out[key.replace("_m", "_mm")] = (np.array([[np.nan if v is None else millimetres(v) for v in r]
+                                                   for r in rows]).mean(axis=0).round(2).tolist()
+                                         if rows else None)
     return out
 
 
 # ----------------------------------------------------------------------------- measure: runs
 ACCOUNTING = ("every walk the robot makes is counted, in order: walk 1 is the deterministic policy "
-              "(an evaluation walk), then {every} training walk(s) of the stochastic policy and one "
-              "evaluation walk, repeated for {walks} training walks ({total} walks in all); walks to "
-              "the target count up to the first evaluation walk at the target, training walks "
-              "included; the cost covers the first {cost} walks of either kind; falls count over all")
+              "(an evaluation walk, no exploration), then {every} training walk(s) of the stochastic "
+              "policy and one evaluation walk, repeated for {walks} training walks ({total} walks in "
+              "all); walks to the target count up to the first evaluation walk at the target, training "
+              "walks included; the cost covers the first {cost} walks of either kind; falls count over "
+              "all walks")
 
 
 def measure_jobs(args) -> list[dict]:
@@ -544,9 +563,9 @@ def run_measure(args) -> None:
                 k: v for k, v in jobs[0].items() if k not in ("task", "seed")},
             "seeds": list(range(args.seed, args.seed + args.seeds)),
             "accounting": ACCOUNTING.format(every=args.eval_every, walks=args.walks, total=total,
-                                            cost=COST_WALKS),
-            "measures": {"target_factor": TARGET_FACTOR, "fall_cost_mm": FALL_COST_MM,
-                         "cost_walks": COST_WALKS, "resamples": RESAMPLES, "error_map": ERROR_MAP},
+                                            cost=TASK_WALKS),
+            "measures": {"target_factor": TARGET_FACTOR, "fall_cost_m": FALL_COST,
+                         "window_walks": TASK_WALKS, "resamples": RESAMPLES},
             "references": {}, "runs": []}
     if args.resume and args.json and Path(args.json).exists():
         data = resumed(data, json.loads(Path(args.json).read_text()), args.json)
@@ -556,20 +575,20 @@ def run_measure(args) -> None:
           f"a run; {len(todo)} runs to do, {args.workers} at a time", file=sys.stderr, flush=True)
     started = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        for task, ref in zip(tasks, pool.map(error_map_reference, tasks)):
-            target = [TARGET_FACTOR * ref[k] for k in ("zmp_rms_x_mm", "zmp_rms_y_mm")]
-            data["references"][Path(task).stem] = dict(ref, target_mm=target)
+        firsts = [next(j for j in jobs if j["task"] == t) for t in tasks]
+        for task, ref in zip(tasks, pool.map(error_map_reference, firsts)):
+            data["references"][Path(task).stem] = ref
         for i, run in enumerate(pool.map(learn_on_task, todo), 1):
             data["runs"].append(run)
-            m = run_measures(run["walks"], data["references"][run["task"]]["target_mm"])
+            m = run_measures(run["curve"], data["references"][run["task"]]["target_m"])
             print(f"[{i}/{len(todo)}, {time.perf_counter() - started:.0f} s] {run['task']} seed {run['seed']}: "
-                  f"walks to target {m['walks_to_target']}{'' if m['reached'] else ' (not reached)'}, "
-                  f"cost {m['cost']:.2f} mm, falls {m['falls']}, {run['wall_s']:.0f} s",
+                  f"walks to target {m['walks_to_target'] or 'not reached'}, cost "
+                  f"{millimetres(m['cost_m']):.2f} mm, falls {m['falls']}, {run['wall_s']:.0f} s",
                   file=sys.stderr, flush=True)
             if args.json:  # after every run: a long measurement can be read, or resumed
                 write_json(args.json, data)
-    data["runs"].sort(key=lambda r: (tasks.index(next(t for t in tasks if Path(t).stem == r["task"])),
-                                     r["seed"]))
+    order = [Path(t).stem for t in tasks]
+    data["runs"].sort(key=lambda r: (order.index(r["task"]), r["seed"]))
     finish([data], args, write=args.json)
 
 
@@ -582,54 +601,61 @@ def resumed(fresh: dict, saved: dict, path: str) -> dict:
 
 
 # ----------------------------------------------------------------------------- tables
-def read_compare(spec: str) -> tuple[str, dict]:
-    """--compare FILE[:START]: per task, the fuzzy learner's per-seed walks (its curves)."""
+def read_compare(spec: str) -> dict:
+    """--compare METRICS_JSON[:START]: the pipeline's per-seed figures of fuzzy RL on each
+    held-out task (``tasks.TASK.measures.START``; START default lnhd, the default start)."""
     path, _, start = spec.partition(":")
-    data = json.loads(Path(path).read_text())
-    results = data.get("results")
-    if not isinstance(results, list):
-        sys.exit(f"error: {path}: no 'results' list of learning curves (benchmarks/knowledge.py learn)")
-    starts = list(dict.fromkeys(r["start"] for r in results))
-    start = start or ("lnhd" if "lnhd" in starts else starts[0])
+    try:
+        data = json.loads(Path(path).read_text())
+        tasks = data["tasks"]
+        walks = int(data["task_walks"])
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        sys.exit(f"error: {path}: not an lnhd pipeline metrics.json ({type(exc).__name__}: {exc})")
+    start = start or "lnhd"
+    starts = sorted({s for t in tasks.values() for s in t["measures"]})
     if start not in starts:
         sys.exit(f"error: {path}: no start named {start} (starts: {', '.join(starts)})")
-    per_task: dict[str, list] = {}
-    for r in sorted((r for r in results if r["start"] == start), key=lambda r: r["seed"]):
-        per_task.setdefault(Path(r["task"]).stem, []).append(fuzzy_walks(r["curve"]))
-    return f"fuzzy RL from {start} ({path})", per_task
+    if walks != TASK_WALKS:
+        print(f"warning: {path}: {walks} walks a run, this code's window is {TASK_WALKS}", file=sys.stderr)
+    label = next((s["label"] for s in data.get("starts", []) if s["id"] == start), start)
+    return {"label": f"fuzzy RL, {label} (lnhd pipeline)", "path": path, "start": start, "tasks": {
+        name: {"target_m": t["target_m"], "per_seed": pipeline_measures(t["measures"][start], walks)}
+        for name, t in tasks.items()}}
 
 
-def task_table(task: str, ppo: list[dict], compare: tuple[str, dict] | None, rng) -> tuple[dict, list[str]]:
+def task_table(task: str, ppo: list[dict], compare: dict | None, rng) -> tuple[dict, list[str]]:
     """One task's summaries (JSON) and Markdown lines: a row per PPO file, then fuzzy RL's."""
     ref = ppo[0]["references"][task]
-    target = ref["target_mm"]
-    rows = {}
-    for data in ppo:
-        per_seed = [run_measures(r["walks"], target) for r in data["runs"] if r["task"] == task]
-        rows[label_of(data)] = dict(summarise(per_seed, rng), walks_per_run=per_seed[0]["total_walks"],
-                                    per_seed={k: [m[k] for m in per_seed] for k in MEASURES})
-    fuzzy = None
-    if compare and compare[1].get(task):
-        per_seed = [run_measures(w, target) for w in compare[1][task]]
-        fuzzy = dict(summarise(per_seed, rng), walks_per_run=per_seed[0]["total_walks"],
-                     per_seed={k: [m[k] for m in per_seed] for k in MEASURES})
-        for label, row in list(rows.items()):
-            row["vs_fuzzy"] = {k: bootstrap_difference(row["per_seed"][k], fuzzy["per_seed"][k], rng)
-                               for k in MEASURES}
-        rows[compare[0]] = fuzzy
-    lines = [f"### {task}: error-map UFRB {ref['zmp_rms_x_mm']:.1f} / {ref['zmp_rms_y_mm']:.1f} mm, "
-             f"target {target[0]:.1f} / {target[1]:.1f} mm", "",
-             "| start | walks a run | first walk (mm) | reached | walks to target | cost, first "
-             f"{COST_WALKS} walks (mm) | falls (all seeds) | last evaluation walk (mm)"
-             + (" | walks, PPO - fuzzy RL | cost, PPO - fuzzy RL | falls, PPO - fuzzy RL |" if fuzzy else " |"),
-             "| --- " * (8 + (3 if fuzzy else 0)) + "|"]
+    target = ref["target_m"]
+    rows = {label_of(data): summarise([run_measures(r["curve"], target) for r in data["runs"]
+                                       if r["task"] == task], rng) for data in ppo}
+    theirs = compare["tasks"].get(task) if compare else None
+    if theirs:
+        if not np.allclose(theirs["target_m"], target, rtol=0, atol=1e-9):
+            print(f"warning: {task}: the pipeline's target {fmt_pair(theirs['target_m'])} mm is not "
+                  f"this code's {fmt_pair(target)} mm", file=sys.stderr)
+        fuzzy = summarise(theirs["per_seed"], rng)
+        for row in rows.values():
+            row["vs_fuzzy"] = {k: bootstrap_unpaired(row["per_seed"][k], fuzzy["per_seed"][k], rng)
+                               for k in COMPARED}
+        rows[compare["label"]] = fuzzy
+    lines = [f"### {task}: error-map UFRB {fmt_pair([ref['zmp_rms_x_m'], ref['zmp_rms_y_m']])} mm, "
+             f"target {fmt_pair(target)} mm", "",
+             f"| start | walks a run | first walk (mm) | walks to target, first {TASK_WALKS} walks | cost, "
+             f"first {TASK_WALKS} walks (mm) | falls, first {TASK_WALKS} walks | walks to target, whole run "
+             "| falls, whole run | last walk without exploration (mm)"
+             + (f" | walks to target, PPO - fuzzy RL | cost, PPO - fuzzy RL (mm) | falls, PPO - fuzzy RL |"
+                if theirs else " |"),
+             "| --- " * (9 + (3 if theirs else 0)) + "|"]
     for label, row in rows.items():
-        cells = [label, str(row["walks_per_run"]), pair(row["first_mm"]), f"{row['reached']}/{row['seeds']}",
-                 interval(row["walks_to_target"]), interval(row["cost"], 2), str(row["falls_total"]),
-                 pair(row["last_mm"])]
-        if fuzzy:
-            cells += ([f"{interval(row['vs_fuzzy'][k], 2 if k == 'cost' else 1, sign=True)}; "
-                       f"{verdict(row['vs_fuzzy'][k])}" for k in MEASURES] if "vs_fuzzy" in row else ["-"] * 3)
+        cells = [label, str(row["walks_per_run"]), fmt_pair(row["first_mm"], mm=False),
+                 f"{interval(row['window_walks_to_target'])} ({row['window_reached']}/{row['seeds']})",
+                 interval(row["cost_mm"], 2), str(row["window_falls_total"]),
+                 f"{interval(row['walks_to_target'])} ({row['reached']}/{row['seeds']})",
+                 str(row["falls_total"]), fmt_pair(row["last_mm"], mm=False)]
+        if theirs:
+            cells += ([f"{interval(row['vs_fuzzy'][k], 2 if k == 'cost_mm' else 1, sign=True)}; "
+                       f"{said(row['vs_fuzzy'][k])}" for k in COMPARED] if "vs_fuzzy" in row else ["-"] * 3)
         lines.append("| " + " | ".join(cells) + " |")
     return rows, lines
 
@@ -639,23 +665,34 @@ def interval(values: list[float], digits: int = 1, sign: bool = False) -> str:
     return f"{f.format(values[0])} [{f.format(values[1])}, {f.format(values[2])}]"
 
 
-def pair(values) -> str:
-    return "-" if values is None or values[0] is None else f"{values[0]:.1f} / {values[1]:.1f}"
+def fmt_pair(values, mm: bool = True) -> str:
+    """Two figures, in mm (given in m unless ``mm`` is False)."""
+    if values is None or values[0] is None:
+        return "-"
+    x, y = (millimetres(v) for v in values) if mm else values
+    return f"{x:.1f} / {y:.1f}"
 
 
 def finish(ppo: list[dict], args, write: str | None) -> None:
     """The tables of one or more --measure results (and --compare): stdout, --markdown, JSON."""
     from lnhd_cli.artifacts import atomic_write, write_json
 
-    rng = np.random.default_rng(0)
+    rng = np.random.default_rng(0)  # the bootstrap's resamples: the same tables every time
     compare = read_compare(args.compare) if args.compare else None
     tasks = list(ppo[0]["references"])
-    lines = [f"PPO on each task itself, {len(ppo[0]['seeds'])} seeds; mean over seeds [95 % bootstrap "
-             f"interval, {RESAMPLES} resamples]. Target: {TARGET_FACTOR:g} x the error-map UFRB's ZMP RMS "
-             f"error in both planes, on a walk without exploration; a fall costs {FALL_COST_MM:g} mm; a run "
-             "that never reaches the target counts as its walks + 1.", ""]
+    lines = [f"PPO trained on each task itself, {len(ppo[0]['seeds'])} seeds; mean over seeds [95 % "
+             f"bootstrap interval, {RESAMPLES} resamples] (in brackets after a count: seeds that reached "
+             f"the target). Target: {TARGET_FACTOR:g} x the error-map UFRB's ZMP RMS error in both planes, "
+             f"on a walk without exploration; a run that does not reach it counts its walks + 1 (first "
+             f"{TASK_WALKS} walks: {TASK_WALKS + 1}). Cost: the mean over the first {TASK_WALKS} walks of "
+             f"each walk's mean ZMP RMS error over the two planes, a fall counting "
+             f"{millimetres(FALL_COST):g} mm.", ""]
     for data in ppo:
         lines += [f"- {label_of(data)}: {data['method']}; {data['accounting']}.", ""]
+    if compare:
+        lines += [f"- {compare['label']}: {compare['path']}, start {compare['start']}; its differences "
+                  "(PPO - fuzzy RL) over the first walks both made, with a 95 % bootstrap interval, "
+                  "each side's seeds resampled on their own.", ""]
     tables = {}
     for task in tasks:
         tables[task], task_lines = task_table(task, ppo, compare, rng)
@@ -666,11 +703,8 @@ def finish(ppo: list[dict], args, write: str | None) -> None:
         atomic_write(args.markdown, text)
     if write:
         for data in ppo:
-            data["summary"] = {task: {k: v for k, v in tables[task][label_of(data)].items()}
-                               for task in tasks}
-            if compare:
-                for task in tasks:
-                    data["summary"][task]["compared_with"] = compare[0]
+            data["summary"] = {task: tables[task][label_of(data)] for task in tasks}
+            data["compared_with"] = compare and {k: compare[k] for k in ("label", "path", "start")}
         write_json(write, ppo[0] if len(ppo) == 1 else {"tables": tables})
 
 
@@ -684,7 +718,7 @@ def parse(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--walks", type=int, help="training walks (default 480; --measure: 100)")
     parser.add_argument("--eval-every", type=int, help="training walks between evaluation walks "
-                        "(default 24; --measure: 2)")
+                        "(default 24; --measure: 1)")
     parser.add_argument("--seed", type=int, default=0, help="the (first) seed")
     parser.add_argument("--train", default="robots/scenarios/payload.yaml", help="training scenario")
     parser.add_argument("--eval", nargs="+", default=DEFAULT_EVAL, help="held-out scenarios (--measure: the tasks)")
@@ -712,10 +746,10 @@ def parse(argv=None):
     parser.add_argument("--resume", action="store_true", help="--measure: keep the runs --json holds")
     parser.add_argument("--table", nargs="+", metavar="MEASURE_JSON",
                         help="no training: the tables of earlier --measure --json files")
-    parser.add_argument("--compare", metavar="FILE[:START]", help="fuzzy RL's per-seed learning curves")
+    parser.add_argument("--compare", metavar="FILE[:START]", help="the pipeline's metrics.json (fuzzy RL per seed); START: its start id (default lnhd)")
     parser.add_argument("--markdown", help="write the --measure tables to this file")
     args = parser.parse_args(argv)
-    for name, transfer, measure in (("walks", 480, 100), ("eval_every", 24, 2), ("n_steps", 2048, 512)):
+    for name, transfer, measure in (("walks", 480, 100), ("eval_every", 24, 1), ("n_steps", 2048, 512)):
         if getattr(args, name) is None:
             setattr(args, name, measure if args.measure else transfer)
     if min(args.walks, args.eval_every, args.seeds, args.workers, args.n_steps, args.threads) < 1:
