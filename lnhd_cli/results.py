@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 RESULTS_FOLDER = "docs/results"
+HOW = 'docs/cli.md ("Results files")'  # where a results file sends its reader
 PROBE_SECONDS = 1.5  # each probe walk's length (s)
 PROBE_TRAINING = {"scenario": "payload", "trials": 3, "seed": 0, "feedback": "fuzzy",
                   "learn": "all"}
@@ -243,8 +244,8 @@ def results_text(name: str, command: str, blocks: list[Block], *, options: dict,
     print_ = fingerprint(options, sources, probes, inputs)
     lines = [f"<!-- lnhd results: {name}; command: {command}; fingerprint: {print_.value} -->",
              print_.parts_line(), "", f"# {title}", "",
-             f"Written by `{command}`. README.md and docs/ quote its blocks; docs/cli.md "
-             "(\"Results files\") says how to remake and check them.", ""]
+             f"Written by `{command}`. README.md and docs/ quote its blocks; {HOW} says how "
+             "to remake and check them.", ""]
     if intro:
         lines += [intro, ""]
     for block in blocks:
