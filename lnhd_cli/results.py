@@ -394,12 +394,12 @@ def check_results_file(path: Path, shown: str) -> list[str]:
             f"{shown}), then run `{REFRESH}`"]
 
 
-def check_quotes(text: str, shown: str, root: Path, pending: set[str] = frozenset()) -> list[str]:
+def check_quotes(text: str, shown: str, root: Path) -> list[str]:
     """Problems of one quoting file: a quote that is not its block verbatim, of a block or
-    results file that does not exist (files in ``pending`` are not made yet: skipped)."""
+    results file that does not exist."""
     problems = []
     for region in regions(text, shown):
-        if region.kind != "quote" or region.path in pending:
+        if region.kind != "quote":
             continue
         where = f"{shown}:{region.start}: quote of {region.path}#{region.id}"
         if not (root / region.path).is_file():

@@ -112,6 +112,14 @@ def test_refresh_copies_each_block_into_its_quote(fake, tmp_path, capsys):
     assert check(capsys, "README.md") == (0, [])
 
 
+def test_refresh_leaves_a_quote_of_a_file_not_made_yet_and_says_so(fake, tmp_path, capsys):
+    text = quoting(quote("goals", "| goal | met |", file="docs/results/pipeline.md"))
+    (tmp_path / "README.md").write_text(text)
+    assert results.main(["refresh", "README.md"]) == 0
+    assert capsys.readouterr().err == "README.md: up to date; not made yet: docs/results/pipeline.md\n"
+    assert (tmp_path / "README.md").read_text() == text
+
+
 def test_refresh_without_files_refreshes_readme_and_docs(fake, tmp_path, capsys):
     write(tmp_path / "docs/results/biped.md")
     (tmp_path / "README.md").write_text(quoting())
