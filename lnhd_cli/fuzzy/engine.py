@@ -260,6 +260,15 @@ class Engine:
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(total > 0, s / np.where(total > 0, total, 1.0), 0.0)
 
+    def alone(self) -> np.ndarray:
+        """(R,): what the rule base infers where rule r alone fires fully (its strength its
+        weight), for each rule: its consequent's centroid under ``centroid``, its centre
+        under ``wavg``. NaN for a Takagi-Sugeno consequent (a function of the inputs)."""
+        if self.n_rules == 0:
+            return np.zeros(0)
+        s = np.diag(np.where(self.rule_weight > 0, self.rule_weight, 1.0))
+        return self._infer(s, np.full((self.n_rules, self.n_inputs), np.nan))
+
     def fired(self, inputs) -> np.ndarray:
         """Boolean per row: did any rule fire?"""
         return (self.strengths(inputs) > 0).any(axis=1)

@@ -40,12 +40,21 @@ class RuleBaseActor:
     """One balance rule base as an ASN: ``centres_`` are its rules' consequent centres."""
 
     def __init__(self, base: RuleBase):
-        self.template = as_wavg(base)
+        self._adopt(as_wavg(base))
+        if base.inference.defuzzifier != "wavg":
+            # walked with wavg, each rule says what the rule base's own defuzzifier says where
+            # that rule alone fires (its consequent's centroid, not its peak): the map walks
+            # as given, not harder at its ends (docs/learning.md, "The learner")
+            self._adopt(self.rule_base(Engine(base).alone()))
+
+    def _adopt(self, template: RuleBase) -> None:
+        self.template = template
         self.engine = Engine(self.template)
         lo, hi = self.template.output.range
         self.quantum = 10.0 ** math.floor(math.log10(QUANTUM * (hi - lo)))  # a decimal grid
         self.initial_centres = self.quantize(self.engine.rule_centre.copy())
         self.centres_ = self.initial_centres.copy()
+
 
     @property
     def n_rules(self) -> int:
