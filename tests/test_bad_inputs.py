@@ -758,11 +758,13 @@ LEARNER_SETTINGS = [  # checked before any file is read or written
     (["--set", "sigma0=-1"], "--set sigma0: Input should be greater than 0"),
     (["--set", "sigmaO=0.1"], "--set sigmaO: not a setting of the garic learner (its settings: "
      "sigma0, sigma_min, explore_every, step, max_step, response_time, ridge, smoothness, "
-     "error_floor, sam_rate, baseline_rate, anchor_best, scale_to_robot)"),
+     "error_floor, sam_rate, baseline_rate, anchor_best, scale_to_robot, explore, trust, "
+     "explore_by_reward)"),
     (["--set", "explore_every=1.5"], "--set explore_every: expected a whole number, got 1.5"),
     (["--set", "step=half"], "--set step: expected a number, got 'half'"),
     (["--set", "step=inf"], "--set step: expected a number, got 'inf'"),
     (["--set", "anchor_best=yes"], "--set anchor_best: expected true or false, got 'yes'"),
+    (["--set", "explore=sometimes"], "--set explore: Input should be 'every' or 'stalled'"),
     (["--set", "sigma0"], "--set sigma0: give KEY=VALUE"),
     (["--set", "sigma0="], "--set sigma0: give a value after '='"),
     (["--set", "step=0.2", "--set", "step=0.3"], "--set step: given twice"),

@@ -290,3 +290,51 @@ def test_train_replaces_its_own_earlier_rules_and_refuses_to_walk_over_foreign_o
                                                       "it in: move it away or train into another "
                                                       "folder\n")
     assert sorted((p.name, p.stat().st_mtime_ns) for p in out.rglob("*")) == before
+
+
+def test_a_map_with_another_defuzzifier_starts_where_its_own_defuzzifier_answers():
+    centroid_map = START[0]  # the start's sagittal error map: centroid
+    assert centroid_map.inference.defuzzifier == "centroid"
+    actor = RuleBaseActor(centroid_map)
+    assert actor.template.inference.defuzzifier == "wavg"
+    given, learned = Engine(centroid_map), Engine(actor.rule_base())
+    # at each rule's cell (its antecedent terms' peaks) that rule alone fires: both answer alike
+    names = list(centroid_map.inputs)
+    for rule in centroid_map.rules:
+        cell = [float(np.mean(centroid_map.inputs[n].terms[rule.antecedent[n]].peak()))
+                for n in names]
+        assert learned.evaluate_one(*cell) == pytest.approx(given.evaluate_one(*cell), abs=2e-6)
+    # a shoulder's peak is the range's end, its centroid inside: the learner starts from the latter
+    ends = given.rule_centre == centroid_map.output.range[1]
+    assert ends.any() and np.all(learned.rule_centre[ends] < given.rule_centre[ends])
+
+
+def test_exploring_on_demand_explores_once_to_identify_then_after_steps_that_did_not_pay():
+    trials = 7
+    trainer = Trainer(START, SHORT, evaluation=EVALUATION, trials=trials, seed=1,
+                      settings={"explore": "stalled"}).fit()
+    curve, best, expected = trainer.curve_, None, []
+    for row in curve[:-1]:
+        if row["explored"]:
+            expected.append(bool(row["fell"]))
+            continue
+        walked = score(row | {"steps_planned": 2, "steps_taken": row["steps"]})
+        improved = best is None or walked < best
+        best = walked if improved else best
+        expected.append(row["trial"] == 1 or not improved)  # walk 2 explores to identify
+    expected[-1] = False  # the last walk never explores
+    assert [bool(r["explored"]) for r in curve[1:]] == expected
+    assert curve[0]["explored"] == 0 and sum(r["explored"] for r in curve) < trials // 2 + 1
+
+
+def test_the_trust_region_halves_after_a_step_that_did_not_pay_and_doubles_after_one_that_did():
+    agent = Agent([RuleBaseActor(START[2])], [Wiring.of(START[2])], np.random.default_rng(0),
+                  LearnerSettings(trust=True, max_step=0.004), 1 / 60)
+    radii = []
+    for improved in (False, False, True, False, True, True, True):
+        agent.judge(improved)
+        radii.append(round(agent.radius * 1000, 6))
+    assert radii == [2.0, 1.0, 2.0, 1.0, 2.0, 4.0, 4.0]
+    assert agent._clipped(np.full(agent.centres.shape, 1.0)).max() == pytest.approx(0.004)
+    agent.judge(False)
+    assert agent._clipped(np.full(agent.centres.shape, 1.0)).max() == pytest.approx(0.002)

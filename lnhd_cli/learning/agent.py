@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Annotated, Optional
+from typing import Annotated, Literal, Optional
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
@@ -71,6 +71,14 @@ class LearnerSettings(Settings):
     anchor_best: bool = True  # after a walk worse than the best, step from the best rules
     # the settings in metres times the robot's sole over the shipped biped's (Task.scale)
     scale_to_robot: bool = False
+    # when a walk explores: "every" explore_every-th walk; "stalled" only while the response is
+    # not identified yet and after a walk without exploration that did not beat the best
+    explore: Literal["every", "stalled"] = "every"
+    # a trust region: the most a centre moves halves after a walk worse than the best and
+    # doubles (up to max_step) after one that beat it
+    trust: bool = False
+    # sigma also times 1 - the walk's mean reinforcement: a good walk explores less
+    explore_by_reward: bool = False
 
 
 @dataclass
@@ -231,6 +239,7 @@ class Agent:
         self.critic = Critic(sum(self.sizes), taps, settings)
         self.centres = np.concatenate([a.centres_ for a in actors]) if actors else np.zeros(0)
         self.sigma = settings.sigma0
+        self.radius = settings.max_step  # the trust region: the most a centre moves (in metres)
         self.previous: WalkRecord | None = None
 
     def split(self, flat: np.ndarray) -> list[np.ndarray]:
@@ -277,13 +286,32 @@ class Agent:
         if delta is not None:  # delta / sigma carries the plane's factor
             move += s.sam_rate * advantage * delta / self.sigma
         walk_advantage = self.critic.walk_advantage(record)
-        self.sigma = float(min(max(s.sigma0 * math.exp(-walk_advantage), s.sigma_min), s.sigma0))
+        self.sigma = self._sigma(walk_advantage, record)
         self.centres = self.quantize(self.centres + self._clipped(move))
 
+    def _sigma(self, walk_advantage: float, record: WalkRecord) -> float:
+        """SAM's sigma after a walk: sigma0 exp(-r_hat), with ``explore_by_reward`` times
+        1 - the walk's mean reinforcement (about the mean error over 2 cm with the fuzzy
+        evaluation), clamped to [sigma_min, sigma0]."""
+        s = self.settings
+        sigma = s.sigma0 * math.exp(-walk_advantage)
+        if s.explore_by_reward:
+            mean = record.mean_reward()
+            sigma *= 1.0 - (-1.0 if mean is None else mean)
+        return float(min(max(sigma, s.sigma_min), s.sigma0))
+
     def _clipped(self, move: np.ndarray) -> np.ndarray:
-        """At most ``max_step`` (times the centre's plane factor) per update."""
-        limit = self.settings.max_step * self.unit
+        """At most ``max_step`` (the trust region's radius when ``trust``; times the centre's
+        plane factor) per update."""
+        limit = (self.radius if self.settings.trust else self.settings.max_step) * self.unit
         return np.clip(move, -limit, limit)
+
+    def judge(self, improved: bool) -> None:
+        """The trust region after a walk without exploration: grow after one that beat the
+        best, shrink after one that did not."""
+        s = self.settings
+        self.radius = min(2.0 * self.radius, s.max_step) if improved else \
+            max(0.5 * self.radius, s.sigma_min)
 
     def _sensitivities(self, shares: np.ndarray):
         """Per plane whose response is identified: (plane, its rules, the error's sensitivity
@@ -309,15 +337,17 @@ class Agent:
         if delta is not None:
             move = s.sam_rate * walk_advantage * delta / self.sigma
             self.centres = self.quantize(self.centres + self._clipped(move))
-        self.sigma = float(min(max(s.sigma0 * math.exp(-walk_advantage), s.sigma_min), s.sigma0))
+        self.sigma = self._sigma(walk_advantage, record)
 
     def state(self) -> dict:
-        return {"centres": self.centres.tolist(), "sigma": self.sigma, "critic": self.critic.state(),
+        return {"centres": self.centres.tolist(), "sigma": self.sigma, "radius": self.radius,
+                "critic": self.critic.state(),
                 "previous": None if self.previous is None else self.previous.to_state()}
 
     def load(self, state: dict) -> None:
         self.centres = np.array(state["centres"])
         self.sigma = float(state["sigma"])
+        self.radius = float(state["radius"])
         self.critic.load(state["critic"])
         self.previous = None if state["previous"] is None else WalkRecord.from_state(state["previous"])
 
@@ -349,7 +379,11 @@ class GaricLearner:
 
     def propose(self, trial: int, trials: int) -> Proposal:
         agent = self.agent
-        explored = (self.explore_next or trial % self.settings.explore_every == 0) and trial < trials
+        if self.settings.explore == "stalled":  # the start's walk first, then on demand
+            planned = trial > 1 and not all(m.identified for m in agent.critic.responses)
+        else:
+            planned = trial % self.settings.explore_every == 0
+        explored = (self.explore_next or planned) and trial < trials
         self.explore_next = False
         delta = agent.explore() if explored else None
         walked = agent.centres + delta if explored else agent.centres.copy()
@@ -358,16 +392,22 @@ class GaricLearner:
 
     def learn(self, walk: TrainingWalk) -> None:
         walked, delta = self._walked
+        improved = True
         if delta is None:
-            if self.best is None or walk.score < self.best[0]:
+            first = self.best is None
+            improved = first or walk.score < self.best[0]
+            if improved:
                 self.best = (walk.score, walked.copy())
             elif self.settings.anchor_best:
                 # worse than the best rules so far: learn on from those, not from here
                 self.agent.centres = self.best[1].copy()
+            if not first:
+                self.agent.judge(improved)
         agent = self.agent
         self.agent.update(record_walk(walk, agent.actors, agent.wirings, agent.split(walked)),
                           walked, delta)
-        self.explore_next = walk.fell
+        # a fall, or (exploring on demand) a step that did not beat the best: explore next
+        self.explore_next = walk.fell or (self.settings.explore == "stalled" and not improved)
 
     def critic(self) -> dict:
         return self.agent.critic.state()
@@ -427,6 +467,7 @@ class _AgentState(_State):
 
     centres: list[Finite]
     sigma: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+    radius: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
     critic: _CriticState
     previous: Optional[_RecordState]
     best: Optional[_BestState]
