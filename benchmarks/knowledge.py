@@ -122,7 +122,8 @@ def run(job: dict) -> dict:
     evaluation = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
     trainer = Trainer(rule_bases(job["texts"]), scenario, feedback="fuzzy", evaluation=evaluation,
                       init=job["init"], learn=job["learn"], seed=job["seed"],
-                      trials=job["walks"]).fit()
+                      trials=job["walks"], learner=job.get("learner", "garic"),
+                      settings=job.get("settings")).fit()
     out = {k: job[k] for k in ("start", "task", "seed")}
     out["curve"] = [{"x_mm": None if r["zmp_rms_x_m"] is None else 1000 * r["zmp_rms_x_m"],
                      "y_mm": None if r["zmp_rms_y_m"] is None else 1000 * r["zmp_rms_y_m"],
@@ -174,6 +175,8 @@ def verdict(diff, lo, hi) -> str:
 
 # ----------------------------------------------------------------------------- commands
 def cmd_learn(args) -> None:
+    from lnhd_cli.learning.learner import parse_settings
+
     starts = [parse_start(s) for s in args.start]
     for task in args.task:
         if "heldout_" in Path(task).name and not args.heldout:
@@ -181,7 +184,8 @@ def cmd_learn(args) -> None:
     tasks = {t: load_task(t) for t in args.task}
     jobs = [{"start": s["name"], "texts": s["texts"], "init": s["init"], "learn": s["learn"],
              "task": t, "scenario": scene.model_dump(), "seed": seed, "walks": args.walks,
-             "final_split": args.final_split, "keep_rules": args.keep_rules}
+             "final_split": args.final_split, "keep_rules": args.keep_rules,
+             "learner": args.learner, "settings": parse_settings(args.set)}
             for t, scene in tasks.items() for s in starts for seed in range(args.seeds)]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         refs = dict(zip(tasks, pool.map(reference, list(tasks))))
@@ -345,6 +349,64 @@ def cmd_walk(args) -> None:
                   f"{w['fell']} |", flush=True)
 
 
+def transfer_run(job: dict) -> dict:
+    """Train on job["train"] (learn phase, 25 walks by default), walk the kept rules on each task."""
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.learning.train import Trainer
+    from lnhd_cli.robot.scenario import Scenario
+
+    scenario = Scenario.model_validate(job["scenario"])
+    evaluation = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
+    trainer = Trainer(rule_bases(job["texts"]), scenario, feedback="fuzzy", evaluation=evaluation,
+                      learn="phase", seed=job["seed"], trials=job["walks"], learner=job["learner"],
+                      settings=job["settings"]).fit()
+    walks = {t: walk_split(trainer.learned_rule_bases_, Scenario.model_validate(s))
+             for t, s in job["tasks"].items()}
+    return {"seed": job["seed"], "kept_trial": trainer.kept_trial_, "walks": walks,
+            "changed": [a.to_yaml() != b.to_yaml() for a, b in
+                        zip(trainer.learned_rule_bases_, trainer.initial_rule_bases_)]}
+
+
+def cmd_transfer(args) -> None:
+    """The pipeline's transfer table on design tasks: the start trained on --train, walked on
+    each --task without exploration; change against the error map per plane, standing error."""
+    from lnhd_cli.learning.learner import parse_settings
+
+    start = parse_start(args.start)
+    tasks = {t: load_task(t) for t in args.task}
+    for t in args.task:
+        if "heldout_" in Path(t).name:
+            raise SystemExit(f"{t}: held out")
+    jobs = [{"texts": start["texts"], "scenario": load_task(args.train).model_dump(), "seed": seed,
+             "walks": args.walks, "learner": args.learner, "settings": parse_settings(args.set),
+             "tasks": {t: s.model_dump() for t, s in tasks.items()}} for seed in range(args.seeds)]
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        refs = dict(zip(tasks, pool.map(reference, list(tasks))))
+        befores = dict(zip(tasks, pool.map(walk_split, [rule_bases(start["texts"])] * len(tasks),
+                                           list(tasks.values()))))
+        results = list(pool.map(transfer_run, jobs))
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps({"args": {k: v for k, v in vars(args).items() if k != "func"},
+                               "references": refs, "before": befores, "results": results}, indent=1))
+    changed = sum(any(r["changed"]) for r in results)
+    print(f"{args.start} trained {args.walks} walks on {args.train}, {args.seeds} seeds "
+          f"(rules changed in {changed}); kept walk mean {np.mean([r['kept_trial'] for r in results]):.1f}")
+    print("| task | error map (mm) | before: change | after: change (mm) | after: change | "
+          "standing after (mm) | falls |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    for t in tasks:
+        ref = np.array(refs[t]["all_mm"])
+        before = np.array(befores[t]["all_mm"])
+        after = np.array([r["walks"][t]["all_mm"] for r in results], float)
+        standing = np.array([r["walks"][t]["standing_mm"] for r in results], float)
+        falls = sum(r["walks"][t]["fell"] for r in results)
+        ch = lambda v: f"{100 * (v[0] / ref[0] - 1):+.0f} / {100 * (v[1] / ref[1] - 1):+.0f} %"
+        print(f"| {t} | {ref[0]:.1f} / {ref[1]:.1f} | {ch(before)} | {after.mean(0)[0]:.1f} / "
+              f"{after.mean(0)[1]:.1f} | {ch(after.mean(0))} | {standing.mean(0)[0]:.1f} / "
+              f"{standing.mean(0)[1]:.1f} | {falls} |")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(required=True)
@@ -364,7 +426,21 @@ def main(argv=None):
     learn.add_argument("--final-split", action="store_true", help="walk the kept rules once more, "
                        "split into standing and walking error")
     learn.add_argument("--keep-rules", action="store_true")
+    learn.add_argument("--learner", default="garic", help="the learner (lnhd train --learner)")
+    learn.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                       help="a learner setting (lnhd train --set), repeated")
     learn.set_defaults(func=cmd_learn)
+    transfer = sub.add_parser("transfer")
+    transfer.add_argument("--start", required=True)
+    transfer.add_argument("--train", default="payload")
+    transfer.add_argument("--task", action="append", required=True)
+    transfer.add_argument("--seeds", type=int, default=10)
+    transfer.add_argument("--walks", type=int, default=25)
+    transfer.add_argument("--workers", type=int, default=2)
+    transfer.add_argument("--learner", default="garic")
+    transfer.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    transfer.add_argument("--out", required=True)
+    transfer.set_defaults(func=cmd_transfer)
     table = sub.add_parser("table", parents=[common])
     table.add_argument("file")
     table.set_defaults(func=cmd_table)
