@@ -84,7 +84,10 @@ def test_relabelling_changes_no_inference_and_names_say_the_sign(name):
                    for r, rule in enumerate(actor.template.rules)])
         named = relabel(learned, actor.template)
         assert np.array_equal(Engine(named)(rows), Engine(learned)(rows), equal_nan=True)
-        assert len(named.output.terms) <= len(set(centres)) + len(original.output.terms)
+        # a name per distinct learned term (two rules at one centre may hold different shapes:
+        # a moved shoulder and a moved triangle), besides the original's own names
+        shapes = {(t.kind, tuple(float(p) for p in t.params)) for t in own.values()}
+        assert len(named.output.terms) <= len(shapes) + len(actor.template.output.terms)
         for term, value in _named(named):
             assert term[0] in "NPZb", term
             if term.startswith("N") or term.startswith("beyond_N"):
