@@ -4,6 +4,7 @@
         --start lnhd=rules/start --start random=rules/start:random:all \
         --seeds 10 --walks 12 --out runs/knowledge/first.json
     python benchmarks/knowledge.py table runs/knowledge/first.json --against random
+    python benchmarks/knowledge.py table base=runs/k2/base.json trust=runs/k2/trust.json --against base-lnhd
     python benchmarks/knowledge.py walk --task dev_side --start lnhd=rules/start
 
 A *start* is ``NAME=DIR[:INIT[:LEARN]]``: every ``*.yaml`` balance rule base in DIR
@@ -242,8 +243,31 @@ def print_table(data: dict, against: str, factor: float, cost_walks: int, fall_c
                   f"{last[0]:.1f} / {last[1]:.1f} | {cells[0]} | {cells[1]} |")
 
 
+def merged_runs(files: list[str]) -> dict:
+    """Several ``learn`` files as one: ``NAME=FILE`` renames that file's starts to NAME (one
+    start) or NAME-START (several), so that runs of other learner settings, each its own
+    file, compare in one table. The references (targets) are the first file's: every file
+    must have walked the same tasks with the same code for the error maps."""
+    data: dict | None = None
+    for spec in files:
+        prefix, _, path = spec.rpartition("=") if "=" in spec else ("", "", spec)
+        part = json.loads(Path(path).read_text())
+        several = len(part["starts"]) > 1
+
+        def renamed(name: str) -> str:
+            return name if not prefix else f"{prefix}-{name}" if several else prefix
+        starts = [dict(start, name=renamed(start["name"])) for start in part["starts"]]
+        results = [dict(run, start=renamed(run["start"])) for run in part["results"]]
+        if data is None:
+            data = dict(part, starts=starts, results=results)
+        else:
+            data["starts"] += starts
+            data["results"] += results
+    return data
+
+
 def cmd_table(args) -> None:
-    data = json.loads(Path(args.file).read_text())
+    data = merged_runs(args.file)
     print_table(data, args.against or data["starts"][-1]["name"], args.target_factor,
                 args.cost_walks, args.fall_cost)
 
@@ -442,7 +466,8 @@ def main(argv=None):
     transfer.add_argument("--out", required=True)
     transfer.set_defaults(func=cmd_transfer)
     table = sub.add_parser("table", parents=[common])
-    table.add_argument("file")
+    table.add_argument("file", nargs="+", metavar="[NAME=]FILE",
+                       help="learn files; NAME= renames the file's starts (several files: one table)")
     table.set_defaults(func=cmd_table)
     walk = sub.add_parser("walk", parents=[common])
     walk.add_argument("--task", action="append", required=True)

@@ -347,7 +347,8 @@ class Agent:
     def load(self, state: dict) -> None:
         self.centres = np.array(state["centres"])
         self.sigma = float(state["sigma"])
-        self.radius = float(state["radius"])
+        radius = state.get("radius")
+        self.radius = self.settings.max_step if radius is None else float(radius)
         self.critic.load(state["critic"])
         self.previous = None if state["previous"] is None else WalkRecord.from_state(state["previous"])
 
@@ -467,7 +468,8 @@ class _AgentState(_State):
 
     centres: list[Finite]
     sigma: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
-    radius: Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+    # absent in a checkpoint written before the trust region existed: max_step then
+    radius: Optional[Annotated[float, Field(gt=0.0, allow_inf_nan=False)]] = None
     critic: _CriticState
     previous: Optional[_RecordState]
     best: Optional[_BestState]
