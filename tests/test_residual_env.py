@@ -57,7 +57,9 @@ def test_a_zero_residual_walks_the_start_as_lnhd_simulate_does(run, tmp_path):
         assert csv_text(TRAJECTORY_COLUMNS, walker.trajectory()) == \
             (tmp_path / "walk/trajectory.csv").read_text()
         assert any(base != (0.0, 0.0) for base, _ in commands)  # the start did act
-        assert all(commanded == base for base, commanded in commands)
+        # a zero residual: the start's own shifts, clipped to the walker's bounds as it clips them
+        assert all(commanded == tuple(np.clip(base, -MAX_SHIFT, MAX_SHIFT).tolist())
+                   for base, commanded in commands)
     finally:
         env.close()
 
