@@ -35,11 +35,11 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {phase: Standing, IX: NM}, then: PM, dob: 0.3103138433751632, meta: {sources: {expert: 1.0, experience: 0.080418457834}, op: wavg, conflict: [PS], before: {expert: PM 1, experience: PS 0.160837}}}
-- {if: {phase: Standing, IX: NS}, then: PS, dob: 0.27739641674634785, meta: {sources: {expert: 1.0, experience: 0.036528555662}, op: wavg, before: {expert: PS 1, experience: PS 0.0365286}}}
+- {if: {phase: Standing, IX: NM}, then: PM, dob: 0.29016381071227887, meta: {sources: {expert: 1.0, experience: 0.053551747616}, op: wavg, conflict: [PS], before: {expert: PM 1, experience: PS 0.107103 (completed)}}}
+- {if: {phase: Standing, IX: NS}, then: PS, dob: 0.41065524284911553, meta: {sources: {expert: 1.0, experience: 0.214206990465}, op: wavg, before: {expert: PS 1, experience: PS 0.214207}}}
 - {if: {phase: Standing, IX: ZE}, then: PS, dob: 0.875, meta: {sources: {expert: 0.5, experience: 1.0}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PS 1}}}
-- {if: {phase: Standing, IX: PS}, then: NS, dob: 0.2505643188751205, meta: {sources: {expert: 1.0, experience: 0.000752425167}, op: wavg, conflict: [ZE], before: {expert: NS 1, experience: ZE 0.00150485}}}
-- {if: {phase: Standing, IX: PM}, then: NM, dob: 0.25, meta: {sources: {expert: 1.0, experience: 0.0}, op: wavg, conflict: [ZE], before: {expert: NM 1, experience: ZE 0.000752425 (completed)}}}
+- {if: {phase: Standing, IX: PS}, then: PS, dob: 0.375, meta: {sources: {expert: 0.0, experience: 0.5}, op: wavg, conflict: [NS], before: {expert: NS 1, experience: PS 0.5 (completed)}}}
+- {if: {phase: Standing, IX: PM}, then: NM, dob: 0.25, meta: {sources: {expert: 1.0, experience: 0.0}, op: wavg, conflict: [PS], before: {expert: NM 1, experience: PS 0.25 (completed)}}}
 meta:
   fused_from: [expert, experience]
   op: wavg

@@ -32,11 +32,11 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {phase: Double}, then: PB, dob: 0.5226923390092855, meta: {sources: {expert: 0.0, experience: 0.696923118679}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PB 0.696923}}}
-- {if: {phase: Early}, then: PS, dob: 0.8521334981597135, meta: {sources: {expert: 1.0, experience: 0.802844664213}, op: wavg, before: {expert: PS 1, experience: PS 0.802845}}}
-- {if: {phase: Mid}, then: PS, dob: 0.875, meta: {sources: {expert: 0.5, experience: 1.0}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PS 1}}}
-- {if: {phase: Late}, then: PM, dob: 0.7380067983491786, meta: {sources: {expert: 0.0, experience: 0.984009064466}, op: wavg, conflict: [NS], before: {expert: NS 1, experience: PM 0.984009}}}
-- {if: {phase: End}, then: PB, dob: 0.4839486444929574, meta: {sources: {expert: 0.0, experience: 0.645264859324}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PB 0.645265}}}
+- {if: {phase: Double}, then: PB, dob: 0.6453201169405128, meta: {sources: {expert: 0.0, experience: 0.860426822587}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PB 0.860427}}}
+- {if: {phase: Early}, then: PS, dob: 1.0, meta: {sources: {expert: 1.0, experience: 1.0}, op: wavg, before: {expert: PS 1, experience: PS 1}}}
+- {if: {phase: Mid}, then: PS, dob: 0.8645615338060259, meta: {sources: {expert: 0.5, experience: 0.986082045075}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PS 0.986082}}}
+- {if: {phase: Late}, then: PM, dob: 0.7400002334556854, meta: {sources: {expert: 0.0, experience: 0.986666977941}, op: wavg, conflict: [NS], before: {expert: NS 1, experience: PM 0.986667}}}
+- {if: {phase: End}, then: PB, dob: 0.5201201615805433, meta: {sources: {expert: 0.0, experience: 0.693493548774}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PB 0.693494}}}
 meta:
   fused_from: [expert, experience]
   op: wavg
