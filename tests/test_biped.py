@@ -182,13 +182,6 @@ def test_the_plan_gives_the_phase_and_the_support_foot():
     assert np.all(plan.foot[first] == 1) and np.all(plan.foot[(t >= 1.1) & (t < 1.6)] == -1)
     assert plan.phase[first].min() == 0.0 and plan.phase[first].max() < 1.0
     assert np.all(np.diff(plan.phase[first]) > 0)
-    # the closing double support (the ZMP back to the middle) reads as one more step's double
-    # support, on the foot that has just landed (the left: the second step swung it); then standing
-    closing = (t >= 1.6) & (t < 1.7)
-    assert plan.phase[closing].min() == 0.0 and plan.phase[closing].max() < 0.1 / 0.5
-    assert np.all(plan.foot[closing] == 1)
-    standing = t >= 1.7 + plan.dt
-    assert np.all(plan.phase[standing] == STANDING_PHASE) and np.all(plan.foot[standing] == 0)
 
 
 class _Obs:

@@ -170,20 +170,6 @@ def plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) ->
     return plan
 
 
-def _closing_step(phase: np.ndarray, foot: np.ndarray, t: np.ndarray, end: float, gait,
-                  events: list) -> None:
-    """The final double support (the ZMP moving from the last support foot to the middle)
-    read as the double support of one more step: the phase runs on from 0 as in any step's
-    double support, the foot is the one that has just landed (the next support, as at every
-    touchdown), so the rules of a step's double support act on the last touchdown too. The
-    robot stands (``STANDING_PHASE``) from the end of that double support on."""
-    if not events:
-        return
-    closing = (t >= end) & (t < end + gait.double_support)
-    phase[closing] = (t[closing] - end) / gait.step_time
-    foot[closing] = 1 if events[-1][3] == "left" else -1
-
-
 def _plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) -> GaitPlan:
     gait, dt = scenario.gait, scenario.physics.timestep
     slope = math.radians(scenario.physics.slope_deg)
@@ -236,7 +222,6 @@ def _plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) -
         feet[swing][in_swing, 2] = gait.step_height * np.sin(np.pi * s)
         feet[swing][after, 0] = x_to
         support[in_swing] = 1 if swing == "right" else 2
-    _closing_step(phase, foot, t, start, gait, events)
     for side in feet:
         feet[side][:, 2] += geometry.sole + feet[side][:, 0] * math.tan(slope)
     return GaitPlan(dt=dt, time=t, zmp_ref=zmp_ref, com=com, feet=feet, support=support,
