@@ -18,8 +18,9 @@ between ``<!-- unchecked: machine -->`` (speed) or ``<!-- unchecked: history COM
 (a measurement of code that is gone, labelled with its commit) and ``<!-- /unchecked -->``.
 
 The fingerprint (:func:`fingerprint`) is the sha256 of four parts: a behavioural probe of
-the code (:func:`probe`: the default start built from its sources, short walks of every
-shipped scenario, a short training run, the engine on every shipped rule base), the bytes of
+the code (:func:`probe`: the default start built from its sources, its walks of every
+shipped scenario cut to two steps and the standing after them, a short training run, the
+engine on every shipped rule base), the bytes of
 the shipped inputs, the source of the modules that write the figures, and the options that
 choose them (seeds, walks). ``python -m lnhd_cli.results refresh FILE...`` copies the blocks
 into the quotes; ``check FILE...`` lists what is out of date.
@@ -38,7 +39,11 @@ from pathlib import Path
 
 RESULTS_FOLDER = "docs/results"
 HOW = 'docs/cli.md ("Results files")'  # where a results file sends its reader
-PROBE_SECONDS = 1.5  # each probe walk's length (s)
+# each probe walk: the scenario's first PROBE_STEPS steps, then PROBE_STANDING s of standing,
+# so that it passes every part of a walk (settle, steps, the last touchdown and the closing
+# double support, standing) in a third of the time
+PROBE_STEPS = 2
+PROBE_STANDING = 0.4
 PROBE_TRAINING = {"scenario": "payload", "trials": 3, "seed": 0, "feedback": "fuzzy",
                   "learn": "all"}
 PROBE_GRID = 7  # points per input of the engine probe (the range and a tenth beyond each end)
@@ -66,8 +71,17 @@ def _number(value) -> str:
     return f"{float(value):.{DIGITS}g}"
 
 
+def probe_scenario(scene):
+    """``scene`` shortened for the probe: PROBE_STEPS steps and PROBE_STANDING s after them."""
+    from lnhd_cli.robot.gait import SETTLE
+
+    gait = scene.gait.model_copy(update={"steps": min(scene.gait.steps, PROBE_STEPS)})
+    end = SETTLE + (gait.steps + 1) * gait.step_time + PROBE_STANDING
+    return scene.with_changes(gait=gait.model_dump(), duration=min(scene.duration, end))
+
+
 def _probe_walks(start) -> list[str]:
-    """The default start on every shipped scenario, PROBE_SECONDS long: its figures."""
+    """The default start on every shipped scenario (:func:`probe_scenario`): its figures."""
     from lnhd_cli.knowledge.start import scaled_for_robot
     from lnhd_cli.robot.controllers import FuzzyController
     from lnhd_cli.robot.legs import load_robot
@@ -77,8 +91,7 @@ def _probe_walks(start) -> list[str]:
 
     lines = []
     for path in sorted(shipped_path("robots/scenarios").glob("*.yaml")):
-        scene = load_scenario(path.read_text(), str(path), path.parent)
-        scene = scene.with_changes(duration=min(scene.duration, PROBE_SECONDS))
+        scene = probe_scenario(load_scenario(path.read_text(), str(path), path.parent))
         walker, _ = walk(scene, FuzzyController(scaled_for_robot(start, load_robot(scene.robot))))
         m = walker.metrics()
         lines.append(path.name + " " + " ".join(_number(m[k]) for k in (
@@ -96,8 +109,7 @@ def _probe_training(start) -> list[str]:
 
     p = PROBE_TRAINING
     path = shipped_path(f"robots/scenarios/{p['scenario']}.yaml")
-    scene = load_scenario(path.read_text(), str(path), path.parent).with_changes(
-        duration=PROBE_SECONDS)
+    scene = probe_scenario(load_scenario(path.read_text(), str(path), path.parent))
     evaluation = load_rule_base(shipped_path("rules/evaluation.yaml").read_text())
     options = TrainingOptions(feedback=p["feedback"], learn=p["learn"], seed=p["seed"],
                               trials=p["trials"])
@@ -153,9 +165,9 @@ PROBE_SAYS = {"start": "the default start built from its sources is other rules"
 @functools.lru_cache(maxsize=None)
 def probe(kind: str) -> str:
     """The digest of one part of the behavioural probe (:data:`PROBES`), computed once per
-    process (all four about 2 s of CPU): ``start`` the default start built from its sources,
-    ``walks`` short walks of every shipped scenario with it, ``training`` a short training run
-    from it, ``engine`` every shipped rule base on a grid of its inputs."""
+    process (all four about 4 s of CPU): ``start`` the default start built from its sources,
+    ``walks`` its walks of every shipped scenario cut by :func:`probe_scenario`, ``training``
+    a short training run from it, ``engine`` every shipped rule base on a grid of its inputs."""
     return hashlib.sha256("\n".join(PROBES[kind]()).encode()).hexdigest()
 
 
@@ -389,9 +401,11 @@ def check_results_file(path: Path, shown: str) -> list[str]:
     differ = stale_parts(results)
     if not differ:
         return []
+    # lnhd pipeline and lnhd sweep write OUT/results.md; the benchmarks write the file itself
+    copy = (f" and copy the results.md it writes to {shown}"
+            if results.command.startswith("lnhd ") else "")
     return [f"{shown}: its figures are not what the current code gives ({'; '.join(differ)} "
-            f"changed): remake it with `{results.command}` (copying the results.md it writes to "
-            f"{shown}), then run `{REFRESH}`"]
+            f"changed): remake it with `{results.command}`{copy}, then run `{REFRESH}`"]
 
 
 def check_quotes(text: str, shown: str, root: Path) -> list[str]:

@@ -98,6 +98,21 @@ def test_a_marker_out_of_place_is_refused_at_its_line(text, said):
     assert str(raised.value).startswith(said)
 
 
+def test_the_probe_walks_every_part_of_a_walk_in_a_shorter_one():
+    """Two steps, the last touchdown and its closing double support, then standing: a change
+    at the end of a walk shows in the probe (a probe cut at 1.5 s missed one)."""
+    from lnhd_cli.robot.gait import SETTLE
+    from lnhd_cli.robot.scenario import load_scenario
+
+    scene = load_scenario("lnhd: 1\ngait: {steps: 8, step_time: 0.6, double_support: 0.12}\n")
+    cut = results.probe_scenario(scene)
+    assert cut.gait.steps == 2 and cut.gait.step_time == 0.6 and cut.gait.double_support == 0.12
+    assert cut.duration == pytest.approx(SETTLE + 3 * 0.6 + 0.4)
+    assert cut.with_changes(gait=scene.gait.model_dump(), duration=scene.duration) == scene
+    short = load_scenario("lnhd: 1\nduration: 1.0\ngait: {steps: 1}\n")
+    assert results.probe_scenario(short) == short
+
+
 # ----------------------------------------------------------------------------- refresh
 def test_refresh_copies_each_block_into_its_quote(fake, tmp_path, capsys):
     write(tmp_path / "docs/results/biped.md")
@@ -156,8 +171,18 @@ def test_check_reports_a_results_file_whose_code_now_walks_otherwise(fake, tmp_p
     assert check(capsys, "docs/results/biped.md") == (1, [
         "docs/results/biped.md: its figures are not what the current code gives (the probe's "
         "walks (the default start walks the shipped scenarios otherwise) changed): remake it "
-        "with `python make.py biped` (copying the results.md it writes to docs/results/biped.md), "
-        "then run `python -m lnhd_cli.results refresh`"])
+        "with `python make.py biped`, then run `python -m lnhd_cli.results refresh`"])
+
+
+def test_check_says_to_copy_the_results_file_lnhd_pipeline_writes(fake, tmp_path, capsys):
+    path = tmp_path / "docs/results/pipeline.md"
+    results.write_results(path, "pipeline", "lnhd pipeline --out runs/pipeline", [], options={},
+                          sources=[SOURCE], title="Figures", probes=("walks",))
+    fake["walks"] = "10.8 10.3"
+    code, said = check(capsys, "docs/results/pipeline.md")
+    assert code == 1 and said[0].endswith(
+        "remake it with `lnhd pipeline --out runs/pipeline` and copy the results.md it writes to "
+        "docs/results/pipeline.md, then run `python -m lnhd_cli.results refresh`"), said
 
 
 def test_check_reports_a_results_file_whose_writing_code_changed(fake, tmp_path, capsys):
