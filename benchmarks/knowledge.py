@@ -206,6 +206,13 @@ def cmd_learn(args) -> None:
 
 
 def print_table(data: dict, against: str, factor: float, cost_walks: int, fall_cost: float) -> None:
+    print("\n".join(table_lines(data, against, factor, cost_walks, fall_cost)))
+
+
+def table_lines(data: dict, against: str, factor: float, cost_walks: int, fall_cost: float) -> list[str]:
+    """The ``table`` command's Markdown: per task a heading line and a table."""
+    lines = []
+    print = lines.append  # noqa: A001 (the table below was printed line by line)
     rng = np.random.default_rng(0)
     walks = data["args"]["walks"]
     names = [s["name"] for s in data["starts"]]
@@ -241,6 +248,7 @@ def print_table(data: dict, against: str, factor: float, cost_walks: int, fall_c
             print(f"| {name} | {first[0]:.1f} / {first[1]:.1f} | {sum(x['reached'] for x in m)}/{len(m)} | "
                   f"{w.mean():.1f} | {c.mean():.1f} | {sum(x['falls'] for x in m)} | "
                   f"{last[0]:.1f} / {last[1]:.1f} | {cells[0]} | {cells[1]} |")
+    return lines
 
 
 def merged_runs(files: list[str]) -> dict:
@@ -268,8 +276,42 @@ def merged_runs(files: list[str]) -> dict:
 
 def cmd_table(args) -> None:
     data = merged_runs(args.file)
-    print_table(data, args.against or data["starts"][-1]["name"], args.target_factor,
-                args.cost_walks, args.fall_cost)
+    against = args.against or data["starts"][-1]["name"]
+    lines = table_lines(data, against, args.target_factor, args.cost_walks, args.fall_cost)
+    print("\n".join(lines))
+    if args.results:
+        write_table_results(args, data, against, lines)
+
+
+def write_table_results(args, data: dict, against: str, lines: list[str]) -> None:
+    """The table as a results file (docs/cli.md, "Results files"): the code's fingerprint,
+    this script and the tasks' files among its sources (a task outside the shipped files is
+    not in the fingerprint's inputs)."""
+    sys.path.insert(0, str(ROOT))
+    from lnhd_cli.results import Block, write_results
+
+    tasks = [task_path(t) for t in data["args"]["task"]]
+    sources = ["benchmarks/knowledge.py"] + [str(t.resolve().relative_to(ROOT)) for t in tasks
+                                             if t.resolve().is_relative_to(ROOT)]
+    learn = data["args"]
+    command = " ".join(["python benchmarks/knowledge.py learn", *(f"--task {t}" for t in learn["task"]),
+                        *(f"--start {s}" for s in learn["start"]), f"--seeds {learn['seeds']}",
+                        f"--walks {learn['walks']}", f"--out {args.file[0]}", "&& python",
+                        "benchmarks/knowledge.py table", *args.file, f"--against {against}",
+                        f"--results {args.results}"])
+    # each task's heading (printed after a blank line) as a bold line apart from its table,
+    # so that a quote of the block sits inside any section of a document
+    text = "\n".join(f"\n**{line[4:]}**\n" if line.startswith("\n## ") else line
+                     for line in lines).strip()
+    write_results(args.results, Path(args.results).stem, command, [Block("table", text)],
+                  options={"learn": {k: learn[k] for k in ("task", "start", "seeds", "walks",
+                                                          "target_factor", "cost_walks",
+                                                          "fall_cost")},
+                           "against": against},
+                  sources=sources, title="Starts compared by what learning costs a robot",
+                  intro="`python benchmarks/knowledge.py learn` then `table` (its module "
+                        "docstring defines every column); ZMP RMS error in mm, sagittal / "
+                        "frontal.")
 
 
 def pooled_log(files: list[str]) -> str:
@@ -468,6 +510,8 @@ def main(argv=None):
     table = sub.add_parser("table", parents=[common])
     table.add_argument("file", nargs="+", metavar="[NAME=]FILE",
                        help="learn files; NAME= renames the file's starts (several files: one table)")
+    table.add_argument("--results", metavar="FILE",
+                       help="also write the table as a results file (docs/results/NAME.md)")
     table.set_defaults(func=cmd_table)
     walk = sub.add_parser("walk", parents=[common])
     walk.add_argument("--task", action="append", required=True)
