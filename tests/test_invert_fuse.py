@@ -296,3 +296,71 @@ def test_fuse_report_says_per_rule_what_each_source_said_before_and_after(run, t
     assert report["normalized"] is False and "before" not in report["rules"][0]
     assert [d["op"] for d in report["rules"]] == ["min", "min", "kept"]  # L: the expert only
     assert load_rule_base(plain.stdout).rules[2].consequent == "L"
+
+
+# ----------------------------------------------------------------------------- docs/extending.md
+# A process whose lnhd has the operator of docs/extending.md ("A new fusion operator") added as
+# the docs say, before the command line (whose options come from the declarations) is built.
+WITH_DOCUMENTED_OPERATOR = """\
+import sys
+from pathlib import Path
+from lnhd_cli.knowledge import fusion
+function, entry = Path(sys.argv.pop(1)).read_text().split("\\n# entry\\n")
+namespace = vars(fusion)
+exec(function, namespace)
+operator = eval(entry.strip().rstrip(","), namespace)
+fusion.OPERATORS[operator.name] = operator
+from lnhd_cli.cli import main
+sys.argv[0] = "lnhd"
+main()
+"""
+
+
+def _documented_operator_blocks() -> list[str]:
+    section = (ROOT / "docs/extending.md").read_text().split("## A new fusion operator", 1)[1]
+    section = section.split("\n## ", 1)[0]
+    return [b.split("```", 1)[0] for b in section.split("```python\n")[1:]]
+
+
+def test_the_documented_operator_works_as_docs_extending_says(tmp_path, monkeypatch):
+    """The worked example's code, added as written, passes the worked example's own test, and
+    `lnhd fuse --op hamacher --hamacher-gamma 2` fuses with it."""
+    import subprocess
+    import sys
+    from types import SimpleNamespace
+
+    from lnhd_cli.knowledge import fusion
+
+    function, entry, test = _documented_operator_blocks()
+    assert "hamacher" not in OPERATORS  # the example is not shipped: the docs add it
+    blocks = tmp_path / "operator.py"
+    blocks.write_text(function + "\n# entry\n" + entry)
+    script = tmp_path / "lnhd_with_operator.py"
+    script.write_text(WITH_DOCUMENTED_OPERATOR)
+
+    def run(*args):
+        done = subprocess.run([sys.executable, str(script), str(blocks), *map(str, args)],
+                              capture_output=True, text=True)
+        return SimpleNamespace(exit_code=done.returncode, stdout=done.stdout, stderr=done.stderr)
+
+    namespace = dict(vars(fusion))
+    exec(function, namespace)
+    monkeypatch.setitem(OPERATORS, "hamacher", eval(entry.strip().rstrip(","), namespace))
+    exec(test, globals_ := {"get_operator": get_operator, "pytest": pytest, "ROOT": ROOT})
+    globals_["test_hamacher_by_hand"](run)
+
+    # two sources that believe their rules 0.6 and 0.9: the command line fuses as fuse() does
+    expert = load_rule_base((ROOT / "rules/sagittal_expert.yaml").read_text())
+    sources = []
+    for k, belief in enumerate((0.6, 0.9)):
+        base = expert.replace(rules=[r.model_copy(update={"dob": belief}) for r in expert.rules])
+        sources.append(base)
+        (tmp_path / f"source{k}.yaml").write_text(base.to_yaml())
+    fused = run("fuse", tmp_path / "source0.yaml", tmp_path / "source1.yaml", "--op", "hamacher",
+                "--hamacher-gamma", "2", "--no-normalize")
+    assert fused.exit_code == 0, fused.stderr
+    expected, _ = fuse(sources, ["source0", "source1"], op="hamacher", hamacher_gamma=2.0,
+                       normalize=False)
+    assert [r.dob for r in load_rule_base(fused.stdout).rules] == \
+        pytest.approx([r.dob for r in expected.rules])
+    assert expected.rules[0].dob == pytest.approx(0.54 / (2.0 - (1.5 - 0.54)))  # 0.6 and 0.9, g = 2
