@@ -607,7 +607,13 @@ def robot(
         raise InputError("a robot file names files relative to itself: give its path, not '-'")
     if not Path(path).is_file():
         raise InputError(f"robot: no such file: {path}")
+    from lnhd_cli.knowledge.start import has_experience
+    from lnhd_cli.robot.legs import load_robot
+
     info = describe(path)
+    # which shipped start lnhd simulate and lnhd train walk on this robot without --rules
+    info["start_rules"] = ("rules/start/" if has_experience(load_robot(path)) else
+                           "rules/start_without_experience/ (no experience of this robot)")
     typer.echo(json.dumps(info, indent=2) if as_json else describe_text(info), nl=as_json)
 
 
@@ -624,15 +630,21 @@ def _scenario(path: Optional[str]):
     return load_scenario(text, name, base)
 
 
-def _start_for(scene, rule_bases: list, given: bool) -> list:
-    """The rule bases to walk: the given ones as they are; the shipped start scaled to the
-    scenario's robot (docs/biped.md, "A start for another robot")."""
+def _start_for(scene, rule_bases: list, given: bool, paths: List[str]) -> tuple[list, List[str]]:
+    """The rule bases to walk and their files: the given ones as they are; otherwise the
+    shipped start for the scenario's robot (rules/start/ on the robot the experience was
+    walked on, rules/start_without_experience/ on any other), scaled to it (docs/biped.md,
+    "A start for another robot")."""
     if given:
-        return rule_bases
-    from lnhd_cli.knowledge.start import scaled_for_robot
+        return rule_bases, paths
+    from lnhd_cli.knowledge.start import scaled_for_robot, start_paths
     from lnhd_cli.robot.legs import load_robot
 
-    return scaled_for_robot(rule_bases, load_robot(scene.robot))
+    robot = load_robot(scene.robot)
+    own = start_paths(robot)
+    if own != list(paths):
+        paths, rule_bases = own, [_load_rules(path)[0] for path in own]
+    return scaled_for_robot(rule_bases, robot), paths
 
 
 @app.command()
@@ -685,7 +697,7 @@ def simulate(
     rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
     scene = _scenario(scenario)
     if rule_bases:
-        rule_bases = _start_for(scene, rule_bases, given)
+        rule_bases, rules = _start_for(scene, rule_bases, given, rules)
     control = make_controller(controller, rule_bases, scale=_robot_scale(scene))
     out_dir = check_out_dir(out)
     with console.progress("walking", scene.duration * scene.control_rate) as advance:
@@ -800,7 +812,7 @@ def train(
     rule_bases = [_load_rules(path)[0] for path in rules]
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
-    rule_bases = _start_for(scene, rule_bases, given)
+    rule_bases, rules = _start_for(scene, rule_bases, given, rules)
     if evaluation_base is not None and not own_evaluation:
         from lnhd_cli.knowledge.start import scaled_evaluation
         from lnhd_cli.robot.legs import load_robot

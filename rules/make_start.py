@@ -1,4 +1,5 @@
-"""Remake rules/start/, the default LNHD start, from the shipped expert rules and logs:
+"""Remake rules/start/, the default LNHD start, and rules/start_without_experience/ (the
+start for a robot other than the shipped biped), from the shipped expert rules and logs:
 
     python rules/make_start.py
 
@@ -14,10 +15,20 @@ docs/learning.md, "The default start"). The same as, for example,
 from pathlib import Path
 
 from lnhd_cli.artifacts import atomic_write
-from lnhd_cli.knowledge.start import DEFAULT_DATA, build_start
+from lnhd_cli.knowledge.start import (DEFAULT_DATA, START_WITHOUT_EXPERIENCE, build_start,
+                                      start_rule_bases)
 
-here = Path(__file__).resolve().parent / "start"
-for part in build_start():
-    atomic_write(here / f"{part.name}.yaml", part.ufrb.to_yaml())
+rules = Path(__file__).resolve().parent
+parts = build_start()
+for part in parts:
+    atomic_write(rules / "start" / f"{part.name}.yaml", part.ufrb.to_yaml())
     print(f"rules/start/{part.name}.yaml: {len(part.ufrb.rules)} rules, the expert's with the "
           f"{DEFAULT_DATA[part.name]}'s ({len(part.fusion['conflicts'])} conflicts resolved)")
+# for any other robot: the experience is the shipped biped's, so every part is the expert's
+# rules fused with the demonstrator's data
+folder = Path(START_WITHOUT_EXPERIENCE).name
+(rules / folder).mkdir(exist_ok=True)
+for part, base in zip(parts, start_rule_bases(parts, "both")):
+    atomic_write(rules / folder / f"{part.name}.yaml", base.to_yaml())
+    print(f"rules/{folder}/{part.name}.yaml: {len(base.rules)} rules, the expert's with the "
+          "demonstrator's")

@@ -28,7 +28,11 @@ def test_the_shipped_biped_is_found_as_docs_describe_it(run):
                         "left_ankle_roll (ankle roll); foot left_foot; closed form")
     assert lines[4] == ("foot: 0.120 x 0.070 m (a box), sole centre 0.010 m ahead of the ankle, "
                         "sole height 0.030 m")
+    assert lines[-2] == "start: rules/start/ with ranges x1 sagittal, x1 frontal"
     assert lines[-1] == "could not decide: nothing"
+    kid = run("robot", ROBOTS / "kid.urdf").stdout.splitlines()
+    assert kid[-2] == ("start: rules/start_without_experience/ (no experience of this robot) "
+                       "with ranges x1.33 sagittal, x1.29 frontal")
     info = json.loads(run("robot", SHIPPED, "--json").stdout)
     assert info["mass_kg"] == pytest.approx(4.1) and info["held"] == {}
     assert 0.2 < info["standing_com_height_m"] < 0.3
@@ -273,6 +277,31 @@ def test_train_on_another_robot_starts_from_rules_scaled_to_its_sole(run, tmp_pa
     assert sagittal.inputs["X"].range == pytest.approx((-0.025 * 0.16 / 0.12, 0.025 * 0.16 / 0.12))
     assert frontal.output.range == pytest.approx((-0.01 * 0.09 / 0.07, 0.01 * 0.09 / 0.07))
     assert "scaled for kid" in sagittal.description
+    # kid has no experience of its own: its start is rules/start_without_experience/, scaled
+    manifest = json.loads((tmp_path / "out/manifest.json").read_text())
+    assert manifest["inputs"]["rules_1"]["path"].endswith("rules/start_without_experience/sagittal.yaml")
+    phase = load_rule_base((tmp_path / "out/rules/sagittal_phase.yaml").read_text())
+    unscaled = load_rule_base((ROOT / "rules/start_without_experience/sagittal_phase.yaml")
+                              .read_text())
+    assert [r.dob for r in phase.rules] == [r.dob for r in unscaled.rules]
+    assert [r.dob for r in phase.rules] != \
+        [r.dob for r in load_rule_base((ROOT / "rules/start/sagittal_phase.yaml").read_text()).rules]
+
+
+def test_the_start_with_experience_is_the_shipped_bipeds_and_its_copies(tmp_path):
+    from lnhd_cli.knowledge.start import has_experience, start_paths
+    from lnhd_cli.robot.legs import load_robot
+
+    copy = tmp_path / "my_biped.urdf"  # as lnhd examples copies it
+    copy.write_bytes(SHIPPED.read_bytes())
+    for path in (SHIPPED, copy):
+        assert has_experience(load_robot(str(path)))
+        assert start_paths(load_robot(str(path))) == start_paths()
+    for name in ("kid.urdf", "mini.urdf", "reach.yaml"):
+        robot = load_robot(str(ROBOTS / name))
+        assert not has_experience(robot)
+        assert [p.rsplit("/", 2)[-2] for p in start_paths(robot)] == \
+            ["start_without_experience"] * 6
 
 
 def test_a_robot_file_travels_to_a_sweep_point_with_its_urdf(tmp_path):

@@ -24,6 +24,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from pathlib import Path
+
 from lnhd_cli.artifacts import read_text
 from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.rulebase import RuleBase, load_rule_base
@@ -88,9 +90,29 @@ def scaled_evaluation(evaluation: RuleBase, robot) -> RuleBase:
                              f"Ranges scaled for {robot.name}: x{factor:.4g}.")
 
 
-def start_paths() -> list[str]:
-    """The shipped default start, one file per rule base."""
-    return [str(shipped_path(f"rules/start/{name}.yaml")) for name in EXPERT_SOURCES]
+# the robot the experience logs were walked on; any other robot starts without that experience
+EXPERIENCED_ROBOT = "robots/urdf/biped.urdf"
+START = "rules/start"  # the default start: the expert, the demonstrator and the experience
+# for another robot: every part the expert's rules fused with the demonstrator's data
+START_WITHOUT_EXPERIENCE = "rules/start_without_experience"
+
+
+def start_paths(robot=None) -> list[str]:
+    """The shipped start for ``robot`` (a :class:`~lnhd_cli.robot.legs.Robot`; default: the
+    shipped biped), one file per rule base: ``rules/start/`` for the robot the experience logs
+    were walked on, ``rules/start_without_experience/`` for any other (docs/biped.md, "A start
+    for another robot")."""
+    folder = START if robot is None or has_experience(robot) else START_WITHOUT_EXPERIENCE
+    return [str(shipped_path(f"{folder}/{name}.yaml")) for name in EXPERT_SOURCES]
+
+
+def has_experience(robot) -> bool:
+    """Was the shipped experience walked on ``robot``? Its URDF is the shipped biped's, byte
+    for byte (a copy made by ``lnhd examples`` included)."""
+    try:
+        return Path(robot.urdf).read_bytes() == shipped_path(EXPERIENCED_ROBOT).read_bytes()
+    except OSError:
+        return False
 
 
 @dataclass

@@ -585,8 +585,8 @@ def describe_text(info: dict) -> str:
     held = ", ".join(f"{n} at {q:g}" for n, q in info["held"].items()) or "none"
     lines.append(f"held joints: {held}")
     scale = info["start_scale"]
-    lines.append(f"start: the shipped rules with ranges x{scale['sagittal']:.3g} sagittal, "
-                 f"x{scale['frontal']:.3g} frontal")
+    lines.append(f"start: {info.get('start_rules', 'the shipped rules')} with ranges "
+                 f"x{scale['sagittal']:.3g} sagittal, x{scale['frontal']:.3g} frontal")
     lines.append("could not decide: " + ("nothing" if not info["undecided"] else
                                           "; ".join(info["undecided"])))
     return "\n".join(lines) + "\n"
