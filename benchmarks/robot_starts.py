@@ -106,18 +106,46 @@ def main(argv=None) -> None:
     parser.add_argument("--trials", type=int, default=25)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", default="runs/robot_starts")
+    parser.add_argument("--again", action="store_true",
+                        help="no training: the table of the runs OUT/runs.json holds")
+    parser.add_argument("--results", metavar="FILE", help="also write the table as a results "
+                        "file (docs/cli.md, \"Results files\")")
     args = parser.parse_args(argv)
     robots = args.robot or list(ROBOTS)
     out = Path(args.out)
-    for start in STARTS:
-        for robot in robots:
-            prepare(out, start, robot)
-    jobs = [(s, r, seed, args.trials, str(out)) for seed in range(args.seeds) for r in robots
-            for s in STARTS]
-    with ProcessPoolExecutor(args.workers) as pool:
-        runs = list(pool.map(train, jobs))
-    (out / "runs.json").write_text(json.dumps(runs, indent=1))
-    print(table(runs, robots))
+    if args.again:
+        runs = json.loads((out / "runs.json").read_text())
+    else:
+        for start in STARTS:
+            for robot in robots:
+                prepare(out, start, robot)
+        jobs = [(s, r, seed, args.trials, str(out)) for seed in range(args.seeds)
+                for r in robots for s in STARTS]
+        with ProcessPoolExecutor(args.workers) as pool:
+            runs = list(pool.map(train, jobs))
+        (out / "runs.json").write_text(json.dumps(runs, indent=1))
+    text = table(runs, robots)
+    print(text)
+    if args.results:
+        write_start_results(args, robots, text)
+
+
+def write_start_results(args, robots: list[str], text: str) -> None:
+    sys.path.insert(0, str(ROOT))
+    from lnhd_cli.results import Block, write_results
+
+    command = " ".join(["python benchmarks/robot_starts.py", *(f"--robot {r}" for r in args.robot or []),
+                        f"--seeds {args.seeds}", *([f"--trials {args.trials}"] if args.trials != 25 else []),
+                        f"--out {args.out}", f"--results {args.results}"])
+    robot_files = [str(p.relative_to(ROOT)) for r in robots
+                   for p in sorted((ROOT / "tests/robots").glob(f"{r}*")) if p.is_file()]
+    write_results(args.results, "robot_starts", command, [Block("table", text)],
+                  options={"robots": robots, "seeds": args.seeds, "trials": args.trials},
+                  sources=["benchmarks/robot_starts.py", *robot_files],
+                  title="Which shipped start learns further on robots lnhd has not seen",
+                  intro="ZMP RMS error in mm, sagittal / frontal, means over seeds: the first "
+                        "walk and the kept rules' walk of `lnhd train` on each robot's payload "
+                        "scenario (25 walks), from each start scaled to the robot.")
 
 
 if __name__ == "__main__":
