@@ -655,7 +655,8 @@ def simulate(
     rules: Optional[List[str]] = typer.Option(None, "--rules", help="Balance rule bases, any "
                                               "number, in any order: each drives the plane its "
                                               "output names (swing, sway). Default: the LNHD start "
-                                              "in rules/start/."),
+                                              "in rules/start/ (rules/start_without_experience/ "
+                                              "on another robot than the shipped biped)."),
     scenario: Optional[str] = typer.Option(None, "--scenario", help="Scenario YAML (default: "
                                            "a short straight walk on flat ground)."),
     controller: str = typer.Option("fuzzy", "--controller", help="fuzzy, none or demo."),
@@ -741,7 +742,9 @@ def train(
     more_rules: Optional[List[str]] = typer.Argument(None, metavar="[RULES]...", help="More rule "
                                                      "bases, so that --rules DIR/*.yaml works."),
     rules: Optional[List[str]] = typer.Option(None, "--rules", help="Start rule bases, any number "
-                                              "(default: the LNHD start in rules/start/)."),
+                                              "(default: the LNHD start in rules/start/; "
+                                              "rules/start_without_experience/ on another "
+                                              "robot than the shipped biped)."),
     feedback: str = typer.Option("fuzzy", "--feedback", help="fuzzy (evaluation rules) or numeric."),
     evaluation: Optional[str] = typer.Option(None, "--evaluation", help="Evaluation rule base for "
                                              "fuzzy feedback (default: rules/evaluation.yaml)."),
