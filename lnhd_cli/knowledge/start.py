@@ -100,8 +100,8 @@ START_WITHOUT_EXPERIENCE = "rules/start_without_experience"
 def start_paths(robot=None) -> list[str]:
     """The shipped start for ``robot`` (a :class:`~lnhd_cli.robot.legs.Robot`; default: the
     shipped biped), one file per rule base: ``rules/start/`` for the robot the experience logs
-    were walked on, ``rules/start_without_experience/`` for any other (docs/biped.md, "A start
-    for another robot")."""
+    were walked on, ``rules/start_without_experience/`` for any other
+    (docs/biped.md, "A start for another robot")."""
     folder = START if robot is None or has_experience(robot) else START_WITHOUT_EXPERIENCE
     return [str(shipped_path(f"{folder}/{name}.yaml")) for name in EXPERT_SOURCES]
 
