@@ -608,11 +608,10 @@ def robot(
     if not Path(path).is_file():
         raise InputError(f"robot: no such file: {path}")
     from lnhd_cli.knowledge.start import has_experience
-    from lnhd_cli.robot.legs import load_robot
 
     info = describe(path)
     # which shipped start lnhd simulate and lnhd train walk on this robot without --rules
-    info["start_rules"] = ("rules/start/" if has_experience(load_robot(path)) else
+    info["start_rules"] = ("rules/start/" if has_experience(info["urdf"]) else
                            "rules/start_without_experience/ (no experience of this robot)")
     typer.echo(json.dumps(info, indent=2) if as_json else describe_text(info), nl=as_json)
 
@@ -630,21 +629,16 @@ def _scenario(path: Optional[str]):
     return load_scenario(text, name, base)
 
 
-def _start_for(scene, rule_bases: list, given: bool, paths: List[str]) -> tuple[list, List[str]]:
-    """The rule bases to walk and their files: the given ones as they are; otherwise the
-    shipped start for the scenario's robot (rules/start/ on the robot the experience was
-    walked on, rules/start_without_experience/ on any other), scaled to it (docs/biped.md,
-    "A start for another robot")."""
-    if given:
-        return rule_bases, paths
+def _start_for(scene) -> tuple[list, List[str]]:
+    """The shipped start for the scenario's robot (rules/start/ on the robot the experience
+    was walked on, rules/start_without_experience/ on any other), scaled to it, and its
+    files (docs/biped.md, "A start for another robot")."""
     from lnhd_cli.knowledge.start import scaled_for_robot, start_paths
     from lnhd_cli.robot.legs import load_robot
 
     robot = load_robot(scene.robot)
-    own = start_paths(robot)
-    if own != list(paths):
-        paths, rule_bases = own, [_load_rules(path)[0] for path in own]
-    return scaled_for_robot(rule_bases, robot), paths
+    paths = start_paths(robot)
+    return scaled_for_robot([_load_rules(path)[0] for path in paths], robot), paths
 
 
 @app.command()
@@ -693,12 +687,10 @@ def simulate(
     check_outputs({"--record-dd": record_dd, "--record-id": record_id}, folder=out,
                   folder_files=["trajectory.csv", "metrics.json", "zmp.png", "manifest.json"])
     _single_stdin(rules + ([scenario] if scenario else []))
-    given = bool(rules)
-    rules = _default_rules(rules) if controller == "fuzzy" else rules
     rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
     scene = _scenario(scenario)
-    if rule_bases:
-        rule_bases, rules = _start_for(scene, rule_bases, given, rules)
+    if controller == "fuzzy" and not rules:  # given rules are walked as given
+        rule_bases, rules = _start_for(scene)
     control = make_controller(controller, rule_bases, scale=_robot_scale(scene))
     out_dir = check_out_dir(out)
     with console.progress("walking", scene.duration * scene.control_rate) as advance:
@@ -726,10 +718,8 @@ def _robot_scale(scene) -> tuple[float, float]:
     return load_robot(scene.robot).scale
 
 
-def _default_rules(rules: Optional[List[str]]) -> List[str]:
-    """The given --rules, or the shipped LNHD start."""
-    if rules:
-        return list(rules)
+def _shipped_start() -> List[str]:
+    """The shipped biped's start (rules/start/), one file per rule base."""
     from lnhd_cli.knowledge.start import start_paths
 
     return start_paths()
@@ -796,9 +786,9 @@ def train(
                                          earlier_rule_files, rule_file_names, write_training)
     from lnhd_cli.shipped import shipped_path
 
-    given = bool(rules or more_rules)
-    rules = _default_rules((rules or []) + (more_rules or []))
-    names = rule_file_names(rules)
+    given = (rules or []) + (more_rules or [])
+    # the default start's file names are the same on every robot
+    names = rule_file_names(given or _shipped_start())
     check_outputs({"--record-dd": record_dd}, folder=out, folder_dirs=["rules"],
                   folder_files=["checkpoint.json", *TRAINING_FILES, "manifest.json", *names])
     options.finite(target, "--target-zmp-rms", low=0.0, low_open=True)  # mm, as printed
@@ -807,15 +797,16 @@ def train(
         target=None if target is None else (target / 1000,) * 2,  # the library keeps metres
         learner=learner, settings=parse_settings(settings or []))
     training.check()
-    _single_stdin(rules + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
+    _single_stdin(given + [p for p in (scenario, evaluation, *(eval_scenario or [])) if p])
     if evaluation is not None and feedback != "fuzzy":
         raise InputError("--evaluation goes with --feedback fuzzy")
     own_evaluation = evaluation is not None
     evaluation = evaluation or str(shipped_path("rules/evaluation.yaml"))
-    rule_bases = [_load_rules(path)[0] for path in rules]
+    rule_bases, rules = [_load_rules(path)[0] for path in given], given
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
-    rule_bases, rules = _start_for(scene, rule_bases, given, rules)
+    if not given:  # given rules are walked as given
+        rule_bases, rules = _start_for(scene)
     if evaluation_base is not None and not own_evaluation:
         from lnhd_cli.knowledge.start import scaled_evaluation
         from lnhd_cli.robot.legs import load_robot

@@ -295,11 +295,11 @@ def test_the_start_with_experience_is_the_shipped_bipeds_and_its_copies(tmp_path
     copy = tmp_path / "my_biped.urdf"  # as lnhd examples copies it
     copy.write_bytes(SHIPPED.read_bytes())
     for path in (SHIPPED, copy):
-        assert has_experience(load_robot(str(path)))
+        assert has_experience(load_robot(str(path)).urdf)
         assert start_paths(load_robot(str(path))) == start_paths()
     for name in ("kid.urdf", "mini.urdf", "reach.yaml"):
         robot = load_robot(str(ROBOTS / name))
-        assert not has_experience(robot)
+        assert not has_experience(robot.urdf)
         assert [p.rsplit("/", 2)[-2] for p in start_paths(robot)] == \
             ["start_without_experience"] * 6
 

@@ -102,15 +102,15 @@ def start_paths(robot=None) -> list[str]:
     shipped biped), one file per rule base: ``rules/start/`` for the robot the experience logs
     were walked on, ``rules/start_without_experience/`` for any other
     (docs/biped.md, "A start for another robot")."""
-    folder = START if robot is None or has_experience(robot) else START_WITHOUT_EXPERIENCE
+    folder = START if robot is None or has_experience(robot.urdf) else START_WITHOUT_EXPERIENCE
     return [str(shipped_path(f"{folder}/{name}.yaml")) for name in EXPERT_SOURCES]
 
 
-def has_experience(robot) -> bool:
-    """Was the shipped experience walked on ``robot``? Its URDF is the shipped biped's, byte
-    for byte (a copy made by ``lnhd examples`` included)."""
+def has_experience(urdf: str) -> bool:
+    """Was the shipped experience walked on the robot of ``urdf`` (a path)? It is the shipped
+    biped's, byte for byte (a copy made by ``lnhd examples`` included)."""
     try:
-        return Path(robot.urdf).read_bytes() == shipped_path(EXPERIENCED_ROBOT).read_bytes()
+        return Path(urdf).read_bytes() == shipped_path(EXPERIENCED_ROBOT).read_bytes()
     except OSError:
         return False
 
