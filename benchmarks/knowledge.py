@@ -48,7 +48,6 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 FALL_COST_MM = 100.0
-RESAMPLES = 10_000
 
 
 # ----------------------------------------------------------------------------- set-up
@@ -158,22 +157,6 @@ def measures(result: dict, target_mm, walks: int, cost_walks: int, fall_cost: fl
             "last_mm": [result["curve"][-1]["x_mm"], result["curve"][-1]["y_mm"]]}
 
 
-def bootstrap(a: np.ndarray, b: np.ndarray, rng, paired=True) -> tuple[float, float, float]:
-    """mean(a) - mean(b) and its 95 % percentile interval over resampled seeds."""
-    n = len(a)
-    idx = rng.integers(0, n, size=(RESAMPLES, n))
-    if paired:
-        diffs = a[idx].mean(axis=1) - b[idx].mean(axis=1)
-    else:
-        diffs = a[idx].mean(axis=1) - b[rng.integers(0, len(b), size=(RESAMPLES, len(b)))].mean(axis=1)
-    lo, hi = np.percentile(diffs, [2.5, 97.5])
-    return float(a.mean() - b.mean()), float(lo), float(hi)
-
-
-def verdict(diff, lo, hi) -> str:
-    return "no measurable difference" if lo <= 0 <= hi else ("lower" if hi < 0 else "higher")
-
-
 # ----------------------------------------------------------------------------- commands
 def cmd_learn(args) -> None:
     from lnhd_cli.learning.learner import parse_settings
@@ -211,6 +194,8 @@ def print_table(data: dict, against: str, factor: float, cost_walks: int, fall_c
 
 def table_lines(data: dict, against: str, factor: float, cost_walks: int, fall_cost: float) -> list[str]:
     """The ``table`` command's Markdown: per task a heading line and a table."""
+    from lnhd_cli.learning.measures import bootstrap_difference, verdict  # the pipeline's
+
     lines = []
     print = lines.append  # noqa: A001 (the table below was printed line by line)
     rng = np.random.default_rng(0)
@@ -240,9 +225,9 @@ def table_lines(data: dict, against: str, factor: float, cost_walks: int, fall_c
             if name != against:
                 for mine, theirs in ((w, np.array([x["walks"] for x in base], float)),
                                      (c, np.array([x["cost"] for x in base]))):
-                    d, lo, hi = bootstrap(mine, theirs, rng)
+                    d, lo, hi = bootstrap_difference(mine, theirs, rng)
                     rel = d / theirs.mean()
-                    cells.append(f"{d:+.1f} [{lo:+.1f}, {hi:+.1f}] ({rel:+.0%}; {verdict(d, lo, hi)})")
+                    cells.append(f"{d:+.1f} [{lo:+.1f}, {hi:+.1f}] ({rel:+.0%}; {verdict(lo, hi)})")
             else:
                 cells = ["-", "-"]
             print(f"| {name} | {first[0]:.1f} / {first[1]:.1f} | {sum(x['reached'] for x in m)}/{len(m)} | "
@@ -511,7 +496,7 @@ def main(argv=None):
     table.add_argument("file", nargs="+", metavar="[NAME=]FILE",
                        help="learn files; NAME= renames the file's starts (several files: one table)")
     table.add_argument("--results", metavar="FILE",
-                       help="also write the table as a results file (docs/results/NAME.md)")
+                       help="also write the table as a results file (docs/cli.md, \"Results files\")")
     table.set_defaults(func=cmd_table)
     walk = sub.add_parser("walk", parents=[common])
     walk.add_argument("--task", action="append", required=True)

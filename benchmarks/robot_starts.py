@@ -12,7 +12,8 @@ rules fused with the demonstrator's data, rules/start_without_experience/, what 
 robot walks). Per robot: the first walk and the kept rules' walk (ZMP RMS error in mm,
 sagittal / frontal, means over seeds), the change, and the difference without - experience
 of the kept walk per plane with its 95 % bootstrap interval (seeds paired, 10,000
-resamples, percentile); "no measurable difference" when it holds 0.
+resamples, percentile: lnhd_cli.learning.measures, as the pipeline); "no measurable
+difference" when it holds 0.
 """
 
 from __future__ import annotations
@@ -68,11 +69,13 @@ def train(job: tuple[str, str, int, int, str]) -> dict:
             "kept_mm": mm(curve[kept - 1]), "falls": sum(int(r["fell"]) for r in curve)}
 
 
-def interval(differences: np.ndarray, rng) -> str:
-    means = [rng.choice(differences, differences.size).mean() for _ in range(10_000)]
-    d, lo, hi = differences.mean(), np.percentile(means, 2.5), np.percentile(means, 97.5)
-    word = "no measurable difference" if lo <= 0 <= hi else ("lower" if d < 0 else "higher")
-    return f"{d:+.1f} [{lo:+.1f}, {hi:+.1f}] ({word})"
+def interval(without: np.ndarray, experience: np.ndarray, rng) -> str:
+    """without - experience, paired by seed, with the pipeline's bootstrap and verdict."""
+    sys.path.insert(0, str(ROOT))
+    from lnhd_cli.learning.measures import bootstrap_difference, verdict
+
+    d, lo, hi = bootstrap_difference(without, experience, rng)
+    return f"{d:+.1f} [{lo:+.1f}, {hi:+.1f}] ({verdict(lo, hi)})"
 
 
 def table(runs: list[dict], robots) -> str:
@@ -93,7 +96,7 @@ def table(runs: list[dict], robots) -> str:
                  f"{pair(kept['experience'].mean(0))}; {pair(kept['without'].mean(0))}",
                  f"{change['experience'][0]:+.0f} % / {change['experience'][1]:+.0f} %; "
                  f"{change['without'][0]:+.0f} % / {change['without'][1]:+.0f} %"]
-        cells += [interval(kept["without"][:, k] - kept["experience"][:, k], rng) for k in (0, 1)]
+        cells += [interval(kept["without"][:, k], kept["experience"][:, k], rng) for k in (0, 1)]
         falls = sum(r["falls"] for s in STARTS for r in per[s])
         lines.append(f"| {robot} | " + " | ".join(cells) + f" | {falls} |")
     return "\n".join(lines)
