@@ -12,8 +12,8 @@ A results file is Markdown::
     <!-- /block -->
 
 (a block whose figures depend on the machine, a wall time, is ``<!-- block: ID; machine
--->``). A file that quotes a block holds it verbatim between ``<!-- quote:
-docs/results/NAME.md#ID -->`` and ``<!-- /quote -->``; figures that cannot be checked stand
+-->``). A file that quotes a block holds it verbatim between ``<!-- quote: PATH#ID -->``
+(PATH: the results file, under docs/results/) and ``<!-- /quote -->``; figures that cannot be checked stand
 between ``<!-- unchecked: machine -->`` (speed) or ``<!-- unchecked: history COMMIT -->``
 (a measurement of code that is gone, labelled with its commit) and ``<!-- /unchecked -->``.
 
