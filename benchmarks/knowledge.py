@@ -279,11 +279,18 @@ def write_table_results(args, data: dict, against: str, lines: list[str]) -> Non
     sources = ["benchmarks/knowledge.py"] + [str(t.resolve().relative_to(ROOT)) for t in tasks
                                              if t.resolve().is_relative_to(ROOT)]
     learn = data["args"]
-    command = " ".join(["python benchmarks/knowledge.py learn", *(f"--task {t}" for t in learn["task"]),
-                        *(f"--start {s}" for s in learn["start"]), f"--seeds {learn['seeds']}",
-                        f"--walks {learn['walks']}", f"--out {args.file[0]}", "&& python",
-                        "benchmarks/knowledge.py table", *args.file, f"--against {against}",
-                        f"--results {args.results}"])
+    runs = []  # the learn command of each file, as its args record it
+    for spec in args.file:
+        part = json.loads(Path(spec.rpartition("=")[2]).read_text())["args"]
+        runs.append(" ".join(["python benchmarks/knowledge.py learn",
+                              *(f"--task {t}" for t in part["task"]),
+                              *(f"--start {s}" for s in part["start"]),
+                              *(f"--set {kv}" for kv in part.get("set") or []),
+                              f"--seeds {part['seeds']}", f"--walks {part['walks']}",
+                              f"--out {part['out']}"]))
+    command = " && ".join([*runs, " ".join(["python benchmarks/knowledge.py table", *args.file,
+                                            f"--against {against}",
+                                            f"--results {args.results}"])])
     # each task's heading (printed after a blank line) as a bold line apart from its table,
     # so that a quote of the block sits inside any section of a document
     text = "\n".join(f"\n**{line[4:]}**\n" if line.startswith("\n## ") else line
