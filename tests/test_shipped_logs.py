@@ -1,7 +1,7 @@
 """Every shipped log recorded from the biped remakes byte for byte with the command that
 made it: the demonstrator's logs (bash data/record.sh) and the experience logs (bash
-data/record_experience.sh; one of them here when LNHD_SLOW is set, as .ci/run does: 26
-walks are too slow for the suite's minute)."""
+data/record_experience.sh; one of them). Both run when LNHD_SLOW is set, as .ci/run does:
+their walks do not fit the suite's minute."""
 
 import os
 import shutil
@@ -32,6 +32,7 @@ def _run(script: Path, *args: str) -> None:
     assert done.returncode == 0, done.stderr
 
 
+@pytest.mark.skipif(not os.environ.get("LNHD_SLOW"), reason="3 walks of 7 s: set LNHD_SLOW=1 (.ci/run)")
 def test_the_demonstrator_logs_remake_byte_for_byte(tmp_path):
     copy = _copy_of_the_repo(tmp_path)
     _run(copy / "data/record.sh")
