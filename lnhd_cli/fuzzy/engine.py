@@ -38,6 +38,7 @@ from bisect import bisect_left
 import numpy as np
 
 from lnhd_cli.errors import InputError
+from lnhd_cli.numerics import matmul
 from lnhd_cli.fuzzy.numbers import TermBank
 from lnhd_cli.fuzzy.rulebase import RuleBase
 
@@ -280,10 +281,10 @@ class Engine:
         if self.defuzzifier == "wavg":
             total = s.sum(axis=1)
             if self._linear is None:
-                weighted = s @ self.rule_centre
+                weighted = matmul(s, self.rule_centre)
             else:  # Takagi-Sugeno: each rule's consequent is its term's value at the inputs
                 coefficients, constants = self._linear
-                weighted = (s * (x @ coefficients + constants)[:, self.rule_output]).sum(axis=1)
+                weighted = (s * (matmul(x, coefficients) + constants)[:, self.rule_output]).sum(axis=1)
             with np.errstate(invalid="ignore", divide="ignore"):
                 return np.where(total > 0, weighted / np.where(total > 0, total, 1), np.nan)
         if self._fast is not None:
@@ -312,7 +313,7 @@ class Engine:
         safe = np.where(empty, 1.0, area)
         kind = self.defuzzifier
         if kind == "centroid":
-            result = (agg @ y) / safe
+            result = matmul(agg, y) / safe
         elif kind == "bisector":
             cumulated = np.cumsum(agg, axis=1)
             index = np.argmax(cumulated >= _HALF * area[:, None], axis=1)
@@ -321,7 +322,7 @@ class Engine:
             top = agg.max(axis=1, keepdims=True)
             at_top = agg >= top * _AT_TOP
             if kind == "mom":
-                result = (at_top @ y) / at_top.sum(axis=1)
+                result = matmul(at_top, y) / at_top.sum(axis=1)
             elif kind == "som":
                 result = y[np.argmax(at_top, axis=1)]
             else:
@@ -372,7 +373,7 @@ class Engine:
             levels = np.concatenate([levels, np.full((levels.shape[0], 1), np.inf)], axis=1)
             subset_levels = levels[:, padded].min(axis=2)
             area, moment = tables(np.minimum(subset_levels, 1.0))
-            return _ratio(moment @ signs, area @ signs)
+            return _ratio(matmul(moment, signs), matmul(area, signs))
         return clipped_max
 
     # ------------------------------------------------------------------ one sample
@@ -494,7 +495,7 @@ class Engine:
         total = s.sum(axis=1)
         if not total[0] > 0:
             return math.nan
-        return float(((s @ self.rule_centre) / total)[0])
+        return float((matmul(s, self.rule_centre) / total)[0])
 
 
 def _bits(flags: np.ndarray) -> int:

@@ -28,6 +28,7 @@ import math
 
 import numpy as np
 
+from lnhd_cli import numerics
 from lnhd_cli.errors import FuzzyNumberError
 from lnhd_cli.fuzzy.numbers import FuzzyNumber, TermBank, finite, format_number
 
@@ -243,7 +244,7 @@ class Gaussian(FuzzyNumber):
     def membership(self, x):
         x = np.asarray(x, dtype=float)
         mean, sigma = self.params
-        return np.exp(-0.5 * ((x - mean) / sigma) ** 2)
+        return numerics.exp(-0.5 * ((x - mean) / sigma) ** 2)
 
     def peak(self):
         return self.params[0], self.params[0]
@@ -351,7 +352,7 @@ class Sigmoid(FuzzyNumber):
         x = np.asarray(x, dtype=float)
         slope, centre = self.params
         with np.errstate(over="ignore"):
-            return 1.0 / (1.0 + np.exp(-slope * (x - centre)))
+            return 1.0 / (1.0 + numerics.exp(-slope * (x - centre)))
 
     def peak(self):  # rises towards one end
         return (math.inf, math.inf) if self.params[0] > 0 else (-math.inf, -math.inf)
@@ -500,8 +501,8 @@ class GaussianProduct(FuzzyNumber):
     def membership(self, x):
         x = np.asarray(x, dtype=float)
         m1, s1, m2, s2 = self.params
-        left = np.where(x < m1, np.exp(-0.5 * ((x - m1) / s1) ** 2), 1.0)
-        return left * np.where(x > m2, np.exp(-0.5 * ((x - m2) / s2) ** 2), 1.0)
+        left = np.where(x < m1, numerics.exp(-0.5 * ((x - m1) / s1) ** 2), 1.0)
+        return left * np.where(x > m2, numerics.exp(-0.5 * ((x - m2) / s2) ** 2), 1.0)
 
     def peak(self):
         m1, s1, m2, s2 = self.params
@@ -544,7 +545,7 @@ def _s_curve(x: np.ndarray, a: float, b: float) -> np.ndarray:
 
 def _sigmoid(x: np.ndarray, slope: float, centre: float) -> np.ndarray:
     with np.errstate(over="ignore"):
-        return 1.0 / (1.0 + np.exp(-slope * (x - centre)))
+        return 1.0 / (1.0 + numerics.exp(-slope * (x - centre)))
 
 
 _SIGMOID_REACH = 32.0  # slope x distance beyond which a sigmoid is within 1.3e-14 of 0 or 1
@@ -1044,7 +1045,7 @@ class Spike(_Centred):
     def membership(self, x):
         x = np.asarray(x, dtype=float)
         centre, width = self.params
-        return np.exp(-np.abs(10.0 / width * (x - centre)))
+        return numerics.exp(-np.abs(10.0 / width * (x - centre)))
 
     def support(self):
         centre, width = self.params
@@ -1066,7 +1067,7 @@ class Cosine(_Centred):
         x = np.asarray(x, dtype=float)
         centre, width = self.params
         inside = (x >= centre - 0.5 * width) & (x <= centre + 0.5 * width)
-        return np.where(inside, 0.5 * (1.0 + np.cos(2.0 / width * np.pi * (x - centre))), 0.0)
+        return np.where(inside, 0.5 * (1.0 + numerics.cos(2.0 / width * np.pi * (x - centre))), 0.0)
 
     def support(self):
         centre, width = self.params
@@ -1179,7 +1180,7 @@ class Linear(FuzzyNumber):
 
     def value(self, x: np.ndarray) -> np.ndarray:
         """The output at inputs ``x`` (N, n_inputs)."""
-        return np.asarray(x, dtype=float) @ np.array(self.params[:-1]) + self.params[-1]
+        return numerics.matmul(np.asarray(x, dtype=float), np.array(self.params[:-1])) + self.params[-1]
 
     def _no_set(self, what: str):
         return FuzzyNumberError(f"{self} is a Takagi-Sugeno output: its value depends on the "

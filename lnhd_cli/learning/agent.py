@@ -44,6 +44,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from lnhd_cli.learning.actor import RuleBaseActor, start_actors, with_centres
+from lnhd_cli.numerics import convolve, matmul, solve
 from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk, mean_reinforcement
 from lnhd_cli.robot.channels import Wiring
 
@@ -122,7 +123,7 @@ def record_walk(walk: TrainingWalk, actors: list[RuleBaseActor], wirings: list[W
             inputs.append(values)
             signs.append(sign)
         share = actor.engine.rule_shares(np.array(inputs)) * np.array(signs)[:, None]
-        command[:, wiring.plane] += share @ c
+        command[:, wiring.plane] += matmul(share, c)
         shares.append(share)
     return WalkRecord(walk.error, walk.counted, walk.reward, walk.slope, command, shares, walk.fell,
                       walk.lost)
@@ -146,8 +147,8 @@ class ResponseModel:
 
     def add(self, command_change: np.ndarray, error_change: np.ndarray, mask: np.ndarray) -> None:
         rows = self.lagged(command_change)[mask]
-        self.gram += rows.T @ rows
-        self.moment += rows.T @ error_change[mask]
+        self.gram += matmul(rows.T, rows)
+        self.moment += matmul(rows.T, error_change[mask])
         self.pairs += 1
 
     @property
@@ -159,13 +160,13 @@ class ResponseModel:
         second difference of h (a lagged plant responds smoothly) besides its size."""
         scale = max(np.trace(self.gram) / self.taps, 1e-30)
         bend = np.diff(np.eye(self.taps), 2, axis=0)
-        penalty = self.ridge * np.eye(self.taps) + self.smoothness * bend.T @ bend
-        return np.linalg.solve(self.gram + scale * penalty, self.moment)
+        penalty = self.ridge * np.eye(self.taps) + self.smoothness * matmul(bend.T, bend)
+        return solve(self.gram + scale * penalty, self.moment)
 
     def sensitivity(self, shares: np.ndarray) -> np.ndarray:
         """(T, n): how the error at each tick moves with each centre (h convolved with phi)."""
         h = self.impulse()
-        return np.stack([np.convolve(shares[:, r], h)[:len(shares)] for r in range(shares.shape[1])],
+        return np.stack([convolve(shares[:, r], h)[:len(shares)] for r in range(shares.shape[1])],
                         axis=1) if shares.shape[1] else np.zeros((len(shares), 0))
 
     def state(self) -> dict:
@@ -190,7 +191,7 @@ class Critic:
         (NaN for a rule without known influence: before the response is identified)."""
         weights = np.abs(influence) * record.counted[:, None]
         total = weights.sum(axis=0)
-        return np.where(total > 0, record.reward @ weights / np.where(total > 0, total, 1.0), np.nan)
+        return np.where(total > 0, matmul(record.reward, weights) / np.where(total > 0, total, 1.0), np.nan)
 
     def advantage(self, scores: np.ndarray) -> np.ndarray:
         """R_r - b_r (0 the first time and where unscored), then the baselines follow."""
@@ -276,10 +277,10 @@ class Agent:
             if not weights.any():
                 continue
             weighted = sensitivity * weights[:, None]
-            normal = sensitivity.T @ weighted
+            normal = matmul(sensitivity.T, weighted)
             scale = s.ridge * max(np.trace(normal) / len(normal), 1e-30)
-            change = -np.linalg.solve(normal + scale * np.eye(len(normal)),
-                                      weighted.T @ record.error[:, plane])
+            change = -solve(normal + scale * np.eye(len(normal)),
+                            matmul(weighted.T, record.error[:, plane]))
             target[rules] = walked[rules] + change
         move = s.step * (target - self.centres)
         advantage = self.critic.advantage(self.critic.scores(record, influence))

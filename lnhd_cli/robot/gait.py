@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lnhd_cli import numerics
 from lnhd_cli.errors import ScenarioError
 from lnhd_cli.robot.channels import STANDING_PHASE
 from lnhd_cli.robot.model import MAX_REACH, BipedGeometry
@@ -61,26 +62,26 @@ class GaitPlan:
 
 @functools.lru_cache(maxsize=8)
 def preview_gains(dt: float, zc: float, steps: int, q: float = 1.0, r: float = 1e-6):
-    """Gains of the ZMP preview controller (Katayama's augmented form, as in Kajita 2003);
-    remembered: every walk of a scenario needs the same (treat them as read-only)."""
-    from scipy.linalg import solve_discrete_are
-
+    """Gains of the ZMP preview controller (Katayama's augmented form, as in Kajita 2003):
+    (A, B, C, ke, kx, preview), computed by :mod:`lnhd_cli.numerics` (the same bits on every
+    machine); remembered: every walk of a scenario needs the same (treat them as read-only)."""
     A = np.array([[1, dt, dt * dt / 2], [0, 1, dt], [0, 0, 1]])
     B = np.array([[dt ** 3 / 6], [dt * dt / 2], [dt]])
     C = np.array([[1, 0, -zc / GRAVITY]])
-    At = np.block([[np.eye(1), C @ A], [np.zeros((3, 1)), A]])
-    Bt = np.vstack([C @ B, B])
+    At = np.block([[np.eye(1), numerics.matmul(C, A)], [np.zeros((3, 1)), A]])
+    Bt = np.vstack([numerics.matmul(C, B), B])
     Qt = np.zeros((4, 4))
     Qt[0, 0] = q
-    P = solve_discrete_are(At, Bt, Qt, np.array([[r]]))
-    gain = np.linalg.inv(r + Bt.T @ P @ Bt)
-    K = gain @ Bt.T @ P @ At
-    Ac = At - Bt @ K
-    X = -Ac.T @ P @ np.array([[1.0], [0], [0], [0]])
+    P = numerics.solve_discrete_are(At, Bt, Qt, [[r]])
+    Bt_P = numerics.matmul(Bt.T, P)
+    gain = 1.0 / (r + float(numerics.matmul(Bt_P, Bt)[0, 0]))
+    K = gain * numerics.matmul(Bt_P, At)
+    Ac = At - numerics.matmul(Bt, K)
+    X = -numerics.matmul(numerics.matmul(Ac.T, P), np.array([[1.0], [0], [0], [0]]))
     preview = np.empty(steps)
     for j in range(steps):
-        preview[j] = (gain @ Bt.T @ X)[0, 0]
-        X = Ac.T @ X
+        preview[j] = gain * float(numerics.matmul(Bt.T, X)[0, 0])
+        X = numerics.matmul(Ac.T, X)
     return A, B, C, K[0, 0], K[0, 1:], preview
 
 
@@ -90,17 +91,25 @@ def com_from_zmp(zmp_ref: np.ndarray, dt: float, zc: float) -> np.ndarray:
     A, B, C, ke, kx, preview = preview_gains(dt, zc, steps)
     padded = np.vstack([zmp_ref, np.repeat(zmp_ref[-1:], steps, axis=0)])
     out = np.empty_like(zmp_ref)
+    # the cart-table model in plain floats: (x, dx, ddx) -> A (x, dx, ddx) + B u, ZMP = C x
+    (a01, a02), a12 = (float(A[0, 1]), float(A[0, 2])), float(A[1, 2])
+    b0, b1, b2 = (float(v) for v in B[:, 0])
+    c2 = float(C[0, 2])
+    k0, k1, k2 = (float(v) for v in kx)
+    ke = float(ke)
     for axis in range(zmp_ref.shape[1]):
-        state = np.array([zmp_ref[0, axis], 0.0, 0.0])
-        error_sum = 0.0
         ref = padded[:, axis]
-        # sum_j preview[j] * ref[k + 1 + j] for every k at once
-        future = np.convolve(ref[1:], preview[::-1], mode="valid")[:len(zmp_ref)]
-        for k in range(len(zmp_ref)):
-            error_sum += (C @ state)[0] - ref[k]
-            u = -ke * error_sum - kx @ state - future[k]
-            state = A @ state + B[:, 0] * u
-            out[k, axis] = state[0]
+        # sum_j preview[j] * ref[k + 1 + j] for every k at once, j in order
+        future = np.zeros(len(zmp_ref))
+        for j, gain in enumerate(preview.tolist()):
+            future += gain * ref[1 + j:1 + j + len(zmp_ref)]
+        x, dx, ddx = float(zmp_ref[0, axis]), 0.0, 0.0
+        error_sum = 0.0
+        for k, (r_k, f_k) in enumerate(zip(ref[:len(zmp_ref)].tolist(), future.tolist())):
+            error_sum += (x + c2 * ddx) - r_k
+            u = -ke * error_sum - (k0 * x + k1 * dx + k2 * ddx) - f_k
+            x, dx, ddx = (x + a01 * dx + a02 * ddx + b0 * u, dx + a12 * ddx + b1 * u, ddx + b2 * u)
+            out[k, axis] = x
     return out
 
 
@@ -145,7 +154,7 @@ def _knee_fold(robot) -> float:
 
 
 def _smooth(s):
-    return 0.5 - 0.5 * np.cos(np.pi * np.clip(s, 0.0, 1.0))
+    return 0.5 - 0.5 * numerics.cos(np.pi * np.clip(s, 0.0, 1.0))
 
 
 _PLANS: dict[tuple, tuple[BipedGeometry, GaitPlan]] = {}
@@ -219,7 +228,7 @@ def _plan_gait(scenario: Scenario, geometry: BipedGeometry, com_height: float) -
         after = t >= end
         s = (t[in_swing] - ss) / (end - ss)
         feet[swing][in_swing, 0] = x_from + (x_to - x_from) * _smooth(s)
-        feet[swing][in_swing, 2] = gait.step_height * np.sin(np.pi * s)
+        feet[swing][in_swing, 2] = gait.step_height * numerics.sin(np.pi * s)
         feet[swing][after, 0] = x_to
         support[in_swing] = 1 if swing == "right" else 2
     for side in feet:

@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from lnhd_cli import numerics
 from lnhd_cli.robot.model import MAX_REACH, kajita_leg
 
 TOLERANCE = 1e-8  # m and rad: the Newton steps stop below this error
@@ -71,19 +72,19 @@ class NumericalLeg:
             rotation, position = frames[joint.parent]
             r0, p0 = joint.origin()
             # parent link of this joint relative to the last joint's child: fixed links only
-            rel_r = parent[0].T @ rotation @ r0
-            rel_p = parent[0].T @ (position + rotation @ p0 - parent[1])
+            rel_r = numerics.matmul(numerics.matmul(parent[0].T, rotation), r0)
+            rel_p = numerics.matmul(parent[0].T, position + numerics.matmul(rotation, p0) - parent[1])
             identity = np.allclose(rel_r, np.eye(3), atol=1e-15)
             axis = tuple(float(v) for v in joint.axis)
             k = next((i for i in range(3) if abs(axis[i]) == 1.0), None)
             self.links.append((None if identity else rel_r.tolist(), rel_p.tolist(), axis, k))
-            joint_frame_r = rotation @ r0
-            parent = (joint_frame_r, position + rotation @ p0)  # the child frame at q = 0
+            joint_frame_r = numerics.matmul(rotation, r0)
+            parent = (joint_frame_r, position + numerics.matmul(rotation, p0))  # the child frame at q = 0
         foot_r, foot_p = frames[leg.foot]
         last_r, last_p = parent
-        end_r = last_r.T @ foot_r  # the foot link in the last joint's child (identity: None)
+        end_r = numerics.matmul(last_r.T, foot_r)  # the foot link in the last joint's child (identity: None)
         self.end = (None if np.allclose(end_r, np.eye(3), atol=1e-15) else end_r.tolist(),
-                    (last_r.T @ (foot_p - last_p)).tolist())
+                    numerics.matmul(last_r.T, foot_p - last_p).tolist())
         self.rest = foot_r.tolist()  # the foot's rotation in the trunk frame at the zero pose
         self.limits = [(j.lower if j.lower is not None else -math.inf,
                         j.upper if j.upper is not None else math.inf) for j in joints]
@@ -220,9 +221,9 @@ class NumericalLeg:
                               z0 * (fy - jy) - z1 * (fx - jx), z0, z1, z2)
                              for jx, jy, jz, z0, z1, z2 in frames]).T
         try:
-            return np.linalg.inv(jacobian).tolist()
-        except np.linalg.LinAlgError:
-            return np.linalg.pinv(jacobian).tolist()
+            return numerics.inverse(jacobian).tolist()
+        except numerics.SingularMatrix:
+            return numerics.least_squares_inverse(jacobian).tolist()
 
     def _step(self, q, error) -> list[float]:
         """q + J^-1 error (the last inverse: Newton's chord method), at most MAX_STEP per joint,

@@ -22,7 +22,7 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from lnhd_cli import yamlio
+from lnhd_cli import numerics, yamlio
 from lnhd_cli.errors import ScenarioError
 from lnhd_cli.robot.model import LEG_JOINTS, SIDES, BipedGeometry
 from lnhd_cli.robot.urdf import Urdf, read_urdf_tree
@@ -329,8 +329,8 @@ def _check_chain(chain, foot: str, where: _Where) -> None:
 def _axes(chain, frames, tree: Urdf) -> tuple:
     out = []
     for joint in chain:
-        rotation = frames[joint.parent][0] @ joint.origin()[0]
-        out.append(tuple(float(v) for v in rotation @ np.array(joint.axis)))
+        rotation = numerics.matmul(frames[joint.parent][0], joint.origin()[0])
+        out.append(tuple(float(v) for v in numerics.matmul(rotation, np.array(joint.axis))))
     return tuple(out)
 
 
@@ -431,7 +431,7 @@ def _sole(tree: Urdf, foot: str, frames, where: _Where, notes: list) -> Sole:
     if (high - low).min() < SOLE_TOLERANCE:
         notes.append(f"{foot}: the sole is a line or a point, not an area: the ZMP is never "
                      "inside its support polygon")
-    in_link = ground @ rest  # rest^T p for each row
+    in_link = numerics.matmul(ground, rest)  # rest^T p for each row
     described = ", ".join(f"{kinds.count(k)} {k}{'es' * (k == 'box') or 's'}"
                           if kinds.count(k) > 1 else f"a {k}" for k in dict.fromkeys(kinds))
     if "mesh" in kinds:
@@ -495,8 +495,8 @@ def _geometry(legs: dict, chains: dict, frames, closed: dict) -> BipedGeometry:
             knee = frames[roles["knee"].child][1]
             foot = frames[legs[side].foot][1]
             hip[side] = pitch
-            thigh[side] = float(np.linalg.norm(knee - pitch))
-            shin[side] = float(np.linalg.norm(foot - knee))
+            thigh[side] = math.dist(knee, pitch)
+            shin[side] = math.dist(foot, knee)
             stance[side] = float(foot[1])
     sole = legs["left"].sole
     return BipedGeometry(hip_offset=hip, thigh=thigh["left"], shin=shin["left"], sole=sole.height,

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lnhd_cli import numerics
 from lnhd_cli.errors import ScenarioError
 
 MOVABLE = ("revolute", "continuous", "prismatic")
@@ -62,13 +63,13 @@ class Shape:
         elif self.kind == "cylinder":
             radius, length = self.size
             angles = np.arange(RIM_POINTS) * (2 * math.pi / RIM_POINTS)
-            rim = np.column_stack([radius * np.cos(angles), radius * np.sin(angles)])
+            rim = np.column_stack([radius * numerics.cos(angles), radius * numerics.sin(angles)])
             local = np.vstack([np.column_stack([rim, np.full(RIM_POINTS, z)])
                                for z in (-length / 2, length / 2)])
         else:  # sphere: its six extreme points
             radius = self.size[0]
             local = np.vstack([np.eye(3) * radius, -np.eye(3) * radius])
-        return local @ rpy_matrix(self.rpy).T + np.array(self.xyz)
+        return numerics.matmul(local, rpy_matrix(self.rpy).T) + np.array(self.xyz)
 
 
 @dataclass(frozen=True)
@@ -158,12 +159,12 @@ class Urdf:
             rotation, position = out[name]
             for joint in self.child_joints.get(name, []):
                 r, p = joint.origin()
-                rotation_j, position_j = rotation @ r, position + rotation @ p
+                rotation_j, position_j = numerics.matmul(rotation, r), position + numerics.matmul(rotation, p)
                 q = pose.get(joint.name, 0.0)
                 if joint.type in ("revolute", "continuous"):
-                    rotation_j = rotation_j @ axis_rotation(joint.axis, q)
+                    rotation_j = numerics.matmul(rotation_j, axis_rotation(joint.axis, q))
                 elif joint.type == "prismatic":
-                    position_j = position_j + rotation_j @ (np.array(joint.axis) * q)
+                    position_j = position_j + numerics.matmul(rotation_j, np.array(joint.axis) * q)
                 out[joint.child] = (rotation_j, position_j)
                 todo.append(joint.child)
         return out
@@ -171,7 +172,7 @@ class Urdf:
     def shape_points(self, link: str, frames) -> np.ndarray:
         """(n, 3) points of ``link``'s collision shapes in the root frame."""
         rotation, position = frames[link]
-        parts = [s.points() @ rotation.T + position for s in self.links[link].shapes]
+        parts = [numerics.matmul(s.points(), rotation.T) + position for s in self.links[link].shapes]
         return np.vstack(parts) if parts else np.zeros((0, 3))
 
 
