@@ -584,6 +584,95 @@ def convert(
     atomic_write(output, converted)
 
 
+# ----------------------------------------------------------------------------- export
+@app.command()
+@_reports_errors
+def export(
+    more_rules: Optional[List[str]] = typer.Argument(None, metavar="[RULES]...", help="Rule bases "
+                                                     "('-' once for stdin); with --controller, "
+                                                     "more balance rule bases, so that --rules "
+                                                     "DIR/*.yaml works."),
+    to: str = typer.Option("c", "--to", metavar="c", help="The language: c (C99, <math.h> only)."),
+    output: str = typer.Option(".", "-o", "--output", metavar="DIR", help="Folder for NAME.c and "
+                               "NAME.h; '-' writes both as one C file on stdout."),
+    prefix: Optional[str] = typer.Option(None, "--prefix", metavar="NAME", help="Names the files "
+                                         "and starts every C name (default: the rule base's file "
+                                         "name; lnhd for several rule bases or --controller)."),
+    single: bool = typer.Option(False, "--float", help="Single precision (float): about 1e-4 of "
+                                "each output's range from lnhd's figures (default: double, lnhd's)."),
+    controller: bool = typer.Option(False, "--controller", help="The whole balance controller of "
+                                    "lnhd simulate: PREFIX_step(state, observation, command)."),
+    rules: Optional[List[str]] = typer.Option(None, "--rules", help="With --controller: balance rule "
+                                              "bases, any number (default: the LNHD start for the "
+                                              "robot, scaled to it, as lnhd simulate walks it)."),
+    robot: Optional[str] = typer.Option(None, "--robot", metavar="URDF|ROBOT.yaml", help="With "
+                                        "--controller: the robot, for its hip-shift bounds and the "
+                                        "start's scale (default: the shipped biped)."),
+    scenario: Optional[str] = typer.Option(None, "--scenario", help="With --controller: the "
+                                           "scenario whose control rate, physics step and robot the "
+                                           "controller runs at (default: lnhd simulate's)."),
+):
+    """Write rule bases, or the balance controller, as freestanding C: a .c and a .h.
+
+    Each rule base becomes NAME_eval(inputs...) computing what lnhd computes (double: to
+    rounding; --float: to about 1e-4 of the range), its inputs in the rule base's order,
+    documented in the header. A shape or operator C cannot take is exit 2 at its line.
+    docs/deploy.md takes a learned controller onto a robot.
+
+    Example: lnhd export rules/start/sagittal.yaml -o c_sagittal
+    """
+    from lnhd_cli.artifacts import atomic_write, check_outputs
+    from lnhd_cli.export import export_controller, export_rules, file_name
+
+    options.choice(to, "--to", ("c",))
+    given = (rules or []) + (more_rules or [])
+    for option, value in (("--rules", rules), ("--robot", robot), ("--scenario", scenario)):
+        options.refuse(option, "is used only by --controller", when=bool(value) and not controller)
+    options.refuse("--robot", "and --scenario both give the robot: the scenario names one",
+                   when=robot is not None and scenario is not None)
+    if not given and not controller:
+        raise InputError("give the rule bases to export (RULES...), or --controller")
+    _single_stdin(given + ([scenario] if scenario else []))
+    name = file_name(given or ["lnhd"], prefix, controller=controller)
+    if output == "-":
+        check_outputs(stdout=True)
+    else:
+        check_outputs(folder=output, folder_option="-o", folder_files=[f"{name}.c", f"{name}.h"])
+    precision = "float" if single else "double"
+    bases = [_load_rules(path)[0] for path in given]
+    if controller:
+        scene, model = _export_scene(scenario, robot)
+        if not given:  # the start lnhd simulate walks on this robot
+            bases, given = _start_for(scene)
+        done = export_controller(bases, given, model, scene, prefix=prefix, precision=precision)
+    else:
+        done = export_rules(bases, given, prefix=prefix, precision=precision)
+    if output == "-":
+        atomic_write("-", done.single())
+    else:
+        for file, text in done.files.items():
+            atomic_write(Path(output) / file, text)
+    where = "standard output" if output == "-" else f"{name}.c and {name}.h in {output}"
+    console.message(f"{where}: {precision} precision, {len(bases)} rule base"
+                    f"{'s' * (len(bases) != 1)}" + (" and the controller's step" if controller else ""))
+
+
+def _export_scene(scenario: Optional[str], robot: Optional[str]):
+    """The scenario and robot an exported controller runs at: --scenario's, else lnhd simulate's
+    default scenario on --robot (or the shipped biped)."""
+    from lnhd_cli.robot.legs import load_robot
+
+    scene = _scenario(scenario)
+    if robot is not None:
+        if robot == "-":
+            raise InputError("--robot: a robot file names files relative to itself: give its "
+                             "path, not '-'")
+        if not Path(robot).is_file():
+            raise InputError(f"--robot: no such file: {robot}")
+        scene = scene.model_copy(update={"robot": str(Path(robot).resolve())})
+    return scene, load_robot(scene.robot)
+
+
 # ----------------------------------------------------------------------------- robot
 @app.command()
 @_reports_errors

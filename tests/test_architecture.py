@@ -13,7 +13,7 @@ from lnhd_cli.cli import app
 from conftest import ROOT
 
 PACKAGE = ROOT / "lnhd_cli"
-LIBRARY = ("fuzzy", "knowledge", "robot", "learning")
+LIBRARY = ("fuzzy", "knowledge", "robot", "learning", "export")
 MAX_LINES = 60
 
 # module -> why it may still name options (the engineer who is changing it)

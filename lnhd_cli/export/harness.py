@@ -165,12 +165,26 @@ def nanoseconds(program: Path, which: int, rows: np.ndarray, width: int, repeat:
 
 
 def object_size(folder: Path, name: str) -> dict[str, int]:
-    """Bytes of code and tables (text, read-only data) and writable data of NAME.o, by ``size``
-    (Berkeley format: text holds the code and its constant tables)."""
+    """Bytes of NAME.o by section kind (``size -A``): ``code`` (.text), ``tables`` (constant
+    data: .rodata, and .data.rel.ro, the constant tables that hold addresses, which a
+    position-independent object relocates once at load) and ``writable`` (.data, .bss: state
+    between calls; an export has none). Unwind tables (.eh_frame) and notes are not counted:
+    a microcontroller's build leaves them out. Without ``size``: the object file's bytes."""
     size = shutil.which("size")
     if size is None:
-        return {"object_bytes": (folder / f"{name}.o").stat().st_size}
-    done = subprocess.run([size, f"{name}.o"], cwd=folder, capture_output=True, text=True,
-                          check=True)
-    text, data, bss = (int(v) for v in done.stdout.splitlines()[1].split()[:3])
-    return {"text": text, "data": data, "bss": bss}
+        return {"object": (folder / f"{name}.o").stat().st_size}
+    done = subprocess.run([size, "-A", f"{name}.o"], cwd=folder, capture_output=True,
+                          text=True, check=True)
+    found = {"code": 0, "tables": 0, "writable": 0}
+    for line in done.stdout.splitlines():
+        parts = line.split()
+        if len(parts) < 2 or not parts[1].isdigit():
+            continue
+        section, bytes_ = parts[0], int(parts[1])
+        if section.startswith(".text"):
+            found["code"] += bytes_
+        elif section.startswith((".rodata", ".data.rel.ro")):
+            found["tables"] += bytes_
+        elif section.startswith((".data", ".bss", ".sdata", ".sbss")):
+            found["writable"] += bytes_
+    return found
