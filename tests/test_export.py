@@ -221,7 +221,7 @@ def operator_bases() -> list[RuleBase]:
         for imp, agg in pairs:
             bases.append(_operator_base(rng, k, {"and": ANDS[k % 3], "implication": imp,
                                                  "aggregation": agg, "defuzzifier": d,
-                                                 "resolution": int(rng.choice([3, 51, 101, 201])),
+                                                 "resolution": int(rng.choice([3, 51, 104, 201])),
                                                  "weights": ("multiply", "ignore")[k % 2]}))
             k += 1
     for and_ in ANDS:
@@ -266,14 +266,19 @@ def test_the_operator_rule_bases_cover_every_shape_and_operator():
 @pytest.mark.parametrize("precision", ["double", "float"])
 def test_every_shape_and_operator_agrees_with_lnhd(operator_builds, precision):
     build = operator_builds[precision]
-    worst = {}
+    worst, grid = {}, 0
     for k, base in enumerate(build.bases):
         engine = Engine(base)
         x = inputs(engine, OPERATOR_ROWS, seed=100 + k)
         with np.errstate(invalid="ignore"):  # the engine's mom divides by 0 on a NaN row
             expected = engine(x)
-        worst[base.name] = agreement(base, x, expected, build.outputs(k, x))
+        got = build.outputs(k, x)
+        worst[base.name] = agreement(base, x, expected, got)
+        if precision == "double" and engine._fast is None and base.inference.defuzzifier != "wavg":
+            grid += 1  # where the engine sums its grid, the C's sums are its sums, to the bit
+            assert np.array_equal(expected, got, equal_nan=True), base.name
     assert max(worst.values()) <= TOLERANCE[precision], worst
+    assert grid >= (15 if precision == "double" else 0)
 
 
 # ----------------------------------------------------------------------------- the controller
@@ -502,3 +507,37 @@ def test_a_channel_without_a_c_form_is_refused_at_its_input(run, tmp_path):
     assert result.stderr == (
         f"error: {tmp_path / 'tilt.yaml'}:5:3: input tilt: the channel tilt has no C form in lnhd "
         "export (it writes X, DX, Y, DY, phase, foot, IX, IY)\n")
+
+
+def test_the_program_of_docs_deploy_compiles_and_steps_the_controller(run, tmp_path):
+    """docs/deploy.md's twenty lines of C, with the exported controller, print the walker's
+    hip shifts for the observations they read."""
+    text = (ROOT / "docs/deploy.md").read_text()
+    program = text.split("```c\n", 1)[1].split("```", 1)[0]
+    assert len(program.splitlines()) <= 25
+    assert run("export", "--controller", "-o", tmp_path / "controller").exit_code == 0
+    (tmp_path / "balance.c").write_text(program)
+    cc = harness.compiler()
+    done = subprocess.run([cc, *harness.STRICT, "-O2", "-Icontroller", "balance.c",
+                           "controller/lnhd.c", "-lm", "-o", "balance"], cwd=tmp_path,
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    ticks = "0 0 0 0 -1 0 0\n0.004 0.004 -0.002 -0.002 0.3 1 0.016666666666666666\n"
+    done = subprocess.run([str(tmp_path / "balance")], input=ticks, capture_output=True, text=True)
+    shifts = [[float(v) for v in line.split()] for line in done.stdout.splitlines()]
+    stepped = harness.run(harness.build(*_controller_program(tmp_path)), 0,
+                          np.array([[float(v) for v in line.split()] for line in ticks.splitlines()]),
+                          len(harness.OBSERVATION)).reshape(-1, 4)
+    assert np.allclose(shifts, stepped[:, 2:], atol=1e-9) and np.abs(stepped[1, 2:]).max() > 0
+
+
+def _controller_program(folder: Path):
+    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.scenario import Scenario
+    from lnhd_cli.knowledge.start import start_paths
+
+    scenario = Scenario()
+    paths = start_paths()
+    export = export_controller([load_rule_base(Path(p).read_text(), p) for p in paths], paths,
+                               load_robot(scenario.robot), scenario)
+    return export, harness.controller_main(export, "lnhd"), folder / "harness"

@@ -332,7 +332,8 @@ struct pass {{
     real top;
 }};
 
-/* what the pass adds at the grid points [start, start + n): e0[i] (and e1[i]) */
+/* what the pass adds at the grid points [start, start + n): e0[i] and, SUM_CENTROID, e1[i]
+   the moment */
 static void elements(const struct pass *p, long start, long n, real *restrict e0,
                      real *restrict e1)
 {{
@@ -356,7 +357,8 @@ static void elements(const struct pass *p, long start, long n, real *restrict e0
 }}
 
 /* numpy's pairwise sums over the grid points [start, start + n), of what p says: its blocks
-   of up to 128 points, halves above that (blocks that no fired term reaches add 0) */
+   of up to 128 points, halves above that, its 8 accumulators in a block (a block that no
+   fired term reaches adds 0) */
 static void grid_sums(const struct pass *p, long start, long n, real *sum)
 {{
     real e0[BLOCK], e1[BLOCK], r0[8], r1[8], left[2], right[2];
@@ -376,12 +378,11 @@ static void grid_sums(const struct pass *p, long start, long n, real *sum)
     }}
     from = start > p->lo ? start : p->lo;  /* the fired terms' points: 0 around them */
     to = start + n < p->hi + 1 ? start + n : p->hi + 1;
-    for (i = 0; i < n; i++)
-        if (i == from - start) {{
-            elements(p, from, to - from, e0 + i, e1 + i);
-            i = to - start - 1;
-        }} else
-            e0[i] = e1[i] = 0;
+    for (i = 0; i < from - start; i++)
+        e0[i] = e1[i] = 0;
+    elements(p, from, to - from, e0 + (from - start), e1 + (from - start));
+    for (i = to - start; i < n; i++)
+        e0[i] = e1[i] = 0;
     if (n < 8) {{
         for (i = 0; i < n; i++) {{
             sum[0] += e0[i];

@@ -119,9 +119,17 @@ def rules_main(export: CExport, functions: list[tuple[str, int]], real: str) -> 
 
 
 def controller_main(export: CExport, prefix: str) -> str:
-    """A main that steps the controller through the ticks it reads (rows of OBSERVATION)."""
-    return _MAIN.format(header=f"{export.name}.h", cases="    case 0:\n        return in[0];",
-                        width=len(OBSERVATION), loop=_CONTROLLER_LOOP.format(prefix=prefix))
+    """A main that steps the controller through the ticks it reads (rows of OBSERVATION); in
+    time mode, one tick of a fresh state per row."""
+    step = (f"    case 0:\n        {{\n            {prefix}_state state;\n"
+            f"            {prefix}_command command;\n            {prefix}_observation obs;\n"
+            "            obs.x = in[0];\n            obs.dx = in[1];\n            obs.y = in[2];\n"
+            "            obs.dy = in[3];\n            obs.phase = in[4];\n"
+            "            obs.foot = (int)in[5];\n            obs.dt = in[6];\n"
+            f"            {prefix}_init(&state);\n            {prefix}_step(&state, &obs, &command);\n"
+            "            return command.shift_x + command.shift_y;\n        }")
+    return _MAIN.format(header=f"{export.name}.h", cases=step, width=len(OBSERVATION),
+                        loop=_CONTROLLER_LOOP.format(prefix=prefix))
 
 
 def build(export: CExport, main: str, folder: Path, *, flags: tuple[str, ...] = ("-O2",),
