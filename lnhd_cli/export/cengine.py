@@ -138,7 +138,10 @@ static void strengths_lukasiewicz(const struct rules *rb, const real *mu, real *
     "lukasiewicz_float": """\
 /* firing strengths: max(0, sum of the rule's memberships - (inputs - 1)), times its weight,
    as the smallest membership less the others' shortfalls from 1: a small strength is not
-   the rounding residue of 1 + m - 1 */
+   the rounding residue of 1 + m - 1. Each membership is a float's rounding of lnhd's, so
+   where lnhd's strength is 0 (the memberships add up to inputs - 1) a float's is within a
+   few rounding steps per input of it: below that it is no firing */
+#define ROUNDING (4 * 1.1920929e-7f)
 static void strengths_lukasiewicz(const struct rules *rb, const real *mu, real *s)
 {
     int r, i, low;
@@ -150,7 +153,7 @@ static void strengths_lukasiewicz(const struct rules *rb, const real *mu, real *
         for (i = 0; i < rb->n_inputs; i++)
             shortfall += i == low ? 0 : 1 - mu[c[i]];
         v = mu[c[low]] - shortfall;
-        v = (v > 0 ? v : 0) * rb->weights[r];
+        v = (v > (real)(rb->n_inputs - 1) * ROUNDING ? v : 0) * rb->weights[r];
         s[r] = v < NEGLIGIBLE ? 0 : v;
     }
 }
@@ -356,33 +359,21 @@ static void elements(const struct pass *p, long start, long n, real *restrict e0
     }}
 }}
 
-/* numpy's pairwise sums over the grid points [start, start + n), of what p says: its blocks
-   of up to 128 points, halves above that, its 8 accumulators in a block (a block that no
-   fired term reaches adds 0) */
-static void grid_sums(const struct pass *p, long start, long n, real *sum)
+/* numpy's pairwise sum of one block of at most 128 grid points, [start, start + n): its 8
+   accumulators (the points outside the fired terms' add 0) */
+static void block_sums(const struct pass *p, long start, long n, real *sum)
 {{
-    real e0[BLOCK], e1[BLOCK], r0[8], r1[8], left[2], right[2];
-    long i, from, to, whole, half;
+    real e0[BLOCK], e1[BLOCK], r0[8], r1[8];
+    long i, from, to, whole;
     int j;
-    sum[0] = sum[1] = 0;
-    if (start > p->hi || start + n <= p->lo)
-        return;
-    if (n > BLOCK) {{
-        half = n / 2;
-        half -= half % 8;
-        grid_sums(p, start, half, left);
-        grid_sums(p, start + half, n - half, right);
-        sum[0] = left[0] + right[0];
-        sum[1] = left[1] + right[1];
-        return;
-    }}
-    from = start > p->lo ? start : p->lo;  /* the fired terms' points: 0 around them */
+    from = start > p->lo ? start : p->lo;
     to = start + n < p->hi + 1 ? start + n : p->hi + 1;
     for (i = 0; i < from - start; i++)
         e0[i] = e1[i] = 0;
     elements(p, from, to - from, e0 + (from - start), e1 + (from - start));
     for (i = to - start; i < n; i++)
         e0[i] = e1[i] = 0;
+    sum[0] = sum[1] = 0;
     if (n < 8) {{
         for (i = 0; i < n; i++) {{
             sum[0] += e0[i];
@@ -406,6 +397,27 @@ static void grid_sums(const struct pass *p, long start, long n, real *sum)
         sum[0] += e0[i];
         sum[1] += e1[i];
     }}
+}}
+
+/* numpy's pairwise sums over the grid points [start, start + n) of what p says: blocks of up
+   to 128 points, halves above that (a part that no fired term reaches adds 0) */
+static void grid_sums(const struct pass *p, long start, long n, real *sum)
+{{
+    real left[2], right[2];
+    long half;
+    sum[0] = sum[1] = 0;
+    if (start > p->hi || start + n <= p->lo)
+        return;
+    if (n <= BLOCK) {{
+        block_sums(p, start, n, sum);
+        return;
+    }}
+    half = n / 2;
+    half -= half % 8;
+    grid_sums(p, start, half, left);
+    grid_sums(p, start + half, n - half, right);
+    sum[0] = left[0] + right[0];
+    sum[1] = left[1] + right[1];
 }}
 
 static int start_pass(struct pass *p, const struct grid *g, const struct fired *f, int what)

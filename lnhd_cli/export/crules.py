@@ -116,10 +116,17 @@ class RuleBaseC:
         parts.append(f"static void {sym}_memberships(const real *x, real *mu)\n{{\n"
                      + "\n".join(self._memberships) + "\n}")
         if r:
-            parts += [f"static const column_index {sym}_columns[{r * n}] = "
+            weights = "its DOB" if self.rule_base.inference.weights == "multiply" else \
+                "1 (weights: ignore)"
+            terms = comment(", ".join(f"{k} {t}" for k, t in enumerate(e.output_terms)))
+            parts += [f"/* per rule, the membership column of each input ({e._ones_column}: "
+                      "an input the rule leaves out, 1) */",
+                      f"static const column_index {sym}_columns[{r * n}] = "
                       f"{integers(e.rule_inputs.ravel())};",
+                      f"/* per rule: {weights} */",
                       f"static const real {sym}_weights[{r}] = "
                       f"{real.array(real.value(w) for w in e.rule_weight)};",
+                      f"/* per rule: its consequent ({terms}) */",
                       f"static const term_index {sym}_terms[{r}] = {integers(e.rule_output)};"]
         parts.append(f"static const struct rules {sym}_rules = {{{r}, {n}, {len(e.output_terms)}, "
                      + (f"{sym}_columns, {sym}_weights, {sym}_terms}};" if r else "0, 0, 0};"))
@@ -132,18 +139,24 @@ class RuleBaseC:
         if not self.grid:
             if self.linear:
                 coefficients, constants = e._linear
-                return [f"static const real {sym}_coefficients[{terms * e.n_inputs}] = "
+                return [f"/* Takagi-Sugeno: each term's coefficients of the inputs, and its "
+                        "constant (a term that is not linear: 0s and its centre) */",
+                        f"static const real {sym}_coefficients[{terms * e.n_inputs}] = "
                         f"{real.array(real.value(v) for v in coefficients.T.ravel())};",
                         f"static const real {sym}_constants[{terms}] = "
                         f"{real.array(real.value(v) for v in constants)};"]
-            return [f"static const real {sym}_centres[{terms}] = "
+            return [f"/* each term's centre, its mean of maximum on the output's range */",
+                    f"static const real {sym}_centres[{terms}] = "
                     f"{real.array(real.value(v) for v in e.term_centres)};"]
         first, count, values = _supports(e.term_grid)
         start = np.concatenate([[0], np.cumsum(count)[:-1]])
         lo, hi = e.rule_base.output.range
         step = _grid_step(e.grid, lo, hi)
         empty = EMPTY_AREA if e._fast is not None else 0.0  # the engine's test of an empty output
-        return [f"static const long {sym}_first[{terms}] = {integers(first)};",
+        return [f"/* {comment(e.rule_base.output.name)} on {len(e.grid)} points of "
+                f"[{format_number(lo)}, {format_number(hi)}]: each term's memberships there "
+                "(the engine's term_grid), from its first point above 0 to its last */",
+                f"static const long {sym}_first[{terms}] = {integers(first)};",
                 f"static const long {sym}_count[{terms}] = {integers(count)};",
                 f"static const long {sym}_start[{terms}] = {integers(start)};",
                 f"static const real {sym}_values[{max(len(values), 1)}] = "
