@@ -541,3 +541,14 @@ def _controller_program(folder: Path):
     export = export_controller([load_rule_base(Path(p).read_text(), p) for p in paths], paths,
                                load_robot(scenario.robot), scenario)
     return export, harness.controller_main(export, "lnhd"), folder / "harness"
+
+
+def test_a_name_the_c_has_of_its_own_is_refused(run, tmp_path):
+    text = (ROOT / "rules/start/sagittal.yaml").read_text().replace("aggregation: max",
+                                                                    "aggregation: probsum")
+    (tmp_path / "fire.yaml").write_text(text)  # its tables would be fire_rules, ...
+    result = run("export", tmp_path / "fire.yaml", "-o", tmp_path)
+    assert result.exit_code == 2
+    assert result.stderr == (f"error: {tmp_path / 'fire.yaml'}: its C name fire makes fire_rules, "
+                             "a function the C has of its own: give the export a prefix\n")
+    assert run("export", tmp_path / "fire.yaml", "--prefix", "firing", "-o", tmp_path).exit_code == 0

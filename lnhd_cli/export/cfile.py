@@ -8,12 +8,14 @@ functions, then whatever else the export adds (the controller's step).
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from lnhd_cli import __version__
+from lnhd_cli.errors import InputError
 from lnhd_cli.export import cshapes
 from lnhd_cli.export.cengine import engine_source
-from lnhd_cli.export.crules import RuleBaseC
+from lnhd_cli.export.crules import TABLE_NAMES, RuleBaseC
 from lnhd_cli.export.ctext import Real, block, comment, index_type
 
 _MATH = {"double": ("exp", "cos", "sin", "sqrt", "pow", "fabs"),
@@ -86,12 +88,24 @@ def source_text(name: str, provenance: list[str], bases: list[RuleBaseC], real: 
         aggregations=aggregations, defuzzifiers={b.defuzzifier for b in used if b.grid}) \
         if used else ""
     parts = ["\n".join(prelude), cshapes.helper_sources(helpers, real), engine]
+    _check_names(bases, parts[1] + parts[2])
     for base in bases:
         index = aggregations.index(base.aggregation) if base.aggregation in aggregations else 0
         parts += [base.tables(index) if base.engine.n_rules else _memberless(base), base.function()]
     if extra:
         parts.append(extra)
     return "\n".join(p for p in parts if p)
+
+
+def _check_names(bases: list[RuleBaseC], shared: str) -> None:
+    """An InputError if a rule base's names (its symbol and the tables made from it) are also
+    the shared code's own (a single rule base from fire.yaml would make fire_rules)."""
+    own = set(re.findall(r"^static [\w ]+?\b(\w+)\(", shared, re.M))
+    for base in bases:
+        made = {f"{base.symbol}_{suffix}" for suffix in TABLE_NAMES} | {base.symbol}
+        for name in sorted(made & own):
+            raise InputError(f"{base.source}: its C name {base.symbol} makes {name}, a function "
+                             "the C has of its own: give the export a prefix")
 
 
 def _memberless(base: RuleBaseC) -> str:

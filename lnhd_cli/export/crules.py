@@ -27,6 +27,10 @@ LOCALS = ("x", "mu", "s", "f", "value", "clip", "wavg", "linear_values", "fire_m
           "bisector", "maximum", "NAN")
 
 
+# what a rule base's tables and functions are called after its symbol (SYMBOL_columns, ...)
+TABLE_NAMES = ("memberships", "columns", "weights", "terms", "rules", "first", "count", "start",
+               "values", "grid", "centres", "coefficients", "constants", "eval")
+
 # defuzzifiers whose output jumps from one grid point to another: a float cannot follow them
 JUMPING = ("bisector", "mom", "som", "lom")
 
