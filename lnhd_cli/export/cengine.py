@@ -1,6 +1,6 @@
 """The C that every exported rule base shares: the AND, the firing of the output terms,
-the weighted average and the sampled defuzzifiers, as ``lnhd_cli/fuzzy/engine.py``
-computes them.
+the weighted average, the sampled defuzzifiers and the fast centroid's clip tables, as
+``lnhd_cli/fuzzy/engine.py`` computes them.
 
 Sums are numpy's pairwise sums, in numpy's order (8 accumulators on blocks of up to 128
 numbers, halves above that), so that a rule base's sums are the engine's own to the last
@@ -33,6 +33,7 @@ _PROBSUM_FLOAT = ("0", "a[k - start] = a[k - start] + c - a[k - start] * c;", ""
 
 PRELUDE = """\
 #define NEGLIGIBLE {negligible}  /* firing strengths below this count as zero (rounding dust) */
+#define EMPTY_AREA {empty}  /* an output area at or below this is no output */
 #define AT_TOP {at_top}  /* mom, som, lom: within this share of the top is at the top */
 #define HALF {half}  /* bisector: within this share of half an area counts as half */
 """
@@ -507,6 +508,91 @@ static real maximum(const struct grid *g, const struct fired *f, int which)
 }
 
 
+CLIP_TABLES = """\
+/* the engine's fast centroid (min implication with max or sum aggregation): per table, the
+   memberships of a fixed function on the grid, sorted, and the cumulated sums of m, y m and y
+   over them, so that the area and moment of the function clipped at h are two reads */
+struct clip_tables {
+    const long *size;    /* per table: its grid points above 0 */
+    const long *offset;  /* where its sorted memberships begin (its sums: offset + table) */
+    const real *m;
+    const real *cum_m;
+    const real *cum_ym;
+    const real *cum_y;
+    int n_tables;
+    const int *first;    /* max: the terms whose minimum table k holds, first[k] on */
+    const int *count;
+    const term_index *terms;
+    const real *sign;    /* inclusion-exclusion: + for an odd number of terms, - for even */
+};
+
+static void clip_sums(const struct clip_tables *c, int k, real h, real *area, real *moment)
+{
+    const real *m = c->m + c->offset[k];
+    const long sums = c->offset[k] + k, n = c->size[k];
+    long lo = 0, hi = n;
+    while (lo < hi) {  /* Python's bisect_left: the points below h */
+        long mid = (lo + hi) / 2;
+        if (m[mid] < h)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    *area = c->cum_m[sums + lo] + h * (real)(n - lo);
+    *moment = c->cum_ym[sums + lo] + h * (c->cum_y[sums + n] - c->cum_y[sums + lo]);
+}
+"""
+
+CLIP_CENTROID = {
+    "max": """\
+/* max aggregation: sum_y max_t min(level_t, term_t(y)) by inclusion-exclusion over the sets
+   of terms that overlap on the grid, as Engine.evaluate_one adds them */
+static real centroid_tables_max(const struct clip_tables *c, const struct rules *rb,
+                                const real *s)
+{
+    real level[MAX_FIRED], area = 0, moment = 0, a, mo, h;
+    int r, t, k, i;
+    for (t = 0; t < rb->n_terms; t++)
+        level[t] = 0;
+    for (r = 0; r < rb->n_rules; r++)
+        if (s[r] > level[rb->terms[r]])
+            level[rb->terms[r]] = s[r];
+    for (k = 0; k < c->n_tables; k++) {
+        const term_index *terms = c->terms + c->first[k];
+        h = level[terms[0]];
+        for (i = 1; i < c->count[k]; i++)
+            if (level[terms[i]] < h)
+                h = level[terms[i]];
+        if (h <= 0)
+            continue;
+        if (h > 1)
+            h = 1;
+        clip_sums(c, k, h, &a, &mo);
+        area += c->sign[k] * a;
+        moment += c->sign[k] * mo;
+    }
+    return area > EMPTY_AREA ? moment / area : NAN;
+}
+""",
+    "sum": """\
+/* sum aggregation: each rule's term clipped at its strength, the areas and moments added */
+static real centroid_tables_sum(const struct clip_tables *c, const struct rules *rb,
+                                const real *s)
+{
+    real area = 0, moment = 0, a, mo;
+    int r;
+    for (r = 0; r < rb->n_rules; r++)
+        if (s[r] > 0) {
+            clip_sums(c, rb->terms[r], s[r] < 1 ? s[r] : 1, &a, &mo);
+            area += a;
+            moment += mo;
+        }
+    return area > EMPTY_AREA ? moment / area : NAN;
+}
+""",
+}
+
+
 def aggregation_key(aggregation: str, implication: str) -> str:
     """The name of the aggregate function of a combination, ``max_min`` and the like."""
     return f"{aggregation}_{implication}"
@@ -527,11 +613,11 @@ def _aggregate_functions(keys: list[str], real: Real) -> str:
 
 
 def engine_source(real: Real, *, ands: set[str], wavg: bool, linear: bool, fires: set[str],
-                  aggregations: list[str], defuzzifiers: set[str]) -> str:
+                  aggregations: list[str], defuzzifiers: set[str], clips: set[str]) -> str:
     """The shared C a set of rule bases needs: their ANDs, the weighted average (and its
     Takagi-Sugeno values), how their output terms fire and their grids' aggregations and
-    defuzzifiers (``maximum`` for mom, som and lom)."""
-    parts = [PRELUDE.format(negligible=real.literal(NEGLIGIBLE),
+    defuzzifiers (``maximum`` for mom, som and lom), the fast centroids' (``max``, ``sum``)."""
+    parts = [PRELUDE.format(negligible=real.literal(NEGLIGIBLE), empty=real.literal(EMPTY_AREA),
                             at_top=real.literal(real.value(AT_TOP[real.name])),
                             half=real.literal(real.value(HALF[real.name]))), RULES]
     if wavg or ("lukasiewicz" in ands and not real.single) or "sum" in fires:
@@ -546,4 +632,6 @@ def engine_source(real: Real, *, ands: set[str], wavg: bool, linear: bool, fires
         parts += [FIRED] + [FIRE[name] for name in FIRE if name in fires]
         parts += [GRID, _aggregate_functions(aggregations, real)]
         parts += [DEFUZZIFIERS[name] for name in DEFUZZIFIERS if name in defuzzifiers]
+    if clips:
+        parts += [CLIP_TABLES] + [CLIP_CENTROID[name] for name in CLIP_CENTROID if name in clips]
     return "\n".join(parts)

@@ -80,13 +80,14 @@ def source_text(name: str, provenance: list[str], bases: list[RuleBaseC], real: 
                 f"#define MAX_INPUTS {max((b.engine.n_inputs for b in bases), default=1)}",
                 f"#define MAX_FIRED {max((b.fired_size for b in bases), default=1)}", ""]
     used = [b for b in bases if b.engine.n_rules]  # a rule base without rules needs nothing
-    aggregations = sorted({b.aggregation for b in used if b.grid})
+    sampled = [b for b in used if b.grid and not b.clip]  # on the grid: every sampled one but
+    aggregations = sorted({b.aggregation for b in sampled})  # the fast centroids in double
     helpers = set().union(*(b.helpers for b in used))
     engine = engine_source(
         real, ands={b.engine.and_norm for b in used}, wavg=any(not b.grid for b in used),
-        linear=any(b.linear for b in used), fires={b.fire for b in used if b.grid},
-        aggregations=aggregations, defuzzifiers={b.defuzzifier for b in used if b.grid}) \
-        if used else ""
+        linear=any(b.linear for b in used), fires={b.fire for b in sampled},
+        aggregations=aggregations, defuzzifiers={b.defuzzifier for b in sampled},
+        clips={b.clip for b in used if b.clip}) if used else ""
     parts = ["\n".join(prelude), cshapes.helper_sources(helpers, real), engine]
     _check_names(bases, parts[1] + parts[2])
     for base in bases:

@@ -2,9 +2,11 @@
 memberships function, its public ``NAME_eval`` and the header's account of it.
 
 Which way the output is computed is the engine's: ``wavg`` from the rules' strengths
-and each term's centre (or Takagi-Sugeno function); every other defuzzifier on the
-engine's own output grid, the terms sampled there by the engine (``Engine.term_grid``),
-stored from the first to the last point where each is above 0.
+and each term's centre (or Takagi-Sugeno function); the engine's fast centroid (min
+implication, max or sum aggregation) from its clip tables, in double (in float they would
+outweigh the grid: the grid's sum then); every other defuzzifier on the engine's own
+output grid, the terms sampled there by the engine (``Engine.term_grid``), stored from the
+first to the last point where each is above 0.
 """
 
 from __future__ import annotations
@@ -29,7 +31,8 @@ LOCALS = ("x", "mu", "s", "f", "value", "clip", "wavg", "linear_values", "fire_m
 
 # what a rule base's tables and functions are called after its symbol (SYMBOL_columns, ...)
 TABLE_NAMES = ("memberships", "columns", "weights", "terms", "rules", "first", "count", "start",
-               "values", "grid", "centres", "coefficients", "constants", "eval")
+               "values", "grid", "centres", "coefficients", "constants", "eval", "size", "offset",
+               "m", "cum_m", "cum_ym", "cum_y", "subset_terms", "sign", "tables")
 
 # defuzzifiers whose output jumps from one grid point to another: a float cannot follow them
 JUMPING = ("bisector", "mom", "som", "lom")
@@ -71,6 +74,15 @@ class RuleBaseC:
         if e.aggregation == "max":
             return "max"
         return "sum" if e.aggregation == "sum" and e.implication == "prod" else "rule"
+
+    @property
+    def clip(self) -> str | None:
+        """``max`` or ``sum`` where the engine takes its fast centroid (clip tables) and the C
+        does too: in double (in float the tables would outweigh the grid's), else None."""
+        e = self.engine
+        if self.real.single or e._fast is None:
+            return None
+        return e.aggregation
 
     @property
     def aggregation(self) -> str:
@@ -152,6 +164,8 @@ class RuleBaseC:
             return [f"/* each term's centre, its mean of maximum on the output's range */",
                     f"static const real {sym}_centres[{terms}] = "
                     f"{real.array(real.value(v) for v in e.term_centres)};"]
+        if self.clip:
+            return self._clip_tables()
         first, count, values = _supports(e.term_grid)
         start = np.concatenate([[0], np.cumsum(count)[:-1]])
         lo, hi = e.rule_base.output.range
@@ -170,6 +184,43 @@ class RuleBaseC:
                 f"{real.literal(real.value(step))}, {sym}_first, {sym}_count, {sym}_start, "
                 f"{sym}_values, {real.literal(empty)}, {aggregation_index}}};"]
 
+    def _clip_tables(self) -> list[str]:
+        """The engine's tables of its fast centroid: per subset of overlapping terms (max), or
+        per term (sum), the sorted memberships and their cumulated sums."""
+        from lnhd_cli.fuzzy.engine import _ClipTables
+
+        e, real, sym = self.engine, self.real, self.symbol
+        if self.clip == "max":
+            tables, subsets = e._subset_tables, e._subsets
+        else:  # the engine's summed path builds them from the sampled terms, as here
+            tables = _ClipTables(list(e.term_grid), e.grid)
+            subsets = [(t,) for t in range(len(e.output_terms))]
+        m, cum_m, cum_ym, cum_y, size, offset = [], [], [], [], [], []
+        for k in range(len(subsets)):
+            values, cm, cym, cy = tables.table(k)
+            offset.append(len(m))
+            size.append(len(values))
+            m += values
+            cum_m, cum_ym, cum_y = cum_m + cm, cum_ym + cym, cum_y + cy
+        first = np.concatenate([[0], np.cumsum([len(c) for c in subsets])[:-1]])
+        terms = [int(t) for c in subsets for t in c]
+        signs = [1.0 if len(c) % 2 else -1.0 for c in subsets]
+        arrays = [(f"{sym}_size", "long", size), (f"{sym}_offset", "long", offset),
+                  (f"{sym}_m", "real", m), (f"{sym}_cum_m", "real", cum_m),
+                  (f"{sym}_cum_ym", "real", cum_ym), (f"{sym}_cum_y", "real", cum_y),
+                  (f"{sym}_first", "int", first), (f"{sym}_count", "int", [len(c) for c in subsets]),
+                  (f"{sym}_subset_terms", "term_index", terms), (f"{sym}_sign", "real", signs)]
+        lines = [f"/* {comment(e.rule_base.output.name)}: the engine's fast centroid on {len(e.grid)} "
+                 f"points, {len(subsets)} tables (" + ("the sets of terms that overlap on the grid"
+                                                     if self.clip == "max" else "one per term") + ") */"]
+        for name, kind, values in arrays:
+            text = real.array(real.value(v) for v in values) if kind == "real" else integers(values)
+            lines.append(f"static const {kind} {name}[{max(len(values), 1)}] = {text};")
+        lines.append(f"static const struct clip_tables {sym}_tables = {{{sym}_size, {sym}_offset, "
+                     f"{sym}_m, {sym}_cum_m, {sym}_cum_ym, {sym}_cum_y, {len(subsets)}, {sym}_first, "
+                     f"{sym}_count, {sym}_subset_terms, {sym}_sign}};")
+        return lines
+
     def signature(self) -> str:
         args = ", ".join(f"{self.real.name} {p}" for p in self.parameters)
         return f"{self.real.name} {self.symbol}_eval({args})"
@@ -182,7 +233,7 @@ class RuleBaseC:
             unused = " ".join(f"(void){p};" for p in self.parameters)
             return f"{self.signature()}\n{{\n    {unused}\n    return NAN;  /* no rules */\n}}\n"
         lines = [f"    real x[{e.n_inputs}], mu[{e._ones_column + 1}], s[{e.n_rules}];"]
-        if self.grid:
+        if self.grid and not self.clip:
             lines.append("    struct fired f;")
         elif self.linear:
             lines.append(f"    real value[{len(e.output_terms)}];")
@@ -202,6 +253,8 @@ class RuleBaseC:
                 return [f"    linear_values(&{sym}_rules, x, {sym}_coefficients, {sym}_constants, value);",
                         f"    return wavg(&{sym}_rules, s, value);"]
             return [f"    return wavg(&{sym}_rules, s, {sym}_centres);"]
+        if self.clip:
+            return [f"    return centroid_tables_{self.clip}(&{sym}_tables, &{sym}_rules, s);"]
         fire = {"max": "fire_max", "sum": "fire_sum", "rule": "fire_rules"}[self.fire]
         call = {"mom": "maximum(&{g}, &f, 0)", "som": "maximum(&{g}, &f, 1)",
                 "lom": "maximum(&{g}, &f, 2)"}.get(self.engine.defuzzifier,
