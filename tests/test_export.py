@@ -16,7 +16,6 @@ import os
 import re
 import shutil
 import subprocess
-from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -117,29 +116,6 @@ def learned_bases() -> list[RuleBase]:
 LEARNED = [f"learned/{name}.yaml" for name in STARTS]
 
 
-@pytest.fixture(scope="module")
-def shipped_builds(tmp_path_factory):
-    bases = [load_rule_base((ROOT / p).read_text(), p) for p in SHIPPED] + learned_bases()
-    folder = tmp_path_factory.mktemp("shipped")
-    return {precision: Build(bases, SHIPPED + LEARNED, precision, folder / precision)
-            for precision in ("double", "float")}
-
-
-@lru_cache(maxsize=None)
-def _engine_outputs(index: int, rows: int) -> tuple[np.ndarray, np.ndarray]:
-    """Inputs and lnhd's outputs for shipped-or-learned rule base ``index`` (computed once for
-    both precisions)."""
-    base = _all_shipped()[index]
-    engine = Engine(base)
-    x = inputs(engine, rows, seed=index)
-    return x, engine(x)
-
-
-@lru_cache(maxsize=None)
-def _all_shipped() -> list[RuleBase]:
-    return [load_rule_base((ROOT / p).read_text(), p) for p in SHIPPED] + learned_bases()
-
-
 def test_learned_rule_bases_are_learned_and_moved():
     for base, name in zip(learned_bases(), STARTS):
         start = load_rule_base((ROOT / f"rules/start/{name}.yaml").read_text())
@@ -147,18 +123,27 @@ def test_learned_rule_bases_are_learned_and_moved():
         assert base.output.terms != start.output.terms
 
 
-@pytest.mark.parametrize("precision", ["double", "float"])
-@pytest.mark.parametrize("index", range(len(SHIPPED) + len(LEARNED)),
-                         ids=[*SHIPPED, *LEARNED])
-def test_every_shipped_and_learned_rule_base_agrees_with_lnhd(shipped_builds, index, precision):
-    build = shipped_builds[precision]
+def test_every_shipped_and_learned_rule_base_agrees_with_lnhd(tmp_path):
+    """One test for both precisions: one worker builds both and draws the engine's outputs
+    once (parametrized, the suite's workers would each do both)."""
     names = [*SHIPPED, *LEARNED]
-    rows = ROWS if names[index].startswith(("rules/start/", "learned/")) else OTHER_ROWS
-    x, expected = _engine_outputs(index, rows)
-    got = build.outputs(index, x)
-    assert len(got) == rows
-    difference = agreement(build.bases[index], x, expected, got)
-    assert difference <= TOLERANCE[precision], difference
+    bases = [load_rule_base((ROOT / p).read_text(), p) for p in SHIPPED] + learned_bases()
+    builds = {precision: Build(bases, names, precision, tmp_path / precision)
+              for precision in ("double", "float")}
+    found, wrong = {}, []
+    for k, (name, base) in enumerate(zip(names, bases)):
+        rows = ROWS if name.startswith(("rules/start/", "learned/")) else OTHER_ROWS
+        engine = Engine(base)
+        x = inputs(engine, rows, seed=k)
+        expected = engine(x)
+        for precision, build in builds.items():
+            got = build.outputs(k, x)
+            assert len(got) == rows, name
+            found[name, precision] = agreement(base, x, expected, got)
+            if found[name, precision] > TOLERANCE[precision]:
+                wrong.append(f"{name} ({precision}): {found[name, precision]:.2g}")
+    assert not wrong, wrong
+    assert len(found) == 2 * len(names) == 2 * 28
 
 
 # ----------------------------------------------------------------------------- every shape and operator
@@ -233,16 +218,16 @@ def operator_bases() -> list[RuleBase]:
     return bases
 
 
-@pytest.fixture(scope="module")
-def operator_builds(tmp_path_factory):
+@pytest.fixture(scope="module", params=["double", "float"])
+def operator_build(request, tmp_path_factory):
+    """The operators' rule bases in one precision (float: those it takes), built where a test
+    of that precision runs."""
     bases = operator_bases()
-    folder = tmp_path_factory.mktemp("operators")
-    builds = {"double": Build(bases, [f"operators_{k}.yaml" for k in range(len(bases))], "double",
-                              folder / "double", FEW)}
-    singles = [b for b in bases if b.inference.defuzzifier not in SAMPLED[1:]]
-    builds["float"] = Build(singles, [f"operators_{k}.yaml" for k in range(len(singles))], "float",
-                            folder / "float", FEW)
-    return builds
+    if request.param == "float":
+        bases = [b for b in bases if b.inference.defuzzifier not in SAMPLED[1:]]
+    folder = tmp_path_factory.mktemp(f"operators_{request.param}")
+    return Build(bases, [f"operators_{k}.yaml" for k in range(len(bases))], request.param,
+                 folder, FEW)
 
 
 def test_the_operator_rule_bases_cover_every_shape_and_operator():
@@ -263,9 +248,8 @@ def test_the_operator_rule_bases_cover_every_shape_and_operator():
     assert any(len(r.antecedent) < len(b.inputs) for b in bases for r in b.rules)
 
 
-@pytest.mark.parametrize("precision", ["double", "float"])
-def test_every_shape_and_operator_agrees_with_lnhd(operator_builds, precision):
-    build = operator_builds[precision]
+def test_every_shape_and_operator_agrees_with_lnhd(operator_build):
+    build, precision = operator_build, operator_build.precision
     worst, grid = {}, 0
     for k, base in enumerate(build.bases):
         engine = Engine(base)
