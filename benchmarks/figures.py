@@ -6,7 +6,8 @@
 
 ``biped``: ``lnhd simulate`` of the shipped scenarios default, payload and push with each
 controller the README compares (no control, the demonstrator, the expert's error maps, all
-six expert rule bases, the default start), ZMP RMS error after the settle.
+six expert rule bases, the default start), each from the perturbed starts 0 to 9
+(``--perturb``): the mean ZMP RMS error after the settle and its range.
 ``training``: the two ``lnhd train`` runs docs/learning.md describes: random rules that
 fall on push.yaml, and the names of the expert's gait-phase rules after learning.
 
@@ -54,16 +55,32 @@ def simulate(scenario: str, options: list[str], out: Path) -> dict:
     return json.loads((out / "metrics.json").read_text())
 
 
+PERTURBED = 10  # walks per cell: perturbed starts 0 .. PERTURBED - 1 (lnhd simulate --perturb)
+
+
+def _cell(walks: list[dict]) -> str:
+    """``mean x / mean y (range x / range y)`` over a cell's walks, mm."""
+    from lnhd_cli.learning.measures import spread
+
+    sx, sy = (spread([1000 * m[k] for m in walks]) for k in ("zmp_rms_x_m", "zmp_rms_y_m"))
+    return (f"{sx['mean']:.1f} / {sy['mean']:.1f} ({sx['high'] - sx['low']:.1f} / "
+            f"{sy['high'] - sy['low']:.1f})")
+
+
 def biped_blocks() -> list[Block]:
     """The README's table of controllers on the shipped scenarios, and what the walks did."""
+    from concurrent.futures import ThreadPoolExecutor
+
     rows, walks = [], []
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, ThreadPoolExecutor(max_workers=2) as pool:
         for scenario, label in SCENARIOS.items():
             cells = []
             for k, (options, _) in enumerate(CONTROLLERS.values()):
-                m = simulate(scenario, options, Path(tmp) / f"{scenario}-{k}")
-                walks.append(m)
-                cells.append(f"{1000 * m['zmp_rms_x_m']:.1f} / {1000 * m['zmp_rms_y_m']:.1f}")
+                cell = list(pool.map(lambda p: simulate(scenario, [*options, "--perturb", str(p)],
+                                                        Path(tmp) / f"{scenario}-{k}-{p}"),
+                                     range(PERTURBED)))
+                walks += cell
+                cells.append(_cell(cell))
             rows.append(f"| {label} | " + " | ".join(cells) + " |")
     table = ["| scenario | " + " | ".join(CONTROLLERS) + " |",
              "| --- |" + " --- |" * len(CONTROLLERS), *rows]
@@ -72,7 +89,10 @@ def biped_blocks() -> list[Block]:
     note = (f"{'No run fell' if not fell else f'{fell} of {len(walks)} runs fell'}; "
             f"{'every run took all its steps' if not short else f'{short} runs took fewer steps than planned'} "
             f"({walks[0]['steps_planned']}).")
-    legend = "Columns: " + "; ".join(f"{name}: {said}" for name, (_, said) in CONTROLLERS.items())
+    legend = ("ZMP RMS error sagittal / frontal (mm): the mean over the walks from the perturbed "
+              f"starts 0 to {PERTURBED - 1} (`--perturb K`, the spawn pose tilted by about 1e-9 rad), "
+              "in brackets their range (largest - smallest); perturbed start 0 is `lnhd simulate`'s "
+              "own. Columns: " + "; ".join(f"{name}: {said}" for name, (_, said) in CONTROLLERS.items()))
     return [Block("table", "\n".join(table) + "\n\n" + legend + ". " + note)]
 
 

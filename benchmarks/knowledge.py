@@ -89,7 +89,7 @@ def error_map_texts() -> list[str]:
     return [(ROOT / f"rules/start/{n}.yaml").read_text() for n in ("sagittal", "frontal")]
 
 
-def walk_split(bases, scenario, seed=None) -> dict:
+def walk_split(bases, scenario, seed=None, perturbation=0) -> dict:
     """A walk without exploration: ZMP RMS (mm) over all scored ticks, while standing
     (phase -1) and while walking, the standing share of the scored time, the fall."""
     from lnhd_cli.learning.measures import phase_split
@@ -97,7 +97,7 @@ def walk_split(bases, scenario, seed=None) -> dict:
     from lnhd_cli.robot.gait import SETTLE
     from lnhd_cli.robot.simulate import walk
 
-    walker, ticks = walk(scenario, FuzzyController(bases), seed=seed)
+    walker, ticks = walk(scenario, FuzzyController(bases), seed=seed, perturbation=perturbation)
     split = phase_split(ticks, SETTLE)
     metrics = walker.metrics()
     after = [o for o, _ in ticks][1:]
@@ -123,21 +123,30 @@ def run(job: dict) -> dict:
     trainer = Trainer(rule_bases(job["texts"]), scenario, feedback="fuzzy", evaluation=evaluation,
                       init=job["init"], learn=job["learn"], seed=job["seed"],
                       trials=job["walks"], learner=job.get("learner", "garic"),
-                      settings=job.get("settings")).fit()
+                      settings=job.get("settings"), perturbation=job["seed"]).fit()
     out = {k: job[k] for k in ("start", "task", "seed")}
     out["curve"] = [{"x_mm": None if r["zmp_rms_x_m"] is None else 1000 * r["zmp_rms_x_m"],
                      "y_mm": None if r["zmp_rms_y_m"] is None else 1000 * r["zmp_rms_y_m"],
                      "explored": r["explored"], "fell": r["fell"]} for r in trainer.curve_]
     if job.get("final_split"):
-        out["final"] = walk_split(trainer.learned_rule_bases_, scenario)
+        out["final"] = walk_split(trainer.learned_rule_bases_, scenario, perturbation=job["seed"])
     if job.get("keep_rules"):
         out["learned"] = [b.to_yaml() for b in trainer.learned_rule_bases_]
     return out
 
 
-def reference(task: str) -> dict:
-    """The error-map UFRB's walk on the task (the target's base)."""
-    return walk_split(rule_bases(error_map_texts()), load_task(task))
+def reference(task: str, seeds: int = 10) -> dict:
+    """The error-map UFRB on the task (the target's base): the mean of its walks on walk
+    seeds 0 .. seeds - 1 (the task's noise seed plus k, the perturbed start k), as the
+    pipeline's; ``walks`` holds each."""
+    scene = load_task(task)
+    bases = rule_bases(error_map_texts())
+    walked = [walk_split(bases, scene, seed=scene.seed + k, perturbation=k) for k in range(seeds)]
+    mean = {key: [float(np.mean([w[key][i] for w in walked])) for i in (0, 1)]
+            for key in ("all_mm", "standing_mm", "walking_mm", "metrics_mm")
+            if all(w[key] is not None and None not in w[key] for w in walked)}
+    return {**walked[0], **mean, "standing_share": float(np.mean([w["standing_share"] for w in walked])),
+            "fell": any(w["fell"] for w in walked), "walks": walked}
 
 
 # ----------------------------------------------------------------------------- measures
@@ -172,7 +181,7 @@ def cmd_learn(args) -> None:
              "learner": args.learner, "settings": parse_settings(args.set)}
             for t, scene in tasks.items() for s in starts for seed in range(args.seeds)]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        refs = dict(zip(tasks, pool.map(reference, list(tasks))))
+        refs = dict(zip(tasks, pool.map(reference, list(tasks), [args.seeds] * len(tasks))))
         results = []
         for i, r in enumerate(pool.map(run, jobs), 1):
             results.append(r)
@@ -417,9 +426,10 @@ def transfer_run(job: dict) -> dict:
     evaluation = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
     trainer = Trainer(rule_bases(job["texts"]), scenario, feedback="fuzzy", evaluation=evaluation,
                       learn="phase", seed=job["seed"], trials=job["walks"], learner=job["learner"],
-                      settings=job["settings"]).fit()
-    walks = {t: walk_split(trainer.learned_rule_bases_, Scenario.model_validate(s))
-             for t, s in job["tasks"].items()}
+                      settings=job["settings"], perturbation=job["seed"]).fit()
+    scenes = {t: Scenario.model_validate(s) for t, s in job["tasks"].items()}
+    walks = {t: walk_split(trainer.learned_rule_bases_, scene, seed=scene.seed + job["seed"],
+                           perturbation=job["seed"]) for t, scene in scenes.items()}
     return {"seed": job["seed"], "kept_trial": trainer.kept_trial_, "walks": walks,
             "changed": [a.to_yaml() != b.to_yaml() for a, b in
                         zip(trainer.learned_rule_bases_, trainer.initial_rule_bases_)]}
@@ -439,7 +449,7 @@ def cmd_transfer(args) -> None:
              "walks": args.walks, "learner": args.learner, "settings": parse_settings(args.set),
              "tasks": {t: s.model_dump() for t, s in tasks.items()}} for seed in range(args.seeds)]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        refs = dict(zip(tasks, pool.map(reference, list(tasks))))
+        refs = dict(zip(tasks, pool.map(reference, list(tasks), [args.seeds] * len(tasks))))
         befores = dict(zip(tasks, pool.map(walk_split, [rule_bases(start["texts"])] * len(tasks),
                                            list(tasks.values()))))
         results = list(pool.map(transfer_run, jobs))

@@ -41,13 +41,46 @@ def lnhd(*args) -> None:
                    cwd=ROOT)
 
 
-def walk(scenario: Path, controller: str, out: Path) -> dict:
-    lnhd("simulate", "--controller", controller, "--scenario", scenario, "--out", out)
+def walk(scenario: Path, controller: str, out: Path, perturb: int = 0) -> dict:
+    lnhd("simulate", "--controller", controller, "--scenario", scenario, "--perturb", perturb,
+         "--out", out)
     return json.loads((out / "metrics.json").read_text())
+
+
+def walks(scenario: Path, controller: str, out: Path, count: int) -> list[dict]:
+    """``count`` walks, from the perturbed starts 0 .. count - 1 (two at a time)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return list(pool.map(lambda k: walk(scenario, controller, out.with_name(f"{out.name}-{k}"), k),
+                             range(count)))
 
 
 def mm(metrics: dict) -> str:
     return f"{1000 * metrics['zmp_rms_x_m']:.1f} / {1000 * metrics['zmp_rms_y_m']:.1f}"
+
+
+def mean_mm(walked: list[dict]) -> str:
+    """The mean over some walks, sagittal / frontal, and the range in brackets (mm)."""
+    sys.path.insert(0, str(ROOT))
+    from lnhd_cli.learning.measures import spread
+
+    sx, sy = (spread([1000 * m[k] for m in walked]) for k in ("zmp_rms_x_m", "zmp_rms_y_m"))
+    return (f"{sx['mean']:.1f} / {sy['mean']:.1f} ({sx['high'] - sx['low']:.1f} / "
+            f"{sy['high'] - sy['low']:.1f})")
+
+
+def below(start: list[dict], bare: list[dict]) -> list[str]:
+    """Per plane: the start against no control over the same perturbed starts, paired
+    (``lower``, ``higher`` or no measurable difference: the 95 % bootstrap interval)."""
+    import numpy as np
+
+    sys.path.insert(0, str(ROOT))
+    from lnhd_cli.learning.measures import bootstrap_difference, verdict
+
+    rng = np.random.default_rng(0)
+    return [verdict(*bootstrap_difference([m[k] for m in start], [m[k] for m in bare], rng)[1:])
+            for k in ("zmp_rms_x_m", "zmp_rms_y_m")]
 
 
 def scenario(name: str, kind: str) -> Path:
@@ -99,8 +132,8 @@ def robot_files(name: str) -> list[str]:
 
 
 def measure(name: str, seeds: list[int], args, out: Path) -> dict:
-    start = walk(scenario(name, "default"), "fuzzy", out / f"{name}-start")
-    bare = walk(scenario(name, "default"), "none", out / f"{name}-none")
+    start = walks(scenario(name, "default"), "fuzzy", out / f"{name}-start", args.perturbed)
+    bare = walks(scenario(name, "default"), "none", out / f"{name}-none", args.perturbed)
     runs = [train(name, seed, args, out) for seed in seeds]
     return {"start": start, "bare": bare, "runs": runs,
             "changes": [change(b, a) for b, a, _ in runs]}
@@ -109,9 +142,11 @@ def measure(name: str, seeds: list[int], args, out: Path) -> dict:
 def row(name: str, m: dict, seeds: list[int]) -> str:
     before, after, reward = m["runs"][0]
     start, changes = m["start"], m["changes"]
-    text = (f"| {DESCRIPTIONS[name]} | {mm(start)} | {mm(m['bare'])} | {start['steps_taken']}, "
-            f"{'fell' if start['fell'] else 'no'} | {mm(before)} | {mm(after)} | "
-            f"{percent(changes[0])} | {reward[0]:.2f} to {reward[1]:.2f} |")
+    steps = min(w["steps_taken"] for w in start)
+    fell = sum(w["fell"] for w in start)
+    text = (f"| {DESCRIPTIONS[name]} | {mean_mm(start)} | {mean_mm(m['bare'])} | "
+            f"{' / '.join(below(start, m['bare']))} | {steps}, {f'{fell} fell' if fell else 'no'} | "
+            f"{mm(before)} | {mm(after)} | {percent(changes[0])} | {reward[0]:.2f} to {reward[1]:.2f} |")
     if len(seeds) > 1:
         text += "".join(f" {percent(c)} |" for c in changes)
         text += f" {percent(sum(c[k] for c in changes) / len(changes) for k in (0, 1))} |"
@@ -120,22 +155,23 @@ def row(name: str, m: dict, seeds: list[int]) -> str:
 
 def header(args, seeds: list[int]) -> list[str]:
     more = "".join(f" seed {s} |" for s in seeds) + " mean |" if len(seeds) > 1 else ""
-    return ["| robot | start, default walk | no control | steps, fell | RL start (payload) | "
-            f"after {args.trials} walks | change, seed {seeds[0]} | reinforcement, seed "
-            f"{seeds[0]} |{more}", "| --- " * (8 + (len(seeds) + 1 if len(seeds) > 1 else 0)) + "|"]
+    return ["| robot | start, default walk | no control | start against no control | steps, fell | "
+            f"RL start (payload) | after {args.trials} walks | change, seed {seeds[0]} | "
+            f"reinforcement, seed {seeds[0]} |{more}",
+            "| --- " * (9 + (len(seeds) + 1 if len(seeds) > 1 else 0)) + "|"]
 
 
 def notes(found: dict[str, dict], seeds: list[int]) -> str:
     """What the table says against the goals: falls, the start against no control, a quarter."""
-    below = [n for n, m in found.items() if all(
-        m["start"][k] < m["bare"][k] for k in ("zmp_rms_x_m", "zmp_rms_y_m"))]
-    fell = [n for n, m in found.items() if m["start"]["fell"]]
+    lower = [n for n, m in found.items() if below(m["start"], m["bare"]) == ["lower", "lower"]]
+    fell = [n for n, m in found.items() if any(w["fell"] for w in m["start"])]
     quarter = [n for n, m in found.items() if max(m["changes"][0]) <= -25]
     short = {n: m["changes"][0][0] for n, m in found.items() if n not in quarter}
     text = (f"The start walked the default scenario {'without a fall' if not fell else 'and fell'} "
             f"on {len(found) - len(fell)} of {len(found)} robots"
-            f"{' (fell: ' + ', '.join(fell) + ')' if fell else ''}, below no control in both "
-            f"planes on {len(below)} of them. Learning cut the error by at least a quarter in both "
+            f"{' (fell: ' + ', '.join(fell) + ')' if fell else ''} (every perturbed start), below "
+            f"no control in both planes by more than the interval on {len(lower)} of them"
+            f"{' (' + ', '.join(lower) + ')' if lower else ''}. Learning cut the error by at least a quarter in both "
             f"planes with seed {seeds[0]} on {', '.join(quarter) or 'none'}")
     if short:
         text += (f", not on {', '.join(short)} (sagittal {min(short.values()):+.0f} % to "
@@ -147,6 +183,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot", action="append", default=None, choices=ROBOTS + MORE)
     parser.add_argument("--trials", type=int, default=25)
+    parser.add_argument("--perturbed", type=int, default=10, help="walks of the default scenario "
+                        "per controller, from the perturbed starts 0 .. N-1 (lnhd simulate --perturb)")
     parser.add_argument("--seed", action="append", type=int, default=None)
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     parser.add_argument("--out", default="runs/robots")
@@ -175,15 +213,19 @@ def write_robot_results(args, seeds: list[int], lines: list[str], said: str) -> 
     command = " ".join(["python benchmarks/robots.py", *(f"--robot {r}" for r in robots),
                         *(f"--seed {s}" for s in seeds), *(f"--set {k}" for k in args.set),
                         *([f"--trials {args.trials}"] if args.trials != 25 else []),
+                        *([f"--perturbed {args.perturbed}"] if args.perturbed != 10 else []),
                         "--results", args.results])
     write_results(args.results, "robots", command, [Block("table", "\n".join(lines)),
                                                     Block("notes", said)],
-                  options={"robots": robots, "seeds": seeds, "set": args.set, "trials": args.trials},
+                  options={"robots": robots, "seeds": seeds, "set": args.set, "trials": args.trials,
+                           "perturbed": args.perturbed},
                   sources=["benchmarks/robots.py", *(f for r in robots for f in robot_files(r))],
                   title="The start and learning on robots lnhd has not seen",
                   intro="ZMP RMS error in mm, sagittal / frontal: `lnhd simulate` of each "
                         "robot's default scenario with the start made for it and with "
-                        "`--controller none`, and `lnhd train` on its payload scenario (each "
+                        f"`--controller none`, each from the perturbed starts 0 to {args.perturbed - 1} "
+                        "(`--perturb`; the mean, and the range in brackets; against: the paired "
+                        "difference's 95 % bootstrap interval), and `lnhd train` on its payload scenario (each "
                         "seed's change, and their mean); reinforcement: the mean fuzzy "
                         "evaluation of the first and the kept walk.")
 

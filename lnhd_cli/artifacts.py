@@ -408,9 +408,11 @@ def write_json(path: str | Path, data) -> None:
 
 
 def write_manifest(out_dir: str | Path, *, command: list[str], inputs: dict[str, str],
-                   outputs: list[str], seed: int | None, walk_seed: int | None = None) -> None:
+                   outputs: list[str], seed: int | None, walk_seed: int | None = None,
+                   perturbation: int | None = None) -> None:
     """manifest.json: command line, versions, seed, SHA-256 of inputs and outputs; with
-    ``walk_seed``, the seed of the walks' sensor noise (``lnhd train``'s scenario seed).
+    ``walk_seed``, the seed of the walks' sensor noise (``lnhd train``'s scenario seed); with
+    ``perturbation``, which perturbed start the walk had (``lnhd simulate --perturb``).
 
     ``inputs`` maps a role to a file path; ``outputs`` are names inside ``out_dir``.
     """
@@ -426,5 +428,7 @@ def write_manifest(out_dir: str | Path, *, command: list[str], inputs: dict[str,
     }
     if walk_seed is not None:
         manifest["walk_seed"] = walk_seed
+    if perturbation is not None:
+        manifest["perturbation"] = perturbation
     write_json(out_dir / "manifest.json", manifest)
 

@@ -655,6 +655,9 @@ def simulate(
                                            "a short straight walk on flat ground)."),
     controller: str = typer.Option("fuzzy", "--controller", help="fuzzy, none or demo."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Overrides the scenario's seed."),
+    perturb: int = typer.Option(0, "--perturb", help="Which perturbed start (the spawn pose "
+                                "tilted by about 1e-9 rad, docs/biped.md): walk 0 to 9 to see "
+                                "how far a figure moves."),
     out: str = typer.Option(..., "--out", help="Folder for trajectory.csv, metrics.json, "
                             "zmp.png, manifest.json."),
     record_dd: Optional[str] = typer.Option(None, "--record-dd", help="Write the ticks as a DD "
@@ -684,6 +687,7 @@ def simulate(
     options.refuse("--rules", f"is used only by --controller fuzzy, not {controller}",
                    when=bool(rules) and controller != "fuzzy")
     options.seed(seed)
+    options.seed(perturb, "--perturb")
     check_outputs({"--record-dd": record_dd, "--record-id": record_id}, folder=out,
                   folder_files=["trajectory.csv", "metrics.json", "zmp.png", "manifest.json"])
     _single_stdin(rules + ([scenario] if scenario else []))
@@ -694,10 +698,11 @@ def simulate(
     control = make_controller(controller, rule_bases, scale=_robot_scale(scene))
     out_dir = check_out_dir(out)
     with console.progress("walking", scene.duration * scene.control_rate) as advance:
-        walker, ticks = walk(scene, control, seed=seed, advance=advance)
+        walker, ticks = walk(scene, control, seed=seed, advance=advance, perturbation=perturb)
     label = {"fuzzy": "fuzzy rules", "none": "no controller", "demo": "demonstrator"}[controller]
     metrics = write_run(out_dir, walker, label, f"ZMP, controller {controller}")
-    source = f"lnhd simulate --controller {controller}, seed {walker.seed}"
+    source = f"lnhd simulate --controller {controller}, seed {walker.seed}" + (
+        f", perturbed start {perturb}" if perturb else "")
     record_logs(ticks, dd=record_dd, id_=record_id, source=source)
     inputs = {"robot": scene.robot}
     if scenario and scenario != "-":
@@ -706,7 +711,8 @@ def simulate(
         if path != "-":
             inputs[f"rules_{k + 1}"] = path
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
-                   outputs=["trajectory.csv", "metrics.json", "zmp.png"], seed=walker.seed)
+                   outputs=["trajectory.csv", "metrics.json", "zmp.png"], seed=walker.seed,
+                   perturbation=perturb)
     console.message(summary(metrics))
     if fail_on_fall and metrics["fell"]:
         raise WorkError(f"the robot fell at {metrics['fall_time_s']:.2f} s: {metrics['fall_reason']}")

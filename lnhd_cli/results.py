@@ -53,7 +53,8 @@ HEADER = re.compile(r"^<!-- lnhd results: (?P<name>[\w.-]+); command: (?P<comman
                     r"fingerprint: (?P<fingerprint>[0-9a-f]{64}) -->$")
 PARTS = re.compile(r"^<!-- fingerprint of: probe (?P<probe>[a-z]+ [0-9a-f]+(, [a-z]+ [0-9a-f]+)*); "
                    r"inputs (?P<inputs>[0-9a-f]+|none); "
-                   r"sources (?P<sources>.*?); options (?P<options>\{.*\}) -->$")
+                   r"sources (?P<sources>.*?); options (?P<options>\{.*\})"
+                   r"(; platform (?P<platform>[0-9a-f]+))? -->$")
 BLOCK = re.compile(r"^<!-- block: (?P<id>[\w.-]+)(?P<machine>; machine)? -->$")
 BLOCK_END = "<!-- /block -->"
 QUOTE = re.compile(r"^<!-- quote: (?P<path>[\w./-]+\.md)#(?P<id>[\w.-]+) -->$")
@@ -171,6 +172,72 @@ def probe(kind: str) -> str:
     return hashlib.sha256("\n".join(PROBES[kind]()).encode()).hexdigest()
 
 
+# the probe's parts that walk, and so rest on the platform's bits as well as on lnhd's code
+SIMULATED = ("walks", "training")
+
+
+@functools.lru_cache(maxsize=1)
+def platform() -> str:
+    """The digest of what this machine computes below lnhd, none of lnhd's code in it: the C
+    library's mathematics (glibc picks FMA versions where the CPU has FMA), numpy's
+    elementwise arithmetic and reductions, and a PyBullet world (a box on two jointed feet,
+    dropped and driven for 2 s). Two machines with one platform digest walk lnhd's walks bit
+    for bit; on another one the walks (and :data:`SIMULATED`) cannot be checked bit for bit,
+    only at the precision their sensitivity allows (see docs/biped.md,
+    "Same walks on every machine"). BLAS is not in it: nothing on a walk's path calls it
+    (lnhd_cli/numerics.py)."""
+    import math
+    import struct
+
+    import numpy as np
+
+    from lnhd_cli.robot.bullet import pybullet
+
+    digest = hashlib.sha256()
+    xs = [((k * 7919) % 20011) / 997.0 - 10.0 for k in range(2000)]
+    for function in (math.sin, math.cos, math.tan, math.atan, math.exp):
+        digest.update(struct.pack(f"{len(xs)}d", *map(function, xs)))
+    for values in ([math.atan2(x, 1.5) for x in xs], [math.acos(x / 11.0) for x in xs],
+                   [math.log1p(abs(x)) for x in xs], [math.sqrt(abs(x)) for x in xs]):
+        digest.update(struct.pack(f"{len(xs)}d", *values))
+    table = np.array(xs).reshape(40, 50)
+    for values in (table.sum(axis=0), table.sum(axis=1), (table * table).sum(axis=1),
+                   np.cumsum(table, axis=1), np.interp(np.linspace(-12, 12, 301),
+                                                       np.sort(table[0]), table[1]),
+                   np.hypot(table[0], table[1])):
+        digest.update(np.ascontiguousarray(values, dtype=float).tobytes())
+    p = pybullet()
+    cid = p.connect(p.DIRECT)
+    try:
+        p.setPhysicsEngineParameter(fixedTimeStep=1 / 240, deterministicOverlappingPairs=1,
+                                    physicsClientId=cid)
+        p.setGravity(0, 0, -9.81, physicsClientId=cid)
+        ground = p.createMultiBody(0, p.createCollisionShape(p.GEOM_PLANE, physicsClientId=cid),
+                                   physicsClientId=cid)
+        body = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.1, 0.08, 0.05], physicsClientId=cid)
+        foot = p.createCollisionShape(p.GEOM_BOX, halfExtents=[0.06, 0.03, 0.01], physicsClientId=cid)
+        box = p.createMultiBody(
+            2.0, body, basePosition=[0, 0, 0.2], linkMasses=[0.3, 0.3],
+            linkCollisionShapeIndices=[foot, foot], linkVisualShapeIndices=[-1, -1],
+            linkPositions=[[0, 0.05, -0.12], [0, -0.05, -0.12]], linkOrientations=[[0, 0, 0, 1]] * 2,
+            linkInertialFramePositions=[[0, 0, 0]] * 2,
+            linkInertialFrameOrientations=[[0, 0, 0, 1]] * 2, linkParentIndices=[0, 0],
+            linkJointTypes=[p.JOINT_REVOLUTE] * 2, linkJointAxis=[[0, 1, 0], [1, 0, 0]],
+            physicsClientId=cid)
+        for k in range(480):
+            p.setJointMotorControlArray(box, [0, 1], p.POSITION_CONTROL, targetPositions=[
+                0.2 * math.sin(k / 30.0), 0.1 * math.cos(k / 20.0)], forces=[5.0, 5.0],
+                physicsClientId=cid)
+            p.stepSimulation(physicsClientId=cid)
+            position, orientation = p.getBasePositionAndOrientation(box, physicsClientId=cid)
+            digest.update(struct.pack("7d", *position, *orientation))
+            for c in p.getContactPoints(box, ground, physicsClientId=cid):
+                digest.update(struct.pack("4d", c[9], *c[6]))
+    finally:
+        p.disconnect(physicsClientId=cid)
+    return digest.hexdigest()
+
+
 @functools.lru_cache(maxsize=1)
 def inputs_digest() -> str:
     """The digest of every shipped input (rules/, data/, robots/, sweeps/), names and bytes."""
@@ -211,6 +278,9 @@ class Fingerprint:
     inputs: str  # "none" where the figures read no shipped file
     sources: dict[str, str]  # path -> digest
     options: str  # canonical JSON
+    # the platform the probe ran on (:func:`platform`); not in ``value``: the same code has one
+    # fingerprint, and where the platform differs only the simulated parts cannot be compared
+    platform: str = ""
 
     @property
     def value(self) -> str:
@@ -222,7 +292,7 @@ class Fingerprint:
         sources = ", ".join(f"{p} {d[:12]}" for p, d in self.sources.items())
         probe = ", ".join(f"{k} {d[:12]}" for k, d in self.probe.items())
         return (f"<!-- fingerprint of: probe {probe}; inputs {self.inputs[:12]}; "
-                f"sources {sources}; options {self.options} -->")
+                f"sources {sources}; options {self.options}; platform {self.platform[:12]} -->")
 
 
 def fingerprint(options: dict, sources: list[str], probes: tuple[str, ...] = tuple(PROBES),
@@ -235,7 +305,8 @@ def fingerprint(options: dict, sources: list[str], probes: tuple[str, ...] = tup
     if unknown or not probes:
         raise ValueError(f"probes must be some of {', '.join(PROBES)}, not {sorted(unknown)}")
     return Fingerprint({kind: probe(kind) for kind in probes}, inputs_digest() if inputs else "none",
-                       {p: source_digest(p) for p in sources}, canonical_options(options))
+                       {p: source_digest(p) for p in sources}, canonical_options(options),
+                       platform())
 
 
 # ----------------------------------------------------------------------------- writing
@@ -286,6 +357,7 @@ class Results:
     sources: dict[str, str]  # path -> digest prefix
     options: dict
     blocks: dict[str, Block] = field(default_factory=dict)
+    platform: str = ""  # digest prefix; "" in a file written before platforms were recorded
 
 
 def _inner(lines: list[str]) -> str:
@@ -308,7 +380,7 @@ def read_results(text: str, file: str = "<results>") -> Results:
     results = Results(head["name"], head["command"], head["fingerprint"],
                       dict(item.split(" ") for item in parts["probe"].split(", ")), parts["inputs"],
                       sources,
-                      json.loads(parts["options"]))
+                      json.loads(parts["options"]), platform=parts["platform"] or "")
     opened, start = None, 0
     for number, line in enumerate(lines, 1):
         if (match := BLOCK.match(line)) is not None:
@@ -376,22 +448,44 @@ def regions(text: str, file: str = "<doc>") -> list[Region]:
 REFRESH = "python -m lnhd_cli.results refresh"
 
 
+def other_platform(results: Results) -> bool:
+    """Was ``results`` made on another platform than this machine's (:func:`platform`)? A file
+    that records none was made before platforms were recorded: on this machine's, as far as
+    anyone can tell."""
+    return bool(results.platform) and not platform().startswith(results.platform)
+
+
+def not_checked_here(results: Results) -> list[str]:
+    """The parts of ``results``' fingerprint this machine cannot check bit for bit: the
+    simulated ones where it was made on another platform."""
+    return [kind for kind in results.probe if kind in SIMULATED] if other_platform(results) else []
+
+
 def stale_parts(results: Results) -> list[str]:
     """What differs between the code that wrote ``results`` and the current code: empty when
-    the fingerprint is the current code's."""
+    the fingerprint is the current code's (on another platform: each part it can check)."""
     unknown = set(results.probe) - set(PROBES)
     if unknown:
         return [f"the probe's parts {', '.join(sorted(unknown))} (they no longer exist)"]
-    now = fingerprint(results.options, list(results.sources), tuple(results.probe),
-                      results.inputs != "none")
-    if now.value == results.fingerprint:
-        return []
+    skipped = set(not_checked_here(results))
+    if skipped:  # the whole fingerprint cannot be recomputed here: its parts are the check
+        probes = {kind: probe(kind) for kind in results.probe if kind not in skipped}
+        inputs = inputs_digest() if results.inputs != "none" else "none"
+        sources = {path: source_digest(path) for path in results.sources}
+    else:
+        now = fingerprint(results.options, list(results.sources), tuple(results.probe),
+                          results.inputs != "none")
+        if now.value == results.fingerprint:
+            return []
+        probes, inputs, sources = now.probe, now.inputs, now.sources
     differ = [f"the probe's {kind} ({PROBE_SAYS[kind]})" for kind, old in results.probe.items()
-              if not now.probe[kind].startswith(old)]
-    differ += ["the shipped inputs (rules/, data/, robots/, sweeps/)"] if not now.inputs.startswith(
+              if kind in probes and not probes[kind].startswith(old)]
+    differ += ["the shipped inputs (rules/, data/, robots/, sweeps/)"] if not inputs.startswith(
         results.inputs) else []
     differ += [f"the source of {path}" for path, old in results.sources.items()
-               if not now.sources[path].startswith(old)]
+               if not sources[path].startswith(old)]
+    if skipped:
+        return differ
     return differ or ["the fingerprint (the header was edited)"]
 
 
@@ -406,6 +500,88 @@ def check_results_file(path: Path, shown: str) -> list[str]:
             if results.command.startswith("lnhd ") else "")
     return [f"{shown}: its figures are not what the current code gives ({'; '.join(differ)} "
             f"changed): remake it with `{results.command}`{copy}, then run `{REFRESH}`"]
+
+
+PLATFORM_FILE = f"{RESULTS_FOLDER}/platform.md"  # the platform the committed figures were made on
+
+
+def reference_platform(root: Path) -> str | None:
+    """The platform digest (prefix) the committed figures and logs were made on: the one
+    ``docs/results/platform.md`` records; None where there is none."""
+    path = root / PLATFORM_FILE
+    if not path.is_file():
+        return None
+    return read_results(path.read_text(), PLATFORM_FILE).platform or None
+
+
+def on_reference_platform(root: Path) -> bool:
+    """Does this machine compute what the machine that made the committed figures computed
+    (:func:`platform`)? Only then can a walk be checked bit for bit."""
+    reference = reference_platform(root)
+    return reference is None or platform().startswith(reference)
+
+
+def platform_report() -> str:
+    """The platform as people read it: the digest and what makes it (CPU, FMA, C library,
+    versions)."""
+    import platform as host
+
+    import numpy
+
+    flags = model = ""
+    try:
+        lines = Path("/proc/cpuinfo").read_text().splitlines()
+        flags = next((line for line in lines if line.startswith(("flags", "Features"))), "")
+        model = next((line.split(":", 1)[1].strip() for line in lines
+                      if line.startswith("model name")), "")
+    except OSError:
+        pass
+    fma = "yes" if " fma" in flags or " asimd" in flags else "no" if flags else "unknown"
+    try:
+        from importlib.metadata import version
+
+        bullet = version("pybullet")
+    except Exception:  # an unusual install: the digest still tells
+        bullet = "unknown"
+    libc = " ".join(host.libc_ver()) or "unknown"
+    return "\n".join([
+        f"| platform | {platform()[:12]} |", "| --- | --- |",
+        f"| machine | {host.machine()} ({model or host.processor() or 'processor unknown'}) |",
+        f"| FMA in the CPU | {fma} |", f"| C library | {libc} |",
+        f"| Python | {host.python_version()} |", f"| numpy | {numpy.__version__} |",
+        f"| PyBullet | {bullet} |"])
+
+
+def platform_problems(root: Path) -> list[str]:
+    """A committed results file made on another platform than ``docs/results/platform.md``
+    records: figures of two machines mixed (walks differ from platform to platform)."""
+    reference = reference_platform(root)
+    if reference is None:
+        return []
+    problems = []
+    for path in sorted((root / RESULTS_FOLDER).glob("*.md")):
+        shown = path.relative_to(root).as_posix()
+        made_on = read_results(path.read_text(), shown).platform
+        if made_on and made_on != reference:
+            problems.append(f"{shown}: made on platform {made_on}, the other figures on {reference} "
+                            f"({PLATFORM_FILE}): remake it on their platform, or remake them all "
+                            "on this one")
+    return problems
+
+
+def not_checked(root: Path) -> list[str]:
+    """What the repository check could not check on this machine: per results file made on
+    another platform, the simulated parts of its fingerprint."""
+    notes = []
+    for path in sorted((root / RESULTS_FOLDER).glob("*.md")):
+        shown = path.relative_to(root).as_posix()
+        results = read_results(path.read_text(), shown)
+        parts = not_checked_here(results)
+        if parts:
+            notes.append(f"{shown}: made on platform {results.platform}, this machine's is "
+                         f"{platform()[:12]}: its probe's {' and '.join(parts)} are not checked "
+                         "bit for bit here (the start, the engine, the inputs and the sources are)")
+    return notes
 
 
 def check_quotes(text: str, shown: str, root: Path) -> list[str]:
@@ -466,7 +642,7 @@ def check_repository(root: Path) -> list[str]:
     current code's, each quote in README.md and docs/*.md that is not its block verbatim or
     quotes a block that does not exist, and each table of measured figures there that stands
     in no quote and no unchecked region."""
-    problems = []
+    problems = platform_problems(root)
     for path in sorted((root / RESULTS_FOLDER).glob("*.md")):
         problems += check_results_file(path, path.relative_to(root).as_posix())
     for path in quoting_files(root):
@@ -511,7 +687,8 @@ def compare(fresh: Results, committed: Results) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m lnhd_cli.results refresh|check|compare ...`` (docs/cli.md, "Results files")."""
+    """``python -m lnhd_cli.results refresh|check|compare|probe|platform ...`` (docs/cli.md,
+    "Results files")."""
     import argparse
 
     from lnhd_cli.errors import LnhdError
@@ -525,6 +702,11 @@ def main(argv: list[str] | None = None) -> int:
     pair = sub.add_parser("compare", help="the blocks that differ between two results files")
     pair.add_argument("fresh")
     pair.add_argument("committed")
+    sub.add_parser("probe", help="print the probe's digests and the platform's as JSON (the same "
+                   "on every machine of one platform, whatever BLAS kernel it picks)")
+    sub.add_parser("platform", help="write the platform results file (docs/results/platform.md): "
+                   "what the committed figures were made on").add_argument(
+        "--results", default=PLATFORM_FILE, metavar="FILE")
     args = parser.parse_args(argv)
     try:
         return _act(args, Path.cwd())
@@ -534,6 +716,23 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _act(args, root: Path) -> int:
+    if args.action == "probe":
+        print(json.dumps({**{kind: probe(kind) for kind in PROBES}, "platform": platform()},
+                         indent=2))
+        return 0
+    if args.action == "platform":
+        write_results(args.results, "platform", "python -m lnhd_cli.results platform",
+                      [Block("platform", platform_report(), machine=True)], options={},
+                      sources=[], probes=("engine",), inputs=False,
+                      title="The platform the figures were made on",
+                      intro="Every results file records the platform digest of the machine that "
+                      "made it (what the C library, numpy and PyBullet compute, nothing of lnhd's); "
+                      "the committed ones were all made on this one. Walks are the same bit for "
+                      "bit on every machine with this digest, whatever BLAS kernel it picks; on "
+                      "another, the check compares what does not walk (docs/biped.md, \"Same "
+                      "walks on every machine\").")
+        print(f"{args.results}: platform {platform()[:12]}", file=sys.stderr)
+        return 0
     if args.action == "compare":
         differ = compare(read_results(Path(args.fresh).read_text(), args.fresh),
                          read_results(Path(args.committed).read_text(), args.committed))
@@ -556,6 +755,9 @@ def _act(args, root: Path) -> int:
                 problems += check_quotes(path.read_text(), name, root)
     for problem in problems:
         print(problem, file=sys.stderr)
+    if args.action == "check" and not args.files:
+        for note in not_checked(root):
+            print(f"note: {note}", file=sys.stderr)
     return 1 if problems else 0
 
 

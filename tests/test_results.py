@@ -22,10 +22,12 @@ def fake(monkeypatch, tmp_path):
     """A repository in ``tmp_path`` (README.md, docs/, docs/results/, one source file) whose
     fingerprints rest on a fake probe: ``behaviour["walks"]`` is what the code 'walks'. The
     real probe's cache is left alone."""
-    behaviour = {"walks": "10.7 10.3", "engine": "0.5"}
-    monkeypatch.setattr(results, "PROBES", {kind: None for kind in behaviour})
+    behaviour = {"walks": "10.7 10.3", "engine": "0.5", "platform": "glibc with FMA"}
+    monkeypatch.setattr(results, "PROBES", {kind: None for kind in ("walks", "engine")})
     monkeypatch.setattr(results, "probe", lambda kind: results.hashlib.sha256(
         behaviour[kind].encode()).hexdigest())
+    monkeypatch.setattr(results, "platform", lambda: results.hashlib.sha256(
+        behaviour["platform"].encode()).hexdigest())
     monkeypatch.setattr(results, "source_root", lambda: tmp_path)
     (tmp_path / SOURCE).write_text("print('figures')\n")
     (tmp_path / "docs/results").mkdir(parents=True)
@@ -174,6 +176,49 @@ def test_check_reports_a_results_file_whose_code_now_walks_otherwise(fake, tmp_p
         "with `python make.py biped`, then run `python -m lnhd_cli.results refresh`"])
 
 
+def test_figures_made_on_another_platform_are_checked_but_for_their_walks(fake, tmp_path, capsys):
+    results.write_results(tmp_path / "docs/results/biped.md", "biped", "python make.py biped",
+                          [Block("table", TABLE)], options={"seed": 0}, sources=[SOURCE],
+                          title="Figures", probes=("walks", "engine"))
+    (tmp_path / "README.md").write_text(quoting())
+    made_on = results.read_results((tmp_path / "docs/results/biped.md").read_text()).platform
+    fake["platform"], fake["walks"] = "glibc without FMA", "10.9 10.1"  # its walks: other bits
+    assert check(capsys, "docs/results/biped.md") == (0, [])
+    here = results.platform()[:12]
+    assert check(capsys) == (0, [
+        f"note: docs/results/biped.md: made on platform {made_on}, this machine's is {here}: its "
+        "probe's walks are not checked bit for bit here (the start, the engine, the inputs and "
+        "the sources are)"])
+    fake["engine"] = "0.6"  # what does not walk is still checked
+    assert check(capsys, "docs/results/biped.md") == (1, [
+        "docs/results/biped.md: its figures are not what the current code gives (the probe's "
+        "engine (a shipped rule base infers otherwise) changed): remake it with `python make.py "
+        "biped`, then run `python -m lnhd_cli.results refresh`"])
+
+
+def test_figures_of_two_platforms_mixed_are_a_problem(fake, tmp_path, capsys):
+    (tmp_path / "README.md").write_text(quoting())
+    results.main(["platform"])
+    capsys.readouterr()
+    reference = results.reference_platform(tmp_path)
+    assert reference == results.platform()[:12] and results.on_reference_platform(tmp_path)
+    fake["platform"] = "another C library"
+    write(tmp_path / "docs/results/biped.md")
+    assert not results.on_reference_platform(tmp_path)
+    code, said = check(capsys)
+    assert code == 1 and said[0] == (
+        f"docs/results/biped.md: made on platform {results.platform()[:12]}, the other figures on "
+        f"{reference} (docs/results/platform.md): remake it on their platform, or remake them all "
+        "on this one"), said
+
+
+def test_probe_prints_every_part_and_the_platform(fake, capsys):
+    assert results.main(["probe"]) == 0
+    said = results.json.loads(capsys.readouterr().out)
+    assert said == {"walks": results.probe("walks"), "engine": results.probe("engine"),
+                    "platform": results.platform()}
+
+
 def test_check_says_to_copy_the_results_file_lnhd_pipeline_writes(fake, tmp_path, capsys):
     path = tmp_path / "docs/results/pipeline.md"
     results.write_results(path, "pipeline", "lnhd pipeline --out runs/pipeline", [], options={},
@@ -262,3 +307,14 @@ def test_every_figure_readme_and_docs_quote_is_what_the_current_code_gives(repos
               for r in results.regions(path.read_text(), path.name) if r.kind == "quote"]
     assert quoted, "README.md and docs/ quote no results file"
     assert repository_problems == [], "\n".join(repository_problems)
+
+
+def test_the_walks_behind_the_figures_are_checked_bit_for_bit_on_this_platform():
+    """On a machine whose C library, numpy or PyBullet computes other bits than the one that
+    made the figures (results.platform), the walks cannot be compared bit for bit: the check
+    above compares the rest, and this test says so instead of failing."""
+    notes = results.not_checked(ROOT)
+    if notes:
+        pytest.skip("this machine's platform is not the figures': " + "; ".join(notes[:1])
+                    + (f" (and {len(notes) - 1} more files)" if len(notes) > 1 else ""))
+    assert results.on_reference_platform(ROOT)

@@ -16,6 +16,17 @@ from conftest import ROOT
 EXPERIENCE = sorted((ROOT / "data/experience").glob("*_dd.csv"))
 
 
+def _on_the_logs_platform() -> None:
+    """The logs were recorded on the platform of the committed figures (docs/results/
+    platform.md); another machine's PyBullet or C library walks other bits (lnhd_cli.results)."""
+    from lnhd_cli import results
+
+    if not results.on_reference_platform(ROOT):
+        pytest.skip(f"this machine's platform ({results.platform()[:12]}) is not the one the "
+                    f"logs were recorded on ({results.reference_platform(ROOT)}): their walks "
+                    "differ in the last bits, so they cannot remake byte for byte here")
+
+
 def _copy_of_the_repo(tmp_path: Path) -> Path:
     """A folder where the record scripts run as in the repo, writing into their own data/."""
     for name in ("robots", "rules"):
@@ -34,6 +45,7 @@ def _run(script: Path, *args: str) -> None:
 
 @pytest.mark.skipif(not os.environ.get("LNHD_SLOW"), reason="3 walks of 7 s: set LNHD_SLOW=1 (.ci/run)")
 def test_the_demonstrator_logs_remake_byte_for_byte(tmp_path):
+    _on_the_logs_platform()
     copy = _copy_of_the_repo(tmp_path)
     _run(copy / "data/record.sh")
     made = sorted(p.name for p in (copy / "data").glob("*.csv"))
@@ -58,6 +70,7 @@ def test_every_experience_log_names_its_scenario_and_no_held_out_one_is_shipped(
 
 @pytest.mark.skipif(not os.environ.get("LNHD_SLOW"), reason="26 walks: set LNHD_SLOW=1 (.ci/run)")
 def test_an_experience_log_remakes_byte_for_byte(tmp_path):
+    _on_the_logs_platform()
     copy = _copy_of_the_repo(tmp_path)
     _run(copy / "data/record_experience.sh", "default")
     name = "experience/default_dd.csv"

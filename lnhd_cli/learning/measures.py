@@ -21,6 +21,27 @@ def zmp_score(x: float | None, y: float | None) -> float:
     return math.nan if x is None or y is None else 0.5 * (x + y)
 
 
+def spread(values) -> dict:
+    """The mean, smallest, largest and standard deviation of some figures (NaN dropped; all
+    NaN where none is left)."""
+    import numpy as np
+
+    v = np.asarray([math.nan if x is None else x for x in values], dtype=float)
+    v = v[~np.isnan(v)]
+    if not len(v):
+        return {"mean": math.nan, "low": math.nan, "high": math.nan, "std": math.nan, "n": 0}
+    return {"mean": float(v.mean()), "low": float(v.min()), "high": float(v.max()),
+            "std": float(v.std()), "n": int(len(v))}
+
+
+def spread_text(values, digits: int = 1) -> str:
+    """``mean (low to high)`` of some figures, as a table cell shows them."""
+    s = spread(values)
+    if not s["n"]:
+        return "n/a"
+    return f"{s['mean']:.{digits}f} ({s['low']:.{digits}f} to {s['high']:.{digits}f})"
+
+
 # ----------------------------------------------------------------------------- what learning costs
 FALL_COST = 0.1  # m: what a walk that falls costs in the cost of learning (worse than any that stands)
 RESAMPLES = 10_000  # bootstrap resamples of the seeds

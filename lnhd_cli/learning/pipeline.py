@@ -5,7 +5,8 @@
    and the default start fused from them and the expert's rules
    (:mod:`lnhd_cli.knowledge.start`);
 2. baselines: the error-map UFRB (the comparison row, and the base of every target)
-   walks every scenario;
+   walks every scenario once per seed (walk seed k: the scenario's noise seed plus k, and
+   the perturbed start k; a row one walk decides would rest on the last bits of its start);
 3. learning as a robot pays for it: every start of :func:`plan_starts` (the default
    start, each source alone, the expert with one source, random rules) trained with
    fuzzy feedback on each held-out task itself, several seeds, ``task_walks`` walks
@@ -35,8 +36,9 @@ import numpy as np
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.fuzzy.rulebase import RuleBase, load_rule_base
 from lnhd_cli.learning.pipeline_results import write_pipeline_results
-from lnhd_cli.learning.measures import (FALL_COST, bootstrap_difference, learning_cost,
-                                        millimetres, verdict, walks_to_target, zmp_score)
+from lnhd_cli.learning.measures import (FALL_COST, NO_DIFFERENCE, bootstrap_difference,
+                                        learning_cost, millimetres, verdict, walks_to_target,
+                                        zmp_score)
 from lnhd_cli.robot.scenario import Scenario, load_scenario
 from lnhd_cli.shipped import shipped_path
 
@@ -143,13 +145,17 @@ def error_map(start: list[RuleBase]) -> list[RuleBase]:
 
 
 # ----------------------------------------------------------------------------- 2. baselines
-def walk_baselines(start: list[RuleBase], scenarios: Scenarios) -> dict[str, dict]:
-    """Scenario -> the error-map UFRB's walk there (metrics and the standing split)."""
-    return evaluate_split(error_map(start), scenarios.everywhere)
+def walk_baselines(start: list[RuleBase], scenarios: Scenarios, seeds: int,
+                   workers: int = 1) -> dict[str, list[dict]]:
+    """Scenario -> the error-map UFRB's walks there, one per walk seed (metrics and the
+    standing split)."""
+    return walk_seeds(error_map(start), scenarios.everywhere, seeds, workers)
 
 
-def evaluate_split(rule_bases: list[RuleBase], scenarios: dict[str, Scenario]) -> dict[str, dict]:
-    """Walk each scenario without exploration: its metrics with the standing split."""
+def evaluate_split(rule_bases: list[RuleBase], scenarios: dict[str, Scenario],
+                   walk_seed: int = 0) -> dict[str, dict]:
+    """Walk each scenario without exploration: its metrics with the standing split. Walk
+    seed k: the scenario's noise seed plus k, and the perturbed start k."""
     from lnhd_cli.learning.measures import phase_split
     from lnhd_cli.robot.controllers import FuzzyController
     from lnhd_cli.robot.gait import SETTLE
@@ -157,14 +163,38 @@ def evaluate_split(rule_bases: list[RuleBase], scenarios: dict[str, Scenario]) -
 
     walked = {}
     for name, scenario in scenarios.items():
-        walker, ticks = walk(scenario, FuzzyController(rule_bases))
+        walker, ticks = walk(scenario, FuzzyController(rule_bases), seed=scenario.seed + walk_seed,
+                             perturbation=walk_seed)
         walked[name] = {**walker.metrics(), **phase_split(ticks, SETTLE)}
     return walked
 
 
-def task_target(baseline: dict) -> tuple[float, float]:
-    """The target on a task: TARGET_FACTOR times the error-map UFRB's error there."""
-    return (TARGET_FACTOR * baseline["zmp_rms_x_m"], TARGET_FACTOR * baseline["zmp_rms_y_m"])
+def _evaluate_seed(job: tuple[list[str], dict[str, dict], int]) -> dict[str, dict]:
+    texts, scenes, walk_seed = job
+    return evaluate_split([load_rule_base(t) for t in texts],
+                          {n: Scenario.model_validate(s) for n, s in scenes.items()}, walk_seed)
+
+
+def walk_seeds(rule_bases: list[RuleBase], scenarios: dict[str, Scenario], seeds: int,
+               workers: int = 1) -> dict[str, list[dict]]:
+    """Scenario -> :func:`evaluate_split`'s walks for walk seeds 0 .. seeds - 1, in seed
+    order, ``workers`` processes at a time."""
+    texts = [b.to_yaml() for b in rule_bases]
+    scenes = {n: s.model_dump() for n, s in scenarios.items()}
+    jobs = [(texts, scenes, k) for k in range(seeds)]
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            walked = list(pool.map(_evaluate_seed, jobs))
+    else:
+        walked = [_evaluate_seed(job) for job in jobs]
+    return {name: [w[name] for w in walked] for name in scenarios}
+
+
+def task_target(baseline: list[dict]) -> tuple[float, float]:
+    """The target on a task: TARGET_FACTOR times the error-map UFRB's mean error there over
+    its walk seeds."""
+    return tuple(TARGET_FACTOR * float(np.mean([m[key] for m in baseline]))
+                 for key in ("zmp_rms_x_m", "zmp_rms_y_m"))
 
 
 # ----------------------------------------------------------------------------- 3-4. training
@@ -217,9 +247,9 @@ class TrainingJob:
     feedback: str
     init: str
     learn: str
-    seed: int
+    seed: int  # the learner's, and every walk's perturbed start (its walk seed)
     trials: int
-    evaluate: dict[str, dict] | None  # scenarios its trained rules walk
+    evaluate: dict[str, dict] | None  # scenarios its trained rules walk (walk seed: ``seed``)
 
 
 @dataclass
@@ -244,14 +274,14 @@ def train_run(job: TrainingJob) -> TrainingRun:
     rules = [load_rule_base(text) for text in job.rules]
     scenario = Scenario.model_validate(job.scenario)
     options = TrainingOptions(feedback=job.feedback, init=job.init, learn=job.learn,
-                              seed=job.seed, trials=job.trials)
+                              seed=job.seed, trials=job.trials, perturbation=job.seed)
     trainer = build_trainer(rules, scenario, options,
                             evaluation=load_rule_base(job.evaluation)).fit()
     run = TrainingRun(job.start, job.task, job.feedback, job.seed, trainer.curve_,
                       trainer.kept_trial_, [rb.to_yaml() for rb in trainer.learned_rule_bases_])
     if job.evaluate:
         scenes = {name: Scenario.model_validate(s) for name, s in job.evaluate.items()}
-        run.evaluation = evaluate_split(trainer.learned_rule_bases_, scenes)
+        run.evaluation = evaluate_split(trainer.learned_rule_bases_, scenes, job.seed)
     return run
 
 
@@ -296,19 +326,27 @@ def _mm_array(metrics: list[dict], key: str) -> np.ndarray:
     return np.array([np.nan if m[key] is None else millimetres(m[key]) for m in metrics])
 
 
-def row(name: str, runs: list[dict], reference: dict) -> dict:
-    """Mean, spread, per-seed figures and change against ``reference`` of some walks, and
-    their standing-phase error."""
+def row(name: str, runs: list[dict], reference: list[dict], rng=None) -> dict:
+    """Mean, spread, per-seed figures and change against the ``reference`` walks of some walks
+    (both in walk-seed order), their standing-phase error, and with ``rng`` the paired
+    difference from the reference per plane with its 95 % bootstrap interval (mm)."""
     xs, ys = _mm_array(runs, "zmp_rms_x_m"), _mm_array(runs, "zmp_rms_y_m")
-    rx, ry = millimetres(reference["zmp_rms_x_m"]), millimetres(reference["zmp_rms_y_m"])
+    rxs, rys = _mm_array(reference, "zmp_rms_x_m"), _mm_array(reference, "zmp_rms_y_m")
     standing = np.array([[np.nan if v is None else millimetres(v) for v in m["standing_m"]]
                          for m in runs])
-    return {"controller": name, "x_mm": xs.round(2).tolist(), "y_mm": ys.round(2).tolist(),
-            "fell": [bool(m["fell"]) for m in runs], "x_mean": float(np.mean(xs)),
-            "x_std": float(np.std(xs)), "y_mean": float(np.mean(ys)), "y_std": float(np.std(ys)),
-            "x_change": float(np.mean(xs) / rx - 1), "y_change": float(np.mean(ys) / ry - 1),
-            "standing_mm": np.nanmean(standing, axis=0).round(2).tolist(),
-            "standing_share": float(np.mean([m["standing_share"] for m in runs]))}
+    out = {"controller": name, "x_mm": xs.round(2).tolist(), "y_mm": ys.round(2).tolist(),
+           "fell": [bool(m["fell"]) for m in runs], "x_mean": float(np.mean(xs)),
+           "x_std": float(np.std(xs)), "y_mean": float(np.mean(ys)), "y_std": float(np.std(ys)),
+           "x_change": float(np.mean(xs) / np.mean(rxs) - 1),
+           "y_change": float(np.mean(ys) / np.mean(rys) - 1),
+           "standing_mm": np.nanmean(standing, axis=0).round(2).tolist(),
+           "standing_share": float(np.mean([m["standing_share"] for m in runs]))}
+    if rng is not None and len(runs) == len(reference) > 1:
+        for plane, a, b in (("x", xs, rxs), ("y", ys, rys)):
+            difference, low, high = bootstrap_difference(a, b, rng)
+            out[f"{plane}_difference"] = {"difference": difference, "low": low, "high": high,
+                                          "verdict": verdict(low, high)}
+    return out
 
 
 TRANSFER_ROWS = {"fuzzy": "after fuzzy RL on payload", "numeric": "after numeric RL on payload"}
@@ -316,17 +354,20 @@ TRANSFER_ROWS = {"fuzzy": "after fuzzy RL on payload", "numeric": "after numeric
 
 def transfer_tables(names, baselines: dict, start_walks: dict, runs: list[TrainingRun]) -> dict:
     """Scenario -> row id -> :func:`row`: the error map, the default start before learning,
-    and after learning on the training scenario, against the error map."""
+    and after learning on the training scenario, against the error map (every row over the
+    walk seeds, paired with the error map's walks of the same seed)."""
+    rng = np.random.default_rng(0)  # the bootstrap's resamples: the same tables every run
     tables = {}
     for name in names:
         reference = baselines[name]
-        rows = {"error-map": row("error-map UFRB", [reference], reference),
-                "before": row("LNHD start, before learning", [start_walks[name]], reference)}
+        rows = {"error-map": row("error-map UFRB", reference, reference),
+                "before": row("LNHD start, before learning", start_walks[name], reference, rng)}
         for feedback, label in TRANSFER_ROWS.items():
-            walks = [r.evaluation[name] for r in runs if r.task == TRAINING
-                     and r.feedback == feedback and r.evaluation and name in r.evaluation]
+            walks = [r.evaluation[name] for r in sorted(runs, key=lambda r: r.seed)
+                     if r.task == TRAINING and r.feedback == feedback and r.evaluation
+                     and name in r.evaluation]
             if walks:
-                rows[feedback] = row(label, walks, reference)
+                rows[feedback] = row(label, walks, reference[:len(walks)], rng)
         tables[name] = rows
     return tables
 
@@ -638,8 +679,8 @@ def run_pipeline(out: Path, *, seeds: int = 10, trials: int = 25, task_walks: in
     parts, start, integration = integrate(out)
     parts_text = ", ".join(f"{n} {t['ufrb_rules']} rules" for n, t in integration.items())
     message(f"LNHD start: {parts_text}")
-    baselines = walk_baselines(start, scenarios)
-    start_walks = evaluate_split(start, scenarios.evaluated)
+    baselines = walk_baselines(start, scenarios, seeds, workers)
+    start_walks = walk_seeds(start, scenarios.evaluated, seeds, workers)
     starts = plan_starts(parts)
     evaluation = shipped_path("rules/evaluation.yaml").read_text()
     jobs = (task_jobs(starts, scenarios, evaluation, seeds, task_walks)
@@ -773,16 +814,28 @@ def _fusion_section(m: dict) -> list[str]:
     return lines
 
 
+def plane_differences(r: dict) -> str:
+    """A row's paired differences from the error map per plane, ``-3.1 [-4.0, -2.2]`` (mm),
+    ``no measurable difference`` where the interval holds 0; ``-`` for a row without them."""
+    if "x_difference" not in r:
+        return "-"
+    return " / ".join(f"{d['difference']:+.1f} [{d['low']:+.1f}, {d['high']:+.1f}]"
+                      + (f" ({NO_DIFFERENCE})" if d["verdict"] == NO_DIFFERENCE else "")
+                      for d in (r["x_difference"], r["y_difference"]))
+
+
 def _table(rows: list[dict]) -> list[str]:
     lines = ["| controller | sagittal (mm) | frontal (mm) | change vs error-map UFRB | "
-             "standing-phase error (mm) | falls |", "| --- | --- | --- | --- | --- | --- |"]
+             "difference vs error-map UFRB, 95 % interval (mm) | standing-phase error (mm) | "
+             "falls |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
         spread = len(r["x_mm"]) > 1
         x = f"{r['x_mean']:.1f}" + (f" +- {r['x_std']:.1f}" if spread else "")
         y = f"{r['y_mean']:.1f}" + (f" +- {r['y_std']:.1f}" if spread else "")
         st = " / ".join("-" if v != v else f"{v:.1f}" for v in r["standing_mm"])
         lines.append(f"| {r['controller']} | {x} | {y} | {100 * r['x_change']:+.0f} % / "
-                     f"{100 * r['y_change']:+.0f} % | {st} | {sum(r['fell'])}/{len(r['fell'])} |")
+                     f"{100 * r['y_change']:+.0f} % | {plane_differences(r)} | {st} | "
+                     f"{sum(r['fell'])}/{len(r['fell'])} |")
     return lines
 
 
@@ -790,7 +843,9 @@ def _transfer_section(m: dict) -> list[str]:
     lines = ["", "## Transfer: trained on one scenario, walked on scenarios never used", "",
              f"The LNHD start trained on `{m['training_scenario']}.yaml` for {m['trials']} walks "
              f"per run (its phase and integral rules learned), {m['seeds']} seeds; mean +- "
-             "standard deviation over seeds; walks without exploration. Standing-phase error: "
+             "standard deviation over seeds; walks without exploration, seed k's on walk seed k "
+             "(the scenario's noise seed plus k, perturbed start k), as the error map's and the "
+             "start's walks; the difference is paired by walk seed. Standing-phase error: "
              "the ZMP RMS error while the robot stands (the phase channel at -1), per plane.", ""]
     for name, rows in m["unseen"].items():
         lines += [f"### {name}", ""] + _table(rows) + [""]

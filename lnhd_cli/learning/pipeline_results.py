@@ -122,15 +122,22 @@ def _change(r: dict) -> str:
 
 def transfer_block(m: dict) -> Block:
     """Per held-out scenario: the error map, the start, after fuzzy RL on the training
-    scenario, and the standing-phase error."""
+    scenario (means over the walk seeds), the paired difference after RL - error map with
+    its interval, and the standing-phase error."""
+    from lnhd_cli.learning.pipeline import plane_differences
+
     lines = [f"| scenario | error-map UFRB | LNHD start, before learning | after fuzzy RL on "
-             f"{m['training_scenario']} | standing-phase error: error map -> after RL |",
-             "| --- |" + " --- |" * 4]
+             f"{m['training_scenario']} | after RL - error map (mm) | standing-phase error: "
+             "error map -> after RL |", "| --- |" + " --- |" * 5]
     for name, rows in m["unseen"].items():
         r = _rows(rows)
         lines.append(f"| {name} | {_pair((r['error-map']['x_mean'], r['error-map']['y_mean']))} | "
                      f"{_change(r['before'])} | {_change(r['fuzzy'])} | "
+                     f"{plane_differences(r['fuzzy'])} | "
                      f"{_pair(r['error-map']['standing_mm'])} -> {_pair(r['fuzzy']['standing_mm'])} mm |")
+    lines += ["", f"Means over {m['seeds']} walk seed{'s' * (m['seeds'] != 1)} (walk seed k: the scenario's noise seed "
+              "plus k and the perturbed start k; the learned rules of seed k walk walk seed k); "
+              "the difference is paired by walk seed, with its 95 % bootstrap interval."]
     return Block("transfer", "\n".join(lines))
 
 

@@ -113,6 +113,8 @@ def check_options(options) -> None:
         raise InputError("must be at least 1", field="trials")
     if o.seed < 0:
         raise InputError("must be 0 or more", field="seed")
+    if isinstance(o.perturbation, bool) or not isinstance(o.perturbation, int) or o.perturbation < 0:
+        raise InputError("must be a whole number of 0 or more", field="perturbation")
     if o.target is not None and not all(math.isfinite(t) and t > 0 for t in o.target):
         raise InputError("must be a positive number of metres", field="target")
     learner_settings(o.learner, o.settings)
@@ -132,6 +134,7 @@ class TrainingOptions:
     target: tuple[float, float] | None = None
     learner: str = DEFAULT_LEARNER
     settings: Mapping | None = None  # the learner's settings that differ from its defaults
+    perturbation: int = 0  # which perturbed start every walk has (lnhd_cli.robot.sim.Walker)
 
     def check(self) -> None:
         """:func:`check_options`: what can be checked before any file is read."""
@@ -172,7 +175,7 @@ class Trainer:
                  evaluation: RuleBase | None = None, init: str = "rules", learn: str = "phase",
                  seed: int = 0, trials: int = 25, keep: str = "best",
                  target: tuple[float, float] | None = None, learner: str = DEFAULT_LEARNER,
-                 settings: Settings | Mapping | None = None):
+                 settings: Settings | Mapping | None = None, perturbation: int = 0):
         self.rule_bases = rule_bases
         self.scenario = scenario
         self.feedback = feedback
@@ -185,6 +188,7 @@ class Trainer:
         self.target = target  # (sagittal, frontal) ZMP RMS in m: stop once a walk is within both
         self.learner = learner
         self.settings = settings
+        self.perturbation = perturbation  # the perturbed start of every walk (sim.Walker)
 
     # ------------------------------------------------------------------ set-up
     def validate(self) -> None:
@@ -208,7 +212,7 @@ class Trainer:
         parts += [self.scenario.model_dump_json(), self.feedback, self.init, self.learn,
                   str(self.seed), self.keep, str(self.target), self.learner,
                   json.dumps(settings.state(), sort_keys=True),
-                  self.evaluation.to_yaml() if self.evaluation else ""]
+                  self.evaluation.to_yaml() if self.evaluation else "", str(self.perturbation)]
         return hashlib.sha256("\n".join(parts).encode()).hexdigest()
 
     def _start(self) -> None:
@@ -265,7 +269,8 @@ class Trainer:
 
         trial = len(self.curve_) + 1
         proposal = self.learner_.propose(trial, self.trials)
-        walker, ticks = walk(self.scenario, FuzzyController(proposal.rule_bases))
+        walker, ticks = walk(self.scenario, FuzzyController(proposal.rule_bases),
+                             perturbation=self.perturbation)
         record = observe(trial, proposal, walker, ticks, self.feedback_)
         metrics = record.metrics
         self.curve_.append({"trial": trial, "explored": int(proposal.explored),
@@ -512,7 +517,8 @@ def record_kept_walk(trainer: Trainer, path: str, scenario: str = "the training 
     scenario (``scenario`` names it in the log's source line). Returns the walk's metrics."""
     from lnhd_cli.robot.simulate import record_logs, walk
 
-    walker, ticks = walk(trainer.scenario, FuzzyController(trainer.learned_rule_bases_))
+    walker, ticks = walk(trainer.scenario, FuzzyController(trainer.learned_rule_bases_),
+                         perturbation=trainer.perturbation)
     record_logs(ticks, dd=path, id_=None, source=(
         f"lnhd train on {scenario}, the kept walk ({trainer.kept_trial_} of "
         f"{len(trainer.curve_)}), seed {trainer.seed}, learn {trainer.learn}, init {trainer.init}"))

@@ -43,6 +43,12 @@ RATE_LIMIT = 0.15  # m/s, fastest change of a hip shift
 SHIFT_LAG = 0.2  # s, time constant with which the hip shift follows its command
 FALL_TILT = 0.6  # rad of trunk roll or pitch
 FALL_HEIGHT = 0.5  # of the standing trunk height: the trunk centre below this has fallen
+# Every walk starts from a perturbed pose (Walker(perturbation=K), K = 0 by default): rolled
+# and pitched by angles drawn with this standard deviation (rad), the soles some 1e-10 m out
+# of level, far below any sensor's noise. The exact pose (perturbation=None) is left-right
+# symmetric to the last bit, a case no robot is ever in, and its walk can lie millimetres from
+# every perturbed one (docs/results/sensitivity.md); a perturbed walk is a typical one.
+PERTURBATION_ANGLE = 1e-9
 _UPRIGHT = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
 FOOT_FRICTION = 1.0
 
@@ -150,10 +156,14 @@ def _absolute_meshes(text: str, folder: Path) -> str:
 class Walker:
     """The biped walking a scenario; :meth:`reset`, then :meth:`step` once per control tick."""
 
-    def __init__(self, scenario: Scenario, *, seed: int | None = None, lag: float = SHIFT_LAG):
+    def __init__(self, scenario: Scenario, *, seed: int | None = None, lag: float = SHIFT_LAG,
+                 perturbation: int | None = 0):
         self.scenario = scenario
         self.lag = lag
         self.seed = scenario.seed if seed is None else seed
+        if perturbation is not None and (isinstance(perturbation, bool) or perturbation < 0):
+            raise SimulationError(f"perturbation must be a whole number of 0 or more, not {perturbation!r}")
+        self.perturbation = perturbation
         self.model = load_robot(scenario.robot)
         self.geometry = self.model.geometry
         check_gait(scenario, self.model)
@@ -248,6 +258,15 @@ class Walker:
         for j, angle in zip(self._motor_ids, q + self._held_q):
             p.resetJointState(self.robot, j, angle, physicsClientId=cid)
 
+    def _perturb(self, key: int) -> None:
+        """Tilt the spawn pose by a roll and a pitch drawn from N(0, PERTURBATION_ANGLE) with
+        the seed ``key``: a start as close to the exact one as a last bit, but another."""
+        p, cid = self._p, self._client
+        roll, pitch = np.random.default_rng(key).normal(0.0, PERTURBATION_ANGLE, 2)
+        position, _ = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
+        p.resetBasePositionAndOrientation(self.robot, position, p.getQuaternionFromEuler(
+            [float(roll), float(pitch), 0.0]), physicsClientId=cid)
+
     def _com(self) -> np.ndarray:
         """The robot's centre of mass (world frame), without the payload it does not know of."""
         p, cid = self._p, self._client
@@ -297,6 +316,8 @@ class Walker:
         self.shift = [0.0, 0.0]
         self.command = [0.0, 0.0]
         self._pose(np.array([*(self.plan.com[0] - self.com_offset[:2]), self.trunk_height + 0.002]))
+        if self.perturbation is not None:
+            self._perturb(self.perturbation)
         self.k = 0
         self.commands_not_finite = 0
         self.record = RunRecord()
@@ -506,9 +527,14 @@ class Walker:
         end_time = rows[-1, col["time"]] if len(rows) else 0.0
         simulated = end_time
         wall = self.record.wall_time or (wallclock.perf_counter() - self._started)
+        # through the F/T sensor's filter: the whole walk filtered (the settle warms it up)
+        filtered = [np.array(zmp_tools.low_pass(rows[:, col[f"zmp_error_{axis}"]], 1.0 / self.tick))[walking]
+                    for axis in "xy"]
         return {
             "zmp_rms_x_m": float(np.sqrt(np.mean(ex[ok] ** 2))) if ok.any() else None,
             "zmp_rms_y_m": float(np.sqrt(np.mean(ey[ok] ** 2))) if ok.any() else None,
+            "zmp_rms_filtered_x_m": float(np.sqrt(np.mean(filtered[0][ok] ** 2))) if ok.any() else None,
+            "zmp_rms_filtered_y_m": float(np.sqrt(np.mean(filtered[1][ok] ** 2))) if ok.any() else None,
             "zmp_peak_x_m": float(np.max(np.abs(ex[ok]))) if ok.any() else None,
             "zmp_peak_y_m": float(np.max(np.abs(ey[ok]))) if ok.any() else None,
             "zmp_undefined_share": float(1.0 - ok.mean()) if len(ok) else 1.0,

@@ -16,9 +16,12 @@ from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
 from lnhd_cli.robot.scenario import Scenario
 
 
-def walk(scenario: Scenario, controller, *, seed: int | None = None, advance=None):
-    """Run one walk; returns (walker, ticks) where ticks are (observation, command) pairs."""
-    walker = Walker(scenario, seed=seed)
+def walk(scenario: Scenario, controller, *, seed: int | None = None, advance=None,
+         perturbation: int | None = 0):
+    """Run one walk; returns (walker, ticks) where ticks are (observation, command) pairs.
+    ``seed``: the sensor noise's (default the scenario's); ``perturbation``: which perturbed
+    start (:class:`Walker`; None: the exact, symmetric one)."""
+    walker = Walker(scenario, seed=seed, perturbation=perturbation)
     try:
         obs = walker.reset()
         controller.reset()
@@ -33,6 +36,19 @@ def walk(scenario: Scenario, controller, *, seed: int | None = None, advance=Non
         return walker, ticks
     finally:
         walker.close()
+
+
+PERTURBED_WALKS = 10  # perturbed starts a figure of one walk is checked over
+
+
+def perturbed_walks(scenario: Scenario, make_controller, count: int = PERTURBED_WALKS, *,
+                    seed: int | None = None) -> list[dict]:
+    """The metrics of ``count`` walks of ``scenario``, each from a perturbed start
+    (perturbation 0, 1, ...: :class:`Walker`), the controller made anew by
+    ``make_controller()`` for each: what a figure of one walk is once the last bits of its
+    start no longer decide it (docs/biped.md, "Same walks on every machine")."""
+    return [walk(scenario, make_controller(), seed=seed, perturbation=k)[0].metrics()
+            for k in range(count)]
 
 
 def _cell(value) -> str:

@@ -8,6 +8,8 @@ functions return None and callers record NaN, never a division by a small number
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 MIN_FORCE = 5.0  # N
@@ -100,3 +102,37 @@ def sole_corners(position, matrix, points) -> list[tuple[float, float]]:
     # 0.0 + ...: the sums exactly as sum() makes them
     return [(x + (0.0 + r00 * a + r01 * b + r02 * c), y + (0.0 + r10 * a + r11 * b + r12 * c))
             for a, b, c in points]
+
+
+# A real robot measures the ZMP with force-torque sensors at the ankles and low-passes it
+# before anyone reads it; the simulated contact forces have single-tick spikes where a sole
+# lands or rocks. The walk's metrics report the raw error and the error through this filter.
+FILTER_CUTOFF = 10.0  # Hz: a second-order Butterworth low-pass, as ankle F/T pipelines use
+
+
+def low_pass(values, rate: float, cutoff: float = FILTER_CUTOFF) -> list[float]:
+    """``values`` sampled at ``rate`` Hz through a causal second-order Butterworth low-pass of
+    ``cutoff`` Hz (bilinear transform), in plain floats (the same bits on every machine). An
+    undefined sample (NaN) holds the last defined one; the filter starts at rest on the first
+    defined sample; all NaN gives all NaN."""
+    values = [float(v) for v in values]
+    first = next((v for v in values if v == v), None)
+    if first is None:
+        return [math.nan] * len(values)
+    if not 0 < cutoff < rate / 2:
+        raise ValueError(f"the cut-off ({cutoff:g} Hz) must lie between 0 and half the rate "
+                         f"({rate / 2:g} Hz)")
+    k = math.tan(math.pi * cutoff / rate)
+    norm = 1.0 / (1.0 + math.sqrt(2.0) * k + k * k)
+    b0 = k * k * norm
+    b1 = 2.0 * b0
+    a1 = 2.0 * (k * k - 1.0) * norm
+    a2 = (1.0 - math.sqrt(2.0) * k + k * k) * norm
+    x1 = x2 = y1 = y2 = held = first
+    out = []
+    for v in values:
+        held = v if v == v else held
+        y = b0 * held + b1 * x1 + b0 * x2 - a1 * y1 - a2 * y2
+        x2, x1, y2, y1 = x1, held, y1, y
+        out.append(y)
+    return out
