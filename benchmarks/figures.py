@@ -11,7 +11,7 @@ six expert rule bases, the default start), each from the perturbed starts 0 to 9
 ``training``: the two ``lnhd train`` runs docs/learning.md describes: random rules that
 fall on push.yaml, and the names of the expert's gait-phase rules after learning.
 
-Then ``python -m lnhd_cli.results refresh README.md docs/*.md`` copies the new figures into
+Then ``python -m lnhd_cli.experiments.results refresh README.md docs/*.md`` copies the new figures into
 the files that quote them.
 """
 
@@ -27,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from lnhd_cli.results import Block, write_results  # noqa: E402
+from lnhd_cli.experiments.results import Block, write_results  # noqa: E402
 
 SCENARIOS = {"default": "default (8 steps of 5 cm)", "payload": "payload (0.3 kg, 3 cm ahead)",
              "push": "push (0.5 kg payload, 5 N shove, noise)"}

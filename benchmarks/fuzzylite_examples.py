@@ -9,7 +9,7 @@ refused with the line of what does not convert.
     python benchmarks/fuzzylite_examples.py [--rows 200] [--verbose] [--results docs/results/fuzzylite_examples.md]
 
 ``--results FILE`` also writes the figures README.md quotes as a results file (docs/cli.md,
-"Results files"), then ``python -m lnhd_cli.results refresh README.md docs/*.md``.
+"Results files"), then ``python -m lnhd_cli.experiments.results refresh README.md docs/*.md``.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from lnhd_cli.fuzzy.interchange.crosscheck import fuzzylite_example, fuzzylite_examples  # noqa: E402
-from lnhd_cli.results import Block, write_results  # noqa: E402
+from lnhd_cli.experiments.results import Block, write_results  # noqa: E402
 
 AGREE = 0.01  # of the output range
 SOURCES = ["benchmarks/fuzzylite_examples.py", "lnhd_cli/fuzzy/interchange/crosscheck.py",

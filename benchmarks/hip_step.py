@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def main():
     from lnhd_cli.robot.scenario import Scenario
-    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
+    from lnhd_cli.robot.walker import TRAJECTORY_COLUMNS, Walker
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--shift", type=float, default=0.01)
@@ -54,7 +54,7 @@ def main():
 
 def write_step_results(args, back: float, when: float, settled: float) -> None:
     sys.path.insert(0, str(ROOT))
-    from lnhd_cli.results import Block, write_results
+    from lnhd_cli.experiments.results import Block, write_results
 
     said = (f"A {100 * args.shift:g} cm forward step of the hip-shift command (followed through "
             f"the lag and the rate limit) moves the ZMP {100 * back:.1f} cm backward within "

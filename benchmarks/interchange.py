@@ -13,7 +13,7 @@ example .fis files through both.
 Octave's evalfis is slow (about 70 ms a row on 2 cores): 40 cases of 100 rows take
 about 5 minutes. Either tool missing is reported and skipped (``--results`` needs both).
 ``--results FILE`` also writes the figures README.md quotes as a results file (docs/cli.md,
-"Results files"), then ``python -m lnhd_cli.results refresh README.md docs/*.md``.
+"Results files"), then ``python -m lnhd_cli.experiments.results refresh README.md docs/*.md``.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ from lnhd_cli.fuzzy.interchange import Source, read_rule_base, write_rule_base  
 from lnhd_cli.fuzzy.interchange.crosscheck import (disagreement, fuzzylite_outputs,  # noqa: E402
                                                    have_octave, octave_outputs, random_rule_base,
                                                    sample_inputs)
-from lnhd_cli.results import Block, write_results  # noqa: E402
+from lnhd_cli.experiments.results import Block, write_results  # noqa: E402
 
 SOURCES = ["benchmarks/interchange.py", "lnhd_cli/fuzzy/interchange/crosscheck.py",
            "lnhd_cli/fuzzy/interchange/fll.py", "lnhd_cli/fuzzy/interchange/fis.py"]

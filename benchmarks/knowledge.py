@@ -282,7 +282,7 @@ def write_table_results(args, data: dict, against: str, lines: list[str]) -> Non
     this script and the tasks' files among its sources (a task outside the shipped files is
     not in the fingerprint's inputs)."""
     sys.path.insert(0, str(ROOT))
-    from lnhd_cli.results import Block, write_results
+    from lnhd_cli.experiments.results import Block, write_results
 
     tasks = [task_path(t) for t in data["args"]["task"]]
     sources = ["benchmarks/knowledge.py"] + [str(t.resolve().relative_to(ROOT)) for t in tasks

@@ -91,7 +91,7 @@ import numpy as np
 # the pipeline's measures and constants, so that the figures compare with its learning measurement
 from lnhd_cli.learning.measures import (FALL_COST, NO_DIFFERENCE, RESAMPLES, learning_cost, millimetres,
                                         verdict, walks_to_target)
-from lnhd_cli.learning.pipeline import TARGET_FACTOR, TASK_WALKS, censored, error_map, task_target
+from lnhd_cli.experiments.pipeline import TARGET_FACTOR, TASK_WALKS, censored, error_map, task_target
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_EVAL = [f"robots/scenarios/heldout_{name}.yaml" for name in ("stride", "load", "shove", "downhill")]

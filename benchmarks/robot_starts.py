@@ -39,7 +39,6 @@ def prepare(out: Path, start: str, robot: str) -> Path:
     from lnhd_cli.artifacts import atomic_write
     from lnhd_cli.fuzzy.rulebase import load_rule_base
     from lnhd_cli.knowledge.start import EXPERT_SOURCES, scaled_for_robot
-    from lnhd_cli.robot.legs import load_robot
     from lnhd_cli.robot.scenario import load_scenario
 
     scenario = ROOT / f"tests/robots/{robot}_payload.yaml"
@@ -47,7 +46,7 @@ def prepare(out: Path, start: str, robot: str) -> Path:
     files = [ROOT / STARTS[start] / f"{name}.yaml" for name in EXPERT_SOURCES]
     bases = [load_rule_base(f.read_text(), str(f)) for f in files]
     folder = out / start / robot
-    for name, base in zip(EXPERT_SOURCES, scaled_for_robot(bases, load_robot(scene.robot))):
+    for name, base in zip(EXPERT_SOURCES, scaled_for_robot(bases, scene.biped)):
         atomic_write(folder / f"{name}.yaml", base.to_yaml())
     return folder
 
@@ -135,7 +134,7 @@ def main(argv=None) -> None:
 
 def write_start_results(args, robots: list[str], text: str) -> None:
     sys.path.insert(0, str(ROOT))
-    from lnhd_cli.results import Block, write_results
+    from lnhd_cli.experiments.results import Block, write_results
 
     command = " ".join(["python benchmarks/robot_starts.py", *(f"--robot {r}" for r in args.robot or []),
                         f"--seeds {args.seeds}", *([f"--trials {args.trials}"] if args.trials != 25 else []),

@@ -207,7 +207,7 @@ def main():
 
 def write_robot_results(args, seeds: list[int], lines: list[str], said: str) -> None:
     sys.path.insert(0, str(ROOT))
-    from lnhd_cli.results import Block, write_results
+    from lnhd_cli.experiments.results import Block, write_results
 
     robots = args.robot or list(ROBOTS)
     command = " ".join(["python benchmarks/robots.py", *(f"--robot {r}" for r in robots),

@@ -4,7 +4,7 @@
 
 For each scenario and controller: the walk from the exact start (left-right symmetric to
 the last bit), and --walks walks each from a start tilted by about 1e-9 rad
-(lnhd_cli.robot.sim.PERTURBATION_ANGLE; the soles some 1e-10 m out of level, a millionth
+(lnhd_cli.robot.walker.PERTURBATION_ANGLE; the soles some 1e-10 m out of level, a millionth
 of the ZMP sensor's noise; perturbation 0 is every walk's default start): the ZMP RMS error raw
 and through the 10 Hz filter of an ankle force-torque pipeline, and how much of the squared
 error the largest 5 % of the ticks hold. Then the probe under other BLAS kernels and numpy
@@ -42,12 +42,11 @@ def controller_factory(name: str, scene):
     from lnhd_cli.fuzzy.rulebase import load_rule_base
     from lnhd_cli.knowledge.start import scaled_for_robot, start_paths
     from lnhd_cli.robot.controllers import FuzzyController, NoController
-    from lnhd_cli.robot.legs import load_robot
 
     paths = CONTROLLERS[name]
     if paths == []:
         return NoController
-    robot = load_robot(scene.robot)
+    robot = scene.biped
     paths = start_paths(robot) if paths is None else [ROOT / p for p in paths]
     bases = scaled_for_robot([load_rule_base(Path(p).read_text(), str(p)) for p in paths], robot)
     return lambda: FuzzyController(bases)
@@ -57,7 +56,7 @@ def top_share(walker) -> list[float]:
     """Per plane, the share of the squared (raw) ZMP error after the settle that the largest
     TOP of the ticks hold."""
     from lnhd_cli.robot.gait import SETTLE
-    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS
+    from lnhd_cli.robot.walker import TRAJECTORY_COLUMNS
 
     rows = walker.trajectory()
     col = {name: i for i, name in enumerate(TRAJECTORY_COLUMNS)}
@@ -103,7 +102,7 @@ def probes() -> dict[str, dict]:
         if variant:
             key, value = variant.split("=", 1)
             env[key] = value
-        done = subprocess.run([sys.executable, "-m", "lnhd_cli.results", "probe"], cwd=ROOT, env=env,
+        done = subprocess.run([sys.executable, "-m", "lnhd_cli.experiments.results", "probe"], cwd=ROOT, env=env,
                               capture_output=True, text=True, check=True)
         out[variant] = json.loads(done.stdout)
     return out
@@ -167,7 +166,7 @@ def kernels(found: dict[str, dict]) -> str:
         d = found[variant]
         lines.append(f"| `{variant}` | {what} | " + " | ".join(
             "same" if d[k] == base[k] else d[k][:12] for k in ("walks", "training", "platform")) + " |")
-    lines += ["", "The probe's digests (`python -m lnhd_cli.results probe`): its walks of every shipped "
+    lines += ["", "The probe's digests (`python -m lnhd_cli.experiments.results probe`): its walks of every shipped "
               "scenario and its short training run. `same`: the default's digest, bit for bit."]
     return "\n".join(lines)
 
@@ -185,7 +184,7 @@ def main() -> None:
     print()
     print(kernels(found))
     if args.results:
-        from lnhd_cli.results import Block, write_results
+        from lnhd_cli.experiments.results import Block, write_results
 
         command = " ".join(["python benchmarks/sensitivity.py",
                             *([f"--walks {args.walks}"] if args.walks != 10 else []),

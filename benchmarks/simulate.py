@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def _scenario(robot: str, seconds: float):
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.biped import load_robot
     from lnhd_cli.robot.scenario import Scenario
 
     mass = 0.3 * load_robot(robot).mass / 4.1  # the payload scenario's share of the mass
@@ -44,7 +44,7 @@ def _scenario(robot: str, seconds: float):
 
 
 def bare(robot: str, seconds: float) -> tuple[float, float]:
-    from lnhd_cli.robot.sim import Walker
+    from lnhd_cli.robot.walker import Walker
 
     walker = Walker(_scenario(robot, seconds))
     try:
@@ -65,7 +65,7 @@ def controlled(robot: str, seconds: float, kind: str) -> tuple[float, float]:
     from lnhd_cli.fuzzy.rulebase import load_rule_base
     from lnhd_cli.knowledge.start import scaled_for_robot, start_paths
     from lnhd_cli.robot.controllers import make_controller
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.biped import load_robot
     from lnhd_cli.robot.simulate import walk
 
     model = load_robot(robot)

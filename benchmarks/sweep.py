@@ -23,7 +23,7 @@ OPS = ["mean", "max", "min", "prod", "probsum", "geometric", "lukasiewicz", "bou
 
 
 def timed(spec: Path, out: Path, workers: int) -> float:
-    from lnhd_cli.learning.sweep import load_sweep, run_sweep
+    from lnhd_cli.experiments.sweep import load_sweep, run_sweep
 
     plan = load_sweep(spec.read_text(), str(spec), spec.parent)
     start = time.perf_counter()

@@ -416,13 +416,13 @@ def invert(
 # ----------------------------------------------------------------------------- fuse
 def _fusion_parameter_options(command):
     """One option of ``lnhd fuse`` per parameter the fusion operators declare
-    (lnhd_cli/knowledge/fusion.py): ``--NAME``, its help from the declarations; a
+    (lnhd_cli/knowledge/fusion_operators.py): ``--NAME``, its help from the declarations; a
     number, or per-source weights typed as comma-separated numbers. None when not
     typed, so that the operator's own default applies and an option it does not take
     is refused."""
     import inspect
 
-    from lnhd_cli.knowledge.fusion import declared_parameters
+    from lnhd_cli.knowledge.fusion_operators import declared_parameters
 
     added = []
     for name, users in declared_parameters().items():
@@ -458,7 +458,7 @@ def _fusion_messages(report: dict) -> list[str]:
 
 
 def _operator_names() -> str:
-    from lnhd_cli.knowledge.fusion import OPERATORS
+    from lnhd_cli.knowledge.fusion_operators import OPERATORS
 
     return ", ".join(OPERATORS)
 
@@ -493,7 +493,7 @@ def fuse(
     """
     from lnhd_cli.artifacts import atomic_write, check_outputs, write_json
     from lnhd_cli.knowledge.fuse import check_fusion, fuse as fuse_rules, source_labels
-    from lnhd_cli.knowledge.fusion import declared_parameters
+    from lnhd_cli.knowledge.fusion_operators import declared_parameters
 
     check_outputs({"-o": output, "--report": report})
     for name, users in declared_parameters().items():  # per-source weights are typed as text
@@ -601,7 +601,7 @@ def robot(
 
     Example: lnhd robot robots/urdf/biped.urdf --json
     """
-    from lnhd_cli.robot.legs import describe, describe_text
+    from lnhd_cli.robot.describe import describe, describe_text
 
     if path == "-":
         raise InputError("a robot file names files relative to itself: give its path, not '-'")
@@ -634,9 +634,8 @@ def _start_for(scene) -> tuple[list, List[str]]:
     was walked on, rules/start_without_experience/ on any other), scaled to it, and its
     files (docs/biped.md, "A start for another robot")."""
     from lnhd_cli.knowledge.start import scaled_for_robot, start_paths
-    from lnhd_cli.robot.legs import load_robot
 
-    robot = load_robot(scene.robot)
+    robot = scene.biped
     paths = start_paths(robot)
     return scaled_for_robot([_load_rules(path)[0] for path in paths], robot), paths
 
@@ -719,9 +718,7 @@ def simulate(
 
 
 def _robot_scale(scene) -> tuple[float, float]:
-    from lnhd_cli.robot.legs import load_robot
-
-    return load_robot(scene.robot).scale
+    return scene.biped.scale
 
 
 def _shipped_start() -> List[str]:
@@ -815,9 +812,8 @@ def train(
         rule_bases, rules = _start_for(scene)
     if evaluation_base is not None and not own_evaluation:
         from lnhd_cli.knowledge.start import scaled_evaluation
-        from lnhd_cli.robot.legs import load_robot
 
-        evaluation_base = scaled_evaluation(evaluation_base, load_robot(scene.robot))
+        evaluation_base = scaled_evaluation(evaluation_base, scene.biped)
     evaluations = {"training": scene}
     eval_labels = source_labels(["training"] + list(eval_scenario or []))[1:]
     for label, path in zip(eval_labels, eval_scenario or []):
@@ -926,7 +922,7 @@ def pipeline(
 
     from lnhd_cli.artifacts import check_out_dir, recording_writes, write_manifest
     from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, experience_logs
-    from lnhd_cli.learning.pipeline import (SEEN, TASK_WALKS, TRAINING, UNSEEN, count_runs,
+    from lnhd_cli.experiments.pipeline import (SEEN, TASK_WALKS, TRAINING, UNSEEN, count_runs,
                                             run_pipeline, scenario_path)
     from lnhd_cli.shipped import shipped_path
 
@@ -1008,7 +1004,7 @@ def sweep(
     import sys as _sys
 
     from lnhd_cli.artifacts import check_outputs, read_text, write_manifest
-    from lnhd_cli.learning.sweep import OUTPUTS, check_run, load_sweep, run_sweep, size
+    from lnhd_cli.experiments.sweep import OUTPUTS, check_run, load_sweep, run_sweep, size
 
     check_run(backend, workers)  # the options first, then the outputs, then the files
     out_dir = check_outputs(folder=out, folder_files=[*OUTPUTS, "manifest.json"])

@@ -118,6 +118,11 @@ class ScenarioError(InputError):
     """A scenario file that does not follow docs/formats.md ("Scenarios")."""
 
 
+class RobotError(InputError):
+    """A URDF or robot file in which lnhd finds no biped it can walk (see docs/biped.md,
+    "Your own robot", and docs/formats.md, "Robot files")."""
+
+
 class MismatchError(InputError):
     """Rule bases that should share variables and terms but do not."""
 

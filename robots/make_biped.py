@@ -5,7 +5,7 @@
 Per leg: hip yaw (z), roll (x), pitch (y) with intersecting axes; knee (y);
 ankle pitch (y) and roll (x) with intersecting axes; a box foot 0.12 x 0.07 m.
 Inertias are those of solid boxes of the given masses. The leg geometry here
-(HIP_Y, THIGH, SHIN, SOLE) is read by lnhd_cli.robot.model from the URDF itself.
+(HIP_Y, THIGH, SHIN, SOLE) is read by lnhd_cli.robot.geometry from the URDF itself.
 """
 
 from pathlib import Path

@@ -11,7 +11,7 @@ from lnhd_cli.fuzzy.rulebase import load_rule_base
 from lnhd_cli.robot.controllers import FuzzyController, NoController
 from lnhd_cli.robot.scenario import Scenario
 from lnhd_cli.robot.simulate import walk
-from lnhd_cli.robot.sim import Walker
+from lnhd_cli.robot.walker import Walker
 
 from conftest import ROOT
 
@@ -137,11 +137,13 @@ def test_simulate_keeps_stdout_clean_of_pybullets_banner(tmp_path):
 
 def test_leg_ik_matches_pybullets_forward_kinematics():
     from lnhd_cli.robot.bullet import pybullet
-    from lnhd_cli.robot.model import LEG_JOINTS, SIDES, leg_ik, read_geometry, rot_x, rot_y
+    from lnhd_cli.robot.biped import load_robot
+    from lnhd_cli.robot.geometry import LEG_JOINTS, SIDES, rot_x, rot_y
+    from lnhd_cli.robot.ik import leg_ik
 
     p = pybullet()
     urdf = str(ROOT / "robots/urdf/biped.urdf")
-    geometry = read_geometry(urdf)
+    geometry = load_robot(urdf).geometry
     client = p.connect(p.DIRECT)
     try:
         robot = p.loadURDF(urdf, [0, 0, 1], useFixedBase=True, physicsClientId=client)

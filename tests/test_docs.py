@@ -116,7 +116,7 @@ def pipeline_report_is_complete(out, messages):
     assert set(table["measures"]) == {s["id"] for s in metrics["starts"]}
     assert set(table["against_random"]["lnhd"]) == {"walks", "cost"}
     # results.md: the figures README.md quotes, named by block, with the command that made them
-    from lnhd_cli.results import read_results
+    from lnhd_cli.experiments.results import read_results
 
     figures = read_results((out / "results.md").read_text())
     assert figures.command.startswith("lnhd pipeline --out ") and " --quick " in figures.command

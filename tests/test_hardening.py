@@ -304,7 +304,7 @@ def test_random_mutations_of_the_shipped_files_exit_0_or_2_and_write_nothing_on_
 # ----------------------------------------------------------------------------- silent choices, now stated
 def test_hip_shift_commands_that_are_not_finite_are_held_at_0_and_counted():
     from lnhd_cli.robot.scenario import Scenario
-    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
+    from lnhd_cli.robot.walker import TRAJECTORY_COLUMNS, Walker
 
     walker = Walker(Scenario(duration=0.2))
     try:

@@ -7,7 +7,7 @@ from hypothesis import given, strategies as st
 from lnhd_cli.errors import InputError, MismatchError
 from lnhd_cli.fuzzy.rulebase import load_rule_base
 from lnhd_cli.knowledge.fuse import fuse
-from lnhd_cli.knowledge.fusion import COMPROMISE, CONJUNCTIVE, DISJUNCTIVE, OPERATORS, get_operator
+from lnhd_cli.knowledge.fusion_operators import COMPROMISE, CONJUNCTIVE, DISJUNCTIVE, OPERATORS, get_operator
 from lnhd_cli.knowledge.invert import invert
 
 from conftest import ROOT, rule_base_text
@@ -304,7 +304,7 @@ def test_fuse_report_says_per_rule_what_each_source_said_before_and_after(run, t
 WITH_DOCUMENTED_OPERATOR = """\
 import sys
 from pathlib import Path
-from lnhd_cli.knowledge import fusion
+from lnhd_cli.knowledge import fusion_operators as fusion
 function, entry = Path(sys.argv.pop(1)).read_text().split("\\n# entry\\n")
 namespace = vars(fusion)
 exec(function, namespace)
@@ -329,7 +329,7 @@ def test_the_documented_operator_works_as_docs_extending_says(tmp_path, monkeypa
     import sys
     from types import SimpleNamespace
 
-    from lnhd_cli.knowledge import fusion
+    from lnhd_cli.knowledge import fusion_operators as fusion
 
     function, entry, test = _documented_operator_blocks()
     assert "hamacher" not in OPERATORS  # the example is not shipped: the docs add it

@@ -113,7 +113,7 @@ def test_explore_every_walk_but_the_last(run, tmp_path):
 
 
 def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path):
-    from lnhd_cli.learning import sweep as sw
+    from lnhd_cli.experiments import sweep as sw
 
     (tmp_path / "short.yaml").write_text("lnhd: 1\nduration: 1.0\ngait: {steps: 2}\n")
     text = ("lnhd: 1\ntrials: 1\ntrain: short.yaml\nevaluate: [short.yaml]\n"

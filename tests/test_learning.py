@@ -10,7 +10,7 @@ from lnhd_cli.errors import InputError
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import load_rule_base
 from lnhd_cli.learning.actor import RuleBaseActor
-from lnhd_cli.learning.agent import Agent, LearnerSettings, ResponseModel, WalkRecord
+from lnhd_cli.learning.garic import Agent, LearnerSettings, ResponseModel, WalkRecord
 from lnhd_cli.learning.train import Trainer, score
 from lnhd_cli.robot.channels import Wiring
 from lnhd_cli.robot.env import FeedbackSignal

@@ -11,7 +11,7 @@ from lnhd_cli.knowledge.start import start_paths
 from lnhd_cli.robot.controllers import FuzzyController
 from lnhd_cli.robot.env import BipedBalanceEnv
 from lnhd_cli.robot.scenario import load_scenario
-from lnhd_cli.robot.sim import MAX_SHIFT, TRAJECTORY_COLUMNS
+from lnhd_cli.robot.walker import MAX_SHIFT, TRAJECTORY_COLUMNS
 from lnhd_cli.robot.simulate import csv_text
 
 from conftest import ROOT

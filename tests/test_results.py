@@ -1,4 +1,4 @@
-"""Results files and the figures README.md and docs/ quote from them (lnhd_cli/results.py,
+"""Results files and the figures README.md and docs/ quote from them (lnhd_cli/experiments/results.py,
 docs/cli.md "Results files").
 
 The unit tests fingerprint with a fake probe (milliseconds); the last test checks the
@@ -7,9 +7,9 @@ repository itself with the real probe (a few seconds, once per test session).
 
 import pytest
 
-from lnhd_cli import results
+from lnhd_cli.experiments import results
 from lnhd_cli.errors import WorkError
-from lnhd_cli.results import Block
+from lnhd_cli.experiments.results import Block
 
 from conftest import ROOT
 
@@ -50,7 +50,7 @@ def quote(block_id: str, text: str, file: str = "docs/results/biped.md") -> str:
 
 
 def check(capsys, *files: str) -> tuple[int, list[str]]:
-    """``python -m lnhd_cli.results check FILES`` in-process: exit code and stderr lines."""
+    """``python -m lnhd_cli.experiments.results check FILES`` in-process: exit code and stderr lines."""
     code = results.main(["check", *files])
     return code, capsys.readouterr().err.splitlines()
 
@@ -152,7 +152,7 @@ def test_check_reports_a_quote_that_differs_from_its_block(fake, tmp_path, capsy
     (tmp_path / "README.md").write_text(quoting(quote("table", TABLE.replace("10.7", "10.8"))))
     assert check(capsys, "README.md") == (1, [
         "README.md:3: quote of docs/results/biped.md#table: differs from the block (run "
-        "`python -m lnhd_cli.results refresh`)"])
+        "`python -m lnhd_cli.experiments.results refresh`)"])
 
 
 def test_check_reports_a_quote_of_a_missing_file_or_block(fake, tmp_path, capsys):
@@ -173,7 +173,7 @@ def test_check_reports_a_results_file_whose_code_now_walks_otherwise(fake, tmp_p
     assert check(capsys, "docs/results/biped.md") == (1, [
         "docs/results/biped.md: its figures are not what the current code gives (the probe's "
         "walks (the default start walks the shipped scenarios otherwise) changed): remake it "
-        "with `python make.py biped`, then run `python -m lnhd_cli.results refresh`"])
+        "with `python make.py biped`, then run `python -m lnhd_cli.experiments.results refresh`"])
 
 
 def test_figures_made_on_another_platform_are_checked_but_for_their_walks(fake, tmp_path, capsys):
@@ -193,7 +193,7 @@ def test_figures_made_on_another_platform_are_checked_but_for_their_walks(fake, 
     assert check(capsys, "docs/results/biped.md") == (1, [
         "docs/results/biped.md: its figures are not what the current code gives (the probe's "
         "engine (a shipped rule base infers otherwise) changed): remake it with `python make.py "
-        "biped`, then run `python -m lnhd_cli.results refresh`"])
+        "biped`, then run `python -m lnhd_cli.experiments.results refresh`"])
 
 
 def test_figures_of_two_platforms_mixed_are_a_problem(fake, tmp_path, capsys):
@@ -227,7 +227,7 @@ def test_check_says_to_copy_the_results_file_lnhd_pipeline_writes(fake, tmp_path
     code, said = check(capsys, "docs/results/pipeline.md")
     assert code == 1 and said[0].endswith(
         "remake it with `lnhd pipeline --out runs/pipeline` and copy the results.md it writes to "
-        "docs/results/pipeline.md, then run `python -m lnhd_cli.results refresh`"), said
+        "docs/results/pipeline.md, then run `python -m lnhd_cli.experiments.results refresh`"), said
 
 
 def test_check_reports_a_results_file_whose_writing_code_changed(fake, tmp_path, capsys):

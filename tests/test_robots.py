@@ -218,8 +218,8 @@ def test_a_robot_file_may_name_every_role(run, tmp_path):
 def test_each_legs_ik_matches_pybullets_forward_kinematics(name):
     from lnhd_cli.robot.bullet import pybullet
     from lnhd_cli.robot.ik import solvers
-    from lnhd_cli.robot.legs import load_robot
-    from lnhd_cli.robot.model import rot_x, rot_y
+    from lnhd_cli.robot.biped import load_robot
+    from lnhd_cli.robot.geometry import rot_x, rot_y
 
     robot = load_robot(ROBOTS / name)
     solve = solvers(robot)
@@ -290,7 +290,7 @@ def test_train_on_another_robot_starts_from_rules_scaled_to_its_sole(run, tmp_pa
 
 def test_the_start_with_experience_is_the_shipped_bipeds_and_its_copies(tmp_path):
     from lnhd_cli.knowledge.start import has_experience, start_paths
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.biped import load_robot
 
     copy = tmp_path / "my_biped.urdf"  # as lnhd examples copies it
     copy.write_bytes(SHIPPED.read_bytes())
@@ -305,8 +305,8 @@ def test_the_start_with_experience_is_the_shipped_bipeds_and_its_copies(tmp_path
 
 
 def test_a_robot_file_travels_to_a_sweep_point_with_its_urdf(tmp_path):
-    from lnhd_cli.learning.sweep.point import _robots_here
-    from lnhd_cli.robot.legs import load_robot, robot_texts
+    from lnhd_cli.experiments.sweep.point import _robots_here
+    from lnhd_cli.robot.biped import load_robot, robot_texts
 
     texts = robot_texts(str(ROBOTS / "reach.yaml"))
     assert sorted(texts) == [str(ROBOTS / "reach.urdf"), str(ROBOTS / "reach.yaml")]

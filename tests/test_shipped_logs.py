@@ -18,8 +18,8 @@ EXPERIENCE = sorted((ROOT / "data/experience").glob("*_dd.csv"))
 
 def _on_the_logs_platform() -> None:
     """The logs were recorded on the platform of the committed figures (docs/results/
-    platform.md); another machine's PyBullet or C library walks other bits (lnhd_cli.results)."""
-    from lnhd_cli import results
+    platform.md); another machine's PyBullet or C library walks other bits (lnhd_cli.experiments.results)."""
+    from lnhd_cli.experiments import results
 
     if not results.on_reference_platform(ROOT):
         pytest.skip(f"this machine's platform ({results.platform()[:12]}) is not the one the "

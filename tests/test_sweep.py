@@ -9,9 +9,9 @@ import pytest
 
 from conftest import ROOT
 
-from lnhd_cli.learning import sweep as sw
-from lnhd_cli.learning.pipeline import QUICK
-from lnhd_cli.results import read_results
+from lnhd_cli.experiments import sweep as sw
+from lnhd_cli.experiments.pipeline import QUICK
+from lnhd_cli.experiments.results import read_results
 
 SHORT = "lnhd: 1\nduration: 1.0\ngait: {steps: 2}\n"  # a 1 s walk: the tests' scenario
 
@@ -256,7 +256,7 @@ def test_one_and_two_workers_give_the_same_results_and_resume_skips(run, folder)
 def test_no_more_worker_processes_than_points(run, folder, monkeypatch):
     from concurrent.futures import ProcessPoolExecutor
 
-    from lnhd_cli.learning.sweep import backends
+    from lnhd_cli.experiments.sweep import backends
 
     asked = []
 
@@ -325,7 +325,7 @@ def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
     assert (good["train"], good["error"], good["walks"]) == ("short", "", "3")
     assert good["zmp_rms_x_after_mm"] != ""
     assert bad["train"] == "broken" and bad["zmp_rms_x_after_mm"] == ""
-    assert bad["error"].startswith(f"ScenarioError: robot {folder / 'broken.urdf'}: pybullet cannot load it")
+    assert bad["error"].startswith(f"RobotError: robot {folder / 'broken.urdf'}: pybullet cannot load it")
     assert "## Failed points" in (out / "summary.md").read_text()
 
 

@@ -5,7 +5,7 @@ from lnhd_cli.knowledge.logs import Log, read_log, read_log_in_frame
 from lnhd_cli.knowledge.extract import RuleExtractor, extract_log
 from lnhd_cli.knowledge.infer import InferredTable, infer_table
 from lnhd_cli.knowledge.invert import invert
-from lnhd_cli.knowledge.fusion import (OPERATORS, FusionOperator, Parameter, declared_parameters,
+from lnhd_cli.knowledge.fusion_operators import (OPERATORS, FusionOperator, Parameter, declared_parameters,
                                        get_operator)
 from lnhd_cli.knowledge.fuse import check_fusion, fuse, source_labels
 from lnhd_cli.knowledge.diff import diff_markdown, diff_rule_bases

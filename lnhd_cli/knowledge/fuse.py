@@ -30,7 +30,7 @@ import numpy as np
 from lnhd_cli import fields
 from lnhd_cli.errors import InputError, MismatchError
 from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
-from lnhd_cli.knowledge.fusion import OPERATORS, FusionOperator, get_operator
+from lnhd_cli.knowledge.fusion_operators import OPERATORS, FusionOperator, get_operator
 from lnhd_cli.knowledge.normalize import normalize as normalized
 
 FILL_METHODS = ("nearest",)
@@ -106,7 +106,7 @@ def fuse(bases: list[RuleBase], labels: list[str], *, op: str = "max",
     """Fuse two or more rule bases; returns the UFRB and a report of every decision.
 
     ``labels`` name the sources in the report (see :func:`source_labels`); ``op`` is a
-    fusion operator of :mod:`lnhd_cli.knowledge.fusion` and ``params`` its parameters by
+    fusion operator of :mod:`lnhd_cli.knowledge.fusion_operators` and ``params`` its parameters by
     name (``alpha`` or ``weights`` for wavg, ``weights`` for owa, ``median_a`` for median;
     :func:`check_fusion` checks them); ``reliability`` holds one factor per source for its
     DOBs; ``fill="nearest"`` fills the uncovered cells; ``normalize`` normalizes the

@@ -98,7 +98,7 @@ START_WITHOUT_EXPERIENCE = "rules/start_without_experience"
 
 
 def start_paths(robot=None) -> list[str]:
-    """The shipped start for ``robot`` (a :class:`~lnhd_cli.robot.legs.Robot`; default: the
+    """The shipped start for ``robot`` (a :class:`~lnhd_cli.robot.biped.Robot`; default: the
     shipped biped), one file per rule base: ``rules/start/`` for the robot the experience logs
     were walked on, ``rules/start_without_experience/`` for any other
     (docs/biped.md, "A start for another robot")."""

@@ -1,5 +1,5 @@
 """Fuzzy reinforcement learning on the biped: the actor (ASN), the agent (SAM, critic,
-update), the trainer and the pipeline. See docs/learning.md.
+update) and the trainer. See docs/learning.md.
 
 Names are imported on first use, so importing the package costs nothing.
 """
@@ -8,10 +8,10 @@ from lnhd_cli import _lazy_exports
 
 _WHERE = {
     "RuleBaseActor": "lnhd_cli.learning.actor",
-    "Agent": "lnhd_cli.learning.agent",
-    "LearnerSettings": "lnhd_cli.learning.agent",
-    "ResponseModel": "lnhd_cli.learning.agent",
-    "GaricLearner": "lnhd_cli.learning.agent",
+    "Agent": "lnhd_cli.learning.garic",
+    "LearnerSettings": "lnhd_cli.learning.garic",
+    "ResponseModel": "lnhd_cli.learning.garic",
+    "GaricLearner": "lnhd_cli.learning.garic",
     "Learner": "lnhd_cli.learning.learner",
     "LEARNERS": "lnhd_cli.learning.learner",
     "FixedRules": "lnhd_cli.learning.learner",
@@ -23,7 +23,6 @@ _WHERE = {
     "build_trainer": "lnhd_cli.learning.train",
     "Callback": "lnhd_cli.learning.train",
     "evaluate": "lnhd_cli.learning.train",
-    "run_pipeline": "lnhd_cli.learning.pipeline",
 }
 __all__ = list(_WHERE)
 

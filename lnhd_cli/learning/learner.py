@@ -166,7 +166,7 @@ class FixedRules:
 
 
 LEARNERS = {  # name -> "module:class"; imported when chosen
-    "garic": "lnhd_cli.learning.agent:GaricLearner",
+    "garic": "lnhd_cli.learning.garic:GaricLearner",
     "fixed": "lnhd_cli.learning.learner:FixedRules",
 }
 DEFAULT_LEARNER = "garic"

@@ -1,6 +1,6 @@
 """Measures of a walk, shared by training, the pipeline and sweeps.
 
-A walk's metrics (:meth:`lnhd_cli.robot.sim.Walker.metrics`) give the ZMP RMS error
+A walk's metrics (:meth:`lnhd_cli.robot.walker.Walker.metrics`) give the ZMP RMS error
 per plane in metres (None where nothing was measured, a fall before the first
 tick) and whether the robot fell.
 """

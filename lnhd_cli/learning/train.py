@@ -2,7 +2,7 @@
 
 A trial is one walk of the training scenario with the rule bases the learner
 proposes (:mod:`lnhd_cli.learning.learner`; the default learner,
-:mod:`lnhd_cli.learning.agent`, explores on every ``explore_every``-th walk),
+:mod:`lnhd_cli.learning.garic`, explores on every ``explore_every``-th walk),
 whose record the learner then takes. After every trial the whole learning state
 is written atomically to ``checkpoint.json``; ``resume`` continues from it to
 the same result as an uninterrupted run. Callbacks (:class:`Callback`, as
@@ -31,7 +31,6 @@ from lnhd_cli.robot.channels import CHANNELS, Wiring
 from lnhd_cli.robot.controllers import FuzzyController
 from lnhd_cli.robot.env import FEEDBACKS, FeedbackSignal
 from lnhd_cli.robot.gait import SETTLE
-from lnhd_cli.robot.legs import load_robot
 from lnhd_cli.robot.scenario import Scenario
 
 __all__ = ["Trainer", "TrainingOptions", "build_trainer", "Callback", "ProgressCallback",
@@ -134,7 +133,7 @@ class TrainingOptions:
     target: tuple[float, float] | None = None
     learner: str = DEFAULT_LEARNER
     settings: Mapping | None = None  # the learner's settings that differ from its defaults
-    perturbation: int = 0  # which perturbed start every walk has (lnhd_cli.robot.sim.Walker)
+    perturbation: int = 0  # which perturbed start every walk has (lnhd_cli.robot.walker.Walker)
 
     def check(self) -> None:
         """:func:`check_options`: what can be checked before any file is read."""
@@ -227,7 +226,7 @@ class Trainer:
         self.walk_seed_ = self.scenario.seed
         self.learned_indices_ = self._learned()
         task = Task(tuple(self.rule_bases), tuple(self.learned_indices_), self.init,
-                    1.0 / self.scenario.control_rate, load_robot(self.scenario.robot).scale)
+                    1.0 / self.scenario.control_rate, self.scenario.biped.scale)
         self.settings_ = settings
         self.learner_ = learner_class(self.learner)(task, settings, self.rng_)
         self.initial_rule_bases_ = list(self.learner_.initial_rule_bases)

@@ -16,7 +16,7 @@ and ``lnhd schema`` all read it. The shipped channels:
 | ``IX``, ``IY`` | leaky integrals of X and Y, time constant ``INTEGRAL_TIME`` (1 s), m s |
 
 A channel is computed at every control tick from the walker's
-:class:`~lnhd_cli.robot.sim.Observation`. A channel that keeps state over a
+:class:`~lnhd_cli.robot.walker.Observation`. A channel that keeps state over a
 walk (a leaky integral, a filter) gives a ``start`` that makes a fresh reader at
 the start of every walk; the reader then sees every tick of that walk in order.
 Adding a channel is one :class:`Channel` in ``_SHIPPED`` below; docs/extending.md

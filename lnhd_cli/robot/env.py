@@ -35,8 +35,7 @@ from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import RuleBase
 from lnhd_cli.robot.channels import CHANNELS, OBS_LIMIT  # noqa: F401 (OBS_LIMIT: re-exported)
 from lnhd_cli.robot.scenario import Scenario
-from lnhd_cli.robot.legs import load_robot
-from lnhd_cli.robot.sim import Walker, shift_bounds
+from lnhd_cli.robot.walker import Walker, shift_bounds
 
 FEEDBACKS = ("numeric", "fuzzy")
 SLOPE_STEP = 1e-6  # m, central difference of the evaluation (exact between its kinks)
@@ -106,7 +105,7 @@ class BipedBalanceEnv(gym.Env):
         self.feedback = FeedbackSignal(feedback, evaluation)
         self.base_controller = base_controller
         self.walk_seed = walk_seed
-        self._bound = np.array(shift_bounds(load_robot(self.scenario.robot)))  # per plane
+        self._bound = np.array(shift_bounds(self.scenario.biped))  # per plane
         # the action's bound per plane: the walker's, or the residual's within it
         self.action_bound = (np.minimum(residual_bound, self._bound)
                              if base_controller is not None and residual_bound is not None else self._bound)

@@ -13,14 +13,17 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from lnhd_cli import numerics
 from lnhd_cli.errors import ScenarioError
 from lnhd_cli.robot.channels import STANDING_PHASE
-from lnhd_cli.robot.model import MAX_REACH, BipedGeometry
-from lnhd_cli.robot.scenario import Scenario
+from lnhd_cli.robot.geometry import MAX_REACH, BipedGeometry
+
+if TYPE_CHECKING:  # the scenario module checks its gait with check_gait below
+    from lnhd_cli.robot.scenario import Scenario
 
 SETTLE = 0.6  # s standing before the first step
 STANDING_BEND = 0.875  # hip to ankle, standing, as a share of the leg's length (knees bent)

@@ -1,5 +1,11 @@
 """Leg inverse kinematics for any six-joint leg: Kajita's closed form where it applies
-(:func:`lnhd_cli.robot.model.kajita_leg`), else Newton's method on the URDF's own chain.
+(:func:`kajita_leg`), else Newton's method on the URDF's own chain.
+
+Where a leg is hip yaw (z), hip roll (x), hip pitch (y), knee (y), ankle pitch (y), ankle
+roll (x), with intersecting hip axes and intersecting ankle axes (the shipped biped), the
+six angles follow in closed form from the trunk and foot poses (Kajita et al., Introduction
+to Humanoid Robotics, section 2.5); a :class:`lnhd_cli.robot.biped.Robot`'s ``closed_form``
+says for each leg whether it applies, and why not.
 
 A solver is called as ``solve(trunk_pos, trunk_rot, ankle_pos, foot_rot)`` (world frame,
 rotations as nested 3x3 sequences, ``foot_rot`` the foot's rotation relative to its rest
@@ -18,7 +24,7 @@ import math
 import numpy as np
 
 from lnhd_cli import numerics
-from lnhd_cli.robot.model import MAX_REACH, kajita_leg
+from lnhd_cli.robot.geometry import MAX_REACH, BipedGeometry
 
 TOLERANCE = 1e-8  # m and rad: the Newton steps stop below this error
 MAX_ITERATIONS = 30
@@ -28,7 +34,7 @@ START_KNEE = 0.6  # rad of knee bend the solver starts from, in the direction a 
 
 
 def solvers(robot) -> dict:
-    """side -> the IK solver of that leg of a :class:`lnhd_cli.robot.legs.Robot`."""
+    """side -> the IK solver of that leg of a :class:`lnhd_cli.robot.biped.Robot`."""
     out = {}
     for side, leg in robot.legs.items():
         if robot.closed_form[side] is None:
@@ -234,3 +240,84 @@ class NumericalLeg:
         largest = max(abs(v) for v in step)
         scale = MAX_STEP / largest if largest > MAX_STEP else 1.0
         return [min(max(v + s * scale, lo), hi) for v, s, (lo, hi) in zip(q, step, self.limits)]
+
+
+# ----------------------------------------------------------------------------- closed form
+def leg_ik(geometry: BipedGeometry, side: str, trunk_pos, trunk_rot, ankle_pos, foot_rot) -> list[float]:
+    """Six joint angles putting the ankle of ``side`` at ``ankle_pos`` with ``foot_rot``.
+
+    Positions in the world frame; rotations as 3x3 matrices. Targets out of reach
+    are brought to 99.9 percent of the leg's length (the knee never locks straight).
+    """
+    return kajita_leg(geometry, side)(trunk_pos, trunk_rot, ankle_pos, foot_rot)
+
+
+def _entries(trunk_rot, foot_rot) -> tuple:
+    """The rotations' entries, then those of trunk^T foot the hip rotation needs (trunk^T foot
+    Rx(-ankle_roll) Ry(-ankle_pitch - knee))."""
+    (t00, t01, t02), (t10, t11, t12), (t20, t21, t22) = trunk_rot
+    (f00, f01, f02), (f10, f11, f12), (f20, f21, f22) = foot_rot
+    m = (t00 * f01 + t10 * f11 + t20 * f21, t00 * f02 + t10 * f12 + t20 * f22,
+         t01 * f01 + t11 * f11 + t21 * f21, t01 * f02 + t11 * f12 + t21 * f22,
+         t02 * f00 + t12 * f10 + t22 * f20, t02 * f01 + t12 * f11 + t22 * f21,
+         t02 * f02 + t12 * f12 + t22 * f22)
+    return (t00, t01, t02, t10, t11, t12, t20, t21, t22, f00, f01, f02, f10, f11, f12, f20, f21,
+            f22) + m
+
+
+def kajita_leg(geometry: BipedGeometry, side: str):
+    """:func:`leg_ik` for one leg, its lengths bound: ``solve(trunk_pos, trunk_rot, ankle_pos,
+    foot_rot)``. Plain floats in straight-line code, not numpy: it runs twice per physics
+    step, where numpy's per-call cost would dominate. The rotations' entries are read once
+    per pair of rotation objects (the walker passes the same two all walk long): give new
+    objects for new rotations, do not change them in place."""
+    a, b = float(geometry.thigh), float(geometry.shin)
+    h0, h1, h2 = (float(v) for v in geometry.hip_offset[side])
+    reach = MAX_REACH * (a + b)
+    ab2 = 2 * a * b
+    sqrt, acos, asin, atan2, sin, cos = math.sqrt, math.acos, math.asin, math.atan2, math.sin, math.cos
+    copysign, hypot = math.copysign, math.hypot
+    pi, half_pi = math.pi, math.pi / 2
+
+    rotations = {}  # the last (trunk_rot, foot_rot) objects and their entries
+
+    def solve(trunk_pos, trunk_rot, ankle_pos, foot_rot) -> list[float]:
+        known = rotations.get("last")
+        if known is None or known[0] is not trunk_rot or known[1] is not foot_rot:
+            known = rotations["last"] = (trunk_rot, foot_rot, _entries(trunk_rot, foot_rot))
+        (t00, t01, t02, t10, t11, t12, t20, t21, t22, f00, f01, f02, f10, f11, f12, f20, f21, f22,
+         m01, m02, m11, m12, m20, m21, m22) = known[2]
+        d0 = trunk_pos[0] + t00 * h0 + t01 * h1 + t02 * h2 - ankle_pos[0]
+        d1 = trunk_pos[1] + t10 * h0 + t11 * h1 + t12 * h2 - ankle_pos[1]
+        d2 = trunk_pos[2] + t20 * h0 + t21 * h1 + t22 * h2 - ankle_pos[2]
+        r0 = f00 * d0 + f10 * d1 + f20 * d2  # hip from the ankle, in the foot frame
+        r1 = f01 * d0 + f11 * d1 + f21 * d2
+        r2 = f02 * d0 + f12 * d1 + f22 * d2
+        c = sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+        if c > reach:
+            r0, r1, r2 = r0 * (reach / c), r1 * (reach / c), r2 * (reach / c)
+            c = reach
+        # clip(v) as max(-1, min(1, v)) gives it, NaN included, without two builtin calls
+        v = (c * c - a * a - b * b) / ab2
+        v = v if v < 1.0 else 1.0
+        knee = acos(v if v > -1.0 else -1.0)
+        v = a * sin(pi - knee) / c
+        v = v if v < 1.0 else 1.0
+        alpha = asin(v if v > -1.0 else -1.0)
+        ankle_roll = atan2(r1, r2)
+        if ankle_roll > half_pi:
+            ankle_roll -= pi
+        elif ankle_roll < -half_pi:
+            ankle_roll += pi
+        ankle_pitch = -atan2(r0, copysign(hypot(r1, r2), r2)) - alpha
+        cr, sr = cos(-ankle_roll), sin(-ankle_roll)
+        n10, n11, n12 = m01 * cr + m02 * sr, m11 * cr + m12 * sr, m21 * cr + m22 * sr
+        n22 = -m21 * sr + m22 * cr
+        cp, sp = cos(-ankle_pitch - knee), sin(-ankle_pitch - knee)
+        rot20 = m20 * cp - n22 * sp
+        rot22 = m20 * sp + n22 * cp
+        hip_yaw = atan2(-n10, n11)
+        hip_roll = atan2(n12, -n10 * sin(hip_yaw) + n11 * cos(hip_yaw))
+        return [hip_yaw, hip_roll, atan2(-rot20, rot22), knee, ankle_pitch, ankle_roll]
+
+    return solve

@@ -3,16 +3,15 @@
 from __future__ import annotations
 
 from pathlib import Path
-
 from typing import Annotated
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, PrivateAttr, field_validator, model_validator
 
 from lnhd_cli import yamlio
-from lnhd_cli.errors import ScenarioError, shown_name
+from lnhd_cli.errors import RobotError, ScenarioError, shown_name
 from lnhd_cli.fuzzy.numbers import format_number
-from lnhd_cli.robot.legs import load_robot
-from lnhd_cli.robot.model import pushable_links
+from lnhd_cli.robot.biped import Robot, load_robot
+from lnhd_cli.robot.gait import check_gait
 from lnhd_cli.shipped import shipped_root
 from lnhd_cli.yamlio import StrictModel
 
@@ -87,6 +86,24 @@ class Scenario(StrictModel):
     seed: int = Field(0, ge=0)
     control_rate: int = Field(60, ge=10, le=1000, validate_default=True,
                               description="balance controller ticks per second")
+    # the robot loaded and the gait checked against it, with what they were made from: a
+    # copy with another robot or gait checks again
+    _biped: tuple | None = PrivateAttr(default=None)
+
+    def __eq__(self, other) -> bool:  # the same fields: the loaded robot is a cache
+        return isinstance(other, Scenario) and self.model_dump() == other.model_dump()
+
+    @property
+    def biped(self) -> Robot:
+        """The robot this scenario walks (:func:`lnhd_cli.robot.biped.load_robot` of
+        ``robot``), its legs checked able to walk the gait (:func:`lnhd_cli.robot.gait.check_gait`):
+        loaded and checked once per scenario."""
+        key = (self.robot, self.gait)
+        if self._biped is None or self._biped[0] != key:
+            robot = load_robot(self.robot)
+            check_gait(self, robot)
+            self._biped = (key, robot)
+        return self._biped[1]
 
     @field_validator("lnhd")
     @classmethod
@@ -124,7 +141,7 @@ def ticks_whole_steps(rate: int, timestep: float) -> bool:
 def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | None = None) -> Scenario:
     """A scenario from YAML text (None, or nothing but comments: the defaults); relative
     robot paths resolve against the scenario file's folder. The robot must be a biped
-    (:func:`lnhd_cli.robot.legs.load_robot`) able to walk the gait."""
+    (:func:`lnhd_cli.robot.biped.load_robot`) able to walk the gait."""
     if text is None or not text.strip():
         return Scenario()
     data, marks = yamlio.load_with_marks(text, file=file, error=ScenarioError, allow_empty=True)
@@ -141,22 +158,19 @@ def load_scenario(text: str | None, file: str = "<scenario>", base_dir: Path | N
         raise ScenarioError(f"robot: no such file: {shown_name(str(robot))}", file=file, line=line,
                             column=column)
     try:  # the whole robot is checked here, before any work: errors point at `robot:`
-        model = load_robot(robot)
-        links = pushable_links(robot)
-    except ScenarioError as exc:
-        if exc.file is not None:
+        links = load_robot(robot).pushable_links
+    except RobotError as exc:
+        if exc.file is not None:  # located in the robot's own file
             raise
-        raise ScenarioError(exc.message, file=file, line=line, column=column) from None
+        raise RobotError(exc.message, file=file, line=line, column=column) from None
     for index, push in enumerate(scenario.pushes):
         if push.link not in links:
             line, column = yamlio.locate(marks, ("pushes", index, "link"))
             raise ScenarioError(f"pushes: unknown link '{push.link}': links are {', '.join(links)}",
                                 file=file, line=line, column=column)
     scenario = scenario.model_copy(update={"robot": str(robot.resolve())})
-    from lnhd_cli.robot.gait import check_gait
-
     try:
-        check_gait(scenario, model)
+        scenario.biped  # noqa: B018 (loads the robot and checks the gait: errors located here)
     except ScenarioError as exc:  # a gait field the robot's legs cannot do: point at it
         exc.file = file
         exc.line, exc.column = yamlio.locate(marks, exc.path)

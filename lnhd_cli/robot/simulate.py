@@ -12,7 +12,7 @@ from pathlib import Path
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.fuzzy.numbers import format_number
 from lnhd_cli.robot.channels import CHANNELS, log_columns, log_layout
-from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
+from lnhd_cli.robot.walker import TRAJECTORY_COLUMNS, Walker
 from lnhd_cli.robot.scenario import Scenario
 
 

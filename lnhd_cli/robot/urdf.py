@@ -2,7 +2,7 @@
 origins, axes and limits, and forward kinematics at a given pose (numpy, for set-up).
 
 Only what the biped model needs is read (docs/biped.md, "Your own robot"); anything
-malformed is a :class:`ScenarioError` naming the robot file and the element, never an
+malformed is a :class:`RobotError` naming the robot file and the element, never an
 exception from the XML or a number parser.
 """
 
@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from lnhd_cli import numerics
-from lnhd_cli.errors import ScenarioError
+from lnhd_cli.errors import RobotError
 
 MOVABLE = ("revolute", "continuous", "prismatic")
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -180,14 +180,14 @@ class Urdf:
 def _numbers(text: str | None, count: int, what: str, where: str, default=None) -> tuple:
     if text is None:
         if default is None:
-            raise ScenarioError(f"{where}: {what} is missing")
+            raise RobotError(f"{where}: {what} is missing")
         return default
     try:
         values = tuple(float(v) for v in text.split())
     except ValueError:
         values = ()
     if len(values) != count or not all(math.isfinite(v) for v in values):
-        raise ScenarioError(f"{where}: {what} '{text}' is not {count} number{'s' * (count > 1)}")
+        raise RobotError(f"{where}: {what} '{text}' is not {count} number{'s' * (count > 1)}")
     return values
 
 
@@ -209,7 +209,7 @@ def _shape(collision, where: str, folder: Path) -> Shape | None:
     xyz, rpy = _origin(collision, where)
     geometry = collision.find("geometry")
     if geometry is None or len(geometry) == 0:
-        raise ScenarioError(f"{where}: a collision without a geometry")
+        raise RobotError(f"{where}: a collision without a geometry")
     body = geometry[0]
     if body.tag == "box":
         return Shape("box", xyz, rpy, _numbers(body.get("size"), 3, "box size", where))
@@ -223,7 +223,7 @@ def _shape(collision, where: str, folder: Path) -> Shape | None:
         vertices = mesh_vertices(mesh_path(body.get("filename") or "", folder, where), where) * scale
         low, high = vertices.min(axis=0), vertices.max(axis=0)
         return Shape("mesh", xyz, rpy, tuple((high - low).tolist()), tuple(low.tolist()))
-    raise ScenarioError(f"{where}: unknown collision geometry <{body.tag}>")
+    raise RobotError(f"{where}: unknown collision geometry <{body.tag}>")
 
 
 def mesh_path(filename: str, folder: Path, where: str) -> Path:
@@ -237,7 +237,7 @@ def mesh_path(filename: str, folder: Path, where: str) -> Path:
     for candidate in candidates:
         if candidate.is_file():
             return candidate
-    raise ScenarioError(f"{where}: mesh {filename or '(no filename)'} not found")
+    raise RobotError(f"{where}: mesh {filename or '(no filename)'} not found")
 
 
 def mesh_vertices(path: Path, where: str) -> np.ndarray:
@@ -245,7 +245,7 @@ def mesh_vertices(path: Path, where: str) -> np.ndarray:
     try:
         raw = path.read_bytes()
     except OSError as exc:
-        raise ScenarioError(f"{where}: cannot read mesh {path}: {exc.strerror}") from None
+        raise RobotError(f"{where}: cannot read mesh {path}: {exc.strerror}") from None
     suffix = path.suffix.lower()
     vertices: list = []
     if suffix == ".stl" and not raw[:5].lower() == b"solid" and len(raw) >= 84:
@@ -264,10 +264,10 @@ def mesh_vertices(path: Path, where: str) -> np.ndarray:
                 except ValueError:
                     pass
     else:
-        raise ScenarioError(f"{where}: mesh {path.name}: only STL and OBJ meshes are read")
+        raise RobotError(f"{where}: mesh {path.name}: only STL and OBJ meshes are read")
     vertices = np.asarray(vertices, dtype=float).reshape(-1, 3)
     if not len(vertices) or not np.isfinite(vertices).all():
-        raise ScenarioError(f"{where}: mesh {path.name} has no vertices")
+        raise RobotError(f"{where}: mesh {path.name} has no vertices")
     return vertices
 
 
@@ -277,60 +277,60 @@ def read_urdf_tree(path: str | Path, text: str | None = None) -> Urdf:
     try:
         root = ET.fromstring(text) if text is not None else ET.parse(path).getroot()
     except (ET.ParseError, OSError) as exc:
-        raise ScenarioError(f"robot: cannot read {path}: {exc}") from None
+        raise RobotError(f"robot: cannot read {path}: {exc}") from None
     if root.tag != "robot":
-        raise ScenarioError(f"{where}: not a URDF (its root element is <{root.tag}>, not <robot>)")
+        raise RobotError(f"{where}: not a URDF (its root element is <{root.tag}>, not <robot>)")
     folder = Path(path).resolve().parent
     links, has_meshes = {}, False
     for element in root.findall("link"):
         name = element.get("name")
         if not name:
-            raise ScenarioError(f"{where}: a link without a name")
+            raise RobotError(f"{where}: a link without a name")
         if name in links:
-            raise ScenarioError(f"{where}: two links named '{name}'")
+            raise RobotError(f"{where}: two links named '{name}'")
         mass = _optional(element.find("inertial/mass"), "value", f"{where}: link {name}") or 0.0
         collisions = element.findall("collision")
         shapes = tuple(s for s in (_shape(c, f"{where}: link {name}", folder) for c in collisions))
         has_meshes |= any(s.kind == "mesh" for s in shapes)
         links[name] = Link(name, mass, shapes, tuple(collisions))
     if not links:
-        raise ScenarioError(f"{where}: no links")
+        raise RobotError(f"{where}: no links")
     joints, child_joints, parent_joint = {}, {}, {}
     for element in root.findall("joint"):
         joint = _joint(element, where, links)
         if joint.name in joints:
-            raise ScenarioError(f"{where}: two joints named '{joint.name}'")
+            raise RobotError(f"{where}: two joints named '{joint.name}'")
         if joint.child in parent_joint:
-            raise ScenarioError(f"{where}: link {joint.child} is the child of two joints "
+            raise RobotError(f"{where}: link {joint.child} is the child of two joints "
                                 f"({parent_joint[joint.child].name}, {joint.name})")
         joints[joint.name] = joint
         parent_joint[joint.child] = joint
         child_joints.setdefault(joint.parent, []).append(joint)
     roots = [name for name in links if name not in parent_joint]
     if len(roots) != 1:
-        raise ScenarioError(f"{where}: {'no link is' if not roots else ', '.join(roots) + ' are'} "
+        raise RobotError(f"{where}: {'no link is' if not roots else ', '.join(roots) + ' are'} "
                             "without a parent joint: a URDF has one root link")
     tree = Urdf(str(path), root.get("name") or Path(path).stem, links, joints, roots[0],
                 child_joints, parent_joint, has_meshes)
     if len(tree.below(tree.root)) != len(links):  # a loop of joints no root reaches
-        raise ScenarioError(f"{where}: its joints form a loop")
+        raise RobotError(f"{where}: its joints form a loop")
     return tree
 
 
 def _joint(element, where: str, links: dict) -> Joint:
     name = element.get("name")
     if not name:
-        raise ScenarioError(f"{where}: a joint without a name")
+        raise RobotError(f"{where}: a joint without a name")
     here = f"{where}: joint {name}"
     kind = element.get("type")
     if kind not in JOINT_TYPES:
-        raise ScenarioError(f"{here}: unknown type '{kind}'")
+        raise RobotError(f"{here}: unknown type '{kind}'")
     ends = []
     for tag in ("parent", "child"):
         end = element.find(tag)
         link = end.get("link") if end is not None else None
         if link not in links:
-            raise ScenarioError(f"{here}: its {tag} link '{link}' is not a link of the URDF"
+            raise RobotError(f"{here}: its {tag} link '{link}' is not a link of the URDF"
                                 if link else f"{here}: no {tag} link")
         ends.append(link)
     xyz, rpy = _origin(element, here)
@@ -339,7 +339,7 @@ def _joint(element, where: str, links: dict) -> Joint:
                     here, (1.0, 0.0, 0.0))
     norm = math.sqrt(sum(a * a for a in axis))
     if kind in MOVABLE and norm < 1e-9:
-        raise ScenarioError(f"{here}: its axis is zero")
+        raise RobotError(f"{here}: its axis is zero")
     axis = tuple(a / norm for a in axis) if norm > 0 else axis
     limit = element.find("limit")
     lower, upper = _optional(limit, "lower", here), _optional(limit, "upper", here)

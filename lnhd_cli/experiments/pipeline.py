@@ -35,10 +35,9 @@ import numpy as np
 
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.fuzzy.rulebase import RuleBase, load_rule_base
-from lnhd_cli.learning.pipeline_results import write_pipeline_results
-from lnhd_cli.learning.measures import (FALL_COST, NO_DIFFERENCE, bootstrap_difference,
-                                        learning_cost, millimetres, verdict, walks_to_target,
-                                        zmp_score)
+from lnhd_cli.experiments.pipeline_results import plane_differences, write_pipeline_results
+from lnhd_cli.learning.measures import (FALL_COST, bootstrap_difference, learning_cost,
+                                        millimetres, verdict, walks_to_target, zmp_score)
 from lnhd_cli.robot.scenario import Scenario, load_scenario
 from lnhd_cli.shipped import shipped_path
 
@@ -640,7 +639,7 @@ def draw_figures(out: Path, start: list[RuleBase], starts: list[KnowledgeStart],
     """One unseen push-type scenario walked before and after, the phase rules, the curves."""
     from lnhd_cli.robot.controllers import FuzzyController
     from lnhd_cli.robot.plots import zmp_figure
-    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS
+    from lnhd_cli.robot.walker import TRAJECTORY_COLUMNS
     from lnhd_cli.robot.simulate import walk
 
     shown = shown_scenario(scenarios.unseen)
@@ -812,16 +811,6 @@ def _fusion_section(m: dict) -> list[str]:
         lines.append(f"| {task} | " + " | ".join(
             _interval(t["against_sources"][s]["cost"], "", 1000) for s in SINGLE_SOURCES) + " |")
     return lines
-
-
-def plane_differences(r: dict) -> str:
-    """A row's paired differences from the error map per plane, ``-3.1 [-4.0, -2.2]`` (mm),
-    ``no measurable difference`` where the interval holds 0; ``-`` for a row without them."""
-    if "x_difference" not in r:
-        return "-"
-    return " / ".join(f"{d['difference']:+.1f} [{d['low']:+.1f}, {d['high']:+.1f}]"
-                      + (f" ({NO_DIFFERENCE})" if d["verdict"] == NO_DIFFERENCE else "")
-                      for d in (r["x_difference"], r["y_difference"]))
 
 
 def _table(rows: list[dict]) -> list[str]:

@@ -1,5 +1,5 @@
 """A sweep's run: the points not finished yet on a backend, ``points.json`` after each one,
-then the results and the summary (:mod:`lnhd_cli.learning.sweep.report`)."""
+then the results and the summary (:mod:`lnhd_cli.experiments.sweep.report`)."""
 
 from __future__ import annotations
 
@@ -13,10 +13,10 @@ from pydantic import ValidationError
 
 from lnhd_cli.artifacts import atomic_write, write_json
 from lnhd_cli.errors import InputError, mention
-from lnhd_cli.learning.sweep import grid, report
-from lnhd_cli.learning.sweep.backends import BACKENDS, run_local, run_ray
-from lnhd_cli.learning.sweep.point import PointResult
-from lnhd_cli.learning.sweep.spec import Sweep
+from lnhd_cli.experiments.sweep import grid, report
+from lnhd_cli.experiments.sweep.backends import BACKENDS, run_local, run_ray
+from lnhd_cli.experiments.sweep.point import PointResult
+from lnhd_cli.experiments.sweep.spec import Sweep
 
 STATE = "points.json"
 FIGURE = "fusion.png"
@@ -49,7 +49,7 @@ def run_sweep(sweep: Sweep, out: Path, *, backend: str = "local", workers: int |
               options: dict | None = None) -> Counts:
     """Every point not already finished; writes points.json after each, then results.csv,
     summary.md, results.md (the figures README.md quotes, made by ``command`` with the
-    ``options`` that chose them: see :mod:`lnhd_cli.results`) and the figure."""
+    ``options`` that chose them: see :mod:`lnhd_cli.experiments.results`) and the figure."""
     check_run(backend, workers)
     jobs = list(grid.jobs(sweep))
     finished = _finished(out / STATE, jobs) if resume else {}

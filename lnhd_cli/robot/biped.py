@@ -23,8 +23,8 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from lnhd_cli import numerics, yamlio
-from lnhd_cli.errors import ScenarioError
-from lnhd_cli.robot.model import LEG_JOINTS, SIDES, BipedGeometry
+from lnhd_cli.errors import RobotError
+from lnhd_cli.robot.geometry import LEG_JOINTS, SIDES, BipedGeometry
 from lnhd_cli.robot.urdf import Urdf, read_urdf_tree
 
 GROUND_TOLERANCE = 0.002  # m: links this close to the lowest point touch the ground
@@ -89,6 +89,12 @@ class Robot:
         length, width = self.geometry.foot_size
         return length / REFERENCE_FOOT[0], width / REFERENCE_FOOT[1]
 
+    @property
+    def pushable_links(self) -> list[str]:
+        """Names a push may act on: 'trunk' for the root link (whatever its name), then every
+        link a joint holds, in the URDF's order."""
+        return ["trunk"] + [name for name in self.tree.links if name in self.tree.parent_joint]
+
     def slowest_leg_joint(self) -> float | None:
         """The lowest velocity limit (rad/s) the URDF sets on a leg joint, None if it sets none."""
         limits = [self.tree.joints[n].velocity for leg in self.legs.values() for n in leg.joints]
@@ -135,8 +141,8 @@ def _read(path: str, file: str | None = None, at: tuple = ()) -> str:
     except (OSError, UnicodeDecodeError) as exc:
         reason = str(exc)
         if file is None:
-            raise ScenarioError(f"robot: cannot read {path}: {reason}") from None
-        raise ScenarioError(f"{'.'.join(at)}: cannot read {path}: {reason}", file=file) from None
+            raise RobotError(f"robot: cannot read {path}: {reason}") from None
+        raise RobotError(f"{'.'.join(at)}: cannot read {path}: {reason}", file=file) from None
 
 
 def _sources(path: str) -> tuple[str, RobotFile | None, dict, str, str]:
@@ -149,12 +155,12 @@ def _sources(path: str) -> tuple[str, RobotFile | None, dict, str, str]:
     urdf_path = str(urdf if urdf.is_absolute() else Path(path).resolve().parent / urdf)
     try:
         urdf_text = _read(urdf_path, path, ("urdf",))
-    except ScenarioError as exc:
+    except RobotError as exc:
         exc.line, exc.column = yamlio.locate(marks, ("urdf",))
         raise
     if not is_urdf_text(urdf_text):
         line, column = yamlio.locate(marks, ("urdf",))
-        raise ScenarioError(f"urdf: {urdf_path} is not a URDF (XML)", file=path, line=line,
+        raise RobotError(f"urdf: {urdf_path} is not a URDF (XML)", file=path, line=line,
                             column=column)
     return text, spec, marks, urdf_path, urdf_text
 
@@ -171,7 +177,7 @@ def robot_texts(robot: str | Path) -> dict[str, str]:
 
 
 def load_robot(path: str | Path) -> Robot:
-    """The biped of a URDF or a robot file; a :class:`ScenarioError` saying what is missing
+    """The biped of a URDF or a robot file; a :class:`RobotError` saying what is missing
     or ambiguous when it is not one. Cached on the files' contents."""
     path = str(path)
     text, spec, marks, urdf_path, urdf_text = _sources(path)
@@ -186,22 +192,22 @@ def load_robot(path: str | Path) -> Robot:
 
 
 def _robot_file(text: str, path: str) -> tuple[RobotFile, dict]:
-    data, marks = yamlio.load_with_marks(text, file=path, error=ScenarioError)
+    data, marks = yamlio.load_with_marks(text, file=path, error=RobotError)
     if not isinstance(data, dict):
-        raise ScenarioError("a robot file is a mapping (lnhd: 1, urdf: ...)", file=path, line=1,
+        raise RobotError("a robot file is a mapping (lnhd: 1, urdf: ...)", file=path, line=1,
                             column=1)
-    spec = yamlio.validate(RobotFile, data, marks, file=path, error=ScenarioError)
+    spec = yamlio.validate(RobotFile, data, marks, file=path, error=RobotError)
     for side, roles in (spec.legs or {}).items():
         missing = [r for r in LEG_JOINTS if r not in roles]
         if missing:
             line, column = yamlio.locate(marks, ("legs", side))
-            raise ScenarioError(f"legs.{side}: no joint given for {', '.join(missing)}",
+            raise RobotError(f"legs.{side}: no joint given for {', '.join(missing)}",
                                 file=path, line=line, column=column)
     for key in ("legs", "feet"):
         given = getattr(spec, key)
         if given is not None and set(given) != set(SIDES):
             line, column = yamlio.locate(marks, (key,))
-            raise ScenarioError(f"{key}: name both sides, left and right", file=path, line=line,
+            raise RobotError(f"{key}: name both sides, left and right", file=path, line=line,
                                 column=column)
     return spec, marks
 
@@ -214,13 +220,13 @@ class _Where:
     def __init__(self, path: str, urdf: str, spec: RobotFile | None, marks: dict):
         self.path, self.urdf, self.spec, self.marks = path, urdf, spec, marks
 
-    def error(self, message: str, at: tuple | None = None) -> ScenarioError:
+    def error(self, message: str, at: tuple | None = None) -> RobotError:
         if self.spec is not None and at is not None:
             line, column = yamlio.locate(self.marks, at)
-            return ScenarioError(f"{'.'.join(map(str, at))}: {message}", file=self.path,
+            return RobotError(f"{'.'.join(map(str, at))}: {message}", file=self.path,
                                  line=line, column=column)
         hint = "" if self.spec is None else f" (robot file {self.path})"
-        return ScenarioError(f"robot {self.urdf}{hint}: {message}")
+        return RobotError(f"robot {self.urdf}{hint}: {message}")
 
 
 def find_robot(tree: Urdf, spec: RobotFile | None, marks: dict, path: str) -> Robot:
@@ -529,64 +535,3 @@ def _closed_form_refusal(tree: Urdf, leg: Leg, chain, shared) -> str | None:
     if leg.foot != chain[5].child:
         return "the foot is not the link the ankle roll moves"
     return None
-
-
-# --------------------------------------------------------------------------- for people
-def describe(path: str | Path) -> dict:
-    """What ``lnhd robot`` prints: the model found, plus the standing COM height measured as
-    the walker measures it (the robot stood in PyBullet)."""
-    from lnhd_cli.robot.scenario import Scenario
-    from lnhd_cli.robot.sim import Walker
-
-    robot = load_robot(path)
-    walker = Walker(Scenario(robot=str(path), duration=0.05, gait={"steps": 0}))
-    try:
-        walker.reset()
-        com_height = float(walker.com_offset[2] + walker.trunk_height)
-    finally:
-        walker.close()
-    g = robot.geometry
-    return {
-        "robot": str(path), "urdf": robot.urdf, "name": robot.name, "trunk": robot.trunk,
-        "mass_kg": robot.mass,
-        "legs": {side: {"joints": [{"name": n, "role": r, "axis": list(a)}
-                                   for n, r, a in zip(leg.joints, leg.roles, leg.axes)],
-                        "foot": leg.foot, "foot_links": list(leg.foot_links),
-                        "ik": "closed form" if robot.closed_form[side] is None else "numerical",
-                        "ik_why": robot.closed_form[side],
-                        "sole": {"size_m": list(leg.sole.size), "centre_m": list(leg.sole.centre),
-                                 "height_m": leg.sole.height, "from": leg.sole.shapes}}
-                 for side, leg in robot.legs.items()},
-        "thigh_m": g.thigh, "shin_m": g.shin,
-        "hip_m": {s: [float(v) for v in g.hip_offset[s]] for s in SIDES},
-        "foot_size_m": list(g.foot_size), "sole_height_m": g.sole,
-        "standing_com_height_m": com_height,
-        "held": robot.held, "forces_n_m": robot.forces,
-        "start_scale": {"sagittal": robot.scale[0], "frontal": robot.scale[1]},
-        "undecided": list(robot.notes),
-    }
-
-
-def describe_text(info: dict) -> str:
-    """:func:`describe`'s answer as lines for people."""
-    lines = [f"robot: {info['robot']} ({info['name']}), {info['mass_kg']:.2f} kg",
-             f"trunk: {info['trunk']}"]
-    for side, leg in info["legs"].items():
-        joints = ", ".join(f"{j['name']} ({ROLE_TEXT[j['role']]})" for j in leg["joints"])
-        ik = "closed form" if leg["ik_why"] is None else f"numerical IK: {leg['ik_why']}"
-        lines.append(f"{side} leg: {joints}; foot {leg['foot']}; {ik}")
-    left = info["legs"]["left"]["sole"]
-    length, width = info["foot_size_m"]
-    lines.append(f"foot: {length:.3f} x {width:.3f} m ({left['from']}), sole centre "
-                 f"{left['centre_m'][0]:.3f} m ahead of the ankle, sole height "
-                 f"{info['sole_height_m']:.3f} m")
-    lines.append(f"legs: thigh {info['thigh_m']:.3f} m, shin {info['shin_m']:.3f} m")
-    lines.append(f"standing COM height: {info['standing_com_height_m']:.3f} m")
-    held = ", ".join(f"{n} at {q:g}" for n, q in info["held"].items()) or "none"
-    lines.append(f"held joints: {held}")
-    scale = info["start_scale"]
-    lines.append(f"start: {info.get('start_rules', 'the shipped rules')} with ranges "
-                 f"x{scale['sagittal']:.3g} sagittal, x{scale['frontal']:.3g} frontal")
-    lines.append("could not decide: " + ("nothing" if not info["undecided"] else
-                                          "; ".join(info["undecided"])))
-    return "\n".join(lines) + "\n"

@@ -17,10 +17,10 @@ from dataclasses import dataclass, fields
 from functools import cached_property
 from typing import TYPE_CHECKING, Iterator
 
-from lnhd_cli.knowledge.fusion import declared_parameters, get_operator
+from lnhd_cli.knowledge.fusion_operators import declared_parameters, get_operator
 
 if TYPE_CHECKING:
-    from lnhd_cli.learning.sweep.spec import Sweep, SweepFile
+    from lnhd_cli.experiments.sweep.spec import Sweep, SweepFile
 
 
 def swept_parameters() -> list[str]:

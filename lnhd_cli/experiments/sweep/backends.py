@@ -11,8 +11,8 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Iterable, Iterator
 
 from lnhd_cli.errors import InputError, mention
-from lnhd_cli.learning.sweep.grid import Job
-from lnhd_cli.learning.sweep.point import PointResult, failed, run_point
+from lnhd_cli.experiments.sweep.grid import Job
+from lnhd_cli.experiments.sweep.point import PointResult, failed, run_point
 
 BACKENDS = ("local", "ray")
 

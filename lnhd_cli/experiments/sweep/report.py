@@ -15,11 +15,11 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from lnhd_cli.learning.measures import millimetres, zmp_score
-from lnhd_cli.learning.sweep.grid import dimensions, point_id, swept_parameters
-from lnhd_cli.learning.sweep.point import PointResult
+from lnhd_cli.experiments.sweep.grid import dimensions, point_id, swept_parameters
+from lnhd_cli.experiments.sweep.point import PointResult
 
 if TYPE_CHECKING:
-    from lnhd_cli.learning.sweep.spec import Sweep
+    from lnhd_cli.experiments.sweep.spec import Sweep
 
 MEASURES = ("scenario", "trials", "zmp_rms_x_before_mm", "zmp_rms_y_before_mm", "fell_before",
             "zmp_rms_x_after_mm", "zmp_rms_y_after_mm", "fell_after", "walks", "error")
@@ -263,8 +263,8 @@ def figure(path: Path, rows: list[dict], trials: int) -> None:
 
 
 # ----------------------------------------------------------------------------- results.md
-SOURCES = ["lnhd_cli/learning/sweep/report.py", "lnhd_cli/learning/sweep/point.py",
-           "lnhd_cli/learning/sweep/grid.py"]  # what writes the figures beyond the probe's code
+SOURCES = ["lnhd_cli/experiments/sweep/report.py", "lnhd_cli/experiments/sweep/point.py",
+           "lnhd_cli/experiments/sweep/grid.py"]  # what writes the figures beyond the probe's code
 
 
 def _merged(configs: dict[tuple, dict[str, Cell]], stages) -> list[tuple[list[tuple], list[str]]]:
@@ -280,7 +280,7 @@ def _merged(configs: dict[tuple, dict[str, Cell]], stages) -> list[tuple[list[tu
 def results_blocks(rows: list[dict], sweep: Sweep) -> list:
     """Per training scenario and feedback: the table of starts (``TRAIN-FEEDBACK-starts``) and
     the answer (``TRAIN-FEEDBACK-answer``), for the results file README.md quotes."""
-    from lnhd_cli.results import Block
+    from lnhd_cli.experiments.results import Block
 
     stages = ("before", "after") if sweep.trials else ("before",)
     blocks = []
@@ -302,7 +302,7 @@ def results_blocks(rows: list[dict], sweep: Sweep) -> list:
 def write_results_file(path: Path, rows: list[dict], sweep: Sweep, command: str,
                        options: dict) -> None:
     """``results.md``: :func:`results_blocks` with the fingerprint of the code and ``options``."""
-    from lnhd_cli.results import write_results
+    from lnhd_cli.experiments.results import write_results
 
     write_results(path, "sweep", command, results_blocks(rows, sweep), options=options,
                   sources=SOURCES, title=f"The answer of `lnhd sweep {Path(sweep.file).name}`",

@@ -1,4 +1,4 @@
-"""One point, anywhere: a :class:`~lnhd_cli.learning.sweep.grid.Job` in, a :class:`PointResult`
+"""One point, anywhere: a :class:`~lnhd_cli.experiments.sweep.grid.Job` in, a :class:`PointResult`
 out, a failure recorded in it rather than raised (the sweep goes on)."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from pathlib import Path
 
 
 from lnhd_cli.errors import LnhdError
-from lnhd_cli.learning.sweep.grid import Job
+from lnhd_cli.experiments.sweep.grid import Job
 from lnhd_cli.robot.scenario import Scenario
 from lnhd_cli.yamlio import StrictModel
 
@@ -95,7 +95,7 @@ def _robots_here(robots: dict[str, str], scratch: Path) -> dict[str, str]:
     """Each robot path of the job -> a path on this machine with that text (the same path
     where the file is there and unchanged; otherwise a copy in ``scratch``). A robot file
     is copied, naming its URDF's copy, where its URDF is copied."""
-    from lnhd_cli.robot.legs import is_urdf
+    from lnhd_cli.robot.biped import is_urdf
 
     here = {}
     files = sorted(robots.items(), key=lambda item: not is_urdf(*item))  # URDFs first, by path

@@ -4,7 +4,7 @@ A sweep file (YAML) names the grid and the scenarios::
 
     lnhd: 1
     sweep:                       # every combination is one point
-      op: [mean, wavg, max]      # fusion operators (lnhd_cli.knowledge.fusion)
+      op: [mean, wavg, max]      # fusion operators (lnhd_cli.knowledge.fusion_operators)
       alpha: [0.25, 0.75]        # a parameter of the operators that declare it (wavg);
                                  # the others run once; median_a: median's a
       sources: [expert, data, both]   # expert rules alone, the NFRB alone, or both fused
@@ -39,14 +39,14 @@ points, planned lazily), :mod:`.point` (one point, anywhere), :mod:`.backends`
 (``results.csv``, ``summary.md``, the figure).
 """
 
-from lnhd_cli.learning.sweep.backends import BACKENDS, run_local, run_ray
-from lnhd_cli.learning.sweep.grid import Job, dimensions, jobs, point_id, size, swept_parameters
-from lnhd_cli.learning.sweep.point import PointResult, WalkMeasure, run_point
-from lnhd_cli.learning.sweep.report import (Cell, aggregate, answer, figure, label, plain_mean,
+from lnhd_cli.experiments.sweep.backends import BACKENDS, run_local, run_ray
+from lnhd_cli.experiments.sweep.grid import Job, dimensions, jobs, point_id, size, swept_parameters
+from lnhd_cli.experiments.sweep.point import PointResult, WalkMeasure, run_point
+from lnhd_cli.experiments.sweep.report import (Cell, aggregate, answer, figure, label, plain_mean,
                                             result_columns, result_rows, results_csv,
                                             summary_markdown)
-from lnhd_cli.learning.sweep.run import FIGURE, OUTPUTS, STATE, Counts, check_run, run_sweep
-from lnhd_cli.learning.sweep.spec import Grid, Sweep, SweepFile, load_sweep
+from lnhd_cli.experiments.sweep.run import FIGURE, OUTPUTS, STATE, Counts, check_run, run_sweep
+from lnhd_cli.experiments.sweep.spec import Grid, Sweep, SweepFile, load_sweep
 
 __all__ = [
     "BACKENDS", "Cell", "Counts", "FIGURE", "Grid", "Job", "OUTPUTS", "PointResult", "STATE",

@@ -29,13 +29,12 @@ from pathlib import Path
 
 import numpy as np
 
-from lnhd_cli.errors import ScenarioError, SimulationError
+from lnhd_cli.errors import RobotError, ScenarioError, SimulationError
 from lnhd_cli.robot import zmp as zmp_tools
 from lnhd_cli.robot.bullet import pybullet
-from lnhd_cli.robot.gait import SETTLE, GaitPlan, check_gait, plan_gait
+from lnhd_cli.robot.gait import SETTLE, GaitPlan, plan_gait
 from lnhd_cli.robot.ik import solvers
-from lnhd_cli.robot.legs import load_robot
-from lnhd_cli.robot.model import SIDES, rot_y
+from lnhd_cli.robot.geometry import SIDES, rot_y
 from lnhd_cli.robot.scenario import Scenario
 
 MAX_SHIFT = 0.02  # m, hard bound of a balance hip shift
@@ -164,9 +163,8 @@ class Walker:
         if perturbation is not None and (isinstance(perturbation, bool) or perturbation < 0):
             raise SimulationError(f"perturbation must be a whole number of 0 or more, not {perturbation!r}")
         self.perturbation = perturbation
-        self.model = load_robot(scenario.robot)
+        self.model = scenario.biped  # loaded once per scenario, its gait checked
         self.geometry = self.model.geometry
-        check_gait(scenario, self.model)
         self._solvers = solvers(self.model)
         self._solve_left, self._solve_right = self._solvers["left"], self._solvers["right"]
         self.max_shift = shift_bounds(self.model)
@@ -215,7 +213,7 @@ class Walker:
             self.robot = p.loadURDF(urdf, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
                                     physicsClientId=cid)
         except p.error as exc:
-            raise ScenarioError(f"robot {sc.robot}: pybullet cannot load it ({exc})") from None
+            raise RobotError(f"robot {sc.robot}: pybullet cannot load it ({exc})") from None
         self.joints, self.links = {}, {"trunk": -1}
         for j in range(p.getNumJoints(self.robot, physicsClientId=cid)):
             info = p.getJointInfo(self.robot, j, physicsClientId=cid)

@@ -15,10 +15,10 @@ from pathlib import Path
 import numpy as np
 
 from lnhd_cli.learning.measures import NO_DIFFERENCE, millimetres
-from lnhd_cli.results import Block, write_results
+from lnhd_cli.experiments.results import Block, write_results
 
 # the modules whose code writes these figures (beyond what the fingerprint's probe walks)
-SOURCES = ["lnhd_cli/learning/pipeline.py", "lnhd_cli/learning/pipeline_results.py",
+SOURCES = ["lnhd_cli/experiments/pipeline.py", "lnhd_cli/experiments/pipeline_results.py",
            "lnhd_cli/learning/measures.py"]
 TIME_GOAL = "time"
 
@@ -120,12 +120,20 @@ def _change(r: dict) -> str:
     return f"{_pair((r['x_mean'], r['y_mean']))} ({100 * r['x_change']:+.0f} % / {100 * r['y_change']:+.0f} %)"
 
 
+def plane_differences(r: dict) -> str:
+    """A row's paired differences from the error map per plane, ``-3.1 [-4.0, -2.2]`` (mm),
+    ``no measurable difference`` where the interval holds 0; ``-`` for a row without them."""
+    if "x_difference" not in r:
+        return "-"
+    return " / ".join(f"{d['difference']:+.1f} [{d['low']:+.1f}, {d['high']:+.1f}]"
+                      + (f" ({NO_DIFFERENCE})" if d["verdict"] == NO_DIFFERENCE else "")
+                      for d in (r["x_difference"], r["y_difference"]))
+
+
 def transfer_block(m: dict) -> Block:
     """Per held-out scenario: the error map, the start, after fuzzy RL on the training
     scenario (means over the walk seeds), the paired difference after RL - error map with
     its interval, and the standing-phase error."""
-    from lnhd_cli.learning.pipeline import plane_differences
-
     lines = [f"| scenario | error-map UFRB | LNHD start, before learning | after fuzzy RL on "
              f"{m['training_scenario']} | after RL - error map (mm) | standing-phase error: "
              "error map -> after RL |", "| --- |" + " --- |" * 5]

@@ -1,7 +1,7 @@
 """The sweep file: its schema, and :func:`load_sweep`, which reads it with every file it names.
 
 The grid's dimensions are the sources, the fusion operators, one per number that an
-operator declares (:mod:`lnhd_cli.knowledge.fusion`: ``alpha`` for wavg), the seeds,
+operator declares (:mod:`lnhd_cli.knowledge.fusion_operators`: ``alpha`` for wavg), the seeds,
 the feedback and the training scenarios (``train``, when it is a list).
 """
 
@@ -16,10 +16,10 @@ from pydantic import AfterValidator, Field, create_model, model_validator
 from lnhd_cli import yamlio
 from lnhd_cli.artifacts import read_text
 from lnhd_cli.errors import InputError, SweepError
-from lnhd_cli.knowledge.fusion import declared_parameters, get_operator
+from lnhd_cli.knowledge.fusion_operators import declared_parameters, get_operator
 from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, SOURCES
-from lnhd_cli.learning.agent import LearnerSettings
-from lnhd_cli.learning.sweep.grid import size, swept_parameters
+from lnhd_cli.learning.garic import LearnerSettings
+from lnhd_cli.experiments.sweep.grid import size, swept_parameters
 from lnhd_cli.robot.scenario import Scenario
 from lnhd_cli.shipped import shipped_path
 from lnhd_cli.yamlio import StrictModel
@@ -105,7 +105,7 @@ class SweepFile(StrictModel):
 @dataclass
 class Sweep:
     """A loaded sweep file: the grid, its scenarios and knowledge, ready to make points
-    (:mod:`lnhd_cli.learning.sweep.grid`)."""
+    (:mod:`lnhd_cli.experiments.sweep.grid`)."""
 
     file: str
     spec: SweepFile
@@ -152,8 +152,8 @@ class _Reader:
         return found
 
     def scenarios(self, values: list[str], key: str, quick: bool) -> dict[str, Scenario]:
-        from lnhd_cli.learning.pipeline import shortened
-        from lnhd_cli.robot.legs import robot_texts
+        from lnhd_cli.experiments.pipeline import shortened
+        from lnhd_cli.robot.biped import robot_texts
         from lnhd_cli.robot.scenario import load_scenario
 
         out = {}

@@ -22,7 +22,7 @@ the code (:func:`probe`: the default start built from its sources, its walks of 
 shipped scenario cut to two steps and the standing after them, a short training run, the
 engine on every shipped rule base), the bytes of
 the shipped inputs, the source of the modules that write the figures, and the options that
-choose them (seeds, walks). ``python -m lnhd_cli.results refresh FILE...`` copies the blocks
+choose them (seeds, walks). ``python -m lnhd_cli.experiments.results refresh FILE...`` copies the blocks
 into the quotes; ``check FILE...`` lists what is out of date.
 """
 
@@ -85,7 +85,6 @@ def _probe_walks(start) -> list[str]:
     """The default start on every shipped scenario (:func:`probe_scenario`): its figures."""
     from lnhd_cli.knowledge.start import scaled_for_robot
     from lnhd_cli.robot.controllers import FuzzyController
-    from lnhd_cli.robot.legs import load_robot
     from lnhd_cli.robot.scenario import load_scenario
     from lnhd_cli.robot.simulate import walk
     from lnhd_cli.shipped import shipped_path
@@ -93,7 +92,7 @@ def _probe_walks(start) -> list[str]:
     lines = []
     for path in sorted(shipped_path("robots/scenarios").glob("*.yaml")):
         scene = probe_scenario(load_scenario(path.read_text(), str(path), path.parent))
-        walker, _ = walk(scene, FuzzyController(scaled_for_robot(start, load_robot(scene.robot))))
+        walker, _ = walk(scene, FuzzyController(scaled_for_robot(start, scene.biped)))
         m = walker.metrics()
         lines.append(path.name + " " + " ".join(_number(m[k]) for k in (
             "zmp_rms_x_m", "zmp_rms_y_m", "zmp_peak_x_m", "zmp_peak_y_m", "fell", "steps_taken",
@@ -253,7 +252,7 @@ def inputs_digest() -> str:
 def source_root() -> Path:
     """The folder that holds ``lnhd_cli/`` (the repository in a development install): the
     sources a results file names are relative to it."""
-    return Path(__file__).resolve().parent.parent
+    return Path(__file__).resolve().parents[2]
 
 
 def source_digest(path: str) -> str:
@@ -445,7 +444,7 @@ def regions(text: str, file: str = "<doc>") -> list[Region]:
 
 
 # ----------------------------------------------------------------------------- checking
-REFRESH = "python -m lnhd_cli.results refresh"
+REFRESH = "python -m lnhd_cli.experiments.results refresh"
 
 
 def other_platform(results: Results) -> bool:
@@ -687,13 +686,13 @@ def compare(fresh: Results, committed: Results) -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m lnhd_cli.results refresh|check|compare|probe|platform ...`` (docs/cli.md,
+    """``python -m lnhd_cli.experiments.results refresh|check|compare|probe|platform ...`` (docs/cli.md,
     "Results files")."""
     import argparse
 
     from lnhd_cli.errors import LnhdError
 
-    parser = argparse.ArgumentParser(prog="python -m lnhd_cli.results", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m lnhd_cli.experiments.results", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="action", required=True)
     sub.add_parser("refresh", help="copy the blocks into the quotes (default: README.md and "
                    "docs/*.md)").add_argument("files", nargs="*")
@@ -721,7 +720,7 @@ def _act(args, root: Path) -> int:
                          indent=2))
         return 0
     if args.action == "platform":
-        write_results(args.results, "platform", "python -m lnhd_cli.results platform",
+        write_results(args.results, "platform", "python -m lnhd_cli.experiments.results platform",
                       [Block("platform", platform_report(), machine=True)], options={},
                       sources=[], probes=("engine",), inputs=False,
                       title="The platform the figures were made on",
