@@ -133,6 +133,24 @@ def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path)
         path.write_text(text.replace("learner: {sigma0: 0.003, step: 0.25}", bad))
         result = run("sweep", path, "--out", tmp_path / "out")
         assert (result.exit_code, result.stderr) == (2, f"error: {path}:{where}: {message}\n")
+    # a learner chosen by name, with its settings under settings:, as lnhd train --learner --set
+    named = sw.load_sweep(text.replace("learner: {sigma0: 0.003, step: 0.25}",
+                                       "learner: fixed"), "s.yaml", tmp_path)
+    assert {(job.learner_name, job.learner) for job in sw.jobs(named)} == {("fixed", None)}
+    garic = sw.load_sweep(text.replace("learner: {sigma0: 0.003, step: 0.25}",
+                                       "learner: garic\nsettings: {sigma0: 0.004}"), "s.yaml", tmp_path)
+    assert {(job.learner_name, job.learner["sigma0"]) for job in sw.jobs(garic)} == {("garic", 0.004)}
+    assert next(sw.jobs(garic)).fingerprint != next(sw.jobs(plan)).fingerprint
+    for bad, where, message in (("learner: cma", "5:1", "learner: must be garic or fixed, not 'cma'"),
+                                ("learner: garic\nsettings: {sigmo: 1}", "6:12",
+                                 "settings.sigmo: unknown field"),
+                                ("learner: {sigma0: 0.1}\nsettings: {step: 1}", "6:1",
+                                 "settings: give the learner's settings here or as a mapping "
+                                 "under learner:, not both")):
+        path = tmp_path / "sweep.yaml"
+        path.write_text(text.replace("learner: {sigma0: 0.003, step: 0.25}", bad))
+        result = run("sweep", path, "--out", tmp_path / "out")
+        assert (result.exit_code, result.stderr) == (2, f"error: {path}:{where}: {message}\n")
 
 
 def test_the_learner_docs_show_is_the_shipped_one():

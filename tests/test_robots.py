@@ -288,6 +288,29 @@ def test_train_on_another_robot_starts_from_rules_scaled_to_its_sole(run, tmp_pa
         [r.dob for r in load_rule_base((ROOT / "rules/start/sagittal_phase.yaml").read_text()).rules]
 
 
+def test_a_channel_registered_in_metres_is_scaled_on_another_robot():
+    """What a start for another robot scales comes from the channel registry: a new channel
+    in metres (or m s) joins its plane's factor, a pure number does not."""
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.knowledge.start import scaled_for_robot
+    from lnhd_cli.robot.biped import load_robot
+    from lnhd_cli.robot.channels import CHANNELS, Channel
+
+    text = ("lnhd: 1\nname: lateral\nkind: DR\ninputs:\n  Z: {range: [-0.02, 0.02], terms: [N, P]}\n"
+            "  W: {range: [-1, 1], terms: [N, P]}\noutputs:\n  sway: {range: [-0.01, 0.01], "
+            "terms: [N, P]}\nrules:\n  - {if: {Z: N, W: N}, then: P}\n")
+    kid = load_robot(ROBOTS / "kid.urdf")
+    extra = [Channel("Z", "m", -1.0, 1.0, "a lateral length", read=lambda obs: 0.0, plane="frontal"),
+             Channel("W", "", -1.0, 1.0, "a pure number", read=lambda obs: 0.0, plane="frontal")]
+    with CHANNELS.extended(*extra):
+        assert "Z" in CHANNELS.lengths("frontal") and "W" not in CHANNELS.lengths("frontal")
+        (scaled,) = scaled_for_robot([load_rule_base(text)], kid)
+    factor = kid.scale[1]
+    assert scaled.inputs["Z"].range == pytest.approx((-0.02 * factor, 0.02 * factor))
+    assert scaled.inputs["W"].range == (-1.0, 1.0)
+    assert scaled.output.range == pytest.approx((-0.01 * factor, 0.01 * factor))
+
+
 def test_the_start_with_experience_is_the_shipped_bipeds_and_its_copies(tmp_path):
     from lnhd_cli.knowledge.start import has_experience, start_paths
     from lnhd_cli.robot.biped import load_robot

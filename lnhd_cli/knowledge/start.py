@@ -62,18 +62,18 @@ def experience_logs() -> list[str]:
     return [str(p) for p in sorted(shipped_path(EXPERIENCE).glob("*_dd.csv"))]
 
 
-# the balance channels and outputs in metres, by plane: what a start for another robot scales
-SAGITTAL_METRES = ("X", "DX", "IX", "swing")
-FRONTAL_METRES = ("Y", "DY", "IY", "sway")
-
-
 def scaled_for_robot(rule_bases: list[RuleBase], robot) -> list[RuleBase]:
     """The rule bases with their ranges in metres scaled to ``robot``'s sole: sagittal ones by
-    its length, frontal ones by its width, over the shipped biped's (unchanged for it)."""
+    its length, frontal ones by its width, over the shipped biped's (unchanged for it). What
+    is in metres the channel registry says (a channel registered with a unit of metres is
+    scaled, :meth:`lnhd_cli.robot.channels.ChannelRegistry.lengths`)."""
+    from lnhd_cli.robot.channels import CHANNELS
+
     sx, sy = robot.scale
     if (sx, sy) == (1.0, 1.0):
         return list(rule_bases)
-    factors = {**{n: sx for n in SAGITTAL_METRES}, **{n: sy for n in FRONTAL_METRES}}
+    factors = {**{n: sx for n in CHANNELS.lengths("sagittal")},
+               **{n: sy for n in CHANNELS.lengths("frontal")}}
     note = (f"Ranges in metres scaled for {robot.name}: x{sx:.4g} sagittal, x{sy:.4g} frontal "
             "(its sole over the shipped biped's).")
     return [base.scaled(factors, note) for base in rule_bases]

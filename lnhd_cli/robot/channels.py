@@ -78,6 +78,12 @@ class Channel:
         if not self.low < self.high:
             raise ValueError(f"channel {self.name}: low must be below high")
 
+    @property
+    def a_length(self) -> bool:
+        """Is it a length (its unit metres, times or over something: m, m s, m/s)? A start
+        for another robot scales it with the plane's sole (knowledge/start.py)."""
+        return self.unit.split(" ")[0].split("/")[0] == "m"
+
     def reader(self) -> Reader:
         """A reader for one walk: ``read`` itself, or a fresh one from ``start``."""
         return self.read if self.start is None else self.start()
@@ -148,6 +154,13 @@ class ChannelRegistry(Mapping):
     def index(self, name: str) -> int:
         """The place of channel ``name`` in the observation vector."""
         return self.names.index(name)
+
+    def lengths(self, plane: str) -> tuple[str, ...]:
+        """The names in metres of ``plane``: its channels that are lengths
+        (:attr:`Channel.a_length`) and its output (a hip shift in m)."""
+        outputs = tuple(out for out, p in PLANE_OUTPUTS.items() if p == plane)
+        return tuple(name for name, c in self._channels.items()
+                     if c.plane == plane and c.a_length) + outputs
 
     @property
     def mirrored(self) -> tuple[str, ...]:

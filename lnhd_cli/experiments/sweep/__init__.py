@@ -14,6 +14,8 @@ A sweep file (YAML) names the grid and the scenarios::
     train: robots/scenarios/payload.yaml      # one file or a list (a dimension of the grid)
     evaluate: [robots/scenarios/heldout_shove.yaml]
     learn: phase                 # optional: phase | all
+    learner: garic               # optional: a registered learner (lnhd train --learner)
+    settings: {sigma0: 0.003}    # optional: its settings that differ from its defaults
     experts: {sagittal: rules/sagittal_expert.yaml, ...}   # optional: the shipped ones
     demonstration: data/biped_demo_dd.csv     # optional: the shipped DD log
     evaluation: rules/evaluation.yaml         # optional: fuzzy feedback's rules

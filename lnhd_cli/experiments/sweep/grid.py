@@ -54,12 +54,15 @@ class Job:
     evaluate: dict[str, dict]
     robots: dict[str, str]  # robot path -> URDF text
     learner: dict | None = None  # the learner's settings that differ from its defaults
+    learner_name: str = "garic"  # the registered learner (lnhd train --learner)
 
     @cached_property
     def fingerprint(self) -> str:
         data = {f.name: getattr(self, f.name) for f in fields(self)}
         if data["learner"] is None:  # points without settings keep their fingerprints
             del data["learner"]
+        if data["learner_name"] == "garic":  # ... and so do points of the first learner
+            del data["learner_name"]
         return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()
 
 
@@ -107,6 +110,5 @@ def jobs(sweep: Sweep) -> Iterator[Job]:
                   rules=sweep.start(sources, op, params),
                   evaluation=sweep.evaluation_text if feedback == "fuzzy" else None,
                   train_scenario=sweep.train[train].model_dump() if trials else None,
-                  evaluate=evaluate, robots=sweep.robots,
-                  learner=None if sweep.spec.learner is None
-                  else sweep.spec.learner.model_dump(exclude_unset=True))
+                  evaluate=evaluate, robots=sweep.robots, learner=sweep.learner_changes,
+                  learner_name=sweep.learner)

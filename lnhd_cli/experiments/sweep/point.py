@@ -82,7 +82,7 @@ def _walk_point(job: Job, result: PointResult, scratch: Path) -> None:
     grid = job.grid
     evaluation = load_rule_base(job.evaluation) if job.evaluation else None
     options = TrainingOptions(feedback=grid["feedback"], learn=job.learn, seed=grid["seed"],
-                              trials=job.trials, settings=job.learner)
+                              trials=job.trials, learner=job.learner_name, settings=job.learner)
     trainer = build_trainer(rules, scene(job.train_scenario), options, evaluation=evaluation)
     trainer.fit()
     result.walks += len(trainer.curve_)

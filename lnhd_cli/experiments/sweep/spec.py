@@ -18,7 +18,7 @@ from lnhd_cli.artifacts import read_text
 from lnhd_cli.errors import InputError, SweepError
 from lnhd_cli.knowledge.fusion_operators import declared_parameters, get_operator
 from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, SOURCES
-from lnhd_cli.learning.garic import LearnerSettings
+from lnhd_cli.learning.learner import DEFAULT_LEARNER
 from lnhd_cli.experiments.sweep.grid import size, swept_parameters
 from lnhd_cli.robot.scenario import Scenario
 from lnhd_cli.shipped import shipped_path
@@ -88,7 +88,10 @@ class SweepFile(StrictModel):
     train: str | Annotated[list[str], Field(min_length=1)] | None = None
     evaluate: list[str] = Field(min_length=1)
     learn: Literal["phase", "all"] = "phase"
-    learner: LearnerSettings | None = None  # the learner's settings that differ from its defaults
+    # the learner by its registered name (lnhd train --learner), and its settings that differ
+    # from its defaults (--set); a mapping as learner: is the default learner's settings
+    learner: str | dict | None = None
+    settings: dict | None = None
     experts: dict[str, str] | None = Field(None, min_length=1)
     demonstration: str | None = None
     evaluation: str | None = None
@@ -109,6 +112,8 @@ class Sweep:
 
     file: str
     spec: SweepFile
+    learner: str  # the registered learner every point trains with
+    learner_changes: dict | None  # its settings that differ from its defaults (None: none)
     train: dict[str, Scenario]
     evaluate: dict[str, Scenario]
     parts: list  # the start's parts (lnhd_cli.knowledge.start.StartPart), fused per point
@@ -203,6 +208,29 @@ def _checked_file(text: str, file: str, quick: bool) -> tuple[SweepFile, dict, d
     return spec, data, marks
 
 
+def _learner(spec: SweepFile, file: str, marks) -> tuple[str, dict | None]:
+    """The learner a sweep file names and the settings it changes, checked against that
+    learner's settings model as the file's own fields are (errors located in the file)."""
+    from lnhd_cli.learning.learner import LEARNERS, learner_class
+
+    name = spec.learner if isinstance(spec.learner, str) else DEFAULT_LEARNER
+    if name not in LEARNERS:
+        line, column = yamlio.locate(marks, ("learner",))
+        raise SweepError(f"learner: must be {' or '.join(LEARNERS)}, not '{name}'", file=file,
+                         line=line, column=column)
+    under = "learner" if isinstance(spec.learner, dict) else "settings"
+    changes = spec.learner if isinstance(spec.learner, dict) else spec.settings
+    if isinstance(spec.learner, dict) and spec.settings is not None:
+        line, column = yamlio.locate(marks, ("settings",))
+        raise SweepError("settings: give the learner's settings here or as a mapping under "
+                         "learner:, not both", file=file, line=line, column=column)
+    if not changes:
+        return name, None
+    part = create_model("LearnerPart", **{under: (learner_class(name).Settings, ...)})
+    yamlio.validate(part, {under: changes}, marks, file=file, error=SweepError)
+    return name, dict(changes)
+
+
 def load_sweep(text: str, file: str, base_dir: Path, *, quick: bool = False) -> Sweep:
     """A sweep file -> :class:`Sweep`: every file it names loaded and checked, errors located.
 
@@ -213,6 +241,7 @@ def load_sweep(text: str, file: str, base_dir: Path, *, quick: bool = False) -> 
     from lnhd_cli.knowledge.start import build_start
 
     spec, data, marks = _checked_file(text, file, quick)
+    learner, learner_changes = _learner(spec, file, marks)
     read = _Reader(file, base_dir, data, marks)
     train = read.scenarios([] if spec.train is None else [spec.train]
                            if isinstance(spec.train, str) else spec.train, "train", quick)
@@ -232,5 +261,5 @@ def load_sweep(text: str, file: str, base_dir: Path, *, quick: bool = False) -> 
     inputs["demonstration"] = demonstration
     inputs["evaluation"] = str(evaluation)
     inputs.update({f"robot_{k + 1}": path for k, path in enumerate(read.robots)})
-    return Sweep(file, spec, train, evaluate, build_start(experts, demonstration),
-                 evaluation_text, read.robots, inputs)
+    return Sweep(file, spec, learner, learner_changes, train, evaluate,
+                 build_start(experts, demonstration), evaluation_text, read.robots, inputs)
