@@ -21,8 +21,9 @@ def pybullet():
     """The pybullet module, imported once with file descriptors 1 and 2 on /dev/null."""
     global _module
     if _module is None:
-        sys.stdout.flush()
-        sys.stderr.flush()
+        for stream in (sys.stdout, sys.stderr):
+            if stream is not None:  # None: the shell closed it (console.guard_streams)
+                stream.flush()
         saved = {fd: os.dup(fd) for fd in (1, 2)}
         null = os.open(os.devnull, os.O_WRONLY)
         try:
