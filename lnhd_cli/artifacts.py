@@ -36,7 +36,7 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
-from lnhd_cli.errors import InputError, WorkError, shown_name
+from lnhd_cli.errors import InputError, WorkError, encodable, shown_name
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
 _FD_PATH = re.compile(r"^/(?:dev/fd|proc/self/fd)/(\d+)$")
@@ -319,7 +319,8 @@ def atomic_write(path: str | Path, data: str | bytes) -> None:
 
     A write the system refuses (a full disk, /dev/full) is a :class:`WorkError` naming the path.
     """
-    raw = data.encode("utf-8") if isinstance(data, str) else data
+    # a file name that is not UTF-8 and was not shown_name()d is written as \xNN, not refused
+    raw = encodable(data).encode("utf-8") if isinstance(data, str) else data
     kind, where = classify_output(path)
     try:
         _write(kind, where, raw)

@@ -22,7 +22,7 @@ import typer
 from typer.core import TyperGroup
 
 from lnhd_cli import __version__, console, options
-from lnhd_cli.errors import InputError, LnhdError, WorkError
+from lnhd_cli.errors import InputError, LnhdError, WorkError, encodable, shown_name
 from lnhd_cli.learning.learner import DEFAULT_LEARNER, LEARNERS
 from lnhd_cli.robot.channels import CHANNELS, log_columns
 
@@ -215,7 +215,7 @@ def _reports_errors(fn):
             raise typer.Exit(0) from None
         except Exception as exc:  # a bug: say so plainly, details with --debug
             _traceback()
-            text = " ".join(str(exc).split())  # one line whatever the exception says
+            text = encodable(" ".join(str(exc).split()))  # one line whatever the exception says
             typer.echo(f"error: internal error: {type(exc).__name__}: {text} "
                        "(run with --debug for the traceback)", err=True)
             raise typer.Exit(1) from None
@@ -606,7 +606,7 @@ def robot(
     if path == "-":
         raise InputError("a robot file names files relative to itself: give its path, not '-'")
     if not Path(path).is_file():
-        raise InputError(f"robot: no such file: {path}")
+        raise InputError(f"robot: no such file: {shown_name(path)}")
     from lnhd_cli.knowledge.start import has_experience
 
     info = describe(path)
@@ -827,7 +827,7 @@ def train(
         from lnhd_cli.learning.train import record_kept_walk
 
         record_kept_walk(trainer, record_dd, "stdin" if scenario == "-" else
-                         scenario or "the default scenario")
+                         shown_name(scenario) if scenario else "the default scenario")
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation

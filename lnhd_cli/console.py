@@ -12,6 +12,8 @@ import sys
 import time
 from contextlib import contextmanager
 
+from lnhd_cli.errors import encodable
+
 _state = {"quiet": False}
 
 
@@ -41,7 +43,7 @@ def guard_streams() -> None:
 def _line(text: str) -> None:
     stream = sys.stderr
     if stream is not None:  # print(file=None) would write to stdout
-        print(text, file=stream)
+        print(encodable(text), file=stream)  # a file name that is not UTF-8 shows as \xNN
 
 
 def message(text: str) -> None:

@@ -16,12 +16,31 @@ _ESCAPES = {ord("\\"): "\\\\", ord("'"): "\\'", ord("\n"): "\\n", ord("\r"): "\\
 def shown_name(name: str) -> str:
     """A file name as messages show it: as typed when it is plain, else quoted with its
     line breaks and other control characters escaped (``'a\\nb.yaml'``), so that every
-    error stays one line and a name with spaces is not read as two words."""
+    error stays one line and a name with spaces is not read as two words. A byte that is
+    not UTF-8 shows as ``\\xNN`` (``'\\xff.yaml'``): the name as bash's ``$'...'`` types it."""
     if _PLAIN_NAME.fullmatch(name):
         return name
-    escaped = name.translate(_ESCAPES)
-    escaped = "".join(c if c.isprintable() or c == " " else f"\\x{ord(c):02x}" for c in escaped)
-    return f"'{escaped}'"
+    return f"'{''.join(_escaped(c) for c in name.translate(_ESCAPES))}'"
+
+
+def _escaped(c: str) -> str:
+    """One character of a quoted name: itself if printable, else its escape."""
+    code = ord(c)
+    if c.isprintable() or c == " ":
+        return c
+    if 0xDC80 <= code <= 0xDCFF:  # a byte that is not UTF-8, as Python keeps it (surrogateescape)
+        return f"\\x{code - 0xDC00:02x}"
+    return f"\\x{code:02x}" if code <= 0xFF else f"\\u{code:04x}" if code <= 0xFFFF else f"\\U{code:08x}"
+
+
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def encodable(text: str) -> str:
+    """``text`` with every lone surrogate written as its escape (``\\xff`` for a byte of a file
+    name that is not UTF-8), so that it can be written as UTF-8. Only a file name (an
+    argument, a folder's listing) brings one in: read_text refuses text that is not UTF-8."""
+    return _SURROGATE.sub(lambda m: _escaped(m.group()), text)
 
 
 # Marks the name of another field inside a message (see :func:`mention`): a control character,
@@ -90,7 +109,7 @@ class LnhdError(Exception):
         message = _named(self._template, name_of).replace("\r", "\\r").replace("\n", "\\n")
         if self.field is not None:
             message = f"{own or name_of(self.field) or self.field} {message}"
-        return f"{where}{message}"
+        return encodable(f"{where}{message}")
 
     def __str__(self) -> str:
         return self.located()

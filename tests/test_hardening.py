@@ -181,6 +181,33 @@ def test_closed_or_full_standard_streams_are_one_line_errors_and_data_stays_apar
     assert wrong == []
 
 
+def test_a_walk_with_stdout_and_stderr_closed_writes_all_its_results(tmp_path):
+    (tmp_path / "tiny.yaml").write_text("duration: 0.05\n")
+    line = f"{sys.executable} -m lnhd_cli simulate --controller none --scenario tiny.yaml --out run"
+    # both closed in one run (a walk takes a second): each was an internal error, exit 1
+    done = subprocess.run(f"{line} >&- 2>&-", shell=True, executable="/bin/bash", cwd=tmp_path,
+                          capture_output=True, timeout=60)
+    assert done.returncode == 0  # nothing was asked of either: the messages are dropped
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == [
+        "manifest.json", "metrics.json", "trajectory.csv", "zmp.png"]
+
+
+def test_a_file_name_that_is_not_utf8_shows_escaped_in_messages_and_reports(run, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    name = os.fsdecode(b"\xff.yaml")  # what Python makes of bash's $'\xff.yaml'
+    Path(name).write_bytes(SAGITTAL.read_bytes())
+    Path(os.fsdecode(b"d\xfe.csv")).write_bytes((ROOT / "data/sagittal_dd_synthetic.csv").read_bytes())
+    checked = run("check", name)
+    assert checked.exit_code == 0
+    assert checked.stdout.startswith("'\\xff.yaml': valid DR rule base 'sagittal-balance'")
+    compared = run("diff", name, name)
+    assert compared.exit_code == 0 and compared.stdout.startswith("A: '\\xff.yaml'; B: '\\xff.yaml'.")
+    extracted = run("extract", os.fsdecode(b"d\xfe.csv"), "--schema", name, "-o", "n.yaml")
+    assert extracted.exit_code == 0 and extracted.stderr.startswith("'d\\xfe.csv': 400 rows used")
+    missing = run("check", os.fsdecode(b"\xfd.yaml"))
+    assert (missing.exit_code, missing.stderr) == (2, "error: '\\xfd.yaml': no such file: '\\xfd.yaml'\n")
+
+
 def test_quiet_and_debug_may_follow_the_command_name(run):
     dd = ROOT / "data/sagittal_dd_synthetic.csv"
     for flag in ("--quiet", "-q"):

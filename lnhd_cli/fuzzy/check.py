@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from lnhd_cli.errors import shown_name
 from lnhd_cli.fuzzy.rulebase import RuleBase, condition_text
 
 
@@ -42,7 +43,7 @@ def check_report(rule_base: RuleBase, file: str) -> dict:
 
 def format_report(report: dict) -> str:
     """The report of :func:`check_report` as the lines ``lnhd check`` prints."""
-    lines = [f"{report['file']}: valid {report['kind']} rule base '{report['name']}', "
+    lines = [f"{shown_name(report['file'])}: valid {report['kind']} rule base '{report['name']}', "
              f"{report['rules']} rules over {', '.join(report['inputs'])} -> {report['output']}"]
     if report["complete"]:
         lines.append(f"  complete: all {report['cells']} antecedent cells covered")

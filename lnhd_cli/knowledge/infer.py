@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lnhd_cli.errors import InputError
+from lnhd_cli.errors import InputError, shown_name
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.numbers import format_number
 from lnhd_cli.fuzzy.rulebase import RuleBase
@@ -42,7 +42,7 @@ def infer_table(rule_base: RuleBase, text: str, file: str) -> InferredTable:
     out_name = rule_base.output.name
     if out_name in header:
         out_name = f"{out_name}_inferred"
-        warnings.append(f"{file} already has a column {rule_base.output.name}; "
+        warnings.append(f"{shown_name(file)} already has a column {rule_base.output.name}; "
                         f"the result is written as {out_name}")
     rows = table_rows(text, file)
     lines = [csv_line(header + [out_name])]

@@ -23,7 +23,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from lnhd_cli import numerics, yamlio
-from lnhd_cli.errors import ScenarioError
+from lnhd_cli.errors import ScenarioError, shown_name
 from lnhd_cli.robot.model import LEG_JOINTS, SIDES, BipedGeometry
 from lnhd_cli.robot.urdf import Urdf, read_urdf_tree
 
@@ -135,8 +135,9 @@ def _read(path: str, file: str | None = None, at: tuple = ()) -> str:
     except (OSError, UnicodeDecodeError) as exc:
         reason = str(exc)
         if file is None:
-            raise ScenarioError(f"robot: cannot read {path}: {reason}") from None
-        raise ScenarioError(f"{'.'.join(at)}: cannot read {path}: {reason}", file=file) from None
+            raise ScenarioError(f"robot: cannot read {shown_name(str(path))}: {reason}") from None
+        raise ScenarioError(f"{'.'.join(at)}: cannot read {shown_name(str(path))}: {reason}",
+                            file=file) from None
 
 
 def _sources(path: str) -> tuple[str, RobotFile | None, dict, str, str]:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lnhd_cli.errors import ScenarioError
+from lnhd_cli.errors import ScenarioError, shown_name
 
 LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 SIDES = ("left", "right")
@@ -50,7 +50,7 @@ def read_urdf(urdf: str | Path) -> ET.Element:
     try:
         return ET.parse(urdf).getroot()
     except (ET.ParseError, OSError) as exc:
-        raise ScenarioError(f"robot: cannot read {urdf}: {exc}") from None
+        raise ScenarioError(f"robot: cannot read {shown_name(str(urdf))}: {exc}") from None
 
 
 def pushable_links(robot: str | Path) -> list[str]:

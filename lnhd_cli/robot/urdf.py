@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from lnhd_cli import numerics
-from lnhd_cli.errors import ScenarioError
+from lnhd_cli.errors import ScenarioError, shown_name
 
 MOVABLE = ("revolute", "continuous", "prismatic")
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -245,7 +245,7 @@ def mesh_vertices(path: Path, where: str) -> np.ndarray:
     try:
         raw = path.read_bytes()
     except OSError as exc:
-        raise ScenarioError(f"{where}: cannot read mesh {path}: {exc.strerror}") from None
+        raise ScenarioError(f"{where}: cannot read mesh {shown_name(str(path))}: {exc.strerror}") from None
     suffix = path.suffix.lower()
     vertices: list = []
     if suffix == ".stl" and not raw[:5].lower() == b"solid" and len(raw) >= 84:
@@ -264,20 +264,20 @@ def mesh_vertices(path: Path, where: str) -> np.ndarray:
                 except ValueError:
                     pass
     else:
-        raise ScenarioError(f"{where}: mesh {path.name}: only STL and OBJ meshes are read")
+        raise ScenarioError(f"{where}: mesh {shown_name(path.name)}: only STL and OBJ meshes are read")
     vertices = np.asarray(vertices, dtype=float).reshape(-1, 3)
     if not len(vertices) or not np.isfinite(vertices).all():
-        raise ScenarioError(f"{where}: mesh {path.name} has no vertices")
+        raise ScenarioError(f"{where}: mesh {shown_name(path.name)} has no vertices")
     return vertices
 
 
 def read_urdf_tree(path: str | Path, text: str | None = None) -> Urdf:
     """The tree of the URDF at ``path`` (or of ``text``, meshes relative to ``path``)."""
-    where = f"robot {path}"
+    where = f"robot {shown_name(str(path))}"
     try:
         root = ET.fromstring(text) if text is not None else ET.parse(path).getroot()
     except (ET.ParseError, OSError) as exc:
-        raise ScenarioError(f"robot: cannot read {path}: {exc}") from None
+        raise ScenarioError(f"robot: cannot read {shown_name(str(path))}: {exc}") from None
     if root.tag != "robot":
         raise ScenarioError(f"{where}: not a URDF (its root element is <{root.tag}>, not <robot>)")
     folder = Path(path).resolve().parent

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import re
 
-from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention, shown_name
 from lnhd_cli.fuzzy.interchange import (Header, Source, assemble, header_comment, locate,
                                         parse_header_comment, uncovered_warning)
 from lnhd_cli.fuzzy.interchange import number as _foreign_number
@@ -266,7 +266,7 @@ def _sugeno_aggregation(lines: _Lines, item: tuple, rules: list[Rule], output: V
     sharing = sum(1 for v in values if values.count(v) > 1)
     if not sharing:
         return []
-    return [f"{lines.file}:{item[1]}: AggMethod '{method}': lnhd averages over all rules, as "
+    return [f"{shown_name(lines.file)}:{item[1]}: AggMethod '{method}': lnhd averages over all rules, as "
             f"MATLAB documents wtaver; Octave's fuzzy-logic-toolkit first combines the rules that "
             f"give the same output by {method} ({sharing} of the {len(rules)} rules share an output "
             "with another), so its evalfis differs from lnhd's"]
@@ -367,7 +367,7 @@ def _rules(lines, raw, number, names, inputs, output, n_out, chosen, or_method, 
     out_terms = output.term_names
     if consequent[0] == 0:  # concludes nothing about this output: no part in its inference
         if n_out == 1:
-            warnings.append(f"{lines.file}:{number}: the rule concludes nothing (consequent 0): left out")
+            warnings.append(f"{shown_name(lines.file)}:{number}: the rule concludes nothing (consequent 0): left out")
         return []
     if consequent[0] > len(out_terms):
         raise lines.error(f"consequent {consequent[0]}: {output.name} has {len(out_terms)} terms",

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import re
 
-from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention, shown_name
 from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, locate
 from lnhd_cli.fuzzy.interchange import number as _number
 from lnhd_cli.fuzzy.interchange import parse_header_comment
@@ -200,7 +200,7 @@ def _inputs(blocks: list[_Block], file: str, units: dict, marks: dict,
             inputs[var.name] = var
             lock = block.one("lock-range")
             if lock is None or lock[1].lower() != "true":
-                warnings.append(f"{file}:{block.line}: {var.name} has lock-range false: fuzzylite "
+                warnings.append(f"{shown_name(file)}:{block.line}: {var.name} has lock-range false: fuzzylite "
                                 "reads inputs outside the range as they are, lnhd clips them")
     if not inputs:
         raise _error(file, "no InputVariable", 1, 1)
@@ -210,7 +210,7 @@ def _inputs(blocks: list[_Block], file: str, units: dict, marks: dict,
 def _output_options(out_block: _Block, file: str, warnings: list[str]) -> None:
     default = out_block.one("default")
     if default is not None and default[1].lower() != "nan":
-        warnings.append(f"{file}:{default[2]}: default {default[1]}: where no rule fires lnhd gives "
+        warnings.append(f"{shown_name(file)}:{default[2]}: default {default[1]}: where no rule fires lnhd gives "
                         "no value (nan)")
     previous = out_block.one("lock-previous")
     if previous is not None and previous[1].lower() == "true":
