@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from conftest import ROOT
+from lnhd_cli.fuzzy.numbers import OVERFLOWS
 
 SHORT_SCENARIO = "lnhd: 1\nduration: 0.3\n"
 DD_LOG = "# kind: DD\n# reliability: 0.8\nX,DX,swing\n0.01,0.002,0.001\n-0.02,0,-0.003\n0,0,0\n"
@@ -406,6 +407,13 @@ RULE_NUMBERS = [
      "9:5: degree of belief 2 is outside [0, 1]"),
     ("term infinite", RULE_HEAD.replace("terms: [N, Z, P]}\nout", "terms: {N: 'tri(-1, 0, 1e400)'}}\nout", 1),
      "5:31: term N of X: tri: parameters must be finite numbers"),
+    # finite numbers whose difference is not: the width a membership is computed from
+    ("term width overflows", RULE_HEAD.replace("terms: [N, Z, P]}\nout", "terms: {N: 'tri(-1e308, 0, 1e308)'}}\nout", 1),
+     f"5:31: term N of X: tri(-1e+308, 0, 1e+308): its width c - a {OVERFLOWS}"),
+    ("term width overflows inside", RULE_HEAD.replace("terms: [N, Z, P]}\nout", "terms: {N: 'trap(-1e308, 1e308, 1e308, 1e308)'}}\nout", 1),
+     f"5:31: term N of X: trap(-1e+308, 1e+308, 1e+308, 1e+308): its width b - a {OVERFLOWS}"),
+    ("range width overflows", RULE_HEAD.replace("[-1, 1], terms: [N", "[-1e308, 1e308], terms: [N", 1),
+     f"5:7: range of X is [-1e+308, 1e+308]: its width max - min {OVERFLOWS}"),
     ("resolution float", RULE_HEAD + "inference: {resolution: 50.5}\n",
      "8:13: inference.resolution: expected a whole number, got 50.5"),
     ("resolution true", RULE_HEAD + "inference: {resolution: true}\n",
@@ -657,6 +665,8 @@ BAD_LOGS = [
     ("reversed interval", 'X,DX,swing\n"[0.02, 0.01]",0,0\n',
      "bad.csv:2:1: column X: interval(0.02, 0.01) is out of order: need a <= b"),
     ("infinite interval", 'X,DX,swing\n"[0, 1e400]",0,0\n', "bad.csv:2:1: column X: interval: parameters must be finite numbers"),
+    ("width overflows", 'X,DX,swing\n"tri(-1e308, 0, 1e308)",0,0\n',
+     f"bad.csv:2:1: column X: tri(-1e+308, 0, 1e+308): its width c - a {OVERFLOWS}"),
     ("NUL byte", "X,DX,swing\n0,0\x00,0\n", "bad.csv:2:4: control character 0x00 is not allowed in text"),
     ("not UTF-8", b"X,DX,swing\n0,0,\xff\n", "bad.csv:2:5: not UTF-8 text: byte 0xff cannot be decoded"),
 ]

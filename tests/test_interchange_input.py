@@ -12,6 +12,7 @@ from conftest import ROOT
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.interchange import read_rule_base
 from lnhd_cli.fuzzy.interchange.crosscheck import disagreement, fuzzylite_outputs, sample_inputs
+from lnhd_cli.fuzzy.numbers import OVERFLOWS
 
 OCTAVE_EXAMPLES = ROOT / "tests" / "interchange"
 HEART = "/usr/share/octave/packages/fuzzy-logic-toolkit-0.4.6/heart_disease_risk.fis"
@@ -69,6 +70,26 @@ def test_numbers_follow_the_one_number_rule(run_fast, tmp_path, fmt, old, new, w
     result = run("convert", path)
     assert result.exit_code == 2
     assert result.stderr == f"error: {path}:{where}: {message.format(v=spelled)}\n"
+
+
+@pytest.mark.parametrize("fmt, old, new, where, message", [
+    ("fis", "Range=[0 0.08]", "Range=[-1e308 1e308]", "17:7",
+     f"range of E is [-1e+308, 1e+308]: its width max - min {OVERFLOWS}"),
+    ("fis", "'trimf',[-0.08 0 0.015]", "'trimf',[-1e308 0.04 1e308]", "19:14",
+     f"tri(-1e+308, 0.04, 1e+308): its width c - a {OVERFLOWS}"),
+    ("fll", "range: 0 0.08", "range: -1e308 1e308", "6:10",
+     f"range of E is [-1e+308, 1e+308]: its width max - min {OVERFLOWS}"),
+    ("fll", "Triangle -inf 0 0.015", "Triangle -1e308 0.04 1e308", "8:9",
+     f"tri(-1e+308, 0.04, 1e+308): its width c - a {OVERFLOWS}"),
+])
+def test_a_width_that_overflows_is_refused_at_its_line(run_fast, tmp_path, fmt, old, new, where, message):
+    run = run_fast
+    path = _converted(run, tmp_path, fmt)
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    result = run("convert", path)
+    assert (result.exit_code, result.stderr) == (2, f"error: {path}:{where}: {message}\n")
 
 
 def _mamdani_fll(run, tmp_path):

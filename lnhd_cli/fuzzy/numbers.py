@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -68,6 +69,9 @@ def format_number(value: float) -> str:
     return text
 
 
+# what a message says of a difference (a width) that no float holds
+OVERFLOWS = f"overflows (is beyond the largest float, {sys.float_info.max:.2g})".replace("e+", "e")
+
 SHAPES: dict[str, type["FuzzyNumber"]] = {}  # notation name -> class, in registration order
 
 
@@ -120,7 +124,24 @@ class FuzzyNumber:
             raise FuzzyNumberError(f"{self.kind} takes {self.arity} numbers, got {len(self.params)}")
         if not all(math.isfinite(v) for v in self.params):
             raise FuzzyNumberError(f"{self.kind}: parameters must be finite numbers")
+        self._check_width()
         self.validate()
+
+    def _check_width(self) -> None:
+        """A FuzzyNumberError if the distance between two of its places overflows a float
+        (``tri(-1e308, 0, 1e308)``): memberships and centres are computed from such
+        differences, which would be infinite, and a membership silently 0 or NaN."""
+        places = list(self._places()) if self.locations is not None else []
+        if len(places) < 2:
+            return
+        low = min(places, key=lambda k: self.params[k])
+        high = max(places, key=lambda k: self.params[k])
+        if math.isfinite(self.params[high] - self.params[low]):
+            return
+        names = [name.strip() for name in self.signature.split(",")]
+        what = (f"{names[high]} - {names[low]}" if len(names) == len(self.params)
+                and "..." not in names else "from its lowest to its highest place")
+        raise FuzzyNumberError(f"{self}: its width {what} {OVERFLOWS}")
 
     def validate(self) -> None:
         """Raise :class:`FuzzyNumberError` if the parameters do not make this shape."""

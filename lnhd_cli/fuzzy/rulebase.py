@@ -23,7 +23,7 @@ from pydantic import ConfigDict, Field, PrivateAttr, field_validator, model_vali
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
-from lnhd_cli.fuzzy.numbers import (SHAPES, FuzzyNumber, format_number, parse_fuzzy_number,
+from lnhd_cli.fuzzy.numbers import (OVERFLOWS, SHAPES, FuzzyNumber, format_number, parse_fuzzy_number,
                                     read_number, term_kinds, term_notation_pattern)
 from lnhd_cli.yamlio import StrictModel
 
@@ -414,10 +414,13 @@ def parse_rule_text(text: str, output: str) -> Rule:
 
 
 def check_range(name: str, lo: float, hi: float, path: tuple) -> None:
-    """A :class:`RuleBaseError` at ``path`` unless lo < hi."""
+    """A :class:`RuleBaseError` at ``path`` unless lo < hi and hi - lo is a float (the
+    grid, the shorthand terms and the display scale are computed from the width)."""
+    shown = f"range of {name} is [{format_number(lo)}, {format_number(hi)}]"
     if not lo < hi:
-        raise RuleBaseError(f"range of {name} is [{format_number(lo)}, {format_number(hi)}]: "
-                            "need min < max", path=path)
+        raise RuleBaseError(f"{shown}: need min < max", path=path)
+    if not math.isfinite(hi - lo):
+        raise RuleBaseError(f"{shown}: its width max - min {OVERFLOWS}", path=path)
 
 
 def _variables(section: dict[str, VariableFile], where: str) -> dict[str, Variable]:

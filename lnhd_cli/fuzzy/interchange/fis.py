@@ -17,7 +17,7 @@ from lnhd_cli.fuzzy.interchange import (Header, Source, assemble, header_comment
                                         parse_header_comment, uncovered_warning)
 from lnhd_cli.fuzzy.interchange import number as _foreign_number
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
-from lnhd_cli.fuzzy.rulebase import Rule, Variable
+from lnhd_cli.fuzzy.rulebase import Rule, Variable, check_range
 
 MATLAB_DEFAULT_POINTS = 101  # evalfis' number of output samples when none is given
 
@@ -154,6 +154,10 @@ def _variable(lines: _Lines, section: str, number: int, body, sugeno_output: boo
     if len(bounds) != 2 or not bounds[0] < bounds[1]:
         raise lines.error("Range must be [min max] with min < max", *keys["Range"][1:])
     lo, hi = bounds
+    try:
+        check_range(name, lo, hi, path=())  # and a width that is a float
+    except RuleBaseError as exc:
+        raise lines.error(exc.message, *keys["Range"][1:]) from None
     count = _number(lines, _required(lines, keys, "NumMFs", section, number), integer=True)
     if count != len(mf_lines):
         raise lines.error(f"NumMFs={count}, but {len(mf_lines)} MF lines follow", *keys["NumMFs"][1:])

@@ -18,7 +18,7 @@ from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, locate
 from lnhd_cli.fuzzy.interchange import number as _number
 from lnhd_cli.fuzzy.interchange import parse_header_comment
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
-from lnhd_cli.fuzzy.rulebase import Rule, Variable, condition_text
+from lnhd_cli.fuzzy.rulebase import Rule, Variable, check_range, condition_text
 
 _CONJUNCTION = {"Minimum": "min", "AlgebraicProduct": "prod", "BoundedDifference": "lukasiewicz"}
 _IMPLICATION = {"Minimum": "min", "AlgebraicProduct": "prod"}
@@ -287,6 +287,10 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
                             column=entry[3]) from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise RuleBaseError("range needs finite min < max", file=file, line=entry[2], column=entry[3])
+    try:
+        check_range(name, lo, hi, path=())  # and a width that is a float
+    except RuleBaseError as exc:
+        raise RuleBaseError(exc.message, file=file, line=entry[2], column=entry[3]) from None
     marks[(where, name)] = (block.line, 1)
     terms = {}
     for key, value, number, column in block.entries:
