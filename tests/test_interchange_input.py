@@ -73,6 +73,29 @@ def test_numbers_follow_the_one_number_rule(run_fast, tmp_path, fmt, old, new, w
 
 
 @pytest.mark.parametrize("fmt, old, new, where, message", [
+    # a connection is 1 (AND) or 2 (OR): 1.5 is neither, and no hedge
+    ("fis", "1, 3 (1) : 1", "1, 3 (1) : 1.5", "32:12", "connection 1.5: 1 is AND, 2 is OR"),
+    ("fis", "1, 3 (1) : 1", "1, 3 (1) : 15e-1", "32:12", "connection 15e-1: 1 is AND, 2 is OR"),
+    ("fis", "NumRules=3", "NumRules=2.5", "8:10", "expected a whole number, got 2.5"),
+    # a resolution is lnhd's (inference.resolution: 3 to 100000 points) or refused at its line
+    ("fll", "Centroid 201", "Centroid 0", "27:16", "resolution: Input should be greater than or equal to 3"),
+    ("fll", "Centroid 201", "Centroid -5", "27:16", "resolution: Input should be greater than or equal to 3"),
+    ("fll", "Centroid 201", "Bisector 100001", "27:16",
+     "resolution: Input should be less than or equal to 100000"),
+    ("fll", "Centroid 201", "Centroid 100.5", "27:16", "resolution '100.5' is not a whole number"),
+])
+def test_a_number_out_of_its_bounds_is_refused_at_its_line(run_fast, tmp_path, fmt, old, new, where,
+                                                           message):
+    run = run_fast
+    path = _converted(run, tmp_path, fmt) if fmt == "fis" else _mamdani_fll(run, tmp_path)
+    text = re.sub(r', "resolution": [0-9]+', "", path.read_text())  # not the lnhd comment's
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    result = run("convert", path)
+    assert (result.exit_code, result.stderr) == (2, f"error: {path}:{where}: {message}\n")
+
+
+@pytest.mark.parametrize("fmt, old, new, where, message", [
     ("fis", "Range=[0 0.08]", "Range=[-1e308 1e308]", "17:7",
      f"range of E is [-1e+308, 1e+308]: its width max - min {OVERFLOWS}"),
     ("fis", "'trimf',[-0.08 0 0.015]", "'trimf',[-1e308 0.04 1e308]", "19:14",

@@ -195,14 +195,19 @@ def assemble(fmt: str, file: str, header: Header | None, marks: dict, warnings: 
         if variable not in inputs and variable != output.name:
             raise RuleBaseError(f"the lnhd comment: units: no variable called {variable}", file=file,
                                 line=header.line)
+    # the file's own values checked as a YAML file's inference section is (the resolution's
+    # bounds), at the lines the reader marked, also where the lnhd comment overrides them
+    at = {key[1:]: where for key, where in marks.items() if key[:1] == ("inference",)}
+    settings = yamlio.validate(Inference, inference, at, file=file, error=RuleBaseError)
+    if header.resolution is not None:
+        settings = settings.model_copy(update={"resolution": header.resolution})  # checked: Header
     try:
         if header.mirror is not None:
             output = Variable(**{**dict(output), "mirror": header.mirror})
-        settings = {**inference, "resolution": header.resolution or inference["resolution"]}
         rule_base = RuleBase(name=header.name or name, kind=header.kind, source=header.source,
                              description=description if header.description is None
                              else header.description, inputs=inputs,
-                             output=output, inference=Inference(**settings), rules=rules,
+                             output=output, inference=settings, rules=rules,
                              meta={"converted_from": {"format": fmt, "file": file}})
     except RuleBaseError as exc:
         exc.file = file

@@ -185,7 +185,8 @@ def _defuzzifier(out_block: _Block, file: str, marks: dict) -> tuple[str, int]:
     else:
         raise _error(file, f"defuzzifier '{entry[1]}' does not convert: use "
                      f"{', '.join([*_DEFUZZIFIER, 'WeightedAverage'])}", entry[2], entry[3])
-    marks[("inference", "defuzzifier")] = entry[2:]
+    # the resolution's bounds are checked with the rest of the inference (assemble), here
+    marks[("inference", "defuzzifier")] = marks[("inference", "resolution")] = entry[2:]
     return defuzz, resolution
 
 
