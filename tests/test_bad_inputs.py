@@ -659,6 +659,10 @@ BAD_LOGS = [
     ("no header", "# kind: DD\n", "bad.csv:1: no header line with column names"),
     ("empty file", "", "bad.csv:1: no header line with column names"),
     ("missing column", "X,swing\n0,0\n", "bad.csv:1: missing column DX (columns are X, swing)"),
+    ("tab-separated", "X\tDX\tswing\n0\t0\t0\n", "bad.csv:1: missing columns X, DX, swing: the header's "
+     "'X\\tDX\\tswing' is separated by tabs, but a CSV's separator is a comma"),
+    ("semicolon-separated", "# kind: DD\nX;DX;swing\n0;0;0\n", "bad.csv:2: missing columns X, DX, swing: the "
+     "header's 'X;DX;swing' is separated by semicolons, but a CSV's separator is a comma"),
     ("short row", "X,DX,swing\n0,0\n", "bad.csv:2: row has 2 cells, the header has 3"),
     ("long row", "X,DX,swing\n0,0,0,0\n", "bad.csv:2: row has 4 cells, the header has 3"),
     ("unknown word", "X,DX,swing\n0,0,fast\n", "bad.csv:2:3: column swing: unknown term 'fast': terms are NM, NS, ZE, PS, PM"),
@@ -688,7 +692,14 @@ def test_a_log_that_matches_no_term_is_an_error_not_an_empty_rule_base(run, work
 
 BAD_INFER_CSV = [
     ("no header", "", "bad.csv:1: no header line with column names"),
-    ("missing column", "X\n0\n", "bad.csv: missing input column DX (columns are X)"),
+    ("missing column", "X\n0\n", "bad.csv:1: missing input column DX (columns are X)"),
+    ("missing column after metadata", "# kind: DD\nX,Y\n0,0\n", "bad.csv:2: missing input column DX (columns are X, Y)"),
+    # another tool's separator: the one header name holds the columns
+    ("tab-separated", "X\tDX\n0\t0\n",
+     "bad.csv:1: missing input columns X, DX: the header's 'X\\tDX' is separated by tabs, but a CSV's separator is a comma"),
+    ("semicolon-separated", "X;DX\n0;0\n",
+     "bad.csv:1: missing input columns X, DX: the header's 'X;DX' is separated by semicolons, but a CSV's separator is a comma"),
+    ("a semicolon in another name", "X,a;b\n0,0\n", "bad.csv:1: missing input column DX (columns are X, a;b)"),
     ("kind empty", "# kind:\nX,DX\n0,0\n", "bad.csv:1:1: metadata kind: empty: use DD or ID"),
     ("unclosed quote", 'X,DX\n"0,0\n', "bad.csv:2: bad CSV: a quoted cell is not closed"),
     ("short row", "X,DX\n0\n", "bad.csv:2: row has 1 cells, the header has 2"),

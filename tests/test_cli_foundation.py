@@ -100,7 +100,7 @@ def test_infer_errors(run):
     assert result.stderr == "error: <stdin>:3:2: column DX: 'abc' is not a number\n"
     result = run("infer", rules, "-", input="X\n0\n")
     assert result.exit_code == 2
-    assert result.stderr == "error: <stdin>: missing input column DX (columns are X)\n"
+    assert result.stderr == "error: <stdin>:1: missing input column DX (columns are X)\n"
     result = run("infer", rules, "nope.csv")
     assert result.exit_code == 2 and result.stderr == "error: nope.csv: no such file: nope.csv\n"
     result = run("infer", "-", "-")

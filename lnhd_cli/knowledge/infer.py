@@ -32,10 +32,6 @@ def infer_table(rule_base: RuleBase, text: str, file: str) -> InferredTable:
     when the input already has such a column.
     """
     _, header, table, _ = read_numeric_table(text, file, columns=rule_base.input_names)
-    missing = [n for n in rule_base.input_names if n not in header]
-    if missing:
-        raise InputError(f"missing input column{'s' if len(missing) > 1 else ''} "
-                         f"{', '.join(missing)} (columns are {', '.join(header)})", file=file)
     x = table[:, [header.index(n) for n in rule_base.input_names]]
     values = Engine(rule_base)(x) if len(x) else np.zeros(0)
     warnings = []

@@ -229,14 +229,40 @@ def _check_meta(meta: dict[str, str], file: str) -> None:
                             "in [0, 1]", file=file, line=lines.get("reliability"), column=1)
 
 
+# separators other tools write a "CSV" with (a spreadsheet's export, a locale's): named when
+# a header holds one, as lnhd reads the comma only
+_OTHER_SEPARATORS = {"\t": "tabs", ";": "semicolons"}
+
+
+def check_columns(header: list[str], needed, file: str, line: int, what: str = "column") -> None:
+    """A located DataError naming every one of ``needed`` the header lacks (``what``: the
+    word for them) and, when a missing name is inside a header name between tabs or
+    semicolons, that the file is separated by them where a CSV's separator is a comma."""
+    missing = [name for name in needed if name not in header]
+    if not missing:
+        return
+    names = f"missing {what}{'s' if len(missing) > 1 else ''} {', '.join(missing)}"
+    for separator, called in _OTHER_SEPARATORS.items():
+        joined = next((name for name in header if separator in name
+                       and set(missing) & {part.strip() for part in name.split(separator)}), None)
+        if joined is not None:
+            shown = joined.replace("\t", "\\t")
+            raise DataError(f"{names}: the header's '{shown}' is separated by {called}, but a "
+                            "CSV's separator is a comma", file=file, line=line)
+    raise DataError(f"{names} (columns are {', '.join(header)})", file=file, line=line)
+
+
 def read_numeric_table(text: str, file: str, columns: list[str] | None = None
                        ) -> tuple[dict[str, str], list[str], np.ndarray, int]:
     """A CSV of numbers (empty or nan cells -> NaN): metadata, header, (rows, columns) array.
 
-    With ``columns`` only those columns must hold numbers; the others are NaN in the array.
+    With ``columns`` those columns must be there (a :func:`check_columns` error, before any
+    row is read) and only they must hold numbers; the others are NaN in the array.
     """
     meta, header, body, first_line = split_header(text, file)
     _check_meta(meta, file)
+    if columns is not None:
+        check_columns(header, columns, file, first_line - 1, what="input column")
     if _blank(body):
         return meta, header, np.zeros((0, len(header))), first_line
     if _is_numeric_body(body):
@@ -326,11 +352,7 @@ def read_log(text: str, file: str, rule_base: RuleBase, *, kind: str | None = No
     if kind is not None:
         meta["kind"] = kind.upper()
     variables = rule_base.variables
-    missing = [name for name in variables if name not in header]
-    if missing:
-        raise DataError(f"missing column{'s' if len(missing) > 1 else ''} "
-                        f"{', '.join(missing)} (columns are {', '.join(header)})",
-                        file=file, line=first_line - 1)
+    check_columns(header, variables, file, first_line - 1)
     ignored = [name for name in header if name not in variables]
     wanted = {name: header.index(name) for name in variables}
     if not _blank(body) and _is_numeric_body(body):
