@@ -130,6 +130,19 @@ def test_lines_ending_in_cr_alone_read_as_lines(run):
     assert (bad.exit_code, bad.stderr) == (2, "error: <stdin>:3:2: column DX: 'zz' is not a number\n")
 
 
+def test_the_result_column_never_repeats_a_column_of_the_input(run):
+    rules = ROOT / "rules/sagittal_expert.yaml"
+    for header, named in (("X,DX,swing", "swing_inferred"), ("X,DX,swing,swing_inferred", "swing_inferred_2"),
+                          ("X,DX,swing,swing_inferred,swing_inferred_2", "swing_inferred_3"),
+                          ("X,DX,swing_inferred", "swing")):
+        cells = ",".join(["0"] * len(header.split(",")))
+        result = run("infer", rules, "-", input=f"{header}\n{cells}\n")
+        assert result.exit_code == 0
+        assert result.stdout.splitlines()[0] == f"{header},{named}"
+        assert result.stderr == ("" if named == "swing" else f"warning: <stdin> already has a column "
+                                 f"swing; the result is written as {named}\n")
+
+
 def test_yaml_1_2_numbers_and_plain_words(run, tmp_path):
     text = SAGITTAL.read_text().replace("WITH 1", "WITH 1e-0", 1)
     result = run("check", "-", "--json", input=text)
