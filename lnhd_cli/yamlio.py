@@ -32,6 +32,10 @@ Marks = dict[tuple, tuple[int, int]]
 
 MAX_DEPTH = 64
 MAX_BYTES = 8 * 1024 * 1024
+# nodes (keys, scalars, lists, mappings) in one file: loading takes some 25 microseconds a
+# node, so 8 MB of short values would take a minute; half a million holds a rule table of
+# 707 x 707 cells, the largest whose cells lnhd's checks enumerate (MAX_CELLS, counted twice)
+MAX_NODES = 500_000
 _STANDARD = "tag:yaml.org,2002:"
 _PLAIN_TAGS = {_STANDARD + t for t in ("str", "int", "float", "bool", "null", "seq", "map")}
 
@@ -41,9 +45,11 @@ class _Refused(yaml.MarkedYAMLError):
 
 
 class _PlainComposer(yaml.composer.Composer):
-    """PyYAML's composer, refusing aliases, anchors, tags and depth as it builds the nodes."""
+    """PyYAML's composer, refusing aliases, anchors, tags, depth and more than MAX_NODES
+    nodes as it builds them."""
 
     _depth = 0
+    _nodes = 0
 
     def compose_node(self, parent, index):
         event = self.peek_event()
@@ -58,6 +64,10 @@ class _PlainComposer(yaml.composer.Composer):
             shown = "!!" + tag[len(_STANDARD):] if tag.startswith(_STANDARD) else tag
             raise _Refused(problem=f"YAML tag '{shown}' is not allowed: plain data only",
                            problem_mark=event.start_mark)
+        self._nodes += 1
+        if self._nodes > MAX_NODES:
+            raise _Refused(problem=f"more than {MAX_NODES:,} YAML nodes (keys and values): lnhd "
+                           "reads at most that many in one file", problem_mark=event.start_mark)
         self._depth += 1
         try:
             if self._depth > MAX_DEPTH:

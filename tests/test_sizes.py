@@ -3,6 +3,7 @@ table is allocated; large ones that fit take the slower path that fits."""
 
 import numpy as np
 
+from lnhd_cli import yamlio
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.rulebase import MAX_CELLS, load_rule_base
 
@@ -73,3 +74,18 @@ def test_inclusion_exclusion_tables_too_large_fall_back_to_the_grid():
     x = np.linspace(0, 1, 7)[:, None]
     grid = engine._defuzzify_grid(engine._aggregate_grid(engine.strengths(x)))
     np.testing.assert_allclose(engine(x), grid, rtol=1e-12)  # in chunks: to rounding
+
+
+def test_a_yaml_file_of_too_many_values_is_refused_at_the_first_one_over(run, tmp_path, monkeypatch):
+    # a 1000 x 1000 table took half a minute to load before lnhd check refused its cells;
+    # the limit keeps the largest table whose cells lnhd enumerates (grid and rules: 2 x 500,000)
+    assert MAX_CELLS // 2 <= yamlio.MAX_NODES < MAX_CELLS
+    monkeypatch.setattr(yamlio, "MAX_NODES", 70)  # the same check on a table that loads in ms
+    terms = "[" + ", ".join(f"T{k}" for k in range(6)) + "]"
+    table = _big(2, 6, []).replace("rules:\n", "table:\n  rows: x0\n  cols: x1\n  cells:\n")
+    path = tmp_path / "table.yaml"
+    path.write_text(table + f"    - {terms}\n" * 6)
+    result = run("check", path)
+    assert (result.exit_code, result.stderr) == (
+        2, f"error: {path}:14:12: more than 70 YAML nodes (keys and values): lnhd reads at most that "
+           "many in one file\n")
