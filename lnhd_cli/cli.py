@@ -540,7 +540,11 @@ def diff(
     labels = tuple("<stdin>" if path == "-" else path for path in (before, after))
     done = diff_rule_bases(a, b, labels)
     console.message(diff_summary(done))
-    atomic_write(output, json.dumps(done, indent=2) + "\n" if as_json else diff_markdown(done))
+    if as_json:
+        atomic_write(output, json.dumps(done, indent=2) + "\n")
+    else:  # the files named as messages name them ('my rules.yaml'); JSON holds them as given
+        atomic_write(output, diff_markdown({**done, "a": shown_name(labels[0]),
+                                            "b": shown_name(labels[1])}))
 
 
 # ----------------------------------------------------------------------------- convert

@@ -88,7 +88,7 @@ def diff_markdown(diff: dict) -> str:
     show = _Values(out)
     ra, rb = show.span(out["range_a"]), show.span(out["range_b"])
     ranges = f"range {ra} in both" if ra == rb else f"range {ra} in A, {rb} in B"
-    lines = [f"A: {shown_name(diff['a'])}; B: {shown_name(diff['b'])}. Values of {out['name']} in {show.unit}; {ranges}.",
+    lines = [f"A: {diff['a']}; B: {diff['b']}. Values of {out['name']} in {show.unit}; {ranges}.",
              "", "| rule (A / B) | IF | THEN in A | THEN in B | change | DOB in A | DOB in B |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
     for r in diff["rules"]:
@@ -152,6 +152,7 @@ def learning_diff(parts: list[tuple[str, RuleBase, RuleBase]]) -> str:
              "Per rule: the consequent in the start (A) and after learning (B), its value "
              "(the term's centre) and DOB; `lnhd diff START LEARNED` prints the same.", ""]
     for title, start, learned in parts:
-        lines += [f"## {shown_name(title)}", "", diff_markdown(diff_rule_bases(start, learned,
-                                                                   ("start", title)))]
+        shown = shown_name(title)  # a rule file's name
+        lines += [f"## {shown}", "",
+                  diff_markdown(diff_rule_bases(start, learned, ("start", shown)))]
     return "\n".join(lines)
