@@ -216,7 +216,7 @@ def test_a_file_name_that_is_not_utf8_shows_escaped_in_messages_and_reports(run,
     compared = run("diff", name, name)
     assert compared.exit_code == 0 and compared.stdout.startswith("A: '\\xff.yaml'; B: '\\xff.yaml'.")
     extracted = run("extract", os.fsdecode(b"d\xfe.csv"), "--schema", name, "-o", "n.yaml")
-    assert extracted.exit_code == 0 and extracted.stderr.startswith("'d\\xfe.csv': 400 rows used")
+    assert extracted.exit_code == 0 and extracted.stderr.startswith("d\\xfe.csv: 400 rows used")
     missing = run("check", os.fsdecode(b"\xfd.yaml"))
     assert (missing.exit_code, missing.stderr) == (2, "error: '\\xfd.yaml': no such file: '\\xfd.yaml'\n")
 

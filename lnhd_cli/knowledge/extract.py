@@ -26,7 +26,7 @@ import itertools
 
 import numpy as np
 
-from lnhd_cli.errors import DataError, InputError, mention, shown_name
+from lnhd_cli.errors import DataError, InputError, mention
 from lnhd_cli.fuzzy.rulebase import Rule, RuleBase
 from lnhd_cli.knowledge.logs import Log, pooled, read_log_in_frame, read_metadata
 
@@ -186,7 +186,7 @@ def extract_log(text: str | list[tuple[str, str]], file: str | None, schema: Rul
 
 def summary(report: dict) -> str:
     """One sentence on an extraction: rows used of read, rules, cells never reached."""
-    return (f"{shown_name(report['file'])}: {report['rows_used']} rows used of {report['rows_read']} "
+    return (f"{report['file']}: {report['rows_used']} rows used of {report['rows_read']} "
             f"({report['rows_missing']} with missing cells, {report['rows_unmatched']} matching "
             f"no term); {report['rules']} rules; {len(report['unreached'])} of {report['cells']} "
             "cells never reached")
