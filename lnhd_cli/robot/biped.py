@@ -23,7 +23,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from lnhd_cli import numerics, yamlio
-from lnhd_cli.errors import RobotError
+from lnhd_cli.errors import RobotError, shown_name
 from lnhd_cli.robot.geometry import LEG_JOINTS, SIDES, BipedGeometry
 from lnhd_cli.robot.urdf import Urdf, read_urdf_tree
 
@@ -141,8 +141,9 @@ def _read(path: str, file: str | None = None, at: tuple = ()) -> str:
     except (OSError, UnicodeDecodeError) as exc:
         reason = str(exc)
         if file is None:
-            raise RobotError(f"robot: cannot read {path}: {reason}") from None
-        raise RobotError(f"{'.'.join(at)}: cannot read {path}: {reason}", file=file) from None
+            raise RobotError(f"robot: cannot read {shown_name(str(path))}: {reason}") from None
+        raise RobotError(f"{'.'.join(at)}: cannot read {shown_name(str(path))}: {reason}",
+                            file=file) from None
 
 
 def _sources(path: str) -> tuple[str, RobotFile | None, dict, str, str]:

@@ -13,12 +13,12 @@ from __future__ import annotations
 import math
 import re
 
-from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention, shown_name
 from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, locate
 from lnhd_cli.fuzzy.interchange import number as _number
 from lnhd_cli.fuzzy.interchange import parse_header_comment
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
-from lnhd_cli.fuzzy.rulebase import Rule, Variable, condition_text
+from lnhd_cli.fuzzy.rulebase import Rule, Variable, check_range, condition_text
 
 _CONJUNCTION = {"Minimum": "min", "AlgebraicProduct": "prod", "BoundedDifference": "lukasiewicz"}
 _IMPLICATION = {"Minimum": "min", "AlgebraicProduct": "prod"}
@@ -185,7 +185,8 @@ def _defuzzifier(out_block: _Block, file: str, marks: dict) -> tuple[str, int]:
     else:
         raise _error(file, f"defuzzifier '{entry[1]}' does not convert: use "
                      f"{', '.join([*_DEFUZZIFIER, 'WeightedAverage'])}", entry[2], entry[3])
-    marks[("inference", "defuzzifier")] = entry[2:]
+    # the resolution's bounds are checked with the rest of the inference (assemble), here
+    marks[("inference", "defuzzifier")] = marks[("inference", "resolution")] = entry[2:]
     return defuzz, resolution
 
 
@@ -200,7 +201,7 @@ def _inputs(blocks: list[_Block], file: str, units: dict, marks: dict,
             inputs[var.name] = var
             lock = block.one("lock-range")
             if lock is None or lock[1].lower() != "true":
-                warnings.append(f"{file}:{block.line}: {var.name} has lock-range false: fuzzylite "
+                warnings.append(f"{shown_name(file)}:{block.line}: {var.name} has lock-range false: fuzzylite "
                                 "reads inputs outside the range as they are, lnhd clips them")
     if not inputs:
         raise _error(file, "no InputVariable", 1, 1)
@@ -210,7 +211,7 @@ def _inputs(blocks: list[_Block], file: str, units: dict, marks: dict,
 def _output_options(out_block: _Block, file: str, warnings: list[str]) -> None:
     default = out_block.one("default")
     if default is not None and default[1].lower() != "nan":
-        warnings.append(f"{file}:{default[2]}: default {default[1]}: where no rule fires lnhd gives "
+        warnings.append(f"{shown_name(file)}:{default[2]}: default {default[1]}: where no rule fires lnhd gives "
                         "no value (nan)")
     previous = out_block.one("lock-previous")
     if previous is not None and previous[1].lower() == "true":
@@ -287,6 +288,10 @@ def _variable(block: _Block, file: str, constants: bool, units: dict, marks: dic
                             column=entry[3]) from None
     if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
         raise RuleBaseError("range needs finite min < max", file=file, line=entry[2], column=entry[3])
+    try:
+        check_range(name, lo, hi, path=())  # and a width that is a float
+    except RuleBaseError as exc:
+        raise RuleBaseError(exc.message, file=file, line=entry[2], column=entry[3]) from None
     marks[(where, name)] = (block.line, 1)
     terms = {}
     for key, value, number, column in block.entries:
