@@ -40,15 +40,17 @@ VARIANTS = {  # environment -> what it changes below lnhd
 
 def controller_factory(name: str, scene):
     from lnhd_cli.fuzzy.rulebase import load_rule_base
-    from lnhd_cli.knowledge.start import scaled_for_robot, start_paths
+    from lnhd_cli.knowledge.start import scaled_for_robot, start_for
     from lnhd_cli.robot.controllers import FuzzyController, NoController
 
     paths = CONTROLLERS[name]
     if paths == []:
         return NoController
-    robot = scene.biped
-    paths = start_paths(robot) if paths is None else [ROOT / p for p in paths]
-    bases = scaled_for_robot([load_rule_base(Path(p).read_text(), str(p)) for p in paths], robot)
+    if paths is None:  # the start lnhd simulate walks
+        bases = start_for(scene.biped)[0]
+    else:
+        bases = scaled_for_robot([load_rule_base((ROOT / p).read_text(), p) for p in paths],
+                                 scene.biped)
     return lambda: FuzzyController(bases)
 
 

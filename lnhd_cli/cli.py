@@ -633,17 +633,6 @@ def _scenario(path: Optional[str]):
     return load_scenario(text, name, base)
 
 
-def _start_for(scene) -> tuple[list, List[str]]:
-    """The shipped start for the scenario's robot (rules/start/ on the robot the experience
-    was walked on, rules/start_without_experience/ on any other), scaled to it, and its
-    files (docs/biped.md, "A start for another robot")."""
-    from lnhd_cli.knowledge.start import scaled_for_robot, start_paths
-
-    robot = scene.biped
-    paths = start_paths(robot)
-    return scaled_for_robot([_load_rules(path)[0] for path in paths], robot), paths
-
-
 @app.command()
 @_reports_errors
 def simulate(
@@ -682,6 +671,7 @@ def simulate(
     import sys as _sys
 
     from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
+    from lnhd_cli.knowledge.start import start_for
     from lnhd_cli.robot.controllers import make_controller
     from lnhd_cli.robot.simulate import record_logs, summary, walk, write_run
 
@@ -697,7 +687,7 @@ def simulate(
     rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
     scene = _scenario(scenario)
     if controller == "fuzzy" and not rules:  # given rules are walked as given
-        rule_bases, rules = _start_for(scene)
+        rule_bases, rules = start_for(scene.biped)
     control = make_controller(controller, rule_bases, scale=_robot_scale(scene))
     out_dir = check_out_dir(out)
     with console.progress("walking", scene.duration * scene.control_rate) as advance:
@@ -788,6 +778,7 @@ def train(
 
     from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
     from lnhd_cli.knowledge.fuse import source_labels
+    from lnhd_cli.knowledge.start import start_for
     from lnhd_cli.learning.learner import parse_settings
     from lnhd_cli.learning.train import (TRAINING_FILES, TrainingOptions, build_trainer,
                                          earlier_rule_files, rule_file_names, write_training)
@@ -813,7 +804,7 @@ def train(
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
     if not given:  # given rules are walked as given
-        rule_bases, rules = _start_for(scene)
+        rule_bases, rules = start_for(scene.biped)
     if evaluation_base is not None and not own_evaluation:
         from lnhd_cli.knowledge.start import scaled_evaluation
 

@@ -106,6 +106,15 @@ def start_paths(robot=None) -> list[str]:
     return [str(shipped_path(f"{folder}/{name}.yaml")) for name in EXPERT_SOURCES]
 
 
+def start_for(robot) -> tuple[list[RuleBase], list[str]]:
+    """The shipped start for ``robot`` (:func:`start_paths`), loaded and scaled to its sole
+    (:func:`scaled_for_robot`), and its files: what ``lnhd simulate`` and ``lnhd train`` walk
+    when given no rule bases."""
+    paths = start_paths(robot)
+    bases = [load_rule_base(read_text(path)[0], path) for path in paths]
+    return scaled_for_robot(bases, robot), paths
+
+
 def has_experience(urdf: str) -> bool:
     """Was the shipped experience walked on the robot of ``urdf`` (a path)? It is the shipped
     biped's, byte for byte (a copy made by ``lnhd examples`` included)."""
