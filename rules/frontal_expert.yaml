@@ -10,7 +10,7 @@
 # - the sign is kept: ZMP to the left (Y positive) -> hip to the left (sway positive).
 #   The plant is non-minimum-phase (docs/biped.md, "The plant's sign"); with the simulator's
 #   0.2 s actuator lag this static map acts as a leaky integral of Y.
-# Measured: see the README section "Balance on the biped" (lnhd simulate).
+# Measured: docs/biped.md, "The controllers on the shipped scenarios" (lnhd simulate).
 lnhd: 1
 name: frontal-balance
 kind: DR

@@ -671,7 +671,7 @@ def write_learned(out: Path, start: list[RuleBase], runs: list[TrainingRun]) -> 
 def run_pipeline(out: Path, *, seeds: int = 10, trials: int = 25, task_walks: int = TASK_WALKS,
                  quick: bool = False, workers: int = 2, advance=None, message=print,
                  command: str = "lnhd pipeline") -> dict:
-    """Every step above; writes report.md, metrics.json and results.md (the figures README.md
+    """Every step above; writes report.md, metrics.json and results.md (the figures docs/
     quotes, made by ``command``) into ``out``; returns the metrics."""
     started = time.monotonic()
     scenarios = Scenarios.shipped(quick)
@@ -893,7 +893,8 @@ def _curves_section(m: dict) -> list[str]:
     return ["", "## Learning curves (each held-out task)", "",
             "![learning curves](learning_curves.png)", "",
             "PPO from scratch on the same environment: `python benchmarks/ppo.py` "
-            "(`pip install -e '.[baselines]'`); its figures are in the README.", ""]
+            "(`pip install -e '.[baselines]'`); its figures are in docs/learning.md, "
+            "\"Against residual PPO on the same start\".", ""]
 
 
 # the report's sections in order, each the metrics -> its Markdown lines

@@ -1,4 +1,4 @@
-"""The figures of ``lnhd pipeline`` that README.md quotes, as a results file
+"""The figures of ``lnhd pipeline`` that docs/ quote, as a results file
 (``OUT/results.md``, read from the run's metrics; docs/cli.md, "Results files").
 
 Blocks: ``goals`` (the goals and whether they were met), ``time`` (the run's wall time: a

@@ -279,7 +279,7 @@ def _merged(configs: dict[tuple, dict[str, Cell]], stages) -> list[tuple[list[tu
 
 def results_blocks(rows: list[dict], sweep: Sweep) -> list:
     """Per training scenario and feedback: the table of starts (``TRAIN-FEEDBACK-starts``) and
-    the answer (``TRAIN-FEEDBACK-answer``), for the results file README.md quotes."""
+    the answer (``TRAIN-FEEDBACK-answer``), for the results file docs/sweeps.md quotes."""
     from lnhd_cli.experiments.results import Block
 
     stages = ("before", "after") if sweep.trials else ("before",)
