@@ -10,7 +10,7 @@ can only approximate comes back as warning lines.
 
 Nothing is converted into something that infers differently inside the
 variables' ranges: each shape's class (:mod:`lnhd_cli.fuzzy.shapes`) says how it
-travels, and the README section "Rule bases in other tools" what does not convert.
+travels, and docs/interchange.md ("What does not convert") what does not.
 """
 
 from __future__ import annotations
