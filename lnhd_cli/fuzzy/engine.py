@@ -4,7 +4,7 @@
 base's input order) and returns N outputs. Every command evaluates rule bases
 through this class.
 
-Semantics (also in the README):
+Semantics (also in docs/method.md, "Inference"):
 
 - Inputs outside a variable's range are clipped to it; a NaN input gives NaN.
 - A rule's firing strength is the AND (min, prod or Lukasiewicz) of its
