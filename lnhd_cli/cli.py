@@ -872,8 +872,8 @@ def examples(
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace files there that differ "
                                    "from the shipped ones (default: refuse, write nothing)."),
 ):
-    """Write the shipped rules/, data/, robots/ and sweeps/ into a folder: the README's
-    examples run from there (an installed wheel carries them, but not in your folder).
+    """Write the shipped rules/, data/, robots/ and sweeps/ into a folder: the examples of
+    README.md and docs/ run from there (an installed wheel carries them, but not in your folder).
 
     Example: lnhd examples lnhd-examples
     """
@@ -883,7 +883,7 @@ def examples(
     console.message(f"{written} file{'s' * (written != 1)} written into {folder} "
                     f"({', '.join(f + '/' for f in SHIPPED)})"
                     + (f", {kept} already there" if kept else "")
-                    + f"; run the README's examples from there: cd {folder}")
+                    + f"; run the examples of README.md and docs/ from there: cd {folder}")
 
 
 # ----------------------------------------------------------------------------- pipeline

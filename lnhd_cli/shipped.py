@@ -14,7 +14,7 @@ from pathlib import Path
 
 from lnhd_cli.errors import InputError, WorkError, shown_name
 
-SHIPPED = ("rules", "data", "robots", "sweeps")  # the folders the README's examples name
+SHIPPED = ("rules", "data", "robots", "sweeps")  # the folders the docs' examples name
 
 
 def shipped_root() -> Path:
@@ -42,7 +42,7 @@ def shipped_files() -> list[str]:
 
 def copy_examples(folder: str, *, overwrite: bool = False, option: str = "folder") -> tuple[int, int]:
     """Write the shipped ``rules/``, ``data/``, ``robots/`` and ``sweeps/`` into ``folder``, so
-    that the README's examples run from there after a wheel install. A file already there
+    that the examples of README.md and docs/ run there after a wheel install. A file already there
     with the same bytes is left alone; one with other bytes is an :class:`InputError` (nothing
     written) unless ``overwrite``. Returns (files written, files that were already there)."""
     from lnhd_cli.artifacts import atomic_write, check_out_dir, check_outputs

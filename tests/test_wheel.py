@@ -1,6 +1,6 @@
 """The wheel carries rules/, data/, robots/ and sweeps/, lnhd finds them there, and a user of the
-installed wheel can follow the README: `lnhd examples DIR` writes the shipped folders into DIR,
-and every example of the README runs from there.
+installed wheel can follow the README and the docs that hold its longer examples: `lnhd examples
+DIR` writes the shipped folders into DIR, and every example of those files runs from there.
 
 One wheel is built and installed (``pip install --target`` into an empty folder: its ``lnhd``
 script on PATH, the dependencies from this environment) for all the checks.
@@ -83,7 +83,10 @@ def test_installed_from_the_wheel_lnhd_finds_its_files_from_any_folder(installed
 
 
 # ----------------------------------------------------------------------------- the README, from DIR
-# The README's long examples as written train or sweep for minutes; these options, added to
+# The README's examples, and those of the docs its examples moved to (the README's tour at
+# length, interchange, sweeps), in this order: a later file may use what an earlier one wrote.
+EXAMPLE_FILES = ("README.md", "docs/tour.md", "docs/interchange.md", "docs/sweeps.md")
+# The long examples as written train or sweep for minutes; these options, added to
 # the command (the last value of an option wins), keep the same commands to seconds.
 SHORT_SCENARIO = "lnhd: 1\nduration: 1.5\ngait: {steps: 1}\n"
 CHEAP = ("lnhd() { case \"$1\" in\n"
@@ -95,12 +98,18 @@ CHEAP = ("lnhd() { case \"$1\" in\n"
 SHIPPED_FOLDER = re.compile(r"(?<![\w/])(?:rules|data|robots|sweeps)/")
 
 
+def _example_text() -> str:
+    """README.md and the docs of :data:`EXAMPLE_FILES`, one after the other."""
+    return "\n".join((ROOT / name).read_text() for name in EXAMPLE_FILES)
+
+
 def readme_examples() -> list[str]:
-    """The ``lnhd`` command lines of the README's indented code blocks, in order, continued lines
-    joined and comments dropped; the ones that need the repository (tests/) or Ray are left
-    out. Every line that names a shipped folder is among them."""
-    text = (ROOT / "README.md").read_text()
-    blocks = re.findall(r"(?:^(?: {4}.*)?\n)+", re.sub(r"```.*?```", "", text, flags=re.S), re.M)
+    """The ``lnhd`` command lines of the indented code blocks of README.md and the docs of
+    :data:`EXAMPLE_FILES`, in order, continued lines joined and comments dropped; the ones that
+    need the repository (tests/) or Ray are left out. Every line that names a shipped folder is
+    among them."""
+    blocks = re.findall(r"(?:^(?: {4}.*)?\n)+", re.sub(r"```.*?```", "", _example_text(), flags=re.S),
+                        re.M)
     commands = []
     for block in blocks:
         joined = re.sub(r"\\\n\s*", "", "\n".join(line[4:] for line in block.splitlines()))
@@ -113,8 +122,11 @@ def readme_examples() -> list[str]:
 
 def test_the_readme_examples_name_the_shipped_folders():
     commands = readme_examples()
-    assert len(commands) >= 10 and sum(bool(SHIPPED_FOLDER.search(c)) for c in commands) >= 8
-    left_out = [line for line in (ROOT / "README.md").read_text().splitlines()
+    assert len(commands) >= 18 and sum(bool(SHIPPED_FOLDER.search(c)) for c in commands) >= 15
+    # the README's own tour is among them, not only the docs'
+    own = [c for c in commands if c in (ROOT / "README.md").read_text()]
+    assert len(own) >= 7 and sum(bool(SHIPPED_FOLDER.search(c)) for c in own) >= 6
+    left_out = [line for line in _example_text().splitlines()
                 if SHIPPED_FOLDER.search(line) and line.startswith("    ") and " lnhd " in f" {line}"
                 and not any(line.strip().split("#")[0].strip().rstrip("\\").strip() in c for c in commands)]
     assert all("--backend ray" in line or "tests/" in line for line in left_out), left_out
