@@ -48,7 +48,7 @@ def run_sweep(sweep: Sweep, out: Path, *, backend: str = "local", workers: int |
               resume: bool = False, advance=None, message=None, command: str = "lnhd sweep",
               options: dict | None = None) -> Counts:
     """Every point not already finished; writes points.json after each, then results.csv,
-    summary.md, results.md (the figures README.md quotes, made by ``command`` with the
+    summary.md, results.md (the figures docs/sweeps.md quotes, made by ``command`` with the
     ``options`` that chose them: see :mod:`lnhd_cli.experiments.results`) and the figure."""
     check_run(backend, workers)
     jobs = list(grid.jobs(sweep))
