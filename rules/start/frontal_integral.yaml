@@ -35,15 +35,15 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {phase: Standing, IY: NM}, then: PM, dob: 0.25, meta: {sources: {expert: 1.0, experience: 0.0}, op: wavg, conflict: [ZE], before: {expert: PM 1, experience: ZE 0.0134797 (completed)}}}
-- {if: {phase: Standing, IY: NS}, then: PS, dob: 0.2601097958791308, meta: {sources: {expert: 1.0, experience: 0.013479727839}, op: wavg, conflict: [ZE], before: {expert: PS 1, experience: ZE 0.0269595}}}
+- {if: {phase: Standing, IY: NM}, then: PM, dob: 0.25, meta: {sources: {expert: 1.0, experience: 0.0}, op: wavg, conflict: [ZE], before: {expert: PM 1, experience: ZE 0.00212316 (completed)}}}
+- {if: {phase: Standing, IY: NS}, then: PS, dob: 0.2515923687008197, meta: {sources: {expert: 1.0, experience: 0.002123158268}, op: wavg, conflict: [ZE], before: {expert: PS 1, experience: ZE 0.00424632}}}
 - {if: {phase: Standing, IY: ZE}, then: ZE, dob: 1.0, meta: {sources: {expert: 1.0, experience: 1.0}, op: wavg, before: {expert: ZE 1, experience: ZE 1}}}
-- {if: {phase: Standing, IY: PS}, then: NS, dob: 0.2502349987311978, meta: {sources: {expert: 1.0, experience: 0.000313331642}, op: wavg, conflict: [NM], before: {expert: NS 1, experience: NM 0.000626663}}}
-- {if: {phase: Standing, IY: PM}, then: NM, dob: 0.2502349987311978, meta: {sources: {expert: 1.0, experience: 0.000313331642}, op: wavg, before: {expert: NM 1, experience: NM 0.000313332 (completed)}}}
+- {if: {phase: Standing, IY: PS}, then: NS, dob: 0.26230753435354254, meta: {sources: {expert: 1.0, experience: 0.016410045805}, op: wavg, conflict: [ZE], before: {expert: NS 1, experience: ZE 0.0328201}}}
+- {if: {phase: Standing, IY: PM}, then: NM, dob: 0.25, meta: {sources: {expert: 1.0, experience: 0.0}, op: wavg, conflict: [ZE], before: {expert: NM 1, experience: ZE 0.01641 (completed)}}}
 meta:
   fused_from: [expert, experience]
   op: wavg
   normalized: true
-  conflicts: 3
+  conflicts: 4
   gaps: []
   filled: 0

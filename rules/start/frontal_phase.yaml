@@ -33,11 +33,11 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {phase: Double}, then: PB, dob: 0.27940470557109987, meta: {sources: {expert: 0.0, experience: 0.372539607428}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PB 0.37254}}}
-- {if: {phase: Early}, then: PS, dob: 0.5653814408695912, meta: {sources: {expert: 0.5, experience: 0.587175254493}, op: wavg, conflict: [PM], before: {expert: PM 1, experience: PS 0.587175}}}
+- {if: {phase: Double}, then: PS, dob: 0.40135872685012647, meta: {sources: {expert: 0.5, experience: 0.368478302467}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PS 0.368478}}}
+- {if: {phase: Early}, then: PS, dob: 0.5545556587010615, meta: {sources: {expert: 0.5, experience: 0.572740878268}, op: wavg, conflict: [PM], before: {expert: PM 1, experience: PS 0.572741}}}
 - {if: {phase: Mid}, then: NS, dob: 0.75, meta: {sources: {expert: 0.0, experience: 1.0}, op: wavg, conflict: [PM], before: {expert: PM 1, experience: NS 1}}}
-- {if: {phase: Late}, then: NM, dob: 0.6627551500963301, meta: {sources: {expert: 0.0, experience: 0.883673533462}, op: wavg, conflict: [PS], before: {expert: PS 1, experience: NM 0.883674}}}
-- {if: {phase: End}, then: NB, dob: 0.4490016416004142, meta: {sources: {expert: 0.0, experience: 0.598668855467}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: NB 0.598669}}}
+- {if: {phase: Late}, then: NM, dob: 0.6575035401616827, meta: {sources: {expert: 0.0, experience: 0.876671386882}, op: wavg, conflict: [PS], before: {expert: PS 1, experience: NM 0.876671}}}
+- {if: {phase: End}, then: NB, dob: 0.5531814647398494, meta: {sources: {expert: 0.0, experience: 0.73757528632}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: NB 0.737575}}}
 meta:
   fused_from: [expert, experience]
   op: wavg

@@ -35,8 +35,8 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {phase: Standing, IX: NM}, then: PM, dob: 0.29016381071227887, meta: {sources: {expert: 1.0, experience: 0.053551747616}, op: wavg, conflict: [PS], before: {expert: PM 1, experience: PS 0.107103 (completed)}}}
-- {if: {phase: Standing, IX: NS}, then: PS, dob: 0.41065524284911553, meta: {sources: {expert: 1.0, experience: 0.214206990465}, op: wavg, before: {expert: PS 1, experience: PS 0.214207}}}
+- {if: {phase: Standing, IX: NM}, then: PM, dob: 0.26747651067912226, meta: {sources: {expert: 1.0, experience: 0.023302014239}, op: wavg, conflict: [PS], before: {expert: PM 1, experience: PS 0.046604 (completed)}}}
+- {if: {phase: Standing, IX: NS}, then: PS, dob: 0.31990604271648915, meta: {sources: {expert: 1.0, experience: 0.093208056955}, op: wavg, before: {expert: PS 1, experience: PS 0.0932081}}}
 - {if: {phase: Standing, IX: ZE}, then: PS, dob: 0.875, meta: {sources: {expert: 0.5, experience: 1.0}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PS 1}}}
 - {if: {phase: Standing, IX: PS}, then: PS, dob: 0.375, meta: {sources: {expert: 0.0, experience: 0.5}, op: wavg, conflict: [NS], before: {expert: NS 1, experience: PS 0.5 (completed)}}}
 - {if: {phase: Standing, IX: PM}, then: NM, dob: 0.25, meta: {sources: {expert: 1.0, experience: 0.0}, op: wavg, conflict: [PS], before: {expert: NM 1, experience: PS 0.25 (completed)}}}

@@ -32,11 +32,11 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {phase: Double}, then: PB, dob: 0.6453201169405128, meta: {sources: {expert: 0.0, experience: 0.860426822587}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PB 0.860427}}}
-- {if: {phase: Early}, then: PS, dob: 1.0, meta: {sources: {expert: 1.0, experience: 1.0}, op: wavg, before: {expert: PS 1, experience: PS 1}}}
-- {if: {phase: Mid}, then: PS, dob: 0.8645615338060259, meta: {sources: {expert: 0.5, experience: 0.986082045075}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PS 0.986082}}}
-- {if: {phase: Late}, then: PM, dob: 0.7400002334556854, meta: {sources: {expert: 0.0, experience: 0.986666977941}, op: wavg, conflict: [NS], before: {expert: NS 1, experience: PM 0.986667}}}
-- {if: {phase: End}, then: PB, dob: 0.5201201615805433, meta: {sources: {expert: 0.0, experience: 0.693493548774}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PB 0.693494}}}
+- {if: {phase: Double}, then: PB, dob: 0.49809704547289757, meta: {sources: {expert: 0.0, experience: 0.664129393964}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PB 0.664129}}}
+- {if: {phase: Early}, then: PS, dob: 0.8626110129431248, meta: {sources: {expert: 1.0, experience: 0.816814683924}, op: wavg, before: {expert: PS 1, experience: PS 0.816815}}}
+- {if: {phase: Mid}, then: PS, dob: 0.7671474746531945, meta: {sources: {expert: 0.5, experience: 0.856196632871}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PS 0.856197}}}
+- {if: {phase: Late}, then: PM, dob: 0.75, meta: {sources: {expert: 0.0, experience: 1.0}, op: wavg, conflict: [NS], before: {expert: NS 1, experience: PM 1}}}
+- {if: {phase: End}, then: PB, dob: 0.5299302879993686, meta: {sources: {expert: 0.0, experience: 0.706573717332}, op: wavg, conflict: [ZE], before: {expert: ZE 1, experience: PB 0.706574}}}
 meta:
   fused_from: [expert, experience]
   op: wavg

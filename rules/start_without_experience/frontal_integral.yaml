@@ -38,8 +38,8 @@ rules:
 - {if: {phase: Standing, IY: NM}, then: PM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [ZE], before: {expert: PM 1, demonstration: ZE 0.25 (completed)}}}
 - {if: {phase: Standing, IY: NS}, then: PS, dob: 0.625, meta: {sources: {expert: 1.0, demonstration: 0.25}, op: wavg, conflict: [ZE], before: {expert: PS 1, demonstration: ZE 0.5 (completed)}}}
 - {if: {phase: Standing, IY: ZE}, then: ZE, dob: 1.0, meta: {sources: {expert: 1.0, demonstration: 1.0}, op: wavg, before: {expert: ZE 1, demonstration: ZE 1}}}
-- {if: {phase: Standing, IY: PS}, then: NS, dob: 0.5338671073670198, meta: {sources: {expert: 1.0, demonstration: 0.067734214734}, op: wavg, conflict: [ZE], before: {expert: NS 1, demonstration: ZE 0.135468}}}
-- {if: {phase: Standing, IY: PM}, then: NM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [ZE], before: {expert: NM 1, demonstration: ZE 0.0677342 (completed)}}}
+- {if: {phase: Standing, IY: PS}, then: NS, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [PS], before: {expert: NS 1, demonstration: PS 0.00407221}}}
+- {if: {phase: Standing, IY: PM}, then: NM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [PS], before: {expert: NM 1, demonstration: PS 0.00203611 (completed)}}}
 meta:
   fused_from: [expert, demonstration]
   op: wavg

@@ -33,11 +33,11 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {phase: Double}, then: ZE, dob: 0.5590143139109333, meta: {sources: {expert: 1.0, demonstration: 0.118028627822}, op: wavg, conflict: [PS], before: {expert: ZE 1, demonstration: PS 0.236057}}}
-- {if: {phase: Early}, then: PM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [NS], before: {expert: PM 1, demonstration: NS 0.484387}}}
+- {if: {phase: Double}, then: ZE, dob: 0.555310178586852, meta: {sources: {expert: 1.0, demonstration: 0.110620357174}, op: wavg, conflict: [PS], before: {expert: ZE 1, demonstration: PS 0.221241}}}
+- {if: {phase: Early}, then: PM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [NM], before: {expert: PM 1, demonstration: NM 0.519762}}}
 - {if: {phase: Mid}, then: PM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [NM], before: {expert: PM 1, demonstration: NM 1}}}
-- {if: {phase: Late}, then: PS, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [NM], before: {expert: PS 1, demonstration: NM 0.969566}}}
-- {if: {phase: End}, then: ZE, dob: 0.6217609111956245, meta: {sources: {expert: 1.0, demonstration: 0.243521822391}, op: wavg, conflict: [NS], before: {expert: ZE 1, demonstration: NS 0.487044}}}
+- {if: {phase: Late}, then: PS, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [NM], before: {expert: PS 1, demonstration: NM 0.891081}}}
+- {if: {phase: End}, then: ZE, dob: 0.6104747979503474, meta: {sources: {expert: 1.0, demonstration: 0.220949595901}, op: wavg, conflict: [NS], before: {expert: ZE 1, demonstration: NS 0.441899}}}
 meta:
   fused_from: [expert, demonstration]
   op: wavg

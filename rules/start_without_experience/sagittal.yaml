@@ -40,35 +40,35 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {X: NM, DX: NM}, then: NM, dob: 0.5740540510341727, meta: {sources: {expert: 1.0, demonstration: 0.148108102068}, op: wavg, before: {expert: NM 1, demonstration: NM 0.148108}}}
-- {if: {X: NM, DX: NS}, then: NM, dob: 0.5131033585136662, meta: {sources: {expert: 1.0, demonstration: 0.026206717027}, op: wavg, before: {expert: NM 1, demonstration: NM 0.0262067}}}
-- {if: {X: NM, DX: ZE}, then: NM, dob: 0.5422926286154609, meta: {sources: {expert: 1.0, demonstration: 0.084585257231}, op: wavg, before: {expert: NM 1, demonstration: NM 0.0845853}}}
-- {if: {X: NM, DX: PS}, then: NM, dob: 0.5260736980874245, meta: {sources: {expert: 1.0, demonstration: 0.052147396175}, op: wavg, before: {expert: NM 1, demonstration: NM 0.0521474}}}
-- {if: {X: NM, DX: PM}, then: NM, dob: 0.5054068955188651, meta: {sources: {expert: 1.0, demonstration: 0.010813791038}, op: wavg, conflict: [NS], before: {expert: NM 1, demonstration: NS 0.0216276 (completed)}}}
-- {if: {X: NS, DX: NM}, then: NS, dob: 0.5207148003251881, meta: {sources: {expert: 1.0, demonstration: 0.04142960065}, op: wavg, before: {expert: NS 1, demonstration: NS 0.0414296}}}
-- {if: {X: NS, DX: NS}, then: NS, dob: 0.5571961805818118, meta: {sources: {expert: 1.0, demonstration: 0.114392361164}, op: wavg, before: {expert: NS 1, demonstration: NS 0.114392}}}
+- {if: {X: NM, DX: NM}, then: NM, dob: 0.5553475707553637, meta: {sources: {expert: 1.0, demonstration: 0.110695141511}, op: wavg, before: {expert: NM 1, demonstration: NM 0.110695}}}
+- {if: {X: NM, DX: NS}, then: NM, dob: 0.5107433793780805, meta: {sources: {expert: 1.0, demonstration: 0.021486758756}, op: wavg, before: {expert: NM 1, demonstration: NM 0.0214868}}}
+- {if: {X: NM, DX: ZE}, then: NM, dob: 0.5391099604658448, meta: {sources: {expert: 1.0, demonstration: 0.078219920932}, op: wavg, before: {expert: NM 1, demonstration: NM 0.0782199}}}
+- {if: {X: NM, DX: PS}, then: NM, dob: 0.529081434599931, meta: {sources: {expert: 1.0, demonstration: 0.0581628692}, op: wavg, conflict: [NS], before: {expert: NM 1, demonstration: NS 0.116326 (completed)}}}
+- {if: {X: NM, DX: PM}, then: NM, dob: 0.5049178688025573, meta: {sources: {expert: 1.0, demonstration: 0.009835737605}, op: wavg, before: {expert: NM 1, demonstration: NM 0.00983574}}}
+- {if: {X: NS, DX: NM}, then: NS, dob: 0.5273259129072715, meta: {sources: {expert: 1.0, demonstration: 0.054651825815}, op: wavg, before: {expert: NS 1, demonstration: NS 0.0546518}}}
+- {if: {X: NS, DX: NS}, then: NS, dob: 0.5443195743640484, meta: {sources: {expert: 1.0, demonstration: 0.088639148728}, op: wavg, before: {expert: NS 1, demonstration: NS 0.0886391}}}
 - {if: {X: NS, DX: ZE}, then: NS, dob: 1.0, meta: {sources: {expert: 1.0, demonstration: 1.0}, op: wavg, before: {expert: NS 1, demonstration: NS 1}}}
-- {if: {X: NS, DX: PS}, then: NS, dob: 0.5138999175248484, meta: {sources: {expert: 1.0, demonstration: 0.02779983505}, op: wavg, before: {expert: NS 1, demonstration: NS 0.0277998}}}
-- {if: {X: NS, DX: PM}, then: NS, dob: 0.524909130614108, meta: {sources: {expert: 1.0, demonstration: 0.049818261228}, op: wavg, before: {expert: NS 1, demonstration: NS 0.0498183}}}
-- {if: {X: ZE, DX: NM}, then: ZE, dob: 0.5212132623105454, meta: {sources: {expert: 1.0, demonstration: 0.042426524621}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.0424265}}}
-- {if: {X: ZE, DX: NS}, then: ZE, dob: 0.5277046679664696, meta: {sources: {expert: 1.0, demonstration: 0.055409335933}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.0554093}}}
-- {if: {X: ZE, DX: ZE}, then: ZE, dob: 0.8334801225412554, meta: {sources: {expert: 1.0, demonstration: 0.666960245083}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.66696}}}
-- {if: {X: ZE, DX: PS}, then: ZE, dob: 0.560229746857377, meta: {sources: {expert: 1.0, demonstration: 0.120459493715}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.120459 (completed)}}}
-- {if: {X: ZE, DX: PM}, then: ZE, dob: 0.5261148255910619, meta: {sources: {expert: 1.0, demonstration: 0.052229651182}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.0522297}}}
-- {if: {X: PS, DX: NM}, then: PS, dob: 0.5053420375106998, meta: {sources: {expert: 1.0, demonstration: 0.010684075021}, op: wavg, conflict: [ZE], before: {expert: PS 1, demonstration: ZE 0.0213682 (completed)}}}
-- {if: {X: PS, DX: NS}, then: PS, dob: 0.5151865198513828, meta: {sources: {expert: 1.0, demonstration: 0.030373039703}, op: wavg, before: {expert: PS 1, demonstration: PS 0.030373}}}
-- {if: {X: PS, DX: ZE}, then: PS, dob: 0.5137401710839561, meta: {sources: {expert: 1.0, demonstration: 0.027480342168}, op: wavg, before: {expert: PS 1, demonstration: PS 0.0274803}}}
-- {if: {X: PS, DX: PS}, then: PS, dob: 0.5128465489737826, meta: {sources: {expert: 1.0, demonstration: 0.025693097948}, op: wavg, before: {expert: PS 1, demonstration: PS 0.0256931}}}
-- {if: {X: PS, DX: PM}, then: PS, dob: 0.5386852333890204, meta: {sources: {expert: 1.0, demonstration: 0.077370466778}, op: wavg, before: {expert: PS 1, demonstration: PS 0.0773705}}}
-- {if: {X: PM, DX: NM}, then: PM, dob: 0.5037966299628457, meta: {sources: {expert: 1.0, demonstration: 0.007593259926}, op: wavg, conflict: [PS], before: {expert: PM 1, demonstration: PS 0.0151865 (completed)}}}
-- {if: {X: PM, DX: NS}, then: PM, dob: 0.5036158363669173, meta: {sources: {expert: 1.0, demonstration: 0.007231672734}, op: wavg, conflict: [PS], before: {expert: PM 1, demonstration: PS 0.0144633 (completed)}}}
-- {if: {X: PM, DX: ZE}, then: PM, dob: 0.5027074899745411, meta: {sources: {expert: 1.0, demonstration: 0.005414979949}, op: wavg, conflict: [PS], before: {expert: PM 1, demonstration: PS 0.01083 (completed)}}}
-- {if: {X: PM, DX: PS}, then: PM, dob: 0.5015465996835349, meta: {sources: {expert: 1.0, demonstration: 0.003093199367}, op: wavg, before: {expert: PM 1, demonstration: PM 0.0030932}}}
-- {if: {X: PM, DX: PM}, then: PM, dob: 0.515311073644119, meta: {sources: {expert: 1.0, demonstration: 0.030622147288}, op: wavg, before: {expert: PM 1, demonstration: PM 0.0306221}}}
+- {if: {X: NS, DX: PS}, then: NS, dob: 0.5172449133170277, meta: {sources: {expert: 1.0, demonstration: 0.034489826634}, op: wavg, before: {expert: NS 1, demonstration: NS 0.0344898}}}
+- {if: {X: NS, DX: PM}, then: NS, dob: 0.5203559494131892, meta: {sources: {expert: 1.0, demonstration: 0.040711898826}, op: wavg, before: {expert: NS 1, demonstration: NS 0.0407119}}}
+- {if: {X: ZE, DX: NM}, then: ZE, dob: 0.5181629224622742, meta: {sources: {expert: 1.0, demonstration: 0.036325844925}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.0363258}}}
+- {if: {X: ZE, DX: NS}, then: ZE, dob: 0.5024415738825145, meta: {sources: {expert: 1.0, demonstration: 0.004883147765}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.00488315}}}
+- {if: {X: ZE, DX: ZE}, then: ZE, dob: 0.8121046106434611, meta: {sources: {expert: 1.0, demonstration: 0.624209221287}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.624209}}}
+- {if: {X: ZE, DX: PS}, then: ZE, dob: 0.5073002022775301, meta: {sources: {expert: 1.0, demonstration: 0.014600404555}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.0146004}}}
+- {if: {X: ZE, DX: PM}, then: ZE, dob: 0.51346869931939, meta: {sources: {expert: 1.0, demonstration: 0.026937398639}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.0269374}}}
+- {if: {X: PS, DX: NM}, then: PS, dob: 0.5018236829462202, meta: {sources: {expert: 1.0, demonstration: 0.003647365892}, op: wavg, conflict: [ZE], before: {expert: PS 1, demonstration: ZE 0.00729473 (completed)}}}
+- {if: {X: PS, DX: NS}, then: PS, dob: 0.5012796990098531, meta: {sources: {expert: 1.0, demonstration: 0.00255939802}, op: wavg, before: {expert: PS 1, demonstration: PS 0.0025594}}}
+- {if: {X: PS, DX: ZE}, then: PS, dob: 0.5038213659305939, meta: {sources: {expert: 1.0, demonstration: 0.007642731861}, op: wavg, before: {expert: PS 1, demonstration: PS 0.00764273}}}
+- {if: {X: PS, DX: PS}, then: PS, dob: 0.5151923867049032, meta: {sources: {expert: 1.0, demonstration: 0.03038477341}, op: wavg, conflict: [ZE], before: {expert: PS 1, demonstration: ZE 0.0607695 (completed)}}}
+- {if: {X: PS, DX: PM}, then: PS, dob: 0.5112783421885443, meta: {sources: {expert: 1.0, demonstration: 0.022556684377}, op: wavg, before: {expert: PS 1, demonstration: PS 0.0225567}}}
+- {if: {X: PM, DX: NM}, then: PM, dob: 0.5003199247524633, meta: {sources: {expert: 1.0, demonstration: 0.000639849505}, op: wavg, conflict: [PS], before: {expert: PM 1, demonstration: PS 0.0012797 (completed)}}}
+- {if: {X: PM, DX: NS}, then: PM, dob: 0.5006376331175559, meta: {sources: {expert: 1.0, demonstration: 0.001275266235}, op: wavg, conflict: [PS], before: {expert: PM 1, demonstration: PS 0.00255053 (completed)}}}
+- {if: {X: PM, DX: ZE}, then: PM, dob: 0.5006376331175559, meta: {sources: {expert: 1.0, demonstration: 0.001275266235}, op: wavg, conflict: [PS], before: {expert: PM 1, demonstration: PS 0.00255053 (completed)}}}
+- {if: {X: PM, DX: PS}, then: PM, dob: 0.5052906281128824, meta: {sources: {expert: 1.0, demonstration: 0.010581256226}, op: wavg, before: {expert: PM 1, demonstration: PM 0.0105813 (completed)}}}
+- {if: {X: PM, DX: PM}, then: PM, dob: 0.5166440605581564, meta: {sources: {expert: 1.0, demonstration: 0.033288121116}, op: wavg, before: {expert: PM 1, demonstration: PM 0.0332881}}}
 meta:
   fused_from: [expert, demonstration]
   op: wavg
   normalized: true
-  conflicts: 5
+  conflicts: 6
   gaps: []
   filled: 0

@@ -35,11 +35,11 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {phase: Standing, IX: NM}, then: PM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [ZE], before: {expert: PM 1, demonstration: ZE 0.5 (completed)}}}
-- {if: {phase: Standing, IX: NS}, then: PS, dob: 0.75, meta: {sources: {expert: 1.0, demonstration: 0.5}, op: wavg, conflict: [ZE], before: {expert: PS 1, demonstration: ZE 1}}}
-- {if: {phase: Standing, IX: ZE}, then: ZE, dob: 0.8244636870326564, meta: {sources: {expert: 1.0, demonstration: 0.648927374065}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.648927}}}
-- {if: {phase: Standing, IX: PS}, then: NS, dob: 0.5811159217581641, meta: {sources: {expert: 1.0, demonstration: 0.162231843516}, op: wavg, conflict: [ZE], before: {expert: NS 1, demonstration: ZE 0.324464 (completed)}}}
-- {if: {phase: Standing, IX: PM}, then: NM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [ZE], before: {expert: NM 1, demonstration: ZE 0.162232 (completed)}}}
+- {if: {phase: Standing, IX: NM}, then: PM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [ZE], before: {expert: PM 1, demonstration: ZE 0.177938}}}
+- {if: {phase: Standing, IX: NS}, then: PS, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [NS], before: {expert: PS 1, demonstration: NS 0.865476}}}
+- {if: {phase: Standing, IX: ZE}, then: ZE, dob: 1.0, meta: {sources: {expert: 1.0, demonstration: 1.0}, op: wavg, before: {expert: ZE 1, demonstration: ZE 1}}}
+- {if: {phase: Standing, IX: PS}, then: NS, dob: 0.625, meta: {sources: {expert: 1.0, demonstration: 0.25}, op: wavg, conflict: [ZE], before: {expert: NS 1, demonstration: ZE 0.5 (completed)}}}
+- {if: {phase: Standing, IX: PM}, then: NM, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [ZE], before: {expert: NM 1, demonstration: ZE 0.25 (completed)}}}
 meta:
   fused_from: [expert, demonstration]
   op: wavg

@@ -32,11 +32,11 @@ inference:
   resolution: 201
   weights: multiply
 rules:
-- {if: {phase: Double}, then: ZE, dob: 0.7456183128308624, meta: {sources: {expert: 1.0, demonstration: 0.491236625662}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.491237}}}
-- {if: {phase: Early}, then: PS, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [NM], before: {expert: PS 1, demonstration: NM 0.908312}}}
-- {if: {phase: Mid}, then: ZE, dob: 0.6365520541227296, meta: {sources: {expert: 1.0, demonstration: 0.273104108245}, op: wavg, conflict: [NS], before: {expert: ZE 1, demonstration: NS 0.546208}}}
-- {if: {phase: Late}, then: NS, dob: 0.75, meta: {sources: {expert: 1.0, demonstration: 0.5}, op: wavg, conflict: [ZE], before: {expert: NS 1, demonstration: ZE 1}}}
-- {if: {phase: End}, then: ZE, dob: 0.7718519446324204, meta: {sources: {expert: 1.0, demonstration: 0.543703889265}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.543704}}}
+- {if: {phase: Double}, then: ZE, dob: 0.7467331476416652, meta: {sources: {expert: 1.0, demonstration: 0.493466295283}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.493466}}}
+- {if: {phase: Early}, then: PS, dob: 0.5, meta: {sources: {expert: 1.0, demonstration: 0.0}, op: wavg, conflict: [NS], before: {expert: PS 1, demonstration: NS 0.731844}}}
+- {if: {phase: Mid}, then: ZE, dob: 0.75, meta: {sources: {expert: 1.0, demonstration: 0.5}, op: wavg, conflict: [NS], before: {expert: ZE 1, demonstration: NS 1}}}
+- {if: {phase: Late}, then: NS, dob: 0.7390362195902664, meta: {sources: {expert: 1.0, demonstration: 0.478072439181}, op: wavg, conflict: [ZE], before: {expert: NS 1, demonstration: ZE 0.956145}}}
+- {if: {phase: End}, then: ZE, dob: 0.7841118283339754, meta: {sources: {expert: 1.0, demonstration: 0.568223656668}, op: wavg, before: {expert: ZE 1, demonstration: ZE 0.568224}}}
 meta:
   fused_from: [expert, demonstration]
   op: wavg
