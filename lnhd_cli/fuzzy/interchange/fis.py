@@ -13,9 +13,9 @@ import math
 import re
 
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
-from lnhd_cli.fuzzy.interchange import (Header, Source, assemble, header_comment, locate,
-                                        parse_header_comment, uncovered_warning)
-from lnhd_cli.fuzzy.interchange import number as _foreign_number
+from lnhd_cli.fuzzy.interchange.source import (Header, Source, assemble, header_comment, locate,
+                                               parse_header_comment, uncovered_warning)
+from lnhd_cli.fuzzy.interchange.source import number as _foreign_number
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
 from lnhd_cli.fuzzy.rulebase import Rule, Variable
 

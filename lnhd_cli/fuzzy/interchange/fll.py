@@ -14,9 +14,9 @@ import math
 import re
 
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
-from lnhd_cli.fuzzy.interchange import Source, assemble, header_comment, locate
-from lnhd_cli.fuzzy.interchange import number as _number
-from lnhd_cli.fuzzy.interchange import parse_header_comment
+from lnhd_cli.fuzzy.interchange.source import Source, assemble, header_comment, locate
+from lnhd_cli.fuzzy.interchange.source import number as _number
+from lnhd_cli.fuzzy.interchange.source import parse_header_comment
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
 from lnhd_cli.fuzzy.rulebase import Rule, Variable, condition_text
 
