@@ -4,6 +4,7 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 
 from lnhd_cli.fuzzy.engine import Engine
+from lnhd_cli.fuzzy.operators import AGGREGATIONS, AND_NORMS, DEFUZZIFIERS, IMPLICATIONS
 from lnhd_cli.fuzzy.rulebase import Inference, Rule, RuleBase, Variable, shorthand_terms
 
 NAMES = ["A", "B", "C", "D", "E", "F"]
@@ -31,12 +32,12 @@ def rule_bases(draw, single_consequent=False, implication=None, defuzzifier=None
         rules.append(Rule(antecedent=antecedent, consequent=consequent,
                           dob=draw(st.floats(0.05, 1.0))))
     inference = Inference(**{
-        "and": draw(st.sampled_from(["min", "prod", "lukasiewicz"])),
-        "implication": implication or draw(st.sampled_from(["min", "prod"])),
-        "aggregation": draw(st.sampled_from(["max", "probsum", "sum"])) if not single_consequent
-        else draw(st.sampled_from(["max", "sum"])),
-        "defuzzifier": defuzzifier or draw(st.sampled_from(
-            ["centroid", "bisector", "mom", "som", "lom", "wavg"])),
+        "and": draw(st.sampled_from(AND_NORMS.names())),
+        "implication": implication or draw(st.sampled_from(IMPLICATIONS.names())),
+        # one shared consequent: the aggregations under which its rules make the term's level
+        "aggregation": draw(st.sampled_from(AGGREGATIONS.names() if not single_consequent
+                                            else AGGREGATIONS.names(lambda a: a.union or a.additive))),
+        "defuzzifier": defuzzifier or draw(st.sampled_from(DEFUZZIFIERS.names())),
         "resolution": draw(st.integers(11, 301)),
     })
     return RuleBase(name="random", kind="DR", inputs=inputs, output=output, rules=rules,

@@ -20,6 +20,9 @@ Semantics (also in the README):
 - When no rule fires (every strength 0) the output is NaN; :meth:`Engine.fired`
   tells which rows fired.
 
+Each operator is an entry of its registry in :mod:`lnhd_cli.fuzzy.operators`: the engine calls
+its implementation and reads its properties (which fast path applies), never its name.
+
 Speed: for the common min implication with max (or sum) aggregation and a
 centroid, the engine never builds the (N, points) aggregated membership. The
 output membership is max over terms of min(level_t, term_t(y)); by
@@ -40,6 +43,7 @@ import numpy as np
 from lnhd_cli.errors import InputError
 from lnhd_cli.numerics import matmul
 from lnhd_cli.fuzzy.numbers import TermBank
+from lnhd_cli.fuzzy.operators import AGGREGATIONS, AND_NORMS, DEFUZZIFIERS, IMPLICATIONS
 from lnhd_cli.fuzzy.rulebase import RuleBase
 
 _MAX_OVERLAP = 10  # beyond this many terms overlapping at one point, use the grid
@@ -47,11 +51,7 @@ _CHUNK_ELEMENTS = 4_000_000
 _NEGLIGIBLE = 1e-12  # firing strengths below this count as zero
 _EMPTY_AREA = 1e-300  # an output area at or below this is no output (NaN), not a division
 MAX_ANSWERS = 4096  # the most answers evaluate_one keeps for a rule base of one input
-_AT_TOP = 1.0 - 1e-9  # mom/som/lom: grid points within this share of the top are "at the maximum"
 _TABLE_BYTES = 1 << 28  # the most one table (or one input row's grid) may take: 256 MB
-# bisector: a cumulated area within this share of half counts as half, so that a tie on a grid
-# point is decided the same way whatever the rounding (a scaled output set has the same bisector)
-_HALF = 0.5 * (1.0 - 1e-9)
 
 
 class _ClipTables:
@@ -129,8 +129,16 @@ class Engine:
         self.output_terms = rb.output.term_names
         self.n_rules = len(rb.rules)
         self._rule_tables(rb)
-        self.and_norm, self.implication = inf.and_, inf.implication
-        self.aggregation, self.defuzzifier = inf.aggregation, inf.defuzzifier
+        # the operators' registry entries (lnhd_cli.fuzzy.operators): what they compute and the
+        # properties the fast paths below need
+        self.and_norm, self.implication = AND_NORMS[inf.and_], IMPLICATIONS[inf.implication]
+        self.aggregation = AGGREGATIONS[inf.aggregation]
+        self.defuzzifier = DEFUZZIFIERS[inf.defuzzifier]
+        # one term's rules combine into their level before the implication: the aggregated set
+        # is then computed over the terms, not over the rules
+        self._by_term = self.aggregation.union or (self.aggregation.additive
+                                                   and self.implication.scales)
+        self._subsets = None  # the fast centroid's overlapping terms (inclusion-exclusion)
         self._output_tables(rb.output, inf.resolution)
         self.rule_centre = self.term_centres[self.rule_output] if self.n_rules else np.zeros(0)
         # rules sorted by consequent term, for per-term levels by reduceat
@@ -164,7 +172,7 @@ class Engine:
         lo, hi = out.range
         self.grid = np.linspace(lo, hi, resolution)
         terms = list(out.terms.values())
-        if self.defuzzifier == "wavg":  # reads the centres (or functions) only: no grid to hold
+        if self.defuzzifier.reads_centres:  # reads the centres (or functions) only: no grid to hold
             self.term_grid = np.zeros((len(terms), 0))
         else:
             _fits(self.rule_base, len(terms) * len(self.grid), f"the output's {len(terms)} terms on "
@@ -186,12 +194,10 @@ class Engine:
         """Refuse a rule base whose grid inference cannot hold even one input row."""
         _fits(self.rule_base, self.n_rules * self.n_inputs, f"{self.n_rules} rules' strengths",
               ("rules",))
-        if self._fast is None and self.defuzzifier != "wavg":
-            by_term = self.aggregation == "max" or (self.aggregation == "sum"
-                                                    and self.implication == "prod")
-            count = len(self.output_terms) if by_term else self.n_rules
+        if self._fast is None and not self.defuzzifier.reads_centres:
+            count = len(self.output_terms) if self._by_term else self.n_rules
             _fits(self.rule_base, 2 * count * len(self.grid), f"one input row's output grid ({count} "
-                  f"{'terms' if by_term else 'rules'} x {len(self.grid)} points)",
+                  f"{'terms' if self._by_term else 'rules'} x {len(self.grid)} points)",
                   ("inference", "resolution"))
 
     # ------------------------------------------------------------------ memberships
@@ -218,13 +224,7 @@ class Engine:
         return self._strengths(self.memberships(x))
 
     def _strengths(self, mu: np.ndarray) -> np.ndarray:
-        gathered = mu[:, self.rule_inputs]  # (N, R, n_inputs)
-        if self.and_norm == "min":
-            s = gathered.min(axis=2)
-        elif self.and_norm == "prod":
-            s = gathered.prod(axis=2)
-        else:
-            s = np.maximum(0.0, gathered.sum(axis=2) - (self.n_inputs - 1))
+        s = self.and_norm.combine(mu[:, self.rule_inputs])  # of (N, R, n_inputs) memberships
         s = s * self.rule_weight
         s[s < _NEGLIGIBLE] = 0.0  # rounding dust at a term's foot is not a firing
         return s
@@ -278,62 +278,35 @@ class Engine:
         """(N, R) strengths at the (N, n_inputs) clipped inputs ``x`` -> N outputs."""
         if self.n_rules == 0:
             return np.full(s.shape[0], np.nan)
-        if self.defuzzifier == "wavg":
-            total = s.sum(axis=1)
-            if self._linear is None:
-                weighted = matmul(s, self.rule_centre)
-            else:  # Takagi-Sugeno: each rule's consequent is its term's value at the inputs
+        if self.defuzzifier.reads_centres:
+            values = None
+            if self._linear is not None:  # Takagi-Sugeno: a rule's value is its term's at the inputs
                 coefficients, constants = self._linear
-                weighted = (s * (matmul(x, coefficients) + constants)[:, self.rule_output]).sum(axis=1)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                return np.where(total > 0, weighted / np.where(total > 0, total, 1), np.nan)
+                values = (matmul(x, coefficients) + constants)[:, self.rule_output]
+            return self.defuzzifier.of_centres(s, self.rule_centre, values)
         if self._fast is not None:
             return self._fast(s)
         return self._defuzzify_grid(self._aggregate_grid(s))
 
     def _aggregate_grid(self, s: np.ndarray) -> np.ndarray:
         """(N, R) strengths -> (N, points) aggregated output membership."""
-        if self.aggregation == "max" or (self.aggregation == "sum" and self.implication == "prod"):
-            reduce = np.maximum if self.aggregation == "max" else np.add
-            levels = self._levels(s, reduce)[:, :, None]
-            shapes = self.term_grid[None, :, :]
-            clipped = np.minimum(levels, shapes) if self.implication == "min" else levels * shapes
-            return clipped.max(axis=1) if self.aggregation == "max" else clipped.sum(axis=1)
+        aggregation, implication = self.aggregation, self.implication
+        if self._by_term:
+            levels = self._levels(s, aggregation.ufunc)[:, :, None]
+            return aggregation.combine(implication.apply(levels, self.term_grid[None, :, :]))
         shapes = self.term_grid[self.rule_output][None, :, :]
-        clipped = (np.minimum(s[:, :, None], shapes) if self.implication == "min"
-                   else s[:, :, None] * shapes)
-        if self.aggregation == "sum":
-            return clipped.sum(axis=1)
-        return 1.0 - np.prod(1.0 - clipped, axis=1)
+        return aggregation.combine(implication.apply(s[:, :, None], shapes))
 
     def _defuzzify_grid(self, agg: np.ndarray) -> np.ndarray:
-        y = self.grid
         area = agg.sum(axis=1)
-        empty = ~(area > 0)
-        safe = np.where(empty, 1.0, area)
-        kind = self.defuzzifier
-        if kind == "centroid":
-            result = matmul(agg, y) / safe
-        elif kind == "bisector":
-            cumulated = np.cumsum(agg, axis=1)
-            index = np.argmax(cumulated >= _HALF * area[:, None], axis=1)
-            result = y[index]
-        else:
-            top = agg.max(axis=1, keepdims=True)
-            at_top = agg >= top * _AT_TOP
-            if kind == "mom":
-                result = matmul(at_top, y) / at_top.sum(axis=1)
-            elif kind == "som":
-                result = y[np.argmax(at_top, axis=1)]
-            else:
-                result = y[len(y) - 1 - np.argmax(at_top[:, ::-1], axis=1)]
-        return np.where(empty, np.nan, result)
+        result = self.defuzzifier.on_grid(agg, self.grid, area)
+        return np.where(~(area > 0), np.nan, result)
 
     # ------------------------------------------------------------------ fast centroid
     def _build_fast_path(self):
-        if self.defuzzifier != "centroid" or self.implication != "min" or self.n_rules == 0:
+        if not (self.defuzzifier.fast_centroid and self.implication.clips) or self.n_rules == 0:
             return None
-        if self.aggregation == "sum":
+        if self.aggregation.additive:
             if _table_bytes(len(self.output_terms), len(self.grid)) > _TABLE_BYTES:
                 return None  # tables larger than the grid: the grid, in chunks
             tables = _ClipTables(list(self.term_grid), self.grid)
@@ -343,7 +316,7 @@ class Engine:
                 area, moment = tables(np.minimum(s, 1.0), rule_term)  # one table per rule's term
                 return _ratio(moment.sum(axis=1), area.sum(axis=1))
             return summed
-        if self.aggregation != "max":
+        if not self.aggregation.union:
             return None
         positive = self.term_grid > 0
         if positive.sum(axis=0).max() > _MAX_OVERLAP:
@@ -379,8 +352,8 @@ class Engine:
     # ------------------------------------------------------------------ one sample
     def _build_single_sample(self):
         """Pure-Python tables for one input vector: numpy's per-call cost dominates there."""
-        centroid = self._fast is not None and self.aggregation == "max"
-        if not (centroid or self.defuzzifier == "wavg") or self.and_norm != "min":
+        centroid = self._subsets is not None  # the fast centroid of the union
+        if not (centroid or self.defuzzifier.weighted_mean) or not self.and_norm.minimum:
             return None
         if self._linear is not None:  # Takagi-Sugeno consequents: the batch path's arithmetic
             return None
@@ -445,8 +418,8 @@ class Engine:
                     mu[col] = m if m < 1.0 else 1.0
                     hits |= mask
             candidates &= hits
-        if tables is None:  # wavg
-            return self._one_wavg(candidates, mu, rule_cols, weights)
+        if tables is None:  # the weighted mean
+            return self._one_weighted_mean(candidates, mu, rule_cols, weights)
         levels = [0.0] * len(self.output_terms)
         for r, strength in self._fired(candidates, mu, rule_cols, weights):
             t = rule_term[r]
@@ -485,9 +458,9 @@ class Engine:
             strength *= weights[r]
             yield r, (strength if strength >= _NEGLIGIBLE else 0.0)
 
-    def _one_wavg(self, candidates: int, mu: list, rule_cols, weights) -> float:
-        """The wavg output of one sample from its candidate rules: the strengths in plain
-        floats, the weighted mean by the same numpy calls as :meth:`_infer` (the same bits)."""
+    def _one_weighted_mean(self, candidates: int, mu: list, rule_cols, weights) -> float:
+        """The weighted mean (wavg) of one sample from its candidate rules: the strengths in
+        plain floats, the mean by the same numpy calls as its batch form (the same bits)."""
         strengths = [0.0] * self.n_rules
         for r, strength in self._fired(candidates, mu, rule_cols, weights):
             strengths[r] = strength

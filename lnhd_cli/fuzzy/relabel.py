@@ -40,8 +40,9 @@ def relabel(learned: RuleBase, original: RuleBase) -> RuleBase:
         raise MismatchError(f"outputs differ: the learned rule base has {learned.output.name}; "
                             f"the original has {original.output.name}")
     out = learned.output
-    centres = Engine(learned).rule_centre
-    by_centre = learned.inference.defuzzifier == "wavg"  # wavg reads a term's centre only
+    engine = Engine(learned)
+    centres = engine.rule_centre
+    by_centre = engine.defuzzifier.reads_centres  # wavg reads only each term's centre
     groups: dict[object, list[int]] = {}  # one term per value: key -> the rules ending there
     for r, rule in enumerate(learned.rules):
         key = float(centres[r]) if by_centre else out.terms[rule.consequent]

@@ -17,21 +17,20 @@ from __future__ import annotations
 import itertools
 import math
 import re
-from typing import Any, Iterator, Literal, Mapping
+from typing import Annotated, Any, Iterator, Literal, Mapping
 
 from pydantic import ConfigDict, Field, PrivateAttr, field_validator, model_validator
+from pydantic_core import PydanticCustomError, core_schema
 
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
 from lnhd_cli.fuzzy.numbers import (SHAPES, FuzzyNumber, format_number, parse_fuzzy_number,
                                     read_number, term_kinds, term_notation_pattern)
+from lnhd_cli.fuzzy.operators import (AGGREGATIONS, AND_NORMS, DEFUZZIFIERS, IMPLICATIONS,
+                                      OperatorRegistry)
 from lnhd_cli.yamlio import StrictModel
 
 FORMAT_VERSION = 1
-AND_NORMS = ("min", "prod", "lukasiewicz")
-IMPLICATIONS = ("min", "prod")
-AGGREGATIONS = ("max", "probsum", "sum")
-DEFUZZIFIERS = ("centroid", "bisector", "mom", "som", "lom", "wavg")
 WEIGHTINGS = ("multiply", "ignore")
 MAX_CELLS = 1_000_000  # antecedent cells lnhd enumerates (check, fusion, inversion, .fis gaps)
 MIRRORS = ("foot",)
@@ -56,15 +55,41 @@ class VariableFile(StrictModel):
                           "change sign")
 
 
+class _OperatorName:
+    """A field that names an operator of ``registry`` (:mod:`lnhd_cli.fuzzy.operators`).
+
+    It behaves as a ``Literal`` of the names, with pydantic's own message for another value
+    and ``enum`` in the JSON schema, but reads the registry when it checks a value, so that
+    an operator registered later (a test's, an experiment's) is one too.
+    """
+
+    def __init__(self, registry: OperatorRegistry):
+        self.registry = registry
+
+    def check(self, value):
+        if isinstance(value, str) and value in self.registry:
+            return value
+        raise PydanticCustomError("literal_error", "Input should be {expected}",
+                                  {"expected": self.registry.listed(quoted=True)})
+
+    def __get_pydantic_core_schema__(self, source, handler):
+        return core_schema.no_info_plain_validator_function(self.check)
+
+    def __get_pydantic_json_schema__(self, schema, handler):
+        return {"enum": self.registry.names(), "type": "string"}
+
+
 class Inference(StrictModel):
     """How rules combine (the ``inference:`` section); the defaults are those of docs/formats.md."""
 
     model_config = ConfigDict(extra="forbid", populate_by_name=True, frozen=True)
 
-    and_: Literal[AND_NORMS] = Field("min", alias="and")  # type: ignore[valid-type]
-    implication: Literal[IMPLICATIONS] = "min"  # type: ignore[valid-type]
-    aggregation: Literal[AGGREGATIONS] = "max"  # type: ignore[valid-type]
-    defuzzifier: Literal[DEFUZZIFIERS] = "centroid"  # type: ignore[valid-type]
+    # each operator is a name in its registry (lnhd_cli.fuzzy.operators); the docstring above is
+    # the JSON schema's description
+    and_: Annotated[str, _OperatorName(AND_NORMS)] = Field("min", alias="and")
+    implication: Annotated[str, _OperatorName(IMPLICATIONS)] = "min"
+    aggregation: Annotated[str, _OperatorName(AGGREGATIONS)] = "max"
+    defuzzifier: Annotated[str, _OperatorName(DEFUZZIFIERS)] = "centroid"
     resolution: int = Field(201, ge=3, le=100_000)
     weights: Literal[WEIGHTINGS] = "multiply"  # type: ignore[valid-type]
 

@@ -31,6 +31,7 @@ import numpy as np
 from lnhd_cli import numerics
 from lnhd_cli.errors import FuzzyNumberError
 from lnhd_cli.fuzzy.numbers import FuzzyNumber, TermBank, finite, format_number
+from lnhd_cli.fuzzy.operators import DEFUZZIFIERS
 
 GAUSS_REACH = 8.0  # sigmas: a Gaussian's support for possibility (membership < 1.3e-14 beyond)
 GBELL_FLOOR = 1e-6  # a generalized bell's support ends where its membership falls below this
@@ -1172,8 +1173,10 @@ class Linear(FuzzyNumber):
     def check_place(self, output, inputs, defuzzifier):
         if not output:
             raise FuzzyNumberError(f"{self}: a linear term is a Takagi-Sugeno output, not an input term")
-        if defuzzifier != "wavg":
-            raise FuzzyNumberError(f"{self}: a linear term needs defuzzifier wavg (Takagi-Sugeno)")
+        if not DEFUZZIFIERS[defuzzifier].reads_centres:
+            needed = DEFUZZIFIERS.listed(lambda d: d.reads_centres)
+            raise FuzzyNumberError(f"{self}: a linear term needs defuzzifier {needed} "
+                                   "(Takagi-Sugeno)")
         if len(self.params) != inputs + 1:
             raise FuzzyNumberError(f"{self}: linear takes {inputs + 1} numbers here (one per input "
                                    f"and a constant), got {len(self.params)}")

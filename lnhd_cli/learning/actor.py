@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from lnhd_cli.fuzzy.engine import Engine
+from lnhd_cli.fuzzy.operators import DEFUZZIFIERS, WEIGHTED_AVERAGE
 from lnhd_cli.fuzzy.relabel import relabel
 from lnhd_cli.fuzzy.rulebase import Inference, RuleBase
 
@@ -29,10 +30,10 @@ QUANTUM = 1e-6  # of the output range, rounded down to a power of ten: a learned
 
 def as_wavg(base: RuleBase) -> RuleBase:
     """The rule base with the ``wavg`` defuzzifier the learner differentiates."""
-    if base.inference.defuzzifier == "wavg":
+    if DEFUZZIFIERS[base.inference.defuzzifier].weighted_mean:
         return base
     settings = base.inference.model_dump(by_alias=True)
-    settings["defuzzifier"] = "wavg"
+    settings["defuzzifier"] = WEIGHTED_AVERAGE.name
     return base.replace(inference=Inference(**settings))
 
 
@@ -41,7 +42,7 @@ class RuleBaseActor:
 
     def __init__(self, base: RuleBase):
         self._adopt(as_wavg(base))
-        if base.inference.defuzzifier != "wavg":
+        if not DEFUZZIFIERS[base.inference.defuzzifier].weighted_mean:
             # walked with wavg, each rule says what the rule base's own defuzzifier says where
             # that rule alone fires (its consequent's centroid, not its peak): the map walks
             # as given, not harder at its ends (docs/learning.md, "The learner")

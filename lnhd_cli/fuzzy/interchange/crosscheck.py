@@ -19,6 +19,7 @@ import numpy as np
 
 from lnhd_cli.errors import FuzzyNumberError
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber
+from lnhd_cli.fuzzy.operators import AGGREGATIONS, AND_NORMS, DEFUZZIFIERS, IMPLICATIONS
 from lnhd_cli.fuzzy.rulebase import Inference, Rule, RuleBase, Variable, shorthand_terms
 
 _OCTAVE_PACKAGE = "fuzzy-logic-toolkit"
@@ -69,6 +70,11 @@ def _linear_terms(rng: np.random.Generator, inputs: dict, lo: float, hi: float, 
     return terms
 
 
+def _in_both_formats(registry) -> list[str]:
+    """The operators of ``registry`` that fuzzylite and MATLAB both have."""
+    return registry.names(lambda op: op.fll is not None and op.fis is not None)
+
+
 def random_rule_base(rng: np.random.Generator, defuzzifier: str | None = None,
                      formats: tuple[str, ...] = ("fll", "fis")) -> RuleBase:
     """A random Mamdani rule base (or wavg, then half the time Takagi-Sugeno linear) of 1-3
@@ -83,17 +89,18 @@ def random_rule_base(rng: np.random.Generator, defuzzifier: str | None = None,
                                                        formats))
     lo = _rounded(rng.uniform(-5, 5))
     hi = _rounded(lo + rng.uniform(0.5, 10))
-    defuzzifier = defuzzifier or str(rng.choice(["centroid", "centroid", "bisector", "mom", "som",
-                                                 "lom", "wavg"]))
+    # the default (centroid) twice: the common case, drawn most
+    defuzzifier = defuzzifier or str(rng.choice([Inference().defuzzifier,
+                                                 *_in_both_formats(DEFUZZIFIERS)]))
     count = int(rng.integers(2, 6))
-    if defuzzifier == "wavg" and rng.random() < 0.5:
+    if DEFUZZIFIERS[defuzzifier].reads_centres and rng.random() < 0.5:
         out_terms = _linear_terms(rng, inputs, lo, hi, count)
     else:
         out_terms = _random_terms(rng, lo, hi, count, rng.random() < 0.3, formats)
     output = Variable(name="y", range=(lo, hi), terms=out_terms)
-    inference = Inference(**{"and": str(rng.choice(["min", "prod"])),
-                             "implication": str(rng.choice(["min", "prod"])),
-                             "aggregation": str(rng.choice(["max", "probsum", "sum"])),
+    inference = Inference(**{"and": str(rng.choice(_in_both_formats(AND_NORMS))),
+                             "implication": str(rng.choice(_in_both_formats(IMPLICATIONS))),
+                             "aggregation": str(rng.choice(_in_both_formats(AGGREGATIONS))),
                              "defuzzifier": defuzzifier,
                              "resolution": int(rng.choice([101, 201, 301]))})
     names = list(inputs)

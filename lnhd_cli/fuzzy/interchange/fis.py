@@ -14,17 +14,24 @@ import re
 
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
 from lnhd_cli.fuzzy.interchange.source import (Header, Source, assemble, header_comment, locate,
-                                               parse_header_comment, uncovered_warning)
+                                               operator_names, parse_header_comment,
+                                               uncovered_warning)
 from lnhd_cli.fuzzy.interchange.source import number as _foreign_number
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
+from lnhd_cli.fuzzy.operators import AGGREGATIONS, AND_NORMS, DEFUZZIFIERS, IMPLICATIONS
 from lnhd_cli.fuzzy.rulebase import Rule, Variable
 
 MATLAB_DEFAULT_POINTS = 101  # evalfis' number of output samples when none is given
 
-_AND = {"min": "min", "prod": "prod"}
-_IMPLICATION = {"min": "min", "prod": "prod"}
-_AGGREGATION = {"max": "max", "probor": "probsum", "sum": "sum"}
-_DEFUZZ = {"centroid": "centroid", "bisector": "bisector", "mom": "mom", "som": "som", "lom": "lom"}
+# MATLAB's method names -> lnhd's operators (live views of the registries)
+_AND = AND_NORMS.named_in("fis")
+_IMPLICATION = IMPLICATIONS.named_in("fis")
+_AGGREGATION = AGGREGATIONS.named_in("fis")
+_DEFUZZ = DEFUZZIFIERS.named_in("fis", lambda d: not d.reads_centres)  # Mamdani
+_SUGENO_DEFUZZ = DEFUZZIFIERS.named_in("fis", lambda d: d.reads_centres)
+# what MATLAB calls each inference setting, for what it has no name for
+_METHODS = {"and": "MATLAB AndMethod", "implication": "MATLAB ImpMethod",
+            "aggregation": "MATLAB AggMethod", "defuzzifier": "MATLAB DefuzzMethod"}
 _NAME = re.compile(r"^[^\s=':,\[\]%#]+$")  # what Octave's reader can split back out of an MF line
 
 
@@ -245,7 +252,7 @@ def _methods(lines: _Lines, system: dict, sys_line: int, sugeno: bool, marks: di
              "or": _string(lines, system["OrMethod"]).lower() if "OrMethod" in system else "max"}
     if sugeno:
         # wavg uses neither implication nor aggregation (AggMethod: _sugeno_aggregation)
-        return {**found, "defuzzifier": method("DefuzzMethod", {"wtaver": "wavg"}),
+        return {**found, "defuzzifier": method("DefuzzMethod", _SUGENO_DEFUZZ),
                 "implication": "min", "aggregation": "max"}
     return {**found, "implication": method("ImpMethod", _IMPLICATION),
             "aggregation": method("AggMethod", _AGGREGATION),
@@ -257,7 +264,8 @@ def _sugeno_aggregation(lines: _Lines, item: tuple, rules: list[Rule], output: V
     first combines the rules that give the same output value by AggMethod, lnhd averages
     over all rules. Only rules that share a value are affected."""
     method = _string(lines, item)
-    if method.lower() == "sum":
+    named = _AGGREGATION.get(method.lower())
+    if named is not None and AGGREGATIONS[named].additive:  # lnhd's average over every rule
         return []
     def value(rule):  # a constant is its value; another output its term
         term = output.terms[rule.consequent]
@@ -385,7 +393,8 @@ def _rules(lines, raw, number, names, inputs, output, n_out, chosen, or_method, 
     if connection == 1 or len(clauses) == 1:
         return [Rule(antecedent=clauses, consequent=then, dob=weight)]
     # OR: with max as OR and max aggregation, "A or B then C" infers as "A then C" and "B then C"
-    if or_method == "max" and aggregation == "max" and defuzz != "wavg":
+    if (or_method == "max" and AGGREGATIONS[aggregation].union
+            and not DEFUZZIFIERS[defuzz].reads_centres):
         return [Rule(antecedent={name: term}, consequent=then, dob=weight)
                 for name, term in clauses.items()]
     raise lines.error("an OR rule converts only with OrMethod 'max', AggMethod 'max' and a "
@@ -399,10 +408,10 @@ def write_fis(source: Source) -> tuple[str, list[str]]:
     rb = source.rule_base
     inf = rb.inference
     warnings = []
-    wavg = inf.defuzzifier == "wavg"
-    if inf.and_ == "lukasiewicz":
-        raise source.error("and: lukasiewicz has no MATLAB AndMethod: use min or prod",
-                           ("inference", "and"))
+    sugeno = DEFUZZIFIERS[inf.defuzzifier].reads_centres  # a Sugeno system of constant outputs
+    # a Sugeno system has neither implication nor aggregation (what it writes is not read)
+    names = operator_names(source, "fis", {k: v for k, v in _METHODS.items()
+                                           if not sugeno or k in ("and", "defuzzifier")})
     for where, var in [*(("inputs", v) for v in rb.inputs.values()), ("outputs", rb.output)]:
         if not _NAME.match(var.name):
             raise source.error(f"{var.name}: a .fis variable name is one word without = ' : , [ ]",
@@ -420,21 +429,20 @@ def write_fis(source: Source) -> tuple[str, list[str]]:
             warnings.append(caveat)
     out = [f"% {header_comment(rb)}", "[System]",
            f"Name='{re.sub(r'[^A-Za-z0-9_.-]', '_', rb.name)}'",
-           f"Type='{'sugeno' if wavg else 'mamdani'}'", "Version=2.0",
+           f"Type='{'sugeno' if sugeno else 'mamdani'}'", "Version=2.0",
            f"NumInputs={len(rb.inputs)}", "NumOutputs=1", f"NumRules={len(rb.rules)}",
-           f"AndMethod='{inf.and_}'", "OrMethod='max'"]
-    if wavg:
-        out += ["ImpMethod='prod'", "AggMethod='sum'", "DefuzzMethod='wtaver'"]
+           f"AndMethod='{names['and']}'", "OrMethod='max'"]
+    if sugeno:
+        out += ["ImpMethod='prod'", "AggMethod='sum'", f"DefuzzMethod='{names['defuzzifier']}'"]
     else:
-        aggregation = {"max": "max", "probsum": "probor", "sum": "sum"}[inf.aggregation]
-        out += [f"ImpMethod='{inf.implication}'", f"AggMethod='{aggregation}'",
-                f"DefuzzMethod='{inf.defuzzifier}'"]
+        out += [f"ImpMethod='{names['implication']}'", f"AggMethod='{names['aggregation']}'",
+                f"DefuzzMethod='{names['defuzzifier']}'"]
         if inf.resolution != MATLAB_DEFAULT_POINTS:
             warnings.append(f"resolution {inf.resolution}: MATLAB and Octave sample the output at "
                             f"{MATLAB_DEFAULT_POINTS} points unless evalfis is given {inf.resolution}")
     for k, var in enumerate(rb.inputs.values(), start=1):
         out += ["", f"[Input{k}]", *_variable_lines(source, "inputs", var, False)]
-    out += ["", "[Output1]", *_variable_lines(source, "outputs", rb.output, wavg), "", "[Rules]"]
+    out += ["", "[Output1]", *_variable_lines(source, "outputs", rb.output, sugeno), "", "[Rules]"]
     names = rb.input_names
     for rule in rb.rules:
         antecedent = " ".join(str(rb.inputs[n].term_names.index(rule.antecedent[n]) + 1)
@@ -462,7 +470,7 @@ def _mf(source: Source, term: FuzzyNumber, lo: float, hi: float, constant: bool,
     def vector(kind, values):
         return f"'{kind}',[{' '.join(format_number(v) for v in values)}]"
 
-    if constant and not term.depends_on_inputs:  # wavg reads only each term's centre
+    if constant and not term.depends_on_inputs:  # a Sugeno output is read at its centre only
         return vector("constant", [term.centre(lo, hi)])
     try:
         return vector(*term.to_fis(lo, hi))

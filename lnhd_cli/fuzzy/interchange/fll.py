@@ -14,27 +14,29 @@ import math
 import re
 
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
-from lnhd_cli.fuzzy.interchange.source import Source, assemble, header_comment, locate
+from lnhd_cli.fuzzy.interchange.source import (Source, assemble, header_comment, locate,
+                                               operator_names)
 from lnhd_cli.fuzzy.interchange.source import number as _number
 from lnhd_cli.fuzzy.interchange.source import parse_header_comment
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
+from lnhd_cli.fuzzy.operators import AGGREGATIONS, AND_NORMS, DEFUZZIFIERS, IMPLICATIONS
 from lnhd_cli.fuzzy.rulebase import Rule, Variable, condition_text
 
-_CONJUNCTION = {"Minimum": "min", "AlgebraicProduct": "prod", "BoundedDifference": "lukasiewicz"}
-_IMPLICATION = {"Minimum": "min", "AlgebraicProduct": "prod"}
-_AGGREGATION = {"Maximum": "max", "AlgebraicSum": "probsum", "UnboundedSum": "sum"}
-_DEFUZZIFIER = {"Centroid": "centroid", "Bisector": "bisector", "MeanOfMaximum": "mom",
-                "SmallestOfMaximum": "som", "LargestOfMaximum": "lom"}
+# fuzzylite's names -> lnhd's operators (live views of the registries)
+_CONJUNCTION = AND_NORMS.named_in("fll")
+_IMPLICATION = IMPLICATIONS.named_in("fll")
+_AGGREGATION = AGGREGATIONS.named_in("fll")
+_DEFUZZIFIER = DEFUZZIFIERS.named_in("fll", lambda d: not d.reads_centres)  # Mamdani, on a grid
+_WEIGHTED = DEFUZZIFIERS.named_in("fll", lambda d: d.reads_centres)  # Takagi-Sugeno
+# what fuzzylite calls each inference setting, for what it has no name for
+_SETTINGS = {"and": "fuzzylite conjunction", "implication": "fuzzylite implication",
+             "aggregation": "fuzzylite aggregation", "defuzzifier": "fuzzylite defuzzifier"}
 _IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")  # fuzzylite renames anything else
 # the words of fuzzylite's rules (its hedges among them); "none" is no rule word: fuzzylite
 # reads a term called none, and so does lnhd
 _KEYWORDS = {"if", "is", "and", "or", "then", "with", "not", "any", "very", "somewhat",
              "seldom", "extremely"}
 DEFAULT_RESOLUTION = 1000  # fuzzylite 7-8's (and pyfuzzylite 8's, which then writes none)
-
-
-def _flip(table: dict) -> dict:
-    return {v: k for k, v in table.items()}
 
 
 # ----------------------------------------------------------------------------- reading
@@ -91,7 +93,8 @@ def read_fll(text: str, file: str, output: str | None = None) -> Source:
     defuzz, resolution = _defuzzifier(out_block, file, marks)
     units = header.units if header else {}
     inputs = _inputs(blocks, file, units, marks, warnings)
-    output_var = _variable(out_block, file, defuzz == "wavg", units, marks, "outputs")
+    output_var = _variable(out_block, file, DEFUZZIFIERS[defuzz].reads_centres, units, marks,
+                           "outputs")
     _output_options(out_block, file, warnings)
     rule_lines = [e for e in rule_block.entries if e[0] == "rule"]
     aggregation = _aggregation(out_block, file, defuzz, rule_lines, marks)
@@ -166,8 +169,8 @@ def _defuzzifier(out_block: _Block, file: str, marks: dict) -> tuple[str, int]:
     if entry is None:
         raise _error(file, "the OutputVariable has no defuzzifier", out_block.line, 1)
     parts = entry[1].split()
-    if parts and parts[0] == "WeightedAverage":
-        defuzz = "wavg"
+    if parts and parts[0] in _WEIGHTED:
+        defuzz = _WEIGHTED[parts[0]]
         if len(parts) > 1 and parts[1] not in ("TakagiSugeno", "Automatic"):
             raise _error(file, f"WeightedAverage {parts[1]} does not convert: use TakagiSugeno",
                          entry[2], entry[3])
@@ -184,7 +187,7 @@ def _defuzzifier(out_block: _Block, file: str, marks: dict) -> tuple[str, int]:
                              entry[2], entry[3]) from None
     else:
         raise _error(file, f"defuzzifier '{entry[1]}' does not convert: use "
-                     f"{', '.join([*_DEFUZZIFIER, 'WeightedAverage'])}", entry[2], entry[3])
+                     f"{', '.join([*_DEFUZZIFIER, *_WEIGHTED])}", entry[2], entry[3])
     marks[("inference", "defuzzifier")] = entry[2:]
     return defuzz, resolution
 
@@ -221,8 +224,9 @@ def _output_options(out_block: _Block, file: str, warnings: list[str]) -> None:
 def _aggregation(out_block: _Block, file: str, defuzz: str, rule_lines: list, marks: dict) -> str:
     entry = out_block.one("aggregation")
     agg_name = entry[1] if entry else "none"
-    if defuzz == "wavg":
-        if agg_name in ("none", "UnboundedSum"):
+    if DEFUZZIFIERS[defuzz].reads_centres:
+        additive = agg_name in _AGGREGATION and AGGREGATIONS[_AGGREGATION[agg_name]].additive
+        if agg_name == "none" or additive:
             return "max"  # not used by wavg
         # fuzzylite 8 first combines the rules of one term by the aggregation; lnhd adds them
         terms = [term for e in rule_lines for name, term in _concluded(e[1]) if name == out_block.name]
@@ -257,10 +261,12 @@ def _norms(rule_block: _Block, file: str, defuzz: str, aggregation: str, rule_li
     uses_and = any(re.search(r"\band\b", e[1].split(" then ")[0]) for e in rule_lines)
     uses_or = any(re.search(r"\bor\b", e[1].split(" then ")[0]) for e in rule_lines)
     and_norm = norm("conjunction", _CONJUNCTION, "min", uses_and)
-    implication = "min" if defuzz == "wavg" else norm("implication", _IMPLICATION, "min", True)
+    by_centres = DEFUZZIFIERS[defuzz].reads_centres
+    implication = "min" if by_centres else norm("implication", _IMPLICATION, "min", True)
     if uses_or:
         disjunction = rule_block.one("disjunction")
-        if not disjunction or disjunction[1] != "Maximum" or aggregation != "max" or defuzz == "wavg":
+        if (not disjunction or disjunction[1] != "Maximum" or not AGGREGATIONS[aggregation].union
+                or by_centres):
             line = next(e for e in rule_lines if re.search(r"\bor\b", e[1]))
             raise _error(file, "an 'or' rule converts only with disjunction Maximum, aggregation "
                          "Maximum and a Mamdani defuzzifier (it is then one rule per condition)",
@@ -402,7 +408,10 @@ def write_fll(source: Source) -> tuple[str, list[str]]:
     """The rule base as fuzzylite FLL text, and the warnings on what it states only approximately."""
     rb = source.rule_base
     inf = rb.inference
-    wavg = inf.defuzzifier == "wavg"
+    by_centres = DEFUZZIFIERS[inf.defuzzifier].reads_centres  # Takagi-Sugeno: on Constant terms
+    # fuzzylite's WeightedAverage has neither implication nor aggregation
+    names = operator_names(source, "fll", {k: v for k, v in _SETTINGS.items()
+                                           if not by_centres or k in ("and", "defuzzifier")})
     warnings = []
     for where, var in [*(("inputs", v) for v in rb.inputs.values()), ("outputs", rb.output)]:
         for name, path in [(var.name, (where, var.name)),
@@ -424,20 +433,20 @@ def write_fll(source: Source) -> tuple[str, list[str]]:
     var = rb.output
     out += [f"OutputVariable: {var.name}", "  enabled: true", f"  range: {_range(var)}",
             "  lock-range: false"]
-    if wavg:
-        out += ["  aggregation: none", "  defuzzifier: WeightedAverage TakagiSugeno"]
+    if by_centres:
+        out += ["  aggregation: none", f"  defuzzifier: {names['defuzzifier']} TakagiSugeno"]
     else:
-        out += [f"  aggregation: {_flip(_AGGREGATION)[inf.aggregation]}",
-                f"  defuzzifier: {_flip(_DEFUZZIFIER)[inf.defuzzifier]} {inf.resolution}"]
+        out += [f"  aggregation: {names['aggregation']}",
+                f"  defuzzifier: {names['defuzzifier']} {inf.resolution}"]
         warnings.append(f"{inf.defuzzifier} on {inf.resolution} points: fuzzylite takes the "
                         f"{inf.resolution} midpoints of equal steps where lnhd takes {inf.resolution} "
                         "points from end to end; results differ by a fraction of a step")
     out += ["  default: nan", "  lock-previous: false"]
-    out += [f"  term: {name} {_term_text(source, term, wavg, var, name)}"
+    out += [f"  term: {name} {_term_text(source, term, by_centres, var, name)}"
             for name, term in var.terms.items()]
     out += ["RuleBlock: rules", "  enabled: true",
-            f"  conjunction: {_flip(_CONJUNCTION)[inf.and_]}", "  disjunction: Maximum",
-            f"  implication: {'none' if wavg else _flip(_IMPLICATION)[inf.implication]}",
+            f"  conjunction: {names['and']}", "  disjunction: Maximum",
+            f"  implication: {'none' if by_centres else names['implication']}",
             "  activation: General"]
     for rule in rb.rules:
         clauses = condition_text(rule.antecedent, "and")

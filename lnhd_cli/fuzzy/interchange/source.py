@@ -1,7 +1,7 @@
 """The :class:`Source` a converter reads into and writes from, and what the FLL and .fis
 converters (:mod:`.fll`, :mod:`.fis`) share to make one: the ``lnhd:`` comment that carries
-what their formats have no field for, the one number rule for their numbers, and located
-errors.
+what their formats have no field for, the one number rule for their numbers, located errors,
+and the operators' names in each format.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, PrivateAttr
 from lnhd_cli import yamlio
 from lnhd_cli.errors import FuzzyNumberError, RuleBaseError
 from lnhd_cli.fuzzy.numbers import read_number
+from lnhd_cli.fuzzy.operators import INFERENCE_OPERATORS
 from lnhd_cli.fuzzy.rulebase import MIRRORS, Inference, RuleBase, Variable
 
 
@@ -153,3 +154,18 @@ def locate(exc: FuzzyNumberError, file: str, line: int, column: int | None = Non
     """A fuzzy-number error of a foreign file as a rule-base error at its line and column."""
     return RuleBaseError(exc.message, file=file, line=line, column=column)
 
+
+def operator_names(source: Source, fmt: str, settings: dict[str, str]) -> dict[str, str]:
+    """The names in ``fmt`` (``fll``, ``fis``) of the source's inference operators, for each
+    inference key of ``settings`` (``and``, ``defuzzifier``...), which maps it to what the
+    tool calls that setting; an operator the tool has no name for is refused at its line."""
+    inference = source.rule_base.inference.model_dump(by_alias=True)
+    names = {}
+    for key, setting in settings.items():
+        registry = INFERENCE_OPERATORS[key]
+        op = registry[inference[key]]
+        names[key] = op.name_in(fmt)
+        if names[key] is None:
+            stated = registry.listed(lambda other: other.name_in(fmt) is not None)
+            raise source.error(f"{key}: {op.name} has no {setting}: use {stated}", ("inference", key))
+    return names
