@@ -89,6 +89,9 @@ class FuzzyNumber:
     arity: ClassVar[int | None] = None  # parameters in the notation (None: the class checks)
     signature: ClassVar[str] = ""  # the parameters' names, as in tri(a, b, c)
     term: ClassVar[bool] = True  # may be a term of a rule file (False: a datum in a CSV cell only)
+    # a datum that is the closed interval [params[0], params[-1]] (a number: one point), which a
+    # log holds as its two bounds rather than as a fuzzy set
+    interval_datum: ClassVar[bool] = False
     piecewise: ClassVar[bool] = False  # straight between its breakpoints
     fll: ClassVar[str | None] = None  # fuzzylite's name of the shape (FLL term type)
     fis: ClassVar[str | None] = None  # MATLAB's name of the shape (.fis membership function)

@@ -443,6 +443,7 @@ class Interval(FuzzyNumber):
     kind = "interval"
     arity = 2
     term = False
+    interval_datum = True
     piecewise = True
     locations = slice(None)
 
@@ -471,6 +472,7 @@ class Crisp(_Point):
 
     kind = "crisp"
     term = False
+    interval_datum = True
 
     def __str__(self):
         return format_number(self.params[0])

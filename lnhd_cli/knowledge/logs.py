@@ -389,10 +389,8 @@ def _parse_cell(text: str, var: Variable, file: str, line: int, position: int):
                             column=position + 1) from None
         raise DataError(f"column {var.name}: {exc.message}", file=file, line=line,
                         column=position + 1) from None
-    if datum.kind == "crisp":
-        return (datum.params[0], datum.params[0])
-    if datum.kind == "interval":
-        return (datum.params[0], datum.params[1])
+    if datum.interval_datum:  # a number or [a, b]: held as its bounds
+        return (datum.params[0], datum.params[-1])
     return datum
 
 

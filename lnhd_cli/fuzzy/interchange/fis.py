@@ -267,9 +267,9 @@ def _sugeno_aggregation(lines: _Lines, item: tuple, rules: list[Rule], output: V
     named = _AGGREGATION.get(method.lower())
     if named is not None and AGGREGATIONS[named].additive:  # lnhd's average over every rule
         return []
-    def value(rule):  # a constant is its value; another output its term
+    def value(rule):  # a constant (a point) is its value; a function of the inputs its term
         term = output.terms[rule.consequent]
-        return term.params[0] if term.kind == "singleton" else rule.consequent
+        return term.params[0] if term.is_point else rule.consequent
     values = [value(rule) for rule in rules]
     sharing = sum(1 for v in values if values.count(v) > 1)
     if not sharing:
