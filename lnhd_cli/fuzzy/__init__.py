@@ -2,6 +2,7 @@
 the completeness and consistency checks."""
 
 from lnhd_cli.fuzzy.numbers import FuzzyNumber, format_number, parse_fuzzy_number, possibility
+from lnhd_cli.fuzzy import shapes as _shapes  # noqa: F401  (registers every shape in SHAPES)
 from lnhd_cli.fuzzy.rulebase import (Inference, Rule, RuleBase, Variable, condition_text,
                                      load_rule_base, rule_base_json_schema)
 from lnhd_cli.fuzzy.engine import Engine

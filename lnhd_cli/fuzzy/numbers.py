@@ -3,7 +3,9 @@
 Every membership function and every fuzzy datum is a :class:`FuzzyNumber`:
 parsed here, evaluated on numpy arrays, compared here by possibility. Rule files
 and CSV cells both go through :func:`parse_fuzzy_number`. Each shape is one
-class in :mod:`lnhd_cli.fuzzy.shapes`, registered in :data:`SHAPES`.
+class in :mod:`lnhd_cli.fuzzy.shapes`, registered in :data:`SHAPES` when that module is
+imported, which the package :mod:`lnhd_cli.fuzzy` does as it is imported: importing any of
+its modules registers every shape (and this module imports none of them).
 """
 
 from __future__ import annotations
@@ -499,6 +501,3 @@ def interval_possibility(low: np.ndarray, high: np.ndarray, term: FuzzyNumber) -
     """Vectorized possibility of closed intervals [low, high] with a term: its highest
     membership on each (:meth:`FuzzyNumber.sup_between`)."""
     return term.sup_between(low, high)
-
-
-from lnhd_cli.fuzzy import shapes as _shapes  # noqa: E402,F401  (registers every shape class)
