@@ -3,7 +3,9 @@
 Every membership function and every fuzzy datum is a :class:`FuzzyNumber`:
 parsed here, evaluated on numpy arrays, compared here by possibility. Rule files
 and CSV cells both go through :func:`parse_fuzzy_number`. Each shape is one
-class in :mod:`lnhd_cli.fuzzy.shapes`, registered in :data:`SHAPES`.
+class in :mod:`lnhd_cli.fuzzy.shapes`, registered in :data:`SHAPES` when that module is
+imported, which the package :mod:`lnhd_cli.fuzzy` does as it is imported: importing any of
+its modules registers every shape (and this module imports none of them).
 """
 
 from __future__ import annotations
@@ -93,6 +95,9 @@ class FuzzyNumber:
     arity: ClassVar[int | None] = None  # parameters in the notation (None: the class checks)
     signature: ClassVar[str] = ""  # the parameters' names, as in tri(a, b, c)
     term: ClassVar[bool] = True  # may be a term of a rule file (False: a datum in a CSV cell only)
+    # a datum that is the closed interval [params[0], params[-1]] (a number: one point), which a
+    # log holds as its two bounds rather than as a fuzzy set
+    interval_datum: ClassVar[bool] = False
     piecewise: ClassVar[bool] = False  # straight between its breakpoints
     fll: ClassVar[str | None] = None  # fuzzylite's name of the shape (FLL term type)
     fis: ClassVar[str | None] = None  # MATLAB's name of the shape (.fis membership function)
@@ -517,6 +522,3 @@ def interval_possibility(low: np.ndarray, high: np.ndarray, term: FuzzyNumber) -
     """Vectorized possibility of closed intervals [low, high] with a term: its highest
     membership on each (:meth:`FuzzyNumber.sup_between`)."""
     return term.sup_between(low, high)
-
-
-from lnhd_cli.fuzzy import shapes as _shapes  # noqa: E402,F401  (registers every shape class)
