@@ -137,7 +137,8 @@ MALFORMED = [
     ('<robot><link name="a"><collision><geometry><box size="1 1"/></geometry></collision></link>'
      '</robot>', "robot {path}: link a: box size '1 1' is not 3 numbers"),
     ('<robot><link name="a"><collision><geometry><mesh filename="none.stl"/></geometry>'
-     '</collision></link></robot>', "robot {path}: link a: mesh none.stl not found"),
+     '</collision></link></robot>', "robot {path}: link a: mesh none.stl not found: no file "
+                                    "{folder}/none.stl"),
     ('<robot><link name="a"><collision><geometry><box size="1 1 1"/></geometry></collision>'
      '</link></robot>', "robot {path}: the lowest link at the zero pose, a, is fixed to the "
                         "trunk: no leg reaches the ground"),
@@ -149,7 +150,8 @@ def test_no_urdf_of_any_shape_is_an_internal_error(run, tmp_path, text, message)
     path = tmp_path / "robot.urdf"
     path.write_text(text)
     result = run("robot", path)
-    assert (result.exit_code, result.stderr) == (2, f"error: {message.format(path=path)}\n")
+    assert (result.exit_code, result.stderr) == (
+        2, f"error: {message.format(path=path, folder=tmp_path.resolve())}\n")
 
 
 def _small_robot(folder, **changes):

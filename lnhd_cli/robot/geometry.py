@@ -1,5 +1,5 @@
 """The biped's geometry: the lengths the gait and the IK need, the legs' joint roles, and
-the two rotations the walker uses. The legs themselves are found in a URDF by
+the rotations the walker and the URDF's reader use. The legs themselves are found in a URDF by
 :mod:`lnhd_cli.robot.biped`; their inverse kinematics is :mod:`lnhd_cli.robot.ik`.
 """
 
@@ -47,3 +47,13 @@ def rot_y(a):
     """Rotation matrix about y by ``a`` rad."""
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def axis_rotation(axis, angle: float) -> np.ndarray:
+    """Rotation by ``angle`` about the unit ``axis`` (Rodrigues)."""
+    x, y, z = axis
+    c, s = math.cos(angle), math.sin(angle)
+    t = 1.0 - c
+    return np.array([[c + x * x * t, x * y * t - z * s, x * z * t + y * s],
+                     [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
+                     [z * x * t - y * s, z * y * t + x * s, c + z * z * t]])

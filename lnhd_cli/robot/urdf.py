@@ -9,7 +9,6 @@ exception from the XML or a number parser.
 from __future__ import annotations
 
 import math
-import struct
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,6 +17,8 @@ import numpy as np
 
 from lnhd_cli import numerics
 from lnhd_cli.errors import RobotError, shown_name
+from lnhd_cli.robot.geometry import axis_rotation
+from lnhd_cli.robot.meshes import mesh_path, mesh_vertices
 
 MOVABLE = ("revolute", "continuous", "prismatic")
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -31,16 +32,6 @@ def rpy_matrix(rpy) -> np.ndarray:
     return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
                      [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
                      [-sp, cp * sr, cp * cr]])
-
-
-def axis_rotation(axis, angle: float) -> np.ndarray:
-    """Rotation by ``angle`` about the unit ``axis`` (Rodrigues)."""
-    x, y, z = axis
-    c, s = math.cos(angle), math.sin(angle)
-    t = 1.0 - c
-    return np.array([[c + x * x * t, x * y * t - z * s, x * z * t + y * s],
-                     [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
-                     [z * x * t - y * s, z * y * t + x * s, c + z * z * t]])
 
 
 @dataclass(frozen=True)
@@ -74,12 +65,14 @@ class Shape:
 
 @dataclass(frozen=True)
 class Link:
-    """A link: its mass and collision shapes; ``collision`` keeps the raw elements."""
+    """A link: its mass and collision shapes; ``collision`` keeps the raw elements;
+    ``inertial``: whether the URDF gives it an ``<inertial>`` (without one it has no mass)."""
 
     name: str
     mass: float
     shapes: tuple[Shape, ...]
     collision: tuple = field(default=(), compare=False, repr=False)
+    inertial: bool = True
 
 
 @dataclass(frozen=True)
@@ -120,10 +113,16 @@ class Urdf:
     child_joints: dict[str, list[Joint]]
     parent_joint: dict[str, Joint]
     has_meshes: bool = False
+    text: str = field(default="", repr=False)  # the XML as read (a xacro file's: expanded)
 
     @property
     def mass(self) -> float:
         return float(sum(link.mass for link in self.links.values()))
+
+    @property
+    def without_inertial(self) -> list[str]:
+        """The links the URDF gives no ``<inertial>``, in its order: they weigh nothing."""
+        return [name for name, link in self.links.items() if not link.inertial]
 
     def chain(self, link: str) -> list[Joint]:
         """The joints from the root down to ``link``, root first."""
@@ -226,57 +225,13 @@ def _shape(collision, where: str, folder: Path) -> Shape | None:
     raise RobotError(f"{where}: unknown collision geometry <{body.tag}>")
 
 
-def mesh_path(filename: str, folder: Path, where: str) -> Path:
-    """A mesh's file: relative to the URDF's folder, ``file://`` or ``package://NAME/`` read
-    as relative to the folder above the URDF's that holds it."""
-    name = filename[len("file://"):] if filename.startswith("file://") else filename
-    candidates = [folder / name]
-    if name.startswith("package://"):
-        rest = name[len("package://"):].split("/", 1)[-1]
-        candidates = [base / rest for base in (folder, *folder.parents)]
-    for candidate in candidates:
-        if candidate.is_file():
-            return candidate
-    raise RobotError(f"{where}: mesh {filename or '(no filename)'} not found")
-
-
-def mesh_vertices(path: Path, where: str) -> np.ndarray:
-    """(n, 3) vertices of an STL (binary or text) or OBJ mesh."""
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise RobotError(f"{where}: cannot read mesh {shown_name(str(path))}: {exc.strerror}") from None
-    suffix = path.suffix.lower()
-    vertices: list = []
-    if suffix == ".stl" and not raw[:5].lower() == b"solid" and len(raw) >= 84:
-        count = struct.unpack("<I", raw[80:84])[0]
-        if len(raw) >= 84 + 50 * count:
-            data = np.frombuffer(raw, dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)),
-                                                       ("a", "<u2")]), count=count, offset=84)
-            vertices = data["v"].reshape(-1, 3).astype(float)
-    elif suffix in (".stl", ".obj"):
-        key = b"vertex" if suffix == ".stl" else b"v"
-        for line in raw.splitlines():
-            parts = line.split()
-            if len(parts) >= 4 and parts[0] == key:
-                try:
-                    vertices.append([float(v) for v in parts[1:4]])
-                except ValueError:
-                    pass
-    else:
-        raise RobotError(f"{where}: mesh {shown_name(path.name)}: only STL and OBJ meshes are read")
-    vertices = np.asarray(vertices, dtype=float).reshape(-1, 3)
-    if not len(vertices) or not np.isfinite(vertices).all():
-        raise RobotError(f"{where}: mesh {shown_name(path.name)} has no vertices")
-    return vertices
-
-
 def read_urdf_tree(path: str | Path, text: str | None = None) -> Urdf:
     """The tree of the URDF at ``path`` (or of ``text``, meshes relative to ``path``)."""
     where = f"robot {shown_name(str(path))}"
     try:
-        root = ET.fromstring(text) if text is not None else ET.parse(path).getroot()
-    except (ET.ParseError, OSError) as exc:
+        text = Path(path).read_text(encoding="utf-8") if text is None else text
+        root = ET.fromstring(text)
+    except (ET.ParseError, OSError, UnicodeDecodeError) as exc:
         raise RobotError(f"robot: cannot read {shown_name(str(path))}: {exc}") from None
     if root.tag != "robot":
         raise RobotError(f"{where}: not a URDF (its root element is <{root.tag}>, not <robot>)")
@@ -292,7 +247,7 @@ def read_urdf_tree(path: str | Path, text: str | None = None) -> Urdf:
         collisions = element.findall("collision")
         shapes = tuple(s for s in (_shape(c, f"{where}: link {name}", folder) for c in collisions))
         has_meshes |= any(s.kind == "mesh" for s in shapes)
-        links[name] = Link(name, mass, shapes, tuple(collisions))
+        links[name] = Link(name, mass, shapes, tuple(collisions), element.find("inertial") is not None)
     if not links:
         raise RobotError(f"{where}: no links")
     joints, child_joints, parent_joint = {}, {}, {}
@@ -311,7 +266,7 @@ def read_urdf_tree(path: str | Path, text: str | None = None) -> Urdf:
         raise RobotError(f"{where}: {'no link is' if not roots else ', '.join(roots) + ' are'} "
                             "without a parent joint: a URDF has one root link")
     tree = Urdf(str(path), root.get("name") or Path(path).stem, links, joints, roots[0],
-                child_joints, parent_joint, has_meshes)
+                child_joints, parent_joint, has_meshes, text)
     if len(tree.below(tree.root)) != len(links):  # a loop of joints no root reaches
         raise RobotError(f"{where}: its joints form a loop")
     return tree
