@@ -25,6 +25,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from lnhd_cli import numerics, yamlio
 from lnhd_cli.errors import RobotError, shown_name
 from lnhd_cli.robot.geometry import LEG_JOINTS, SIDES, BipedGeometry
+from lnhd_cli.robot.simulated_urdf import MIN_MASS, light_links
 from lnhd_cli.robot.urdf import Urdf, read_urdf_tree
 
 GROUND_TOLERANCE = 0.002  # m: links this close to the lowest point touch the ground
@@ -257,6 +258,7 @@ def find_robot(tree: Urdf, spec: RobotFile | None, marks: dict, path: str) -> Ro
     geometry = _geometry(legs, chains, frames, closed)
     forces = _forces(tree, geometry, notes)
     _compare_feet(legs, notes)
+    _light_links(tree, notes)
     return Robot(path, tree.path, tree.name, tree, tree.root, legs, held, forces, geometry,
                  closed, tuple(notes))
 
@@ -408,6 +410,18 @@ def _forces(tree: Urdf, geometry: BipedGeometry, notes: list) -> dict[str, float
         notes.append(f"no effort limit for {', '.join(missing)}: {fallback:.1f} N m assumed "
                      f"({TORQUE_PER_KG_M:g} N m per kg of robot and m of leg)")
     return forces
+
+
+def _light_links(tree: Urdf, notes: list) -> None:
+    """Say which links PyBullet is given a mass the URDF does not state (simulated_urdf)."""
+    light = light_links(tree)
+    if tree.root in light:
+        notes.append(f"{tree.root}: the root link has no mass in the URDF, {MIN_MASS:g} kg in "
+                     "the simulation (PyBullet holds a base of mass 0 still in space)")
+    turned = [name for name in light if name != tree.root]
+    if turned:
+        notes.append(f"{', '.join(turned)}: no <inertial> in the URDF, {MIN_MASS:g} kg each in "
+                     "the simulation (a joint turns them)")
 
 
 def _compare_feet(legs: dict, notes: list) -> None:

@@ -1,6 +1,7 @@
 """``lnhd robot``: what the biped found in a URDF or a robot file is, for people and as JSON,
-with the standing COM height measured as the walker measures it (the robot stood in
-PyBullet): :mod:`lnhd_cli.robot.biped` finds it, this module walks it and says it."""
+with the standing COM height measured as the walker measures it and the mass PyBullet
+simulates (the robot stood in PyBullet): :mod:`lnhd_cli.robot.biped` finds it, this module
+walks it and says it."""
 
 from __future__ import annotations
 
@@ -14,18 +15,19 @@ from lnhd_cli.robot.walker import Walker
 
 def describe(path: str | Path) -> dict:
     """What ``lnhd robot`` prints: the model found, plus the standing COM height measured as
-    the walker measures it (the robot stood in PyBullet)."""
+    the walker measures it and the mass PyBullet simulates (the robot stood in PyBullet)."""
     robot = load_robot(path)
     walker = Walker(Scenario(robot=str(path), duration=0.05, gait={"steps": 0}))
     try:
         walker.reset()
         com_height = float(walker.com_offset[2] + walker.trunk_height)
+        simulated_mass = walker.simulated_mass()
     finally:
         walker.close()
     g = robot.geometry
     return {
         "robot": str(path), "urdf": robot.urdf, "name": robot.name, "trunk": robot.trunk,
-        "mass_kg": robot.mass,
+        "mass_kg": robot.mass, "simulated_mass_kg": simulated_mass,
         "legs": {side: {"joints": [{"name": n, "role": r, "axis": list(a)}
                                    for n, r, a in zip(leg.joints, leg.roles, leg.axes)],
                         "foot": leg.foot, "foot_links": list(leg.foot_links),
@@ -58,6 +60,8 @@ def describe_text(info: dict) -> str:
                  f"{left['centre_m'][0]:.3f} m ahead of the ankle, sole height "
                  f"{info['sole_height_m']:.3f} m")
     lines.append(f"legs: thigh {info['thigh_m']:.3f} m, shin {info['shin_m']:.3f} m")
+    lines.append(f"mass: {info['mass_kg']:.3f} kg in the URDF, {info['simulated_mass_kg']:.3f} kg "
+                 "simulated")
     lines.append(f"standing COM height: {info['standing_com_height_m']:.3f} m")
     held = ", ".join(f"{n} at {q:g}" for n, q in info["held"].items()) or "none"
     lines.append(f"held joints: {held}")

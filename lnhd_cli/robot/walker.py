@@ -36,6 +36,7 @@ from lnhd_cli.robot.gait import SETTLE, GaitPlan, plan_gait
 from lnhd_cli.robot.ik import solvers
 from lnhd_cli.robot.geometry import SIDES, rot_y
 from lnhd_cli.robot.scenario import Scenario
+from lnhd_cli.robot.simulated_urdf import simulated_text
 
 MAX_SHIFT = 0.02  # m, hard bound of a balance hip shift
 RATE_LIMIT = 0.15  # m/s, fastest change of a hip shift
@@ -97,11 +98,10 @@ def shift_bounds(model) -> tuple[float, float]:
 
 
 def _with_payload(model, mass: float, offset) -> str:
-    """URDF text of the robot with the payload as a link fixed to the trunk (meshes named by
-    absolute paths: the copy lives elsewhere)."""
-    text = Path(model.urdf).read_text(encoding="utf-8")
-    if model.tree.has_meshes:
-        text = _absolute_meshes(text, Path(model.urdf).resolve().parent)
+    """URDF text of the robot as PyBullet loads it (:mod:`simulated_urdf`: meshes named by
+    absolute paths, as the copy lives elsewhere; no mass where the URDF gives none) with the
+    payload as a link fixed to the trunk."""
+    text = simulated_text(model.tree)
     if mass <= 0:
         return text
     r = 0.02
@@ -140,16 +140,6 @@ def _loadable(text: str) -> str:
 def _remove_loadable(pid: int, folder: str) -> None:
     if os.getpid() == pid:
         shutil.rmtree(folder, ignore_errors=True)
-
-
-def _absolute_meshes(text: str, folder: Path) -> str:
-    import re
-
-    from lnhd_cli.robot.urdf import mesh_path
-
-    def absolute(match):
-        return f'{match.group(1)}"{mesh_path(match.group(2), folder, "mesh")}"'
-    return re.sub(r'(<mesh\b[^>]*?\bfilename=)"([^"]*)"', absolute, text)
 
 
 class Walker:
@@ -279,6 +269,14 @@ class Walker:
                                                   physicsClientId=cid)[0])
             total += m
         return moment / total
+
+    def simulated_mass(self) -> float:
+        """The robot's mass as PyBullet simulates it (kg): its base and every link, without the
+        payload it does not know of."""
+        p, cid = self._p, self._client
+        links = [j for j in range(-1, p.getNumJoints(self.robot, physicsClientId=cid))
+                 if j != self._payload_link]
+        return float(sum(p.getDynamicsInfo(self.robot, j, physicsClientId=cid)[0] for j in links))
 
     def reset(self) -> Observation:
         """Build the world, plan the gait, stand the robot at its start; the first observation."""
