@@ -34,6 +34,7 @@ class _OneLineUsageErrors(TyperGroup):
 
     def main(self, *args, standalone_mode: bool = True, **kwargs):
         console.guard_streams()
+        console.show_library_warnings()
         usage_error = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "UsageError")
         try:
             code = super().main(*args, standalone_mode=False, **kwargs)

@@ -10,9 +10,10 @@ from __future__ import annotations
 import os
 import sys
 import time
+import warnings
 from contextlib import contextmanager
 
-from lnhd_cli.errors import encodable
+from lnhd_cli.errors import LibraryWarning, encodable
 
 _state = {"quiet": False}
 
@@ -56,6 +57,23 @@ def warn(text: str) -> None:
     """A warning line on stderr: shown unless --quiet."""
     if not _state["quiet"]:
         _line(f"warning: {text}")
+
+
+def show_library_warnings() -> None:
+    """Show the library's :class:`LibraryWarning` (what PyBullet printed while loading a robot)
+    as :func:`warn` lines, other warnings as Python shows them. Installed once per process."""
+    shown = warnings.showwarning
+    if getattr(shown, "lnhd", False):
+        return
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, LibraryWarning):
+            warn(str(message))
+        else:
+            shown(message, category, filename, lineno, file, line)
+
+    show.lnhd = True
+    warnings.showwarning = show
 
 
 def interactive() -> bool:

@@ -150,6 +150,11 @@ class WorkError(LnhdError):
     """Valid input, but the work failed (exit 1)."""
 
 
+class LibraryWarning(UserWarning):
+    """What a library below lnhd said that the user should see (PyBullet's warnings while it
+    loads a robot): the command line shows it as one ``warning:`` line on stderr."""
+
+
 class SimulationError(WorkError):
     """The simulation could not run to its end."""
 

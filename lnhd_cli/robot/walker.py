@@ -31,7 +31,8 @@ import numpy as np
 
 from lnhd_cli.errors import RobotError, ScenarioError, SimulationError
 from lnhd_cli.robot import zmp as zmp_tools
-from lnhd_cli.robot.bullet import pybullet
+from lnhd_cli.robot.bullet import (c_output_captured, c_output_summary, pybullet,
+                                   report_c_output)
 from lnhd_cli.robot.gait import SETTLE, GaitPlan, plan_gait
 from lnhd_cli.robot.ik import solvers
 from lnhd_cli.robot.geometry import SIDES, rot_y
@@ -199,11 +200,17 @@ class Walker:
             [0, -slope, 0]), physicsClientId=cid)
         p.changeDynamics(self.ground, -1, lateralFriction=sc.physics.friction, physicsClientId=cid)
         urdf = _loadable(_with_payload(self.model, sc.payload.mass, sc.payload.offset))
-        try:
-            self.robot = p.loadURDF(urdf, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
-                                    physicsClientId=cid)
-        except p.error as exc:
-            raise RobotError(f"robot {sc.robot}: pybullet cannot load it ({exc})") from None
+        with c_output_captured() as said:  # PyBullet's C warnings: off stdout
+            try:
+                self.robot = p.loadURDF(urdf, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
+                                        physicsClientId=cid)
+            except p.error as exc:
+                self.robot = exc
+        if isinstance(self.robot, p.error):
+            why = c_output_summary(said)
+            raise RobotError(f"robot {sc.robot}: pybullet cannot load it ({self.robot}"
+                             f"{': ' + why if why else ''})")
+        report_c_output(said, f"loading robot {sc.robot}")
         self.joints, self.links = {}, {"trunk": -1}
         for j in range(p.getNumJoints(self.robot, physicsClientId=cid)):
             info = p.getJointInfo(self.robot, j, physicsClientId=cid)
