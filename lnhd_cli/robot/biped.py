@@ -27,6 +27,7 @@ from lnhd_cli.errors import RobotError, shown_name
 from lnhd_cli.robot.geometry import LEG_JOINTS, SIDES, BipedGeometry
 from lnhd_cli.robot.simulated_urdf import MIN_MASS, light_links
 from lnhd_cli.robot.urdf import Urdf, read_urdf_tree
+from lnhd_cli.robot.xacro_file import expand_xacro, is_xacro
 
 GROUND_TOLERANCE = 0.002  # m: links this close to the lowest point touch the ground
 SOLE_TOLERANCE = 0.001  # m: a foot's points this close to its lowest one are its sole
@@ -148,10 +149,11 @@ def _read(path: str, file: str | None = None, at: tuple = ()) -> str:
 
 
 def _sources(path: str) -> tuple[str, RobotFile | None, dict, str, str]:
-    """(the file's text, its robot file or None, marks, the URDF's path and text)."""
+    """(the file's text, its robot file or None, marks, the URDF's path and text: a xacro
+    file's expanded)."""
     text = _read(path)
     if is_urdf(path, text):
-        return text, None, {}, path, text
+        return text, None, {}, path, expand_xacro(path) if is_xacro(path, text) else text
     spec, marks = _robot_file(text, path)
     urdf = Path(spec.urdf)
     urdf_path = str(urdf if urdf.is_absolute() else Path(path).resolve().parent / urdf)
@@ -164,6 +166,8 @@ def _sources(path: str) -> tuple[str, RobotFile | None, dict, str, str]:
         line, column = yamlio.locate(marks, ("urdf",))
         raise RobotError(f"urdf: {urdf_path} is not a URDF (XML)", file=path, line=line,
                             column=column)
+    if is_xacro(urdf_path, urdf_text):
+        urdf_text = expand_xacro(urdf_path)
     return text, spec, marks, urdf_path, urdf_text
 
 
