@@ -311,8 +311,8 @@ def test_a_damaged_points_file_is_refused_naming_it(run, folder):
 def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
     # a URDF that passes the scenario's checks, which pybullet refuses when the point walks
     urdf = (ROOT / "robots/urdf/biped.urdf").read_text()
-    (folder / "broken.urdf").write_text(urdf.replace(  # a visual mesh that is nowhere
-        "<visual>", '<visual><geometry><mesh filename="nowhere.stl"/></geometry>', 1))
+    (folder / "broken.urdf").write_text(urdf.replace(  # a revolute joint without its limits
+        '<limit lower="-0.6" upper="0.6" effort="12.0" velocity="12.0"/>', "", 1))
     (folder / "broken.yaml").write_text("lnhd: 1\nrobot: broken.urdf\nduration: 1.0\n")
     path = spec(folder, "lnhd: 1\nsweep: {sources: [expert]}\ntrials: 1\n"
                         "train: [short.yaml, broken.yaml]\nevaluate: [short.yaml]\n")
@@ -326,6 +326,7 @@ def test_a_failing_point_is_recorded_and_the_sweep_goes_on(run, folder):
     assert good["zmp_rms_x_after_mm"] != ""
     assert bad["train"] == "broken" and bad["zmp_rms_x_after_mm"] == ""
     assert bad["error"].startswith(f"RobotError: robot {folder / 'broken.urdf'}: pybullet cannot load it")
+    assert "Joint is of type REVOLUTE but it does not specify limits" in bad["error"]  # its reason
     assert "## Failed points" in (out / "summary.md").read_text()
 
 
