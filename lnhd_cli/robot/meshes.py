@@ -62,7 +62,7 @@ def _package_xml_name(folder: Path) -> str | None:
     """The <name> a folder's package.xml gives, if it has a readable one."""
     try:
         root = ET.parse(folder / "package.xml").getroot()
-    except (OSError, ET.ParseError):
+    except (OSError, ET.ParseError, LookupError, ValueError):  # unreadable: not a package here
         return None
     element = root.find("name")
     return element.text.strip() if element is not None and element.text else None
@@ -174,7 +174,7 @@ def collada_mesh(raw: bytes, where: str) -> tuple[np.ndarray, np.ndarray]:
     nodes (every geometry as it is if the file has no scene), and (m, 3) vertex indices."""
     try:
         root = ET.fromstring(raw)
-    except ET.ParseError as exc:
+    except (ET.ParseError, LookupError, ValueError) as exc:  # LookupError: an unknown encoding
         raise RobotError(f"{where}: not a Collada file ({exc})") from None
     for element in root.iter():  # COLLADA's namespace off every tag
         if isinstance(element.tag, str):
@@ -212,11 +212,22 @@ def _floats(text: str | None, where: str, what: str, count: int | None = None) -
     return values
 
 
-def _ints(text: str | None, where: str) -> np.ndarray:
+def _ints(text: str | None, where: str, what: str = "an index list of a primitive") -> np.ndarray:
     try:
         return np.array([int(v) for v in (text or "").split()], dtype=int)
     except ValueError:
-        raise RobotError(f"{where}: an index list of a primitive is not whole numbers") from None
+        raise RobotError(f"{where}: {what} '{' '.join((text or '').split())[:40]}' is not whole "
+                         "numbers") from None
+
+
+def _int_attribute(element, name: str, default: int, where: str) -> int:
+    value = element.get(name)
+    if value is None:
+        return default
+    numbers = _ints(value, where, f"<{element.tag} {name}>")
+    if len(numbers) != 1 or numbers[0] < 0:
+        raise RobotError(f"{where}: <{element.tag} {name}> '{value}' is not a whole number of 0 or more")
+    return int(numbers[0])
 
 
 def _scene_instances(root, where: str) -> list[tuple[str, np.ndarray]]:
@@ -286,8 +297,9 @@ def _geometry_triangles(geometry, where: str) -> tuple[np.ndarray, np.ndarray]:
         if positions is None:
             continue
         for polygon in _polygons(primitive, offset, stride, where):
-            polygon = polygon[(polygon >= 0) & (polygon < len(positions))]
-            faces.extend(_triangulated(polygon, primitive.tag) + count)
+            triangles = _triangulated(polygon, primitive.tag)
+            inside = ((triangles >= 0) & (triangles < len(positions))).all(axis=1)
+            faces.extend(triangles[inside] + count)  # an index past the positions: no face
         blocks.append(positions)
         count += len(positions)
     if not blocks:
@@ -299,7 +311,7 @@ def _geometry_triangles(geometry, where: str) -> tuple[np.ndarray, np.ndarray]:
 def _primitive_positions(primitive, sources: dict, vertices: dict, where: str):
     """The (n, 3) positions a primitive indexes, the offset of its index and the stride."""
     inputs = primitive.findall("input")
-    stride = max((int(i.get("offset", "0")) for i in inputs), default=0) + 1
+    stride = max((_int_attribute(i, "offset", 0, where) for i in inputs), default=0) + 1
     for item in inputs:
         semantic, ref = item.get("semantic"), (item.get("source") or "").lstrip("#")
         if semantic == "VERTEX" and ref in vertices:
@@ -313,11 +325,11 @@ def _primitive_positions(primitive, sources: dict, vertices: dict, where: str):
             continue
         values = _floats(source.find("float_array").text, where, "a <float_array>")
         accessor = source.find("technique_common/accessor")
-        width = int(accessor.get("stride", "3")) if accessor is not None else 3
+        width = _int_attribute(accessor, "stride", 3, where) if accessor is not None else 3
         if width < 3:
             raise RobotError(f"{where}: positions of {width} numbers each: not 3-D")
-        table = np.array(values[:len(values) // width * width]).reshape(-1, width)[:, :3]
-        return table, int(item.get("offset", "0")), stride
+        table = np.array(values[:len(values) // width * width], dtype=float).reshape(-1, width)[:, :3]
+        return table, _int_attribute(item, "offset", 0, where), stride
     return None, 0, stride
 
 
@@ -331,7 +343,8 @@ def _polygons(primitive, offset: int, stride: int, where: str) -> list[np.ndarra
         return [flat[: len(flat) // 3 * 3]]
     if primitive.tag == "polylist":
         flat = lists[0] if lists else np.zeros(0, dtype=int)
-        counts = _ints(primitive.findtext("vcount"), where)
+        counts = _ints(primitive.findtext("vcount"), where, "a <vcount>")
+        counts = counts[counts > 0]
         ends = np.cumsum(counts)
         return [flat[end - n:end] for n, end in zip(counts, ends) if end <= len(flat)]
     return lists
