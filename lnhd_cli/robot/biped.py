@@ -25,7 +25,9 @@ from pydantic import BaseModel, ConfigDict, Field
 from lnhd_cli import numerics, yamlio
 from lnhd_cli.errors import RobotError, shown_name
 from lnhd_cli.robot.geometry import LEG_JOINTS, SIDES, BipedGeometry
+from lnhd_cli.robot.simulated_urdf import MIN_MASS, light_links
 from lnhd_cli.robot.urdf import Urdf, read_urdf_tree
+from lnhd_cli.robot.xacro_file import expand_xacro, is_xacro
 
 GROUND_TOLERANCE = 0.002  # m: links this close to the lowest point touch the ground
 SOLE_TOLERANCE = 0.001  # m: a foot's points this close to its lowest one are its sole
@@ -147,10 +149,11 @@ def _read(path: str, file: str | None = None, at: tuple = ()) -> str:
 
 
 def _sources(path: str) -> tuple[str, RobotFile | None, dict, str, str]:
-    """(the file's text, its robot file or None, marks, the URDF's path and text)."""
+    """(the file's text, its robot file or None, marks, the URDF's path and text: a xacro
+    file's expanded)."""
     text = _read(path)
     if is_urdf(path, text):
-        return text, None, {}, path, text
+        return text, None, {}, path, expand_xacro(path) if is_xacro(path, text) else text
     spec, marks = _robot_file(text, path)
     urdf = Path(spec.urdf)
     urdf_path = str(urdf if urdf.is_absolute() else Path(path).resolve().parent / urdf)
@@ -163,6 +166,8 @@ def _sources(path: str) -> tuple[str, RobotFile | None, dict, str, str]:
         line, column = yamlio.locate(marks, ("urdf",))
         raise RobotError(f"urdf: {urdf_path} is not a URDF (XML)", file=path, line=line,
                             column=column)
+    if is_xacro(urdf_path, urdf_text):
+        urdf_text = expand_xacro(urdf_path)
     return text, spec, marks, urdf_path, urdf_text
 
 
@@ -257,6 +262,7 @@ def find_robot(tree: Urdf, spec: RobotFile | None, marks: dict, path: str) -> Ro
     geometry = _geometry(legs, chains, frames, closed)
     forces = _forces(tree, geometry, notes)
     _compare_feet(legs, notes)
+    _light_links(tree, notes)
     return Robot(path, tree.path, tree.name, tree, tree.root, legs, held, forces, geometry,
                  closed, tuple(notes))
 
@@ -408,6 +414,18 @@ def _forces(tree: Urdf, geometry: BipedGeometry, notes: list) -> dict[str, float
         notes.append(f"no effort limit for {', '.join(missing)}: {fallback:.1f} N m assumed "
                      f"({TORQUE_PER_KG_M:g} N m per kg of robot and m of leg)")
     return forces
+
+
+def _light_links(tree: Urdf, notes: list) -> None:
+    """Say which links PyBullet is given a mass the URDF does not state (simulated_urdf)."""
+    light = light_links(tree)
+    if tree.root in light:
+        notes.append(f"{tree.root}: the root link has no mass in the URDF, {MIN_MASS:g} kg in "
+                     "the simulation (PyBullet holds a base of mass 0 still in space)")
+    turned = [name for name in light if name != tree.root]
+    if turned:
+        notes.append(f"{', '.join(turned)}: no <inertial> in the URDF, {MIN_MASS:g} kg each in "
+                     "the simulation (a joint turns them)")
 
 
 def _compare_feet(legs: dict, notes: list) -> None:
