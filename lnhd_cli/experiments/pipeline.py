@@ -893,8 +893,8 @@ def _curves_section(m: dict) -> list[str]:
     return ["", "## Learning curves (each held-out task)", "",
             "![learning curves](learning_curves.png)", "",
             "PPO from scratch on the same environment: `python benchmarks/ppo.py` "
-            "(`pip install -e '.[baselines]'`); its figures are in docs/learning.md, "
-            "\"Against residual PPO on the same start\".", ""]
+            "(`pip install -e '.[baselines]'`); its figures are in "
+            "docs/learning.md, \"Against residual PPO on the same start\".", ""]
 
 
 # the report's sections in order, each the metrics -> its Markdown lines
