@@ -106,7 +106,7 @@ def speed_table(paths, bases, programs, rows: int) -> list[str]:
 def step_line(paths, bases, folder: Path, cc, flags) -> str:
     """Microseconds per tick of the shipped controller's lnhd_step, double and float, on the
     ticks of a walk's observations drawn at random (every rule base evaluated each tick)."""
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.biped import load_robot
     from lnhd_cli.robot.scenario import Scenario
 
     scenario = Scenario()
@@ -127,7 +127,7 @@ def step_line(paths, bases, folder: Path, cc, flags) -> str:
 
 
 def size_table(paths, bases, folder: Path, cc, flags) -> list[str]:
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.biped import load_robot
     from lnhd_cli.robot.scenario import Scenario
 
     scenario = Scenario()

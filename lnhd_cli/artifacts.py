@@ -36,7 +36,7 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
-from lnhd_cli.errors import InputError, WorkError, shown_name
+from lnhd_cli.errors import InputError, WorkError, encodable, shown_name
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
 _FD_PATH = re.compile(r"^/(?:dev/fd|proc/self/fd)/(\d+)$")
@@ -319,7 +319,8 @@ def atomic_write(path: str | Path, data: str | bytes) -> None:
 
     A write the system refuses (a full disk, /dev/full) is a :class:`WorkError` naming the path.
     """
-    raw = data.encode("utf-8") if isinstance(data, str) else data
+    # a file name that is not UTF-8 and was not shown_name()d is written as \xNN, not refused
+    raw = encodable(data).encode("utf-8") if isinstance(data, str) else data
     kind, where = classify_output(path)
     try:
         _write(kind, where, raw)
@@ -408,9 +409,11 @@ def write_json(path: str | Path, data) -> None:
 
 
 def write_manifest(out_dir: str | Path, *, command: list[str], inputs: dict[str, str],
-                   outputs: list[str], seed: int | None, walk_seed: int | None = None) -> None:
+                   outputs: list[str], seed: int | None, walk_seed: int | None = None,
+                   perturbation: int | None = None) -> None:
     """manifest.json: command line, versions, seed, SHA-256 of inputs and outputs; with
-    ``walk_seed``, the seed of the walks' sensor noise (``lnhd train``'s scenario seed).
+    ``walk_seed``, the seed of the walks' sensor noise (``lnhd train``'s scenario seed); with
+    ``perturbation``, which perturbed start the walk had (``lnhd simulate --perturb``).
 
     ``inputs`` maps a role to a file path; ``outputs`` are names inside ``out_dir``.
     """
@@ -426,5 +429,7 @@ def write_manifest(out_dir: str | Path, *, command: list[str], inputs: dict[str,
     }
     if walk_seed is not None:
         manifest["walk_seed"] = walk_seed
+    if perturbation is not None:
+        manifest["perturbation"] = perturbation
     write_json(out_dir / "manifest.json", manifest)
 

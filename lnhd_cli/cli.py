@@ -22,7 +22,7 @@ import typer
 from typer.core import TyperGroup
 
 from lnhd_cli import __version__, console, options
-from lnhd_cli.errors import InputError, LnhdError, WorkError
+from lnhd_cli.errors import InputError, LnhdError, WorkError, encodable, shown_name
 from lnhd_cli.learning.learner import DEFAULT_LEARNER, LEARNERS
 from lnhd_cli.robot.channels import CHANNELS, log_columns
 
@@ -34,6 +34,7 @@ class _OneLineUsageErrors(TyperGroup):
 
     def main(self, *args, standalone_mode: bool = True, **kwargs):
         console.guard_streams()
+        console.show_library_warnings()
         usage_error = next(c for c in typer.BadParameter.__mro__ if c.__name__ == "UsageError")
         try:
             code = super().main(*args, standalone_mode=False, **kwargs)
@@ -215,7 +216,7 @@ def _reports_errors(fn):
             raise typer.Exit(0) from None
         except Exception as exc:  # a bug: say so plainly, details with --debug
             _traceback()
-            text = " ".join(str(exc).split())  # one line whatever the exception says
+            text = encodable(" ".join(str(exc).split()))  # one line whatever the exception says
             typer.echo(f"error: internal error: {type(exc).__name__}: {text} "
                        "(run with --debug for the traceback)", err=True)
             raise typer.Exit(1) from None
@@ -416,13 +417,13 @@ def invert(
 # ----------------------------------------------------------------------------- fuse
 def _fusion_parameter_options(command):
     """One option of ``lnhd fuse`` per parameter the fusion operators declare
-    (lnhd_cli/knowledge/fusion.py): ``--NAME``, its help from the declarations; a
+    (lnhd_cli/knowledge/fusion_operators.py): ``--NAME``, its help from the declarations; a
     number, or per-source weights typed as comma-separated numbers. None when not
     typed, so that the operator's own default applies and an option it does not take
     is refused."""
     import inspect
 
-    from lnhd_cli.knowledge.fusion import declared_parameters
+    from lnhd_cli.knowledge.fusion_operators import declared_parameters
 
     added = []
     for name, users in declared_parameters().items():
@@ -458,7 +459,7 @@ def _fusion_messages(report: dict) -> list[str]:
 
 
 def _operator_names() -> str:
-    from lnhd_cli.knowledge.fusion import OPERATORS
+    from lnhd_cli.knowledge.fusion_operators import OPERATORS
 
     return ", ".join(OPERATORS)
 
@@ -493,7 +494,7 @@ def fuse(
     """
     from lnhd_cli.artifacts import atomic_write, check_outputs, write_json
     from lnhd_cli.knowledge.fuse import check_fusion, fuse as fuse_rules, source_labels
-    from lnhd_cli.knowledge.fusion import declared_parameters
+    from lnhd_cli.knowledge.fusion_operators import declared_parameters
 
     check_outputs({"-o": output, "--report": report})
     for name, users in declared_parameters().items():  # per-source weights are typed as text
@@ -540,7 +541,11 @@ def diff(
     labels = tuple("<stdin>" if path == "-" else path for path in (before, after))
     done = diff_rule_bases(a, b, labels)
     console.message(diff_summary(done))
-    atomic_write(output, json.dumps(done, indent=2) + "\n" if as_json else diff_markdown(done))
+    if as_json:
+        atomic_write(output, json.dumps(done, indent=2) + "\n")
+    else:  # the files named as messages name them ('my rules.yaml'); JSON holds them as given
+        atomic_write(output, diff_markdown({**done, "a": shown_name(labels[0]),
+                                            "b": shown_name(labels[1])}))
 
 
 # ----------------------------------------------------------------------------- convert
@@ -643,7 +648,9 @@ def export(
     if controller:
         scene, model = _export_scene(scenario, robot)
         if not given:  # the start lnhd simulate walks on this robot
-            bases, given = _start_for(scene)
+            from lnhd_cli.knowledge.start import start_for
+
+            bases, given = start_for(model)
         done = export_controller(bases, given, model, scene, prefix=prefix, precision=precision)
     else:
         done = export_rules(bases, given, prefix=prefix, precision=precision)
@@ -660,7 +667,7 @@ def export(
 def _export_scene(scenario: Optional[str], robot: Optional[str]):
     """The scenario and robot an exported controller runs at: --scenario's, else lnhd simulate's
     default scenario on --robot (or the shipped biped)."""
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.biped import load_robot
 
     scene = _scenario(scenario)
     if robot is not None:
@@ -670,7 +677,7 @@ def _export_scene(scenario: Optional[str], robot: Optional[str]):
         if not Path(robot).is_file():
             raise InputError(f"--robot: no such file: {robot}")
         scene = scene.model_copy(update={"robot": str(Path(robot).resolve())})
-    return scene, load_robot(scene.robot)
+    return scene, load_robot(scene.robot)  # its gait is not walked here: not checked
 
 
 # ----------------------------------------------------------------------------- robot
@@ -690,12 +697,12 @@ def robot(
 
     Example: lnhd robot robots/urdf/biped.urdf --json
     """
-    from lnhd_cli.robot.legs import describe, describe_text
+    from lnhd_cli.robot.describe import describe, describe_text
 
     if path == "-":
         raise InputError("a robot file names files relative to itself: give its path, not '-'")
     if not Path(path).is_file():
-        raise InputError(f"robot: no such file: {path}")
+        raise InputError(f"robot: no such file: {shown_name(path)}")
     from lnhd_cli.knowledge.start import has_experience
 
     info = describe(path)
@@ -718,18 +725,6 @@ def _scenario(path: Optional[str]):
     return load_scenario(text, name, base)
 
 
-def _start_for(scene) -> tuple[list, List[str]]:
-    """The shipped start for the scenario's robot (rules/start/ on the robot the experience
-    was walked on, rules/start_without_experience/ on any other), scaled to it, and its
-    files (docs/biped.md, "A start for another robot")."""
-    from lnhd_cli.knowledge.start import scaled_for_robot, start_paths
-    from lnhd_cli.robot.legs import load_robot
-
-    robot = load_robot(scene.robot)
-    paths = start_paths(robot)
-    return scaled_for_robot([_load_rules(path)[0] for path in paths], robot), paths
-
-
 @app.command()
 @_reports_errors
 def simulate(
@@ -744,6 +739,9 @@ def simulate(
                                            "a short straight walk on flat ground)."),
     controller: str = typer.Option("fuzzy", "--controller", help="fuzzy, none or demo."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Overrides the scenario's seed."),
+    perturb: int = typer.Option(0, "--perturb", help="Which perturbed start (the spawn pose "
+                                "tilted by about 1e-9 rad, docs/biped.md): walk 0 to 9 to see "
+                                "how far a figure moves."),
     out: str = typer.Option(..., "--out", help="Folder for trajectory.csv, metrics.json, "
                             "zmp.png, manifest.json."),
     record_dd: Optional[str] = typer.Option(None, "--record-dd", help="Write the ticks as a DD "
@@ -765,6 +763,7 @@ def simulate(
     import sys as _sys
 
     from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
+    from lnhd_cli.knowledge.start import start_for
     from lnhd_cli.robot.controllers import make_controller
     from lnhd_cli.robot.simulate import record_logs, summary, walk, write_run
 
@@ -773,20 +772,22 @@ def simulate(
     options.refuse("--rules", f"is used only by --controller fuzzy, not {controller}",
                    when=bool(rules) and controller != "fuzzy")
     options.seed(seed)
+    options.seed(perturb, "--perturb")
     check_outputs({"--record-dd": record_dd, "--record-id": record_id}, folder=out,
                   folder_files=["trajectory.csv", "metrics.json", "zmp.png", "manifest.json"])
     _single_stdin(rules + ([scenario] if scenario else []))
     rule_bases = [_load_rules(path)[0] for path in rules] if rules else None
     scene = _scenario(scenario)
     if controller == "fuzzy" and not rules:  # given rules are walked as given
-        rule_bases, rules = _start_for(scene)
+        rule_bases, rules = start_for(scene.biped)
     control = make_controller(controller, rule_bases, scale=_robot_scale(scene))
     out_dir = check_out_dir(out)
     with console.progress("walking", scene.duration * scene.control_rate) as advance:
-        walker, ticks = walk(scene, control, seed=seed, advance=advance)
+        walker, ticks = walk(scene, control, seed=seed, advance=advance, perturbation=perturb)
     label = {"fuzzy": "fuzzy rules", "none": "no controller", "demo": "demonstrator"}[controller]
     metrics = write_run(out_dir, walker, label, f"ZMP, controller {controller}")
-    source = f"lnhd simulate --controller {controller}, seed {walker.seed}"
+    source = f"lnhd simulate --controller {controller}, seed {walker.seed}" + (
+        f", perturbed start {perturb}" if perturb else "")
     record_logs(ticks, dd=record_dd, id_=record_id, source=source)
     inputs = {"robot": scene.robot}
     if scenario and scenario != "-":
@@ -795,16 +796,15 @@ def simulate(
         if path != "-":
             inputs[f"rules_{k + 1}"] = path
     write_manifest(out_dir, command=["lnhd", *_sys.argv[1:]], inputs=inputs,
-                   outputs=["trajectory.csv", "metrics.json", "zmp.png"], seed=walker.seed)
+                   outputs=["trajectory.csv", "metrics.json", "zmp.png"], seed=walker.seed,
+                   perturbation=perturb)
     console.message(summary(metrics))
     if fail_on_fall and metrics["fell"]:
         raise WorkError(f"the robot fell at {metrics['fall_time_s']:.2f} s: {metrics['fall_reason']}")
 
 
 def _robot_scale(scene) -> tuple[float, float]:
-    from lnhd_cli.robot.legs import load_robot
-
-    return load_robot(scene.robot).scale
+    return scene.biped.scale
 
 
 def _shipped_start() -> List[str]:
@@ -870,6 +870,7 @@ def train(
 
     from lnhd_cli.artifacts import check_out_dir, check_outputs, write_manifest
     from lnhd_cli.knowledge.fuse import source_labels
+    from lnhd_cli.knowledge.start import start_for
     from lnhd_cli.learning.learner import parse_settings
     from lnhd_cli.learning.train import (TRAINING_FILES, TrainingOptions, build_trainer,
                                          earlier_rule_files, rule_file_names, write_training)
@@ -895,12 +896,11 @@ def train(
     evaluation_base = _load_rules(evaluation)[0] if feedback == "fuzzy" else None
     scene = _scenario(scenario)
     if not given:  # given rules are walked as given
-        rule_bases, rules = _start_for(scene)
+        rule_bases, rules = start_for(scene.biped)
     if evaluation_base is not None and not own_evaluation:
         from lnhd_cli.knowledge.start import scaled_evaluation
-        from lnhd_cli.robot.legs import load_robot
 
-        evaluation_base = scaled_evaluation(evaluation_base, load_robot(scene.robot))
+        evaluation_base = scaled_evaluation(evaluation_base, scene.biped)
     evaluations = {"training": scene}
     eval_labels = source_labels(["training"] + list(eval_scenario or []))[1:]
     for label, path in zip(eval_labels, eval_scenario or []):
@@ -916,7 +916,7 @@ def train(
         from lnhd_cli.learning.train import record_kept_walk
 
         record_kept_walk(trainer, record_dd, "stdin" if scenario == "-" else
-                         scenario or "the default scenario")
+                         shown_name(scenario) if scenario else "the default scenario")
     inputs = {f"rules_{k + 1}": p for k, p in enumerate(rules) if p != "-"}
     if evaluation_base is not None and evaluation != "-":
         inputs["evaluation"] = evaluation
@@ -964,8 +964,8 @@ def examples(
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace files there that differ "
                                    "from the shipped ones (default: refuse, write nothing)."),
 ):
-    """Write the shipped rules/, data/, robots/ and sweeps/ into a folder: the README's
-    examples run from there (an installed wheel carries them, but not in your folder).
+    """Write the shipped rules/, data/, robots/ and sweeps/ into a folder: the examples of
+    README.md and docs/ run from there (an installed wheel carries them, but not in your folder).
 
     Example: lnhd examples lnhd-examples
     """
@@ -975,7 +975,7 @@ def examples(
     console.message(f"{written} file{'s' * (written != 1)} written into {folder} "
                     f"({', '.join(f + '/' for f in SHIPPED)})"
                     + (f", {kept} already there" if kept else "")
-                    + f"; run the README's examples from there: cd {folder}")
+                    + f"; run the examples of README.md and docs/ from there: cd {folder}")
 
 
 # ----------------------------------------------------------------------------- pipeline
@@ -1009,7 +1009,7 @@ def pipeline(
 
     from lnhd_cli.artifacts import check_out_dir, recording_writes, write_manifest
     from lnhd_cli.knowledge.start import DEMONSTRATION, EXPERT_SOURCES, experience_logs
-    from lnhd_cli.learning.pipeline import (SEEN, TASK_WALKS, TRAINING, UNSEEN, count_runs,
+    from lnhd_cli.experiments.pipeline import (SEEN, TASK_WALKS, TRAINING, UNSEEN, count_runs,
                                             run_pipeline, scenario_path)
     from lnhd_cli.shipped import shipped_path
 
@@ -1091,7 +1091,7 @@ def sweep(
     import sys as _sys
 
     from lnhd_cli.artifacts import check_outputs, read_text, write_manifest
-    from lnhd_cli.learning.sweep import OUTPUTS, check_run, load_sweep, run_sweep, size
+    from lnhd_cli.experiments.sweep import OUTPUTS, check_run, load_sweep, run_sweep, size
 
     check_run(backend, workers)  # the options first, then the outputs, then the files
     out_dir = check_outputs(folder=out, folder_files=[*OUTPUTS, "manifest.json"])

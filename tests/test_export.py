@@ -294,9 +294,9 @@ def _replay(folder: Path, scenario, rule_bases, sources, robot, precisions=("dou
 @pytest.mark.parametrize("robot_name", ["biped", "kid"])
 def test_the_exported_controller_replays_a_walk_tick_by_tick(tmp_path, robot_name):
     from lnhd_cli.knowledge.start import scaled_for_robot, start_paths
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.biped import load_robot
     from lnhd_cli.robot.scenario import Scenario, load_scenario
-    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS
+    from lnhd_cli.robot.walker import TRAJECTORY_COLUMNS
 
     if robot_name == "biped":
         scenario = Scenario(duration=2.0)
@@ -324,24 +324,25 @@ lnhd: 1
 name: bang-bang
 kind: DR
 inputs:
-  X: {range: [-0.001, 0.001], terms: {N: 'tri(-0.001, -0.001, 0.001)', P: 'tri(-0.001, 0.001, 0.001)'}}
+  foot: {range: [-1, 1], terms: {R: 'tri(-1, -1, 1)', L: 'tri(-1, 1, 1)'}}
 outputs:
   swing: {range: [-0.05, 0.05], terms: {N: 'singleton(-0.05)', P: 'singleton(0.05)'}}
 inference: {defuzzifier: wavg}
 rules:
-  - IF X is N THEN swing is N
-  - IF X is P THEN swing is P
+  - IF foot is R THEN swing is N
+  - IF foot is L THEN swing is P
 """
 
 
 def test_the_exported_controller_bounds_and_rate_limits_as_the_walker(tmp_path):
-    """A controller that asks for 5 cm either way as the ZMP error changes sign: the walker
-    bounds it and the hip shift runs into the rate limit; the C does the same."""
-    from lnhd_cli.robot.legs import load_robot
+    """A controller that asks for 5 cm forward on a step on the left foot and back on the
+    right: the walker bounds it, and where the foot changes the hip shift runs into the rate
+    limit; the C does the same."""
+    from lnhd_cli.robot.biped import load_robot
     from lnhd_cli.robot.scenario import Scenario
-    from lnhd_cli.robot.sim import RATE_LIMIT
+    from lnhd_cli.robot.walker import RATE_LIMIT
 
-    scenario = Scenario(duration=1.5)
+    scenario = Scenario(duration=2.0)
     base = load_rule_base(BANG_BANG, "bang_bang.yaml")
     rows, got, commands, shifts = _replay(tmp_path, scenario, [base], ["bang_bang.yaml"],
                                           load_robot(scenario.robot))
@@ -516,7 +517,7 @@ def test_the_program_of_docs_deploy_compiles_and_steps_the_controller(run, tmp_p
 
 
 def _controller_program(folder: Path):
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.biped import load_robot
     from lnhd_cli.robot.scenario import Scenario
     from lnhd_cli.knowledge.start import start_paths
 
@@ -536,3 +537,18 @@ def test_a_name_the_c_has_of_its_own_is_refused(run, tmp_path):
     assert result.stderr == (f"error: {tmp_path / 'fire.yaml'}: its C name fire makes fire_rules, "
                              "a function the C has of its own: give the export a prefix\n")
     assert run("export", tmp_path / "fire.yaml", "--prefix", "firing", "-o", tmp_path).exit_code == 0
+
+
+def test_an_operator_without_a_c_form_is_refused_at_its_line(run, tmp_path):
+    from lnhd_cli.fuzzy.operators import AGGREGATIONS, Aggregation
+
+    einstein = Aggregation(name="einstein", doc="Einstein sum (x + y) / (1 + xy)",
+                           combine=lambda sets: sets.max(axis=1))  # a new operator (docs/extending.md)
+    (tmp_path / "e.yaml").write_text(BAD_MOM.replace("defuzzifier: mom", "aggregation: einstein"))
+    with AGGREGATIONS.extended(einstein):
+        assert run("check", tmp_path / "e.yaml").exit_code == 0  # lnhd infers with it
+        result = run("export", tmp_path / "e.yaml", "-o", tmp_path)
+    assert result.exit_code == 2
+    assert result.stderr == (
+        f"error: {tmp_path / 'e.yaml'}:9:3: aggregation einstein has no C form in lnhd export (it "
+        "writes max, sum, probsum; lnhd_cli/export/cengine.py)\n")

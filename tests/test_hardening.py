@@ -130,6 +130,19 @@ def test_lines_ending_in_cr_alone_read_as_lines(run):
     assert (bad.exit_code, bad.stderr) == (2, "error: <stdin>:3:2: column DX: 'zz' is not a number\n")
 
 
+def test_the_result_column_never_repeats_a_column_of_the_input(run):
+    rules = ROOT / "rules/sagittal_expert.yaml"
+    for header, named in (("X,DX,swing", "swing_inferred"), ("X,DX,swing,swing_inferred", "swing_inferred_2"),
+                          ("X,DX,swing,swing_inferred,swing_inferred_2", "swing_inferred_3"),
+                          ("X,DX,swing_inferred", "swing")):
+        cells = ",".join(["0"] * len(header.split(",")))
+        result = run("infer", rules, "-", input=f"{header}\n{cells}\n")
+        assert result.exit_code == 0
+        assert result.stdout.splitlines()[0] == f"{header},{named}"
+        assert result.stderr == ("" if named == "swing" else f"warning: <stdin> already has a column "
+                                 f"swing; the result is written as {named}\n")
+
+
 def test_yaml_1_2_numbers_and_plain_words(run, tmp_path):
     text = SAGITTAL.read_text().replace("WITH 1", "WITH 1e-0", 1)
     result = run("check", "-", "--json", input=text)
@@ -179,6 +192,33 @@ def test_closed_or_full_standard_streams_are_one_line_errors_and_data_stays_apar
                 or not seen.startswith(stdout) or (not stdout and seen) or "Traceback" in seen:
             wrong.append(f"{redirect} {args}: exit {done.returncode}, stderr {done.stderr!r}, stdout {seen[:80]!r}")
     assert wrong == []
+
+
+def test_a_walk_with_stdout_and_stderr_closed_writes_all_its_results(tmp_path):
+    (tmp_path / "tiny.yaml").write_text("duration: 0.05\n")
+    line = f"{sys.executable} -m lnhd_cli simulate --controller none --scenario tiny.yaml --out run"
+    # both closed in one run (a walk takes a second): each was an internal error, exit 1
+    done = subprocess.run(f"{line} >&- 2>&-", shell=True, executable="/bin/bash", cwd=tmp_path,
+                          capture_output=True, timeout=60)
+    assert done.returncode == 0  # nothing was asked of either: the messages are dropped
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == [
+        "manifest.json", "metrics.json", "trajectory.csv", "zmp.png"]
+
+
+def test_a_file_name_that_is_not_utf8_shows_escaped_in_messages_and_reports(run, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    name = os.fsdecode(b"\xff.yaml")  # what Python makes of bash's $'\xff.yaml'
+    Path(name).write_bytes(SAGITTAL.read_bytes())
+    Path(os.fsdecode(b"d\xfe.csv")).write_bytes((ROOT / "data/sagittal_dd_synthetic.csv").read_bytes())
+    checked = run("check", name)
+    assert checked.exit_code == 0
+    assert checked.stdout.startswith("'\\xff.yaml': valid DR rule base 'sagittal-balance'")
+    compared = run("diff", name, name)
+    assert compared.exit_code == 0 and compared.stdout.startswith("A: '\\xff.yaml'; B: '\\xff.yaml'.")
+    extracted = run("extract", os.fsdecode(b"d\xfe.csv"), "--schema", name, "-o", "n.yaml")
+    assert extracted.exit_code == 0 and extracted.stderr.startswith("d\\xfe.csv: 400 rows used")
+    missing = run("check", os.fsdecode(b"\xfd.yaml"))
+    assert (missing.exit_code, missing.stderr) == (2, "error: '\\xfd.yaml': no such file: '\\xfd.yaml'\n")
 
 
 def test_quiet_and_debug_may_follow_the_command_name(run):
@@ -304,7 +344,7 @@ def test_random_mutations_of_the_shipped_files_exit_0_or_2_and_write_nothing_on_
 # ----------------------------------------------------------------------------- silent choices, now stated
 def test_hip_shift_commands_that_are_not_finite_are_held_at_0_and_counted():
     from lnhd_cli.robot.scenario import Scenario
-    from lnhd_cli.robot.sim import TRAJECTORY_COLUMNS, Walker
+    from lnhd_cli.robot.walker import TRAJECTORY_COLUMNS, Walker
 
     walker = Walker(Scenario(duration=0.2))
     try:

@@ -113,7 +113,7 @@ def test_explore_every_walk_but_the_last(run, tmp_path):
 
 
 def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path):
-    from lnhd_cli.learning import sweep as sw
+    from lnhd_cli.experiments import sweep as sw
 
     (tmp_path / "short.yaml").write_text("lnhd: 1\nduration: 1.0\ngait: {steps: 2}\n")
     text = ("lnhd: 1\ntrials: 1\ntrain: short.yaml\nevaluate: [short.yaml]\n"
@@ -129,6 +129,24 @@ def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path)
                                 ("learner: {sigmo: 1}", "5:11", "learner.sigmo: unknown field"),
                                 ("learner: {anchor_best: 2}", "5:11",
                                  "learner.anchor_best: expected true or false, got 2")):
+        path = tmp_path / "sweep.yaml"
+        path.write_text(text.replace("learner: {sigma0: 0.003, step: 0.25}", bad))
+        result = run("sweep", path, "--out", tmp_path / "out")
+        assert (result.exit_code, result.stderr) == (2, f"error: {path}:{where}: {message}\n")
+    # a learner chosen by name, with its settings under settings:, as lnhd train --learner --set
+    named = sw.load_sweep(text.replace("learner: {sigma0: 0.003, step: 0.25}",
+                                       "learner: fixed"), "s.yaml", tmp_path)
+    assert {(job.learner_name, job.learner) for job in sw.jobs(named)} == {("fixed", None)}
+    garic = sw.load_sweep(text.replace("learner: {sigma0: 0.003, step: 0.25}",
+                                       "learner: garic\nsettings: {sigma0: 0.004}"), "s.yaml", tmp_path)
+    assert {(job.learner_name, job.learner["sigma0"]) for job in sw.jobs(garic)} == {("garic", 0.004)}
+    assert next(sw.jobs(garic)).fingerprint != next(sw.jobs(plan)).fingerprint
+    for bad, where, message in (("learner: cma", "5:1", "learner: must be garic or fixed, not 'cma'"),
+                                ("learner: garic\nsettings: {sigmo: 1}", "6:12",
+                                 "settings.sigmo: unknown field"),
+                                ("learner: {sigma0: 0.1}\nsettings: {step: 1}", "6:1",
+                                 "settings: give the learner's settings here or as a mapping "
+                                 "under learner:, not both")):
         path = tmp_path / "sweep.yaml"
         path.write_text(text.replace("learner: {sigma0: 0.003, step: 0.25}", bad))
         result = run("sweep", path, "--out", tmp_path / "out")

@@ -137,7 +137,8 @@ MALFORMED = [
     ('<robot><link name="a"><collision><geometry><box size="1 1"/></geometry></collision></link>'
      '</robot>', "robot {path}: link a: box size '1 1' is not 3 numbers"),
     ('<robot><link name="a"><collision><geometry><mesh filename="none.stl"/></geometry>'
-     '</collision></link></robot>', "robot {path}: link a: mesh none.stl not found"),
+     '</collision></link></robot>', "robot {path}: link a: mesh none.stl not found: no file "
+                                    "{folder}/none.stl"),
     ('<robot><link name="a"><collision><geometry><box size="1 1 1"/></geometry></collision>'
      '</link></robot>', "robot {path}: the lowest link at the zero pose, a, is fixed to the "
                         "trunk: no leg reaches the ground"),
@@ -149,7 +150,8 @@ def test_no_urdf_of_any_shape_is_an_internal_error(run, tmp_path, text, message)
     path = tmp_path / "robot.urdf"
     path.write_text(text)
     result = run("robot", path)
-    assert (result.exit_code, result.stderr) == (2, f"error: {message.format(path=path)}\n")
+    assert (result.exit_code, result.stderr) == (
+        2, f"error: {message.format(path=path, folder=tmp_path.resolve())}\n")
 
 
 def _small_robot(folder, **changes):
@@ -218,8 +220,8 @@ def test_a_robot_file_may_name_every_role(run, tmp_path):
 def test_each_legs_ik_matches_pybullets_forward_kinematics(name):
     from lnhd_cli.robot.bullet import pybullet
     from lnhd_cli.robot.ik import solvers
-    from lnhd_cli.robot.legs import load_robot
-    from lnhd_cli.robot.model import rot_x, rot_y
+    from lnhd_cli.robot.biped import load_robot
+    from lnhd_cli.robot.geometry import rot_x, rot_y
 
     robot = load_robot(ROBOTS / name)
     solve = solvers(robot)
@@ -288,9 +290,32 @@ def test_train_on_another_robot_starts_from_rules_scaled_to_its_sole(run, tmp_pa
         [r.dob for r in load_rule_base((ROOT / "rules/start/sagittal_phase.yaml").read_text()).rules]
 
 
+def test_a_channel_registered_in_metres_is_scaled_on_another_robot():
+    """What a start for another robot scales comes from the channel registry: a new channel
+    in metres (or m s) joins its plane's factor, a pure number does not."""
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.knowledge.start import scaled_for_robot
+    from lnhd_cli.robot.biped import load_robot
+    from lnhd_cli.robot.channels import CHANNELS, Channel
+
+    text = ("lnhd: 1\nname: lateral\nkind: DR\ninputs:\n  Z: {range: [-0.02, 0.02], terms: [N, P]}\n"
+            "  W: {range: [-1, 1], terms: [N, P]}\noutputs:\n  sway: {range: [-0.01, 0.01], "
+            "terms: [N, P]}\nrules:\n  - {if: {Z: N, W: N}, then: P}\n")
+    kid = load_robot(ROBOTS / "kid.urdf")
+    extra = [Channel("Z", "m", -1.0, 1.0, "a lateral length", read=lambda obs: 0.0, plane="frontal"),
+             Channel("W", "", -1.0, 1.0, "a pure number", read=lambda obs: 0.0, plane="frontal")]
+    with CHANNELS.extended(*extra):
+        assert "Z" in CHANNELS.lengths("frontal") and "W" not in CHANNELS.lengths("frontal")
+        (scaled,) = scaled_for_robot([load_rule_base(text)], kid)
+    factor = kid.scale[1]
+    assert scaled.inputs["Z"].range == pytest.approx((-0.02 * factor, 0.02 * factor))
+    assert scaled.inputs["W"].range == (-1.0, 1.0)
+    assert scaled.output.range == pytest.approx((-0.01 * factor, 0.01 * factor))
+
+
 def test_the_start_with_experience_is_the_shipped_bipeds_and_its_copies(tmp_path):
     from lnhd_cli.knowledge.start import has_experience, start_paths
-    from lnhd_cli.robot.legs import load_robot
+    from lnhd_cli.robot.biped import load_robot
 
     copy = tmp_path / "my_biped.urdf"  # as lnhd examples copies it
     copy.write_bytes(SHIPPED.read_bytes())
@@ -305,8 +330,8 @@ def test_the_start_with_experience_is_the_shipped_bipeds_and_its_copies(tmp_path
 
 
 def test_a_robot_file_travels_to_a_sweep_point_with_its_urdf(tmp_path):
-    from lnhd_cli.learning.sweep.point import _robots_here
-    from lnhd_cli.robot.legs import load_robot, robot_texts
+    from lnhd_cli.experiments.sweep.point import _robots_here
+    from lnhd_cli.robot.biped import load_robot, robot_texts
 
     texts = robot_texts(str(ROBOTS / "reach.yaml"))
     assert sorted(texts) == [str(ROBOTS / "reach.urdf"), str(ROBOTS / "reach.yaml")]

@@ -14,12 +14,17 @@ from __future__ import annotations
 
 from lnhd_cli.export.ctext import Real
 from lnhd_cli.fuzzy import engine as lnhd_engine
+from lnhd_cli.fuzzy import operators as lnhd_operators
 
 # the engine's thresholds; in single precision a tie is within a few float steps, not 1e-9
 NEGLIGIBLE = lnhd_engine._NEGLIGIBLE
 EMPTY_AREA = lnhd_engine._EMPTY_AREA
-AT_TOP = {"double": lnhd_engine._AT_TOP, "float": 1.0 - 1e-6}
-HALF = {"double": lnhd_engine._HALF, "float": 0.5 * (1.0 - 1e-5)}
+AT_TOP = {"double": lnhd_operators._AT_TOP, "float": 1.0 - 1e-6}
+HALF = {"double": lnhd_operators._HALF, "float": 0.5 * (1.0 - 1e-5)}
+# the operators of lnhd_cli.fuzzy.operators' registries the C below computes, by their key
+OPERATORS = {"and": ("min", "prod", "lukasiewicz"), "implication": ("min", "prod"),
+             "aggregation": ("max", "sum", "probsum"),
+             "defuzzifier": ("centroid", "bisector", "mom", "som", "lom", "wavg")}
 
 # the aggregated membership at a grid point from the fired (term, level) pairs
 AGGREGATIONS = ("max", "sum", "probsum")

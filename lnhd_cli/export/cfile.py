@@ -84,7 +84,7 @@ def source_text(name: str, provenance: list[str], bases: list[RuleBaseC], real: 
     aggregations = sorted({b.aggregation for b in sampled})  # the fast centroids in double
     helpers = set().union(*(b.helpers for b in used))
     engine = engine_source(
-        real, ands={b.engine.and_norm for b in used}, wavg=any(not b.grid for b in used),
+        real, ands={b.inference.and_ for b in used}, wavg=any(not b.grid for b in used),
         linear=any(b.linear for b in used), fires={b.fire for b in sampled},
         aggregations=aggregations, defuzzifiers={b.defuzzifier for b in sampled},
         clips={b.clip for b in used if b.clip}) if used else ""

@@ -8,7 +8,7 @@ and the hip shift the IK then moves the trunk by, as ``lnhd_cli`` computes it:
 2. every balance rule base on the channels it names, mirrored on steps on the right foot
    where its output says ``mirror: foot``; the outputs driving one plane add, a rule base
    where no rule fires gives 0 (``FuzzyController``);
-3. what ``Walker.step`` does with that command (lnhd_cli/robot/sim.py): a command that is
+3. what ``Walker.step`` does with that command (lnhd_cli/robot/walker.py): a command that is
    not finite is held at 0; each plane is bounded to +-``MAX_SHIFT`` scaled to the robot's
    sole (``shift_bounds``); the hip shift follows it through the first-order lag
    ``SHIFT_LAG``, each physics step of the tick moving it at most ``RATE_LIMIT`` (scaled
@@ -36,7 +36,7 @@ CHANNEL_C = {"X": "observation->x", "DX": "observation->dx", "Y": "observation->
 def timing(scenario) -> dict:
     """The walker's numbers for a scenario: its tick, physics step, steps per tick, the lag's
     share per step (``Walker``: dt / SHIFT_LAG)."""
-    from lnhd_cli.robot.sim import SHIFT_LAG
+    from lnhd_cli.robot.walker import SHIFT_LAG
 
     dt = scenario.physics.timestep
     substeps = max(1, int(round(1.0 / (scenario.control_rate * dt))))
@@ -47,7 +47,7 @@ def timing(scenario) -> dict:
 def bounds(robot, dt: float) -> dict:
     """The bounds ``Walker`` puts on the hip shifts of ``robot``: each plane's bound (m) and
     largest move per physics step of ``dt`` s."""
-    from lnhd_cli.robot.sim import RATE_LIMIT, shift_bounds
+    from lnhd_cli.robot.walker import RATE_LIMIT, shift_bounds
 
     scale = robot.scale
     rate = (RATE_LIMIT * scale[0], RATE_LIMIT * scale[1])
@@ -67,7 +67,7 @@ def _check_channels(base: RuleBase) -> Wiring:
 def export_controller(rule_bases: list[RuleBase], sources: list[str], robot, scenario, *,
                       prefix: str | None = None, precision: str = "double") -> CExport:
     """The controller of ``rule_bases`` (read from ``sources``) on ``robot`` (a
-    :class:`~lnhd_cli.robot.legs.Robot`) at the rates of ``scenario``: PREFIX.c and PREFIX.h
+    :class:`~lnhd_cli.robot.biped.Robot`) at the rates of ``scenario``: PREFIX.c and PREFIX.h
     with ``PREFIX_step``, ``PREFIX_init`` and each rule base's ``PREFIX_STEM_eval``."""
     from lnhd_cli.errors import InputError
 

@@ -17,7 +17,7 @@ import numpy as np
 
 from lnhd_cli.errors import WorkError
 from lnhd_cli.export import cshapes
-from lnhd_cli.export.cengine import EMPTY_AREA, aggregation_key
+from lnhd_cli.export.cengine import EMPTY_AREA, OPERATORS, aggregation_key
 from lnhd_cli.export.ctext import Real, block, comment, identifier, integers
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.numbers import format_number
@@ -51,29 +51,44 @@ class RuleBaseC:
     helpers: set[str] = field(default_factory=set)  # the membership helpers it calls
 
     def __post_init__(self):
+        self.inference = self.rule_base.inference
+        self._check_operators()
         self.engine = Engine(self.rule_base)
-        if self.real.single and self.engine.defuzzifier in JUMPING:
+        if self.real.single and self.inference.defuzzifier in JUMPING:
             raise self.rule_base.error(
-                f"defuzzifier {self.engine.defuzzifier} in single precision: it picks grid points "
+                f"defuzzifier {self.inference.defuzzifier} in single precision: it picks grid points "
                 "by ties lnhd decides to 1e-9 and a float to 1e-7, so its output would jump a grid "
                 "step where lnhd's does not; export it in double", ("inference", "defuzzifier"))
         self.parameters = _parameter_names(self.rule_base.input_names)
         self._tables: list[str] = []
         self._memberships = self._membership_lines()
 
+    def _check_operators(self) -> None:
+        """A located error for an operator of the registries (lnhd_cli/fuzzy/operators.py)
+        that the C has no form of (one registered after these were written)."""
+        chosen = {"and": self.inference.and_, "implication": self.inference.implication,
+                  "aggregation": self.inference.aggregation,
+                  "defuzzifier": self.inference.defuzzifier}
+        for key, name in chosen.items():
+            if name not in OPERATORS[key]:
+                raise self.rule_base.error(
+                    f"{key} {name} has no C form in lnhd export (it writes "
+                    f"{', '.join(OPERATORS[key])}; lnhd_cli/export/cengine.py)", ("inference", key))
+
     # ----- what the shared engine must provide
     @property
     def grid(self) -> bool:
         """Sampled on the output grid (every defuzzifier but wavg)."""
-        return self.engine.defuzzifier != "wavg"
+        return self.inference.defuzzifier != "wavg"
 
     @property
     def fire(self) -> str:
         """How its output terms fire: per term by max or sum, or rule by rule."""
         e = self.engine
-        if e.aggregation == "max":
+        if self.inference.aggregation == "max":
             return "max"
-        return "sum" if e.aggregation == "sum" and e.implication == "prod" else "rule"
+        return "sum" if self.inference.aggregation == "sum" and self.inference.implication == "prod" \
+            else "rule"
 
     @property
     def clip(self) -> str | None:
@@ -82,15 +97,15 @@ class RuleBaseC:
         e = self.engine
         if self.real.single or e._fast is None:
             return None
-        return e.aggregation
+        return self.inference.aggregation
 
     @property
     def aggregation(self) -> str:
-        return aggregation_key(self.engine.aggregation, self.engine.implication)
+        return aggregation_key(self.inference.aggregation, self.inference.implication)
 
     @property
     def defuzzifier(self) -> str:
-        kind = self.engine.defuzzifier
+        kind = self.inference.defuzzifier
         return "maximum" if kind in ("mom", "som", "lom") else kind
 
     @property
@@ -242,7 +257,7 @@ class RuleBaseC:
             lines.append(f"    x[{i}] = clip({p}, {real.literal(real.value(lo))}, "
                          f"{real.literal(real.value(hi))});")
         lines += [f"    {sym}_memberships(x, mu);",
-                  f"    strengths_{e.and_norm}(&{sym}_rules, mu, s);"]
+                  f"    strengths_{self.inference.and_}(&{sym}_rules, mu, s);"]
         lines += self._output_lines()
         return f"{self.signature()}\n{{\n" + "\n".join(lines) + "\n}\n"
 
@@ -257,8 +272,8 @@ class RuleBaseC:
             return [f"    return centroid_tables_{self.clip}(&{sym}_tables, &{sym}_rules, s);"]
         fire = {"max": "fire_max", "sum": "fire_sum", "rule": "fire_rules"}[self.fire]
         call = {"mom": "maximum(&{g}, &f, 0)", "som": "maximum(&{g}, &f, 1)",
-                "lom": "maximum(&{g}, &f, 2)"}.get(self.engine.defuzzifier,
-                                                    f"{self.engine.defuzzifier}(&{{g}}, &f)")
+                "lom": "maximum(&{g}, &f, 2)"}.get(self.inference.defuzzifier,
+                                                    f"{self.inference.defuzzifier}(&{{g}}, &f)")
         return [f"    {fire}(&{sym}_rules, s, &f);",
                 f"    return {call.format(g=f'{sym}_grid')};"]
 

@@ -3,13 +3,16 @@
 Every membership function and every fuzzy datum is a :class:`FuzzyNumber`:
 parsed here, evaluated on numpy arrays, compared here by possibility. Rule files
 and CSV cells both go through :func:`parse_fuzzy_number`. Each shape is one
-class in :mod:`lnhd_cli.fuzzy.shapes`, registered in :data:`SHAPES`.
+class in :mod:`lnhd_cli.fuzzy.shapes`, registered in :data:`SHAPES` when that module is
+imported, which the package :mod:`lnhd_cli.fuzzy` does as it is imported: importing any of
+its modules registers every shape (and this module imports none of them).
 """
 
 from __future__ import annotations
 
 import math
 import re
+import sys
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -68,6 +71,9 @@ def format_number(value: float) -> str:
     return text
 
 
+# what a message says of a difference (a width) that no float holds
+OVERFLOWS = f"overflows (is beyond the largest float, {sys.float_info.max:.2g})".replace("e+", "e")
+
 SHAPES: dict[str, type["FuzzyNumber"]] = {}  # notation name -> class, in registration order
 
 
@@ -89,6 +95,9 @@ class FuzzyNumber:
     arity: ClassVar[int | None] = None  # parameters in the notation (None: the class checks)
     signature: ClassVar[str] = ""  # the parameters' names, as in tri(a, b, c)
     term: ClassVar[bool] = True  # may be a term of a rule file (False: a datum in a CSV cell only)
+    # a datum that is the closed interval [params[0], params[-1]] (a number: one point), which a
+    # log holds as its two bounds rather than as a fuzzy set
+    interval_datum: ClassVar[bool] = False
     piecewise: ClassVar[bool] = False  # straight between its breakpoints
     fll: ClassVar[str | None] = None  # fuzzylite's name of the shape (FLL term type)
     fis: ClassVar[str | None] = None  # MATLAB's name of the shape (.fis membership function)
@@ -120,7 +129,24 @@ class FuzzyNumber:
             raise FuzzyNumberError(f"{self.kind} takes {self.arity} numbers, got {len(self.params)}")
         if not all(math.isfinite(v) for v in self.params):
             raise FuzzyNumberError(f"{self.kind}: parameters must be finite numbers")
+        self._check_width()
         self.validate()
+
+    def _check_width(self) -> None:
+        """A FuzzyNumberError if the distance between two of its places overflows a float
+        (``tri(-1e308, 0, 1e308)``): memberships and centres are computed from such
+        differences, which would be infinite, and a membership silently 0 or NaN."""
+        places = list(self._places()) if self.locations is not None else []
+        if len(places) < 2:
+            return
+        low = min(places, key=lambda k: self.params[k])
+        high = max(places, key=lambda k: self.params[k])
+        if math.isfinite(self.params[high] - self.params[low]):
+            return
+        names = [name.strip() for name in self.signature.split(",")]
+        what = (f"{names[high]} - {names[low]}" if len(names) == len(self.params)
+                and "..." not in names else "from its lowest to its highest place")
+        raise FuzzyNumberError(f"{self}: its width {what} {OVERFLOWS}")
 
     def validate(self) -> None:
         """Raise :class:`FuzzyNumberError` if the parameters do not make this shape."""
@@ -496,6 +522,3 @@ def interval_possibility(low: np.ndarray, high: np.ndarray, term: FuzzyNumber) -
     """Vectorized possibility of closed intervals [low, high] with a term: its highest
     membership on each (:meth:`FuzzyNumber.sup_between`)."""
     return term.sup_between(low, high)
-
-
-from lnhd_cli.fuzzy import shapes as _shapes  # noqa: E402,F401  (registers every shape class)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from lnhd_cli.errors import MismatchError
+from lnhd_cli.errors import MismatchError, shown_name
 from lnhd_cli.fuzzy.rulebase import RuleBase, condition_text
 from lnhd_cli.knowledge.fuse import check_same_variables
 
@@ -152,6 +152,7 @@ def learning_diff(parts: list[tuple[str, RuleBase, RuleBase]]) -> str:
              "Per rule: the consequent in the start (A) and after learning (B), its value "
              "(the term's centre) and DOB; `lnhd diff START LEARNED` prints the same.", ""]
     for title, start, learned in parts:
-        lines += [f"## {title}", "", diff_markdown(diff_rule_bases(start, learned,
-                                                                   ("start", title)))]
+        shown = shown_name(title)  # a rule file's name
+        lines += [f"## {shown}", "",
+                  diff_markdown(diff_rule_bases(start, learned, ("start", shown)))]
     return "\n".join(lines)

@@ -16,7 +16,7 @@ and ``lnhd schema`` all read it. The shipped channels:
 | ``IX``, ``IY`` | leaky integrals of X and Y, time constant ``INTEGRAL_TIME`` (1 s), m s |
 
 A channel is computed at every control tick from the walker's
-:class:`~lnhd_cli.robot.sim.Observation`. A channel that keeps state over a
+:class:`~lnhd_cli.robot.walker.Observation`. A channel that keeps state over a
 walk (a leaky integral, a filter) gives a ``start`` that makes a fresh reader at
 the start of every walk; the reader then sees every tick of that walk in order.
 Adding a channel is one :class:`Channel` in ``_SHIPPED`` below; docs/extending.md
@@ -77,6 +77,12 @@ class Channel:
             raise ValueError(f"channel {self.name}: plane must be sagittal, frontal or None")
         if not self.low < self.high:
             raise ValueError(f"channel {self.name}: low must be below high")
+
+    @property
+    def a_length(self) -> bool:
+        """Is it a length (its unit metres, times or over something: m, m s, m/s)? A start
+        for another robot scales it with the plane's sole (knowledge/start.py)."""
+        return self.unit.split(" ")[0].split("/")[0] == "m"
 
     def reader(self) -> Reader:
         """A reader for one walk: ``read`` itself, or a fresh one from ``start``."""
@@ -148,6 +154,13 @@ class ChannelRegistry(Mapping):
     def index(self, name: str) -> int:
         """The place of channel ``name`` in the observation vector."""
         return self.names.index(name)
+
+    def lengths(self, plane: str) -> tuple[str, ...]:
+        """The names in metres of ``plane``: its channels that are lengths
+        (:attr:`Channel.a_length`) and its output (a hip shift in m)."""
+        outputs = tuple(out for out, p in PLANE_OUTPUTS.items() if p == plane)
+        return tuple(name for name, c in self._channels.items()
+                     if c.plane == plane and c.a_length) + outputs
 
     @property
     def mirrored(self) -> tuple[str, ...]:

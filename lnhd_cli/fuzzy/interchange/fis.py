@@ -12,19 +12,26 @@ from __future__ import annotations
 import math
 import re
 
-from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention
-from lnhd_cli.fuzzy.interchange import (Header, Source, assemble, header_comment, locate,
-                                        parse_header_comment, uncovered_warning)
-from lnhd_cli.fuzzy.interchange import number as _foreign_number
+from lnhd_cli.errors import FuzzyNumberError, RuleBaseError, mention, shown_name
+from lnhd_cli.fuzzy.interchange.source import (Header, Source, assemble, header_comment, locate,
+                                               operator_names, parse_header_comment,
+                                               uncovered_warning)
+from lnhd_cli.fuzzy.interchange.source import number as _foreign_number
 from lnhd_cli.fuzzy.numbers import SHAPES, FuzzyNumber, format_number
-from lnhd_cli.fuzzy.rulebase import Rule, Variable
+from lnhd_cli.fuzzy.operators import AGGREGATIONS, AND_NORMS, DEFUZZIFIERS, IMPLICATIONS
+from lnhd_cli.fuzzy.rulebase import Rule, Variable, check_range
 
 MATLAB_DEFAULT_POINTS = 101  # evalfis' number of output samples when none is given
 
-_AND = {"min": "min", "prod": "prod"}
-_IMPLICATION = {"min": "min", "prod": "prod"}
-_AGGREGATION = {"max": "max", "probor": "probsum", "sum": "sum"}
-_DEFUZZ = {"centroid": "centroid", "bisector": "bisector", "mom": "mom", "som": "som", "lom": "lom"}
+# MATLAB's method names -> lnhd's operators (live views of the registries)
+_AND = AND_NORMS.named_in("fis")
+_IMPLICATION = IMPLICATIONS.named_in("fis")
+_AGGREGATION = AGGREGATIONS.named_in("fis")
+_DEFUZZ = DEFUZZIFIERS.named_in("fis", lambda d: not d.reads_centres)  # Mamdani
+_SUGENO_DEFUZZ = DEFUZZIFIERS.named_in("fis", lambda d: d.reads_centres)
+# what MATLAB calls each inference setting, for what it has no name for
+_METHODS = {"and": "MATLAB AndMethod", "implication": "MATLAB ImpMethod",
+            "aggregation": "MATLAB AggMethod", "defuzzifier": "MATLAB DefuzzMethod"}
 _NAME = re.compile(r"^[^\s=':,\[\]%#]+$")  # what Octave's reader can split back out of an MF line
 
 
@@ -154,6 +161,10 @@ def _variable(lines: _Lines, section: str, number: int, body, sugeno_output: boo
     if len(bounds) != 2 or not bounds[0] < bounds[1]:
         raise lines.error("Range must be [min max] with min < max", *keys["Range"][1:])
     lo, hi = bounds
+    try:
+        check_range(name, lo, hi, path=())  # and a width that is a float
+    except RuleBaseError as exc:
+        raise lines.error(exc.message, *keys["Range"][1:]) from None
     count = _number(lines, _required(lines, keys, "NumMFs", section, number), integer=True)
     if count != len(mf_lines):
         raise lines.error(f"NumMFs={count}, but {len(mf_lines)} MF lines follow", *keys["NumMFs"][1:])
@@ -245,7 +256,7 @@ def _methods(lines: _Lines, system: dict, sys_line: int, sugeno: bool, marks: di
              "or": _string(lines, system["OrMethod"]).lower() if "OrMethod" in system else "max"}
     if sugeno:
         # wavg uses neither implication nor aggregation (AggMethod: _sugeno_aggregation)
-        return {**found, "defuzzifier": method("DefuzzMethod", {"wtaver": "wavg"}),
+        return {**found, "defuzzifier": method("DefuzzMethod", _SUGENO_DEFUZZ),
                 "implication": "min", "aggregation": "max"}
     return {**found, "implication": method("ImpMethod", _IMPLICATION),
             "aggregation": method("AggMethod", _AGGREGATION),
@@ -257,16 +268,17 @@ def _sugeno_aggregation(lines: _Lines, item: tuple, rules: list[Rule], output: V
     first combines the rules that give the same output value by AggMethod, lnhd averages
     over all rules. Only rules that share a value are affected."""
     method = _string(lines, item)
-    if method.lower() == "sum":
+    named = _AGGREGATION.get(method.lower())
+    if named is not None and AGGREGATIONS[named].additive:  # lnhd's average over every rule
         return []
-    def value(rule):  # a constant is its value; another output its term
+    def value(rule):  # a constant (a point) is its value; a function of the inputs its term
         term = output.terms[rule.consequent]
-        return term.params[0] if term.kind == "singleton" else rule.consequent
+        return term.params[0] if term.is_point else rule.consequent
     values = [value(rule) for rule in rules]
     sharing = sum(1 for v in values if values.count(v) > 1)
     if not sharing:
         return []
-    return [f"{lines.file}:{item[1]}: AggMethod '{method}': lnhd averages over all rules, as "
+    return [f"{shown_name(lines.file)}:{item[1]}: AggMethod '{method}': lnhd averages over all rules, as "
             f"MATLAB documents wtaver; Octave's fuzzy-logic-toolkit first combines the rules that "
             f"give the same output by {method} ({sharing} of the {len(rules)} rules share an output "
             "with another), so its evalfis differs from lnhd's"]
@@ -367,7 +379,7 @@ def _rules(lines, raw, number, names, inputs, output, n_out, chosen, or_method, 
     out_terms = output.term_names
     if consequent[0] == 0:  # concludes nothing about this output: no part in its inference
         if n_out == 1:
-            warnings.append(f"{lines.file}:{number}: the rule concludes nothing (consequent 0): left out")
+            warnings.append(f"{shown_name(lines.file)}:{number}: the rule concludes nothing (consequent 0): left out")
         return []
     if consequent[0] > len(out_terms):
         raise lines.error(f"consequent {consequent[0]}: {output.name} has {len(out_terms)} terms",
@@ -385,7 +397,8 @@ def _rules(lines, raw, number, names, inputs, output, n_out, chosen, or_method, 
     if connection == 1 or len(clauses) == 1:
         return [Rule(antecedent=clauses, consequent=then, dob=weight)]
     # OR: with max as OR and max aggregation, "A or B then C" infers as "A then C" and "B then C"
-    if or_method == "max" and aggregation == "max" and defuzz != "wavg":
+    if (or_method == "max" and AGGREGATIONS[aggregation].union
+            and not DEFUZZIFIERS[defuzz].reads_centres):
         return [Rule(antecedent={name: term}, consequent=then, dob=weight)
                 for name, term in clauses.items()]
     raise lines.error("an OR rule converts only with OrMethod 'max', AggMethod 'max' and a "
@@ -399,10 +412,10 @@ def write_fis(source: Source) -> tuple[str, list[str]]:
     rb = source.rule_base
     inf = rb.inference
     warnings = []
-    wavg = inf.defuzzifier == "wavg"
-    if inf.and_ == "lukasiewicz":
-        raise source.error("and: lukasiewicz has no MATLAB AndMethod: use min or prod",
-                           ("inference", "and"))
+    sugeno = DEFUZZIFIERS[inf.defuzzifier].reads_centres  # a Sugeno system of constant outputs
+    # a Sugeno system has neither implication nor aggregation (what it writes is not read)
+    names = operator_names(source, "fis", {k: v for k, v in _METHODS.items()
+                                           if not sugeno or k in ("and", "defuzzifier")})
     for where, var in [*(("inputs", v) for v in rb.inputs.values()), ("outputs", rb.output)]:
         if not _NAME.match(var.name):
             raise source.error(f"{var.name}: a .fis variable name is one word without = ' : , [ ]",
@@ -420,21 +433,20 @@ def write_fis(source: Source) -> tuple[str, list[str]]:
             warnings.append(caveat)
     out = [f"% {header_comment(rb)}", "[System]",
            f"Name='{re.sub(r'[^A-Za-z0-9_.-]', '_', rb.name)}'",
-           f"Type='{'sugeno' if wavg else 'mamdani'}'", "Version=2.0",
+           f"Type='{'sugeno' if sugeno else 'mamdani'}'", "Version=2.0",
            f"NumInputs={len(rb.inputs)}", "NumOutputs=1", f"NumRules={len(rb.rules)}",
-           f"AndMethod='{inf.and_}'", "OrMethod='max'"]
-    if wavg:
-        out += ["ImpMethod='prod'", "AggMethod='sum'", "DefuzzMethod='wtaver'"]
+           f"AndMethod='{names['and']}'", "OrMethod='max'"]
+    if sugeno:
+        out += ["ImpMethod='prod'", "AggMethod='sum'", f"DefuzzMethod='{names['defuzzifier']}'"]
     else:
-        aggregation = {"max": "max", "probsum": "probor", "sum": "sum"}[inf.aggregation]
-        out += [f"ImpMethod='{inf.implication}'", f"AggMethod='{aggregation}'",
-                f"DefuzzMethod='{inf.defuzzifier}'"]
+        out += [f"ImpMethod='{names['implication']}'", f"AggMethod='{names['aggregation']}'",
+                f"DefuzzMethod='{names['defuzzifier']}'"]
         if inf.resolution != MATLAB_DEFAULT_POINTS:
             warnings.append(f"resolution {inf.resolution}: MATLAB and Octave sample the output at "
                             f"{MATLAB_DEFAULT_POINTS} points unless evalfis is given {inf.resolution}")
     for k, var in enumerate(rb.inputs.values(), start=1):
         out += ["", f"[Input{k}]", *_variable_lines(source, "inputs", var, False)]
-    out += ["", "[Output1]", *_variable_lines(source, "outputs", rb.output, wavg), "", "[Rules]"]
+    out += ["", "[Output1]", *_variable_lines(source, "outputs", rb.output, sugeno), "", "[Rules]"]
     names = rb.input_names
     for rule in rb.rules:
         antecedent = " ".join(str(rb.inputs[n].term_names.index(rule.antecedent[n]) + 1)
@@ -462,7 +474,7 @@ def _mf(source: Source, term: FuzzyNumber, lo: float, hi: float, constant: bool,
     def vector(kind, values):
         return f"'{kind}',[{' '.join(format_number(v) for v in values)}]"
 
-    if constant and not term.depends_on_inputs:  # wavg reads only each term's centre
+    if constant and not term.depends_on_inputs:  # a Sugeno output is read at its centre only
         return vector("constant", [term.centre(lo, hi)])
     try:
         return vector(*term.to_fis(lo, hi))

@@ -29,20 +29,27 @@ from pathlib import Path
 
 import numpy as np
 
-from lnhd_cli.errors import ScenarioError, SimulationError
+from lnhd_cli.errors import RobotError, ScenarioError, SimulationError
 from lnhd_cli.robot import zmp as zmp_tools
-from lnhd_cli.robot.bullet import pybullet
-from lnhd_cli.robot.gait import SETTLE, GaitPlan, check_gait, plan_gait
+from lnhd_cli.robot.bullet import (c_output_captured, c_output_summary, pybullet,
+                                   report_c_output)
+from lnhd_cli.robot.gait import SETTLE, GaitPlan, plan_gait
 from lnhd_cli.robot.ik import solvers
-from lnhd_cli.robot.legs import load_robot
-from lnhd_cli.robot.model import SIDES, rot_y
+from lnhd_cli.robot.geometry import SIDES, rot_y
 from lnhd_cli.robot.scenario import Scenario
+from lnhd_cli.robot.simulated_urdf import simulated_text
 
 MAX_SHIFT = 0.02  # m, hard bound of a balance hip shift
 RATE_LIMIT = 0.15  # m/s, fastest change of a hip shift
 SHIFT_LAG = 0.2  # s, time constant with which the hip shift follows its command
 FALL_TILT = 0.6  # rad of trunk roll or pitch
 FALL_HEIGHT = 0.5  # of the standing trunk height: the trunk centre below this has fallen
+# Every walk starts from a perturbed pose (Walker(perturbation=K), K = 0 by default): rolled
+# and pitched by angles drawn with this standard deviation (rad), the soles some 1e-10 m out
+# of level, far below any sensor's noise. The exact pose (perturbation=None) is left-right
+# symmetric to the last bit, a case no robot is ever in, and its walk can lie millimetres from
+# every perturbed one (docs/results/sensitivity.md); a perturbed walk is a typical one.
+PERTURBATION_ANGLE = 1e-9
 _UPRIGHT = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
 FOOT_FRICTION = 1.0
 
@@ -92,11 +99,10 @@ def shift_bounds(model) -> tuple[float, float]:
 
 
 def _with_payload(model, mass: float, offset) -> str:
-    """URDF text of the robot with the payload as a link fixed to the trunk (meshes named by
-    absolute paths: the copy lives elsewhere)."""
-    text = Path(model.urdf).read_text(encoding="utf-8")
-    if model.tree.has_meshes:
-        text = _absolute_meshes(text, Path(model.urdf).resolve().parent)
+    """URDF text of the robot as PyBullet loads it (:mod:`simulated_urdf`: meshes named by
+    absolute paths, as the copy lives elsewhere; no mass where the URDF gives none) with the
+    payload as a link fixed to the trunk."""
+    text = simulated_text(model.tree)
     if mass <= 0:
         return text
     r = 0.02
@@ -137,26 +143,19 @@ def _remove_loadable(pid: int, folder: str) -> None:
         shutil.rmtree(folder, ignore_errors=True)
 
 
-def _absolute_meshes(text: str, folder: Path) -> str:
-    import re
-
-    from lnhd_cli.robot.urdf import mesh_path
-
-    def absolute(match):
-        return f'{match.group(1)}"{mesh_path(match.group(2), folder, "mesh")}"'
-    return re.sub(r'(<mesh\b[^>]*?\bfilename=)"([^"]*)"', absolute, text)
-
-
 class Walker:
     """The biped walking a scenario; :meth:`reset`, then :meth:`step` once per control tick."""
 
-    def __init__(self, scenario: Scenario, *, seed: int | None = None, lag: float = SHIFT_LAG):
+    def __init__(self, scenario: Scenario, *, seed: int | None = None, lag: float = SHIFT_LAG,
+                 perturbation: int | None = 0):
         self.scenario = scenario
         self.lag = lag
         self.seed = scenario.seed if seed is None else seed
-        self.model = load_robot(scenario.robot)
+        if perturbation is not None and (isinstance(perturbation, bool) or perturbation < 0):
+            raise SimulationError(f"perturbation must be a whole number of 0 or more, not {perturbation!r}")
+        self.perturbation = perturbation
+        self.model = scenario.biped  # loaded once per scenario, its gait checked
         self.geometry = self.model.geometry
-        check_gait(scenario, self.model)
         self._solvers = solvers(self.model)
         self._solve_left, self._solve_right = self._solvers["left"], self._solvers["right"]
         self.max_shift = shift_bounds(self.model)
@@ -201,11 +200,17 @@ class Walker:
             [0, -slope, 0]), physicsClientId=cid)
         p.changeDynamics(self.ground, -1, lateralFriction=sc.physics.friction, physicsClientId=cid)
         urdf = _loadable(_with_payload(self.model, sc.payload.mass, sc.payload.offset))
-        try:
-            self.robot = p.loadURDF(urdf, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
-                                    physicsClientId=cid)
-        except p.error as exc:
-            raise ScenarioError(f"robot {sc.robot}: pybullet cannot load it ({exc})") from None
+        with c_output_captured() as said:  # PyBullet's C warnings: off stdout
+            try:
+                self.robot = p.loadURDF(urdf, [0, 0, 1.0], flags=p.URDF_USE_INERTIA_FROM_FILE,
+                                        physicsClientId=cid)
+            except p.error as exc:
+                self.robot = exc
+        if isinstance(self.robot, p.error):
+            why = c_output_summary(said)
+            raise RobotError(f"robot {sc.robot}: pybullet cannot load it ({self.robot}"
+                             f"{': ' + why if why else ''})")
+        report_c_output(said, f"loading robot {sc.robot}")
         self.joints, self.links = {}, {"trunk": -1}
         for j in range(p.getNumJoints(self.robot, physicsClientId=cid)):
             info = p.getJointInfo(self.robot, j, physicsClientId=cid)
@@ -248,6 +253,15 @@ class Walker:
         for j, angle in zip(self._motor_ids, q + self._held_q):
             p.resetJointState(self.robot, j, angle, physicsClientId=cid)
 
+    def _perturb(self, key: int) -> None:
+        """Tilt the spawn pose by a roll and a pitch drawn from N(0, PERTURBATION_ANGLE) with
+        the seed ``key``: a start as close to the exact one as a last bit, but another."""
+        p, cid = self._p, self._client
+        roll, pitch = np.random.default_rng(key).normal(0.0, PERTURBATION_ANGLE, 2)
+        position, _ = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
+        p.resetBasePositionAndOrientation(self.robot, position, p.getQuaternionFromEuler(
+            [float(roll), float(pitch), 0.0]), physicsClientId=cid)
+
     def _com(self) -> np.ndarray:
         """The robot's centre of mass (world frame), without the payload it does not know of."""
         p, cid = self._p, self._client
@@ -262,6 +276,14 @@ class Walker:
                                                   physicsClientId=cid)[0])
             total += m
         return moment / total
+
+    def simulated_mass(self) -> float:
+        """The robot's mass as PyBullet simulates it (kg): its base and every link, without the
+        payload it does not know of."""
+        p, cid = self._p, self._client
+        links = [j for j in range(-1, p.getNumJoints(self.robot, physicsClientId=cid))
+                 if j != self._payload_link]
+        return float(sum(p.getDynamicsInfo(self.robot, j, physicsClientId=cid)[0] for j in links))
 
     def reset(self) -> Observation:
         """Build the world, plan the gait, stand the robot at its start; the first observation."""
@@ -297,6 +319,8 @@ class Walker:
         self.shift = [0.0, 0.0]
         self.command = [0.0, 0.0]
         self._pose(np.array([*(self.plan.com[0] - self.com_offset[:2]), self.trunk_height + 0.002]))
+        if self.perturbation is not None:
+            self._perturb(self.perturbation)
         self.k = 0
         self.commands_not_finite = 0
         self.record = RunRecord()
@@ -506,9 +530,14 @@ class Walker:
         end_time = rows[-1, col["time"]] if len(rows) else 0.0
         simulated = end_time
         wall = self.record.wall_time or (wallclock.perf_counter() - self._started)
+        # through the F/T sensor's filter: the whole walk filtered (the settle warms it up)
+        filtered = [np.array(zmp_tools.low_pass(rows[:, col[f"zmp_error_{axis}"]], 1.0 / self.tick))[walking]
+                    for axis in "xy"]
         return {
             "zmp_rms_x_m": float(np.sqrt(np.mean(ex[ok] ** 2))) if ok.any() else None,
             "zmp_rms_y_m": float(np.sqrt(np.mean(ey[ok] ** 2))) if ok.any() else None,
+            "zmp_rms_filtered_x_m": float(np.sqrt(np.mean(filtered[0][ok] ** 2))) if ok.any() else None,
+            "zmp_rms_filtered_y_m": float(np.sqrt(np.mean(filtered[1][ok] ** 2))) if ok.any() else None,
             "zmp_peak_x_m": float(np.max(np.abs(ex[ok]))) if ok.any() else None,
             "zmp_peak_y_m": float(np.max(np.abs(ey[ok]))) if ok.any() else None,
             "zmp_undefined_share": float(1.0 - ok.mean()) if len(ok) else 1.0,
