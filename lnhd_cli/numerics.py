@@ -150,6 +150,11 @@ def solve_discrete_are(a, b, q, r, *, iterations: int = 200) -> np.ndarray:
     g = matmul(b, solve(np.atleast_2d(np.asarray(r, dtype=float)), b.T))
     h = np.asarray(q, dtype=float).copy()
     identity = np.eye(n)
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverging iteration is the answer
+        return _doubling(a, g, h, identity, iterations)
+
+
+def _doubling(a, g, h, identity, iterations: int) -> np.ndarray:
     for _ in range(iterations):
         w = identity + matmul(g, h)
         w_a, w_g = solve(w, a), solve(w, g)

@@ -60,6 +60,39 @@ def test_same_scenario_and_seed_give_the_same_trajectory_bytes(run, tmp_path):
     assert other.exit_code == 0 and (tmp_path / "c/trajectory.csv").read_bytes() != outputs[0]
 
 
+def test_a_perturbed_start_is_another_walk_the_same_every_time(run, tmp_path):
+    """--perturb K tilts the start by about 1e-9 rad: K's walk is the same bytes every time,
+    another K's differs, and the manifest says which start; the exact start is the library's."""
+    import json
+
+    from lnhd_cli.robot.scenario import load_scenario
+    from lnhd_cli.robot.walker import Walker
+
+    scenario = tmp_path / "step.yaml"
+    scenario.write_text(f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 1.4\ngait: {{steps: 1}}\n")
+    walked = {}
+    for name, perturb in (("a", "3"), ("b", "3"), ("c", "4")):
+        result = run("--quiet", "simulate", "--controller", "none", "--scenario", scenario,
+                     "--perturb", perturb, "--out", tmp_path / name)
+        assert result.exit_code == 0, result.stderr
+        walked[name] = (tmp_path / name / "trajectory.csv").read_bytes()
+    assert walked["a"] == walked["b"] != walked["c"]
+    assert json.loads((tmp_path / "a/manifest.json").read_text())["perturbation"] == 3
+    bad = run("simulate", "--perturb", "-1", "--out", tmp_path / "d")
+    assert (bad.exit_code, bad.stderr) == (2, "error: --perturb -1: must be at least 0\n")
+    scene = load_scenario(scenario.read_text(), str(scenario), tmp_path)
+    for refused in (-1, True):
+        with pytest.raises(Exception, match="perturbation must be a whole number of 0 or more"):
+            Walker(scene, perturbation=refused)
+    exact = Walker(scene, perturbation=None)
+    try:
+        exact.reset()
+        p, robot = exact._p, exact.robot
+        assert p.getBasePositionAndOrientation(robot, physicsClientId=exact._client)[1] == (0, 0, 0, 1)
+    finally:
+        exact.close()
+
+
 def test_recorded_logs_load_through_extract(run, tmp_path):
     scenario = tmp_path / "short.yaml"
     scenario.write_text(f"robot: {ROOT / 'robots/urdf/biped.urdf'}\nduration: 3.0\n")
