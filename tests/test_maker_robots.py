@@ -261,6 +261,58 @@ def test_pybullet_simulates_the_mass_the_urdf_states(tmp_path, name):
     assert [n for n in info["undecided"] if "1e-06 kg" in n] == light.get(name, [])
 
 
+# ----------------------------------------------------------------------------- the base's frames
+def offset_trunk_com(folder: Path) -> Path:
+    """The shipped biped with its trunk's centre of mass 6 cm below and 1 cm ahead of the
+    trunk's frame, its inertial frame rolled (as a maker's pelvis often has it: G1's is 7.6 cm
+    below)."""
+    text = urdf(Biped("offset_trunk_com")).replace(
+        '<link name="trunk">\n    <inertial><origin xyz="0 0 0"/>',
+        '<link name="trunk">\n    <inertial><origin xyz="0.01 0 -0.06" rpy="0.3 0 0"/>', 1)
+    assert 'rpy="0.3 0 0"' in text
+    path = folder / "offset_trunk_com.urdf"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("name", ["offset_trunk_com", "G1"])
+def test_a_trunk_whose_centre_of_mass_is_off_its_frame_stands_on_the_ground_at_once(tmp_path,
+                                                                                    name):
+    """PyBullet places a base by its centre of mass (its inertial frame); the walker poses the
+    trunk's link frame: the soles touch at t = 0 (no drop), the trunk upright, the planned COM
+    height the standing COM's."""
+    from lnhd_cli.robot.scenario import Scenario
+    from lnhd_cli.robot.walker import Walker
+
+    if name == "G1" and not G1:
+        pytest.skip(NO_G1)
+    path = Path(G1) if name == "G1" else offset_trunk_com(tmp_path)
+    walker = Walker(Scenario(robot=str(path), duration=0.2, gait={"steps": 0}))
+    try:
+        walker.reset()
+        p, cid = walker._p, walker._client
+        lowest = []
+        for side, link in walker.foot_links.items():
+            state = p.getLinkState(walker.robot, link, physicsClientId=cid)
+            rotation = np.array(p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+            lowest.append(min((np.array(state[4]) + rotation @ point)[2]
+                              for point in walker._sole_points[side]))
+        _, roll, pitch = walker._trunk()
+        assert lowest == pytest.approx([0.0, 0.0], abs=1e-3)
+        assert (roll, pitch) == pytest.approx((0.0, 0.0), abs=1e-6)
+        assert walker.plan is not None
+        while not walker.done:
+            walker.step()
+        heights = walker.trajectory()[:, 9]  # com_z: the trunk's centre of mass
+        # it settles by the start's 2 mm (the legs stretched by them): no drop onto the ground
+        assert np.ptp(heights) < 3e-3
+        # the gait planned with the height the robot's COM stands at
+        assert walker.com_offset[2] + walker.trunk_height == pytest.approx(walker._com()[2],
+                                                                            abs=3e-3)
+    finally:
+        walker.close()
+
+
 # ----------------------------------------------------------------------------- stdout
 def test_an_empty_base_link_leaves_robot_json_parseable(tmp_path):
     """Through a subprocess: PyBullet's C code writes to file descriptor 1 itself."""

@@ -211,6 +211,12 @@ class Walker:
             raise RobotError(f"robot {sc.robot}: pybullet cannot load it ({self.robot}"
                              f"{': ' + why if why else ''})")
         report_c_output(said, f"loading robot {sc.robot}")
+        # PyBullet places and reports a base by its inertial frame, not by its link frame
+        local_position, local_orientation = p.getDynamicsInfo(self.robot, -1,
+                                                              physicsClientId=cid)[3:5]
+        self._base_inertial = (None if tuple(local_position) == (0.0, 0.0, 0.0)
+                               and tuple(local_orientation) == (0.0, 0.0, 0.0, 1.0)
+                               else (tuple(local_position), tuple(local_orientation)))
         self.joints, self.links = {}, {"trunk": -1}
         for j in range(p.getNumJoints(self.robot, physicsClientId=cid)):
             info = p.getJointInfo(self.robot, j, physicsClientId=cid)
@@ -248,7 +254,11 @@ class Walker:
         p, cid, g = self._p, self._client, self.geometry
         feet = {s: np.array([0.0, g.stance_y(s), g.sole]) for s in SIDES}
         q = self._ik(base, feet, self._foot_rot if self.plan is not None else _UPRIGHT)
-        p.resetBasePositionAndOrientation(self.robot, base.tolist(), [0, 0, 0, 1],
+        position, orientation = base.tolist(), [0, 0, 0, 1]
+        if self._base_inertial is not None:  # the trunk's link frame at ``base``, upright
+            position, orientation = p.multiplyTransforms(position, orientation,
+                                                         *self._base_inertial)
+        p.resetBasePositionAndOrientation(self.robot, position, orientation,
                                           physicsClientId=cid)
         for j, angle in zip(self._motor_ids, q + self._held_q):
             p.resetJointState(self.robot, j, angle, physicsClientId=cid)
@@ -258,9 +268,16 @@ class Walker:
         the seed ``key``: a start as close to the exact one as a last bit, but another."""
         p, cid = self._p, self._client
         roll, pitch = np.random.default_rng(key).normal(0.0, PERTURBATION_ANGLE, 2)
-        position, _ = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
-        p.resetBasePositionAndOrientation(self.robot, position, p.getQuaternionFromEuler(
-            [float(roll), float(pitch), 0.0]), physicsClientId=cid)
+        position, orientation = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
+        tilt = p.getQuaternionFromEuler([float(roll), float(pitch), 0.0])
+        if self._base_inertial is not None:  # the trunk's frame tilted about its centre of mass
+            tilt = p.multiplyTransforms([0, 0, 0], tilt, [0, 0, 0], orientation)[1]
+        p.resetBasePositionAndOrientation(self.robot, position, tilt, physicsClientId=cid)
+
+    def _standing_trunk_com_offset(self) -> float:
+        """How far the trunk's centre of mass stands above its link frame, upright (m)."""
+        return float(self._p.multiplyTransforms([0, 0, 0], [0, 0, 0, 1],
+                                                *self._base_inertial)[0][2])
 
     def _com(self) -> np.ndarray:
         """The robot's centre of mass (world frame), without the payload it does not know of."""
@@ -311,7 +328,9 @@ class Walker:
          self._phase, self._foot) = self.plan.as_lists()
         self._last_k = len(self.plan.time) - 1
         self._trunk_z = float(self.trunk_height)
-        self._fall_z = FALL_HEIGHT * self._trunk_z
+        # the trunk's centre of mass (what _trunk reports) below half its standing height
+        self._fall_z = FALL_HEIGHT * (self._trunk_z if self._base_inertial is None else
+                                      self._trunk_z + self._standing_trunk_com_offset())
         self._follow = self.dt / self.lag
         self._step_limits = [(i, self._rate_limit[i] * self.dt, -(self._rate_limit[i] * self.dt))
                              for i in (0, 1)]
@@ -451,8 +470,13 @@ class Walker:
         return (x, y), True
 
     def _trunk(self):
+        """The trunk's centre of mass (PyBullet's base position) and its link frame's roll
+        and pitch (the base orientation is its inertial frame's)."""
         p, cid = self._p, self._client
         pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=cid)
+        if self._base_inertial is not None:
+            orn = p.multiplyTransforms([0, 0, 0], orn, [0, 0, 0],
+                                       p.invertTransform(*self._base_inertial)[1])[1]
         roll, pitch, _ = p.getEulerFromQuaternion(orn)
         return pos, roll, pitch
 
