@@ -175,6 +175,8 @@ CLOSED_OR_FULL = [  # (shell redirections, arguments, exit code, stderr, what st
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+@pytest.mark.skipif(not os.environ.get("LNHD_SLOW"),
+                    reason="a subprocess per case, 5 s: set LNHD_SLOW=1 (.ci/run)")
 def test_closed_or_full_standard_streams_are_one_line_errors_and_data_stays_apart(tmp_path):
     names = {"rules": SAGITTAL, "probe": ROOT / "data/sagittal_probe.csv",
              "dd": ROOT / "data/sagittal_dd_synthetic.csv"}

@@ -4,6 +4,7 @@ import csv
 import importlib.util
 import json
 import math
+import os
 
 import pytest
 
@@ -216,6 +217,8 @@ def test_shipped_sweep_validates():
     assert quick.evaluate["heldout_shove"].duration == QUICK["duration"]
 
 
+@pytest.mark.skipif(not os.environ.get("LNHD_SLOW"),
+                    reason="three sweeps and a process pool, 3 s: set LNHD_SLOW=1 (.ci/run)")
 def test_one_and_two_workers_give_the_same_results_and_resume_skips(run, folder):
     path = spec(folder, TINY)
     one, two = folder / "one", folder / "two"
@@ -287,6 +290,8 @@ DAMAGED_POINTS = [  # what is done to the first stored point -> the message afte
 ]
 
 
+@pytest.mark.skipif(not os.environ.get("LNHD_SLOW"),
+                    reason="a resumed sweep per damage, 3 s: set LNHD_SLOW=1 (.ci/run)")
 def test_a_damaged_points_file_is_refused_naming_it(run, folder):
     path = spec(folder, ONE)
     out = folder / "out"

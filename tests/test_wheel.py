@@ -133,6 +133,19 @@ def test_the_readme_examples_name_the_shipped_folders():
 
 
 def test_from_an_examples_folder_every_readme_example_runs(installed, tmp_path):
+    """The README's own examples (its tour), from an examples folder; the docs' examples too
+    under LNHD_SLOW (below: .ci/run sets it), whose minute they would take half of."""
+    _examples_run(installed, tmp_path, [c for c in readme_examples()
+                                        if c in (ROOT / "README.md").read_text()])
+
+
+@pytest.mark.skipif(not os.environ.get("LNHD_SLOW"),
+                    reason="the docs' 20 examples take half a minute: set LNHD_SLOW=1 (.ci/run)")
+def test_from_an_examples_folder_every_example_of_the_readme_and_the_docs_runs(installed, tmp_path):
+    _examples_run(installed, tmp_path, readme_examples())
+
+
+def _examples_run(installed, tmp_path, examples: list[str]) -> None:
     _, env = installed
     folder = tmp_path / "examples"
 
@@ -145,7 +158,7 @@ def test_from_an_examples_folder_every_readme_example_runs(installed, tmp_path):
         sorted(_shipped_files())
     (folder / "short.yaml").write_text(SHORT_SCENARIO)
     help_example = lnhd("--help").stdout.split("Example:", 1)[1].strip().split("\n")[0]
-    for line in [help_example] + readme_examples():
+    for line in [help_example] + examples:
         done = subprocess.run(["bash", "-c", CHEAP + line], cwd=folder, env=env, capture_output=True,
                               text=True, timeout=300)
         assert done.returncode == 0, f"{line}\n{done.stderr}"

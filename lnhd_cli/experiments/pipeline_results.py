@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from lnhd_cli.learning.measures import NO_DIFFERENCE, millimetres
-from lnhd_cli.experiments.results import Block, write_results
+from lnhd_cli.experiments.results import PROBES, Block, write_results
 
 # the modules whose code writes these figures (beyond what the fingerprint's probe walks)
 SOURCES = ["lnhd_cli/experiments/pipeline.py", "lnhd_cli/experiments/pipeline_results.py",
@@ -185,7 +185,11 @@ def write_pipeline_results(path: Path, m: dict, command: str) -> None:
     """``results.md`` of a pipeline run with the metrics ``m``, made by ``command``."""
     options = {k: m[k] for k in ("quick", "seeds", "task_walks", "trials")}
     quick = "Quick run: the figures only show that the chain works. " if m["quick"] else ""
+    # a quick run's figures are never quoted: its fingerprint leaves out the probe's walks and
+    # training run (5 s, half a quick run's time); a full run's rests on the whole probe
+    probes = ("engine", "start") if m["quick"] else tuple(PROBES)
     write_results(path, "pipeline", command, pipeline_blocks(m), options=options, sources=SOURCES,
+                  probes=probes,
                   title="The figures of `lnhd pipeline`",
                   intro=f"{quick}Seeds: {m['seeds']}; walks on each held-out task: "
                         f"{m['task_walks']}; walks on {m['training_scenario']}: {m['trials']}. ZMP RMS errors "
