@@ -3,6 +3,8 @@ sweep file, callbacks, and a trainer that assumes nothing of a learner's updates
 
 import json
 
+import numpy as np
+
 import pytest
 
 from lnhd_cli.fuzzy.rulebase import load_rule_base
@@ -141,7 +143,7 @@ def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path)
                                        "learner: garic\nsettings: {sigma0: 0.004}"), "s.yaml", tmp_path)
     assert {(job.learner_name, job.learner["sigma0"]) for job in sw.jobs(garic)} == {("garic", 0.004)}
     assert next(sw.jobs(garic)).fingerprint != next(sw.jobs(plan)).fingerprint
-    for bad, where, message in (("learner: cma", "5:1", "learner: must be garic or fixed, not 'cma'"),
+    for bad, where, message in (("learner: cma", "5:1", "learner: must be garic, fixed or random_search, not 'cma'"),
                                 ("learner: garic\nsettings: {sigmo: 1}", "6:12",
                                  "settings.sigmo: unknown field"),
                                 ("learner: {sigma0: 0.1}\nsettings: {step: 1}", "6:1",
@@ -163,3 +165,139 @@ def test_the_learner_docs_show_is_the_shipped_one():
     assert len(blocks) == 2 and blocks[0].startswith("class FixedRules")
     source = inspect.getsource(learner)
     assert all(block in source for block in blocks)
+
+
+# ----------------------------------------------------------------------------- random search
+def _search(**settings):
+    from lnhd_cli.learning.learner import Task
+    from lnhd_cli.learning.random_search import RandomSearch
+
+    task = Task(tuple(START), (2, 3), "rules", 0.01)
+    return RandomSearch(task, RandomSearch.Settings(**settings), np.random.default_rng(3))
+
+
+def _walk_with_reward(trial, proposal, reward):
+    from lnhd_cli.learning.learner import TrainingWalk
+
+    ticks = 4
+    return TrainingWalk(trial, proposal, {"fell": False}, np.zeros((ticks, 1)),
+                        np.zeros((ticks, 2)), np.ones(ticks, bool), np.full(ticks, reward),
+                        np.zeros(ticks))
+
+
+def _consequent_centres(learner, proposal):
+    return np.concatenate([learner.actors[k].engine.__class__(proposal.rule_bases[i]).rule_centre
+                           for k, i in enumerate(learner.task.learned)])
+
+
+def test_random_search_walks_the_start_then_pairs_and_lands_on_the_better_walk():
+    """One direction and step = noise / 2: theta moves to the better walk of the pair; the
+    first walk and a last walk where no pair fits walk theta itself."""
+    learner = _search(noise=0.1, step=0.05)
+    start = learner.propose(1, 6)
+    learner.learn(_walk_with_reward(1, start, 0.5))
+    assert learner.theta.tolist() == learner._normalised(_consequent_centres(learner, start)).tolist()
+    plus = learner.propose(2, 6)
+    learner.learn(_walk_with_reward(2, plus, 0.2))
+    minus = learner.propose(3, 6)
+    learner.learn(_walk_with_reward(3, minus, 0.4))  # the - walk is the better one
+    assert [plus.exploration, minus.exploration, start.exploration] == [0.0015, 0.0015, 0.0]
+    walked_minus = _consequent_centres(learner, minus)
+    assert np.abs(learner.middle + learner.half * learner.theta - walked_minus).max() < 1e-6
+    assert len(learner.critic()["updates"]) == 1
+    for trial in (4, 5):  # a pair still fits: walks 4 and 5
+        learner.learn(_walk_with_reward(trial, learner.propose(trial, 6), 0.1))
+        assert learner.searching
+    last = learner.propose(6, 6)
+    assert last.exploration == 0.0 and not learner.searching
+    assert not any(p.explored for p in (start, plus, minus, last))  # each may be kept
+
+
+def test_random_search_moves_nothing_when_the_rewards_do_not_differ():
+    learner = _search()
+    learner.learn(_walk_with_reward(1, learner.propose(1, 4), 1.0))
+    before = learner.theta.copy()
+    for trial in (2, 3):
+        learner.learn(_walk_with_reward(trial, learner.propose(trial, 4), 1.0))
+    assert learner.theta.tolist() == before.tolist()
+    assert learner.critic()["updates"][0]["reward_spread"] == 0.0
+
+
+def test_random_search_uses_the_best_directions_and_its_state_resumes():
+    learner, twin = _search(directions=3, best=2), _search(directions=3, best=2)
+    rewards = [0.3, 0.1, 0.0, 0.05, 0.9, 0.2, 0.6]  # the start, then (+, -) for three directions
+    before = learner.theta.copy()
+    for trial, reward in enumerate(rewards, 1):
+        proposal = learner.propose(trial, 12)
+        if trial == 7:
+            deltas = np.array(learner.directions)
+        learner.learn(_walk_with_reward(trial, proposal, reward))
+        if trial == 4:  # mid-update: a checkpoint, the Generator with it
+            twin.load(json.loads(json.dumps(learner.state())))
+            twin.rng.bit_generator.state = learner.rng.bit_generator.state
+    for trial, reward in enumerate(rewards[4:], 5):
+        twin.learn(_walk_with_reward(trial, twin.propose(trial, 12), reward))
+    assert twin.state() == learner.state()
+    (update,) = learner.critic()["updates"]
+    assert (update["rewards_plus"], update["rewards_minus"]) == ([0.1, 0.05, 0.2], [0.0, 0.9, 0.6])
+    # the update used the two directions whose better walk scored best: 2 (0.9) and 3 (0.6)
+    spread = np.std([0.05, 0.9, 0.2, 0.6])
+    assert update["reward_spread"] == pytest.approx(spread)
+    expected = before + 0.05 / (2 * spread) * ((0.05 - 0.9) * deltas[1] + (0.2 - 0.6) * deltas[2])
+    assert learner.theta == pytest.approx(np.clip(expected, -1, 1))
+    with pytest.raises(ValueError, match="does not fit"):
+        twin.load({**learner.state(), "theta": [0.0]})
+    with pytest.raises(ValueError):
+        twin.load({**learner.state(), "theta": "far"})
+
+
+def test_random_search_trains_from_the_command_line(run, tmp_path):
+    scenario = tmp_path / "short.yaml"
+    scenario.write_text(SHORT_YAML)
+    out = tmp_path / "ars"
+    result = run("--quiet", "train", "--learner", "random_search", "--trials", "4", "--set",
+                 "noise=0.2", "--scenario", scenario, "--out", out)
+    assert result.exit_code == 0, result.stderr
+    rows = [row.split(",") for row in (out / "learning_curve.csv").read_text().splitlines()[1:]]
+    assert [row[1] for row in rows] == ["0"] * 4
+    assert [float(row[-1]) for row in rows] == [0.0, 0.003, 0.003, 0.0]
+    assert len(json.loads((out / "critic.json").read_text())["updates"]) == 1
+    refused = run("--quiet", "train", "--learner", "random_search", "--set", "noise=2",
+                  "--scenario", scenario, "--out", tmp_path / "no")
+    assert (refused.exit_code, refused.stderr) == (
+        2, "error: --set noise: Input should be less than or equal to 1\n")
+    refused = run("--quiet", "train", "--learner", "random_search", "--set", "best=2",
+                  "--scenario", scenario, "--out", tmp_path / "no")
+    assert (refused.exit_code, refused.stderr) == (
+        2, "error: --set best: 2 is more than directions (1)\n")
+    assert not (tmp_path / "no").exists()
+
+
+def test_garic_tells_how_its_last_update_moved_each_centre():
+    """critic + SAM, clipped to max_step and the output range, is the move made (what
+    benchmarks/learning_stalls.py reads)."""
+    seen = []
+
+    class Look(Callback):
+        def on_walk(self, trainer, walk):
+            agent = trainer.learner_.agent
+            seen.append((walk.proposal.explored, agent.centres.copy(), agent.last_update))
+
+    options = TrainingOptions(feedback="fuzzy", trials=3, learn="all")
+    evaluation = load_rule_base((ROOT / "rules/evaluation.yaml").read_text())
+    trainer = build_trainer(START, SHORT, options, evaluation=evaluation).fit(callbacks=[Look()])
+    agent = trainer.learner_.agent
+    limit = trainer.settings_.max_step * agent.unit
+    before = np.concatenate([a.initial_centres for a in agent.actors])
+    assert [explored for explored, _, _ in seen] == [False, True, False]
+    critic_moved = False
+    for explored, after, parts in seen:
+        assert explored or not parts.sam.any()  # SAM steps only after an exploring walk
+        np.testing.assert_allclose(after - parts.applied, before, atol=1e-12)
+        # the sum clipped to max_step, then to the output's range on the centres' grid
+        wanted = np.clip(parts.critic + parts.sam, -limit, limit)
+        np.testing.assert_allclose(parts.applied, agent.quantize(before + wanted) - before,
+                                   atol=1e-12)
+        critic_moved = critic_moved or bool(parts.critic.any())
+        before = after
+    assert critic_moved  # the critic identified the response and stepped

@@ -82,6 +82,17 @@ class LearnerSettings(Settings):
     explore_by_reward: bool = False
 
 
+@dataclass(frozen=True)
+class UpdateParts:
+    """How the last update moved each centre (m), for a look inside (benchmarks/learning_stalls.py):
+    the critic's step towards its predicted best centres, SAM's step, and the move made (their
+    sum clipped to ``max_step`` and to the output range, on the centres' grid)."""
+
+    critic: np.ndarray
+    sam: np.ndarray
+    applied: np.ndarray
+
+
 @dataclass
 class WalkRecord:
     """What a walk tells the agent, one row per control tick after the first."""
@@ -242,6 +253,7 @@ class Agent:
         self.sigma = settings.sigma0
         self.radius = settings.max_step  # the trust region: the most a centre moves (in metres)
         self.previous: WalkRecord | None = None
+        self.last_update: UpdateParts | None = None  # not state: a look inside the last update
 
     def split(self, flat: np.ndarray) -> list[np.ndarray]:
         return np.split(flat, np.cumsum(self.sizes)[:-1]) if self.sizes else []
@@ -282,13 +294,16 @@ class Agent:
             change = -solve(normal + scale * np.eye(len(normal)),
                             matmul(weighted.T, record.error[:, plane]))
             target[rules] = walked[rules] + change
-        move = s.step * (target - self.centres)
+        critic_move = s.step * (target - self.centres)
         advantage = self.critic.advantage(self.critic.scores(record, influence))
+        sam_move = np.zeros_like(critic_move)
         if delta is not None:  # delta / sigma carries the plane's factor
-            move += s.sam_rate * advantage * delta / self.sigma
+            sam_move = s.sam_rate * advantage * delta / self.sigma
         walk_advantage = self.critic.walk_advantage(record)
         self.sigma = self._sigma(walk_advantage, record)
-        self.centres = self.quantize(self.centres + self._clipped(move))
+        before = self.centres
+        self.centres = self.quantize(self.centres + self._clipped(critic_move + sam_move))
+        self.last_update = UpdateParts(critic_move, sam_move, self.centres - before)
 
     def _sigma(self, walk_advantage: float, record: WalkRecord) -> float:
         """SAM's sigma after a walk: sigma0 exp(-r_hat), with ``explore_by_reward`` times
@@ -335,10 +350,14 @@ class Agent:
             influence[:, rules] = sensitivity
         self.critic.advantage(self.critic.scores(record, influence))
         walk_advantage = self.critic.walk_advantage(record)
+        before = self.centres
+        zero = np.zeros_like(self.centres)
+        sam_move = zero
         if delta is not None:
-            move = s.sam_rate * walk_advantage * delta / self.sigma
-            self.centres = self.quantize(self.centres + self._clipped(move))
+            sam_move = s.sam_rate * walk_advantage * delta / self.sigma
+            self.centres = self.quantize(self.centres + self._clipped(sam_move))
         self.sigma = self._sigma(walk_advantage, record)
+        self.last_update = UpdateParts(zero, sam_move, self.centres - before)
 
     def state(self) -> dict:
         return {"centres": self.centres.tolist(), "sigma": self.sigma, "radius": self.radius,

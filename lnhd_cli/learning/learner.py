@@ -168,16 +168,21 @@ class FixedRules:
 LEARNERS = {  # name -> "module:class"; imported when chosen
     "garic": "lnhd_cli.learning.garic:GaricLearner",
     "fixed": "lnhd_cli.learning.learner:FixedRules",
+    "random_search": "lnhd_cli.learning.random_search:RandomSearch",
 }
 DEFAULT_LEARNER = "garic"
+
+
+def learner_names() -> str:
+    """The registered learners' names as an error message lists them ("a, b or c")."""
+    names = list(LEARNERS)
+    return f"{', '.join(names[:-1])} or {names[-1]}" if len(names) > 1 else names[0]
 
 
 def learner_class(name: str) -> type:
     """The learner registered as ``name``."""
     if name not in LEARNERS:
-        names = list(LEARNERS)
-        raise InputError(f"must be {', '.join(names[:-1])} or {names[-1]}, not '{name}'",
-                         field="learner")
+        raise InputError(f"must be {learner_names()}, not '{name}'", field="learner")
     module, _, attribute = LEARNERS[name].partition(":")
     return getattr(importlib.import_module(module), attribute)
 

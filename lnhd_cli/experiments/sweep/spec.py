@@ -211,12 +211,12 @@ def _checked_file(text: str, file: str, quick: bool) -> tuple[SweepFile, dict, d
 def _learner(spec: SweepFile, file: str, marks) -> tuple[str, dict | None]:
     """The learner a sweep file names and the settings it changes, checked against that
     learner's settings model as the file's own fields are (errors located in the file)."""
-    from lnhd_cli.learning.learner import LEARNERS, learner_class
+    from lnhd_cli.learning.learner import LEARNERS, learner_class, learner_names
 
     name = spec.learner if isinstance(spec.learner, str) else DEFAULT_LEARNER
     if name not in LEARNERS:
         line, column = yamlio.locate(marks, ("learner",))
-        raise SweepError(f"learner: must be {' or '.join(LEARNERS)}, not '{name}'", file=file,
+        raise SweepError(f"learner: must be {learner_names()}, not '{name}'", file=file,
                          line=line, column=column)
     under = "learner" if isinstance(spec.learner, dict) else "settings"
     changes = spec.learner if isinstance(spec.learner, dict) else spec.settings

@@ -1,0 +1,128 @@
+"""Learners compared from the same start on the same tasks (issue 23, items 2 to 4).
+
+    python benchmarks/learners.py --task payload --task dev_stretch --task dev_lift \
+        --task dev_nudge --task dev_descent --start lnhd=rules/start \
+        --learner garic --learner random_search --seeds 10 --walks 10 \
+        --out runs/learners --results docs/results/learners.md
+
+Each ``--learner`` is ``NAME`` or ``LABEL=NAME[:KEY=VALUE,...]`` (a registered learner and
+settings, as ``lnhd train --learner NAME --set KEY=VALUE``). Per learner this runs
+``benchmarks/knowledge.py learn`` (every start, task and seed, fuzzy feedback, walks never
+stopped early) into ``OUT/LABEL.json``, reusing a file made with the same arguments, then
+``table`` per start: each learner against the first one from that start (walks to the
+target, cost of the first walks, falls, last walk; 95 % bootstrap intervals, seeds
+paired). The columns are defined in benchmarks/knowledge.py.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import knowledge  # noqa: E402  (the runs and the table are knowledge.py's)
+
+
+def parse_learner(spec: str) -> tuple[str, str, list[str]]:
+    """``LABEL=NAME:K=V,...`` as (label, name, ["K=V", ...])."""
+    label, equals, rest = spec.partition("=")
+    if not equals or ":" in label:
+        label, rest = "", spec
+    name, _, settings = rest.partition(":")
+    pairs = [p for p in settings.split(",") if p]
+    return label or name, name, pairs
+
+
+def learn_args(args, name: str, pairs: list[str], out: Path) -> list[str]:
+    argv = ["learn", *(a for t in args.task for a in ("--task", t)),
+            *(a for s in args.start for a in ("--start", s)), "--seeds", str(args.seeds),
+            "--walks", str(args.walks), "--workers", str(args.workers), "--learner", name,
+            *(a for p in pairs for a in ("--set", p)), "--out", str(out)]
+    return argv + (["--heldout"] if args.heldout else [])
+
+
+def same_run(path: Path, wanted: dict) -> bool:
+    """Was ``path`` written by ``knowledge.py learn`` with these arguments (workers aside)?"""
+    if not path.exists():
+        return False
+    made = json.loads(path.read_text())["args"]
+    return all(made.get(k) == v for k, v in wanted.items())
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--task", action="append", required=True)
+    parser.add_argument("--start", action="append", required=True)
+    parser.add_argument("--learner", action="append", required=True, metavar="[LABEL=]NAME[:K=V,...]")
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--walks", type=int, default=10)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--heldout", action="store_true")
+    parser.add_argument("--out", required=True, help="folder of the runs, one file per learner")
+    parser.add_argument("--results", default=None, help="the tables as a results file")
+    args = parser.parse_args(argv)
+    learners = [parse_learner(s) for s in args.learner]
+    labels = [label for label, _, _ in learners]
+    if len(set(labels)) != len(labels):
+        raise SystemExit(f"learners labelled twice: {labels}")
+    out = Path(args.out)
+    files = {}
+    for label, name, pairs in learners:
+        path = out / f"{label}.json"
+        wanted = {"task": args.task, "start": args.start, "seeds": args.seeds,
+                  "walks": args.walks, "learner": name, "set": pairs, "heldout": args.heldout}
+        if same_run(path, wanted):
+            print(f"{label}: {path} made with these arguments, reused", file=sys.stderr)
+        else:
+            with contextlib.redirect_stdout(sys.stderr):  # its table: ours comes below
+                knowledge.main(learn_args(args, name, pairs, path))
+        files[label] = path
+    starts = [s.partition("=")[0] for s in args.start]
+    blocks, lines = [], []
+    for start in starts:
+        data = knowledge.merged_runs([f"{label}={path}" for label, path in files.items()])
+        # one start's runs, each learner's renamed to its label (several starts: LABEL-START)
+        keep = {f"{label}-{start}" if len(starts) > 1 else label: label for label in files}
+        data["starts"] = [dict(s, name=keep[s["name"]]) for s in data["starts"] if s["name"] in keep]
+        data["results"] = [dict(r, start=keep[r["start"]]) for r in data["results"]
+                           if r["start"] in keep]
+        table = knowledge.table_lines(data, labels[0], 0.8, 10, knowledge.FALL_COST_MM)
+        text = "\n".join(f"\n**{line[4:]}**\n" if line.startswith("\n## ") else line
+                         for line in table).strip()
+        blocks.append((start, text))
+        lines += [f"\n# start {start}: learners against {labels[0]}", *table]
+    print("\n".join(lines))
+    if args.results:
+        from lnhd_cli.experiments.results import Block, write_results
+
+        tasks = [knowledge.task_path(t) for t in args.task]
+        from lnhd_cli.learning.learner import LEARNERS
+
+        # every learner's module: the probes walk and train the default one only
+        modules = sorted({LEARNERS[name].partition(":")[0] for _, name, _ in learners})
+        sources = ["benchmarks/learners.py", "benchmarks/knowledge.py",
+                   *(m.replace(".", "/") + ".py" for m in modules)] + [
+            str(t.resolve().relative_to(ROOT)) for t in tasks if t.resolve().is_relative_to(ROOT)]
+        command = " ".join(["python benchmarks/learners.py", *(f"--task {t}" for t in args.task),
+                            *(f"--start {s}" for s in args.start),
+                            *(f"--learner {s}" for s in args.learner), f"--seeds {args.seeds}",
+                            f"--walks {args.walks}", *(["--heldout"] if args.heldout else []),
+                            f"--out {args.out}", f"--results {args.results}"])
+        write_results(args.results, Path(args.results).stem, command,
+                      [Block(start, text) for start, text in blocks],
+                      options={"task": args.task, "start": args.start, "learner": args.learner,
+                               "seeds": args.seeds, "walks": args.walks},
+                      sources=sources, title="Learners compared from the same start",
+                      intro=f"`python benchmarks/learners.py` (benchmarks/knowledge.py's runs "
+                            f"and columns); one block per start, every learner against "
+                            f"{labels[0]} from that start; ZMP RMS error in mm, sagittal / "
+                            f"frontal.")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,169 @@
+"""Antithetic random search over the learned consequents (registered as ``random_search``).
+
+Mania, Guy and Recht (2018), "Simple random search provides a competitive approach to
+reinforcement learning" (ARS, their V1-t): the learned rules' consequent centres, each
+measured in half its output's range (so a rule base in millimetres and one in radians
+explore alike), are one vector theta. An update draws ``directions`` directions
+delta_k ~ Normal(0, I), walks theta + noise delta_k and theta - noise delta_k, and moves
+
+    theta <- theta + step / (b sigma_R) sum_k (R+_k - R-_k) delta_k
+
+over the ``best`` b directions whose better walk scored highest, sigma_R the standard
+deviation of those 2b walks' rewards. R is the walk's mean reinforcement: the same
+feedback (fuzzy or numeric) GARIC learns from, so the two learners are judged by one
+evaluation. Dividing by sigma_R makes the step the same whatever the reward's scale:
+with one direction and ``step = noise / 2`` the update lands on the better walk of the
+pair. Rewards that do not differ (the numeric signal of two walks that both stood) move
+nothing.
+
+Every walk is a proposal of its own, not an exploration: its rules are a controller a
+user may keep (the trainer keeps the best walk by default). The first walk walks the start;
+the last, where a pair would not fit, walks theta. Everything random comes from the
+Generator handed to the learner.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
+
+from lnhd_cli.learning.actor import start_actors, with_centres
+from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk
+
+Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class RandomSearchSettings(Settings):
+    """The search's hyperparameters, in half output ranges (a command line or a sweep may set each)."""
+
+    noise: Annotated[float, Field(gt=0.0, le=1.0)] = 0.1  # nu: the exploration of a centre
+    step: Positive = 0.05  # alpha: with one direction, noise / 2 moves to the pair's better walk
+    directions: Annotated[int, Field(ge=1, le=64)] = 1  # b: pairs of walks per update
+    # the directions an update uses (V1-t's top b); 0: all of them
+    best: Annotated[int, Field(ge=0, le=64)] = 0
+
+    @field_validator("best")
+    @classmethod
+    def _best_of_the_directions(cls, best: int, info: ValidationInfo) -> int:
+        directions = info.data.get("directions")
+        if directions is not None and best > directions:
+            raise ValueError(f"{best} is more than directions ({directions})")
+        return best
+
+
+class RandomSearch:
+    """ARS over every learned rule base's consequent centres (see the module doc)."""
+
+    Settings = RandomSearchSettings
+
+    def __init__(self, task: Task, settings: RandomSearchSettings, rng: np.random.Generator):
+        self.task, self.settings, self.rng = task, settings, rng
+        self.actors = start_actors([task.rule_bases[i] for i in task.learned], task.init, rng)
+        self.sizes = [a.n_rules for a in self.actors]
+        ranges = [a.template.output.range for a in self.actors]
+        self.middle = np.concatenate([np.full(n, (lo + hi) / 2) for n, (lo, hi) in
+                                      zip(self.sizes, ranges)])
+        self.half = np.concatenate([np.full(n, (hi - lo) / 2) for n, (lo, hi) in
+                                    zip(self.sizes, ranges)])
+        start = np.concatenate([a.centres_ for a in self.actors])
+        self.theta = self._normalised(start)  # the search's point, in half ranges
+        self.initial_rule_bases = self._rule_bases(self.theta)
+        self.directions: list[list[float]] = []  # this update's delta_k
+        self.rewards: list[float] = []  # the rewards of this update's walks, + then - per k
+        self.updates: list[dict] = []  # what each update saw and did (critic.json)
+        self.searching = False  # the walk proposed last is one of a pair
+
+    # ------------------------------------------------------------------ the vector
+    def _normalised(self, centres: np.ndarray) -> np.ndarray:
+        return (centres - self.middle) / self.half
+
+    def _centres(self, theta: np.ndarray) -> list[np.ndarray]:
+        # the output's range bounds a centre: a step past it walks the end (actor.quantize)
+        centres = np.clip(self.middle + self.half * theta, self.middle - self.half,
+                          self.middle + self.half)
+        return np.split(centres, np.cumsum(self.sizes)[:-1])
+
+    def _rule_bases(self, theta: np.ndarray) -> list:
+        return with_centres(self.task, self.actors, self._centres(theta))
+
+    # ------------------------------------------------------------------ the interface
+    def propose(self, trial: int, trials: int) -> Proposal:
+        pending = len(self.rewards)
+        self.searching = not (trial == 1 or (pending % 2 == 0 and trial == trials))
+        if not self.searching:
+            theta = self.theta  # the start, and the last walk where no pair fits
+            noise = 0.0
+        else:
+            if pending % 2 == 0:  # a new direction: its + walk
+                self.directions.append(self.rng.standard_normal(len(self.theta)).tolist())
+            sign = 1.0 if pending % 2 == 0 else -1.0
+            noise = self.settings.noise
+            theta = self.theta + sign * noise * np.array(self.directions[-1])
+        median_half = float(np.median(self.half))
+        return Proposal(self._rule_bases(theta), False, noise * median_half)
+
+    def learn(self, walk: TrainingWalk) -> None:
+        if not self.searching:
+            return  # a walk of theta itself: nothing to compare it with
+        reward = walk.mean_reward
+        self.rewards.append(-1.0 if reward is None else reward)  # no ticks measured: a fall's
+        if len(self.rewards) == 2 * self.settings.directions:
+            self._update()
+
+    def _update(self) -> None:
+        settings = self.settings
+        plus, minus = np.array(self.rewards[0::2]), np.array(self.rewards[1::2])
+        deltas = np.array(self.directions)
+        order = np.argsort(-np.maximum(plus, minus), kind="stable")
+        used = order[:settings.best or settings.directions]
+        spread = float(np.std(np.concatenate([plus[used], minus[used]])))
+        if spread > 0.0:
+            move = settings.step / (len(used) * spread) * ((plus[used] - minus[used]) @ deltas[used])
+            # the output's range bounds a centre (walking past it walks its end), so theta
+            # stays in it and no exploration is spent beyond an end
+            self.theta = np.clip(self.theta + move, -1.0, 1.0)
+        else:
+            move = np.zeros_like(self.theta)
+        self.updates.append({"rewards_plus": plus.tolist(), "rewards_minus": minus.tolist(),
+                             "reward_spread": spread, "step_half_ranges": float(np.abs(move).max())})
+        self.directions, self.rewards = [], []
+
+    def critic(self) -> dict:
+        return {"learner": "random_search", "updates": self.updates}
+
+    def state(self) -> dict:
+        return {"theta": self.theta.tolist(), "directions": self.directions,
+                "rewards": self.rewards, "updates": self.updates}
+
+    def load(self, state: dict) -> None:
+        checked = _State.model_validate(state, strict=True)
+        n = len(self.theta)
+        if (len(checked.theta) != n or any(len(d) != n for d in checked.directions)
+                or len(checked.rewards) > 2 * len(checked.directions)
+                or len(checked.directions) > self.settings.directions):
+            raise ValueError("the learner's state does not fit its rules and settings")
+        self.theta = np.array(checked.theta)
+        self.directions = [list(d) for d in checked.directions]
+        self.rewards = list(checked.rewards)
+        self.updates = [u.model_dump() for u in checked.updates]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class _Update(_Strict):
+    rewards_plus: list[Finite]
+    rewards_minus: list[Finite]
+    reward_spread: Finite
+    step_half_ranges: Finite
+
+
+class _State(_Strict):
+    theta: list[Finite]
+    directions: list[list[Finite]]
+    rewards: list[Finite]
+    updates: list[_Update]
