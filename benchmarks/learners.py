@@ -8,7 +8,8 @@
 Each ``--learner`` is ``NAME`` or ``LABEL=NAME[:KEY=VALUE,...]`` (a registered learner and
 settings, as ``lnhd train --learner NAME --set KEY=VALUE``). Per learner this runs
 ``benchmarks/knowledge.py learn`` (every start, task and seed, fuzzy feedback, walks never
-stopped early) into ``OUT/LABEL.json``, reusing a file made with the same arguments, then
+stopped early) into ``OUT/LABEL.json``, reusing a file made with the same arguments on the
+same code (``OUT/LABEL.code``: a digest of lnhd_cli and knowledge.py), then
 ``table`` per start: each learner against the first one from that start (walks to the
 target, cost of the first walks, falls, last walk; 95 % bootstrap intervals, seeds
 paired). The columns are defined in benchmarks/knowledge.py.
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import hashlib
 import json
 import sys
 from pathlib import Path
@@ -46,9 +48,19 @@ def learn_args(args, name: str, pairs: list[str], out: Path) -> list[str]:
     return argv + (["--heldout"] if args.heldout else [])
 
 
-def same_run(path: Path, wanted: dict) -> bool:
-    """Was ``path`` written by ``knowledge.py learn`` with these arguments (workers aside)?"""
-    if not path.exists():
+def code_digest() -> str:
+    """A digest of every source a run rests on: the library and benchmarks/knowledge.py."""
+    digest = hashlib.sha256()
+    for path in sorted((ROOT / "lnhd_cli").rglob("*.py")) + [ROOT / "benchmarks/knowledge.py"]:
+        digest.update(str(path.relative_to(ROOT)).encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
+
+
+def same_run(path: Path, wanted: dict, code: str) -> bool:
+    """Was ``path`` written by ``knowledge.py learn`` with these arguments (workers aside)
+    on this code (its ``.code`` file beside it)?"""
+    stamp = path.with_suffix(".code")
+    if not path.exists() or not stamp.exists() or stamp.read_text() != code:
         return False
     made = json.loads(path.read_text())["args"]
     return all(made.get(k) == v for k, v in wanted.items())
@@ -71,16 +83,20 @@ def main(argv=None) -> None:
     if len(set(labels)) != len(labels):
         raise SystemExit(f"learners labelled twice: {labels}")
     out = Path(args.out)
+    code = code_digest()
     files = {}
     for label, name, pairs in learners:
         path = out / f"{label}.json"
         wanted = {"task": args.task, "start": args.start, "seeds": args.seeds,
                   "walks": args.walks, "learner": name, "set": pairs, "heldout": args.heldout}
-        if same_run(path, wanted):
-            print(f"{label}: {path} made with these arguments, reused", file=sys.stderr)
+        if same_run(path, wanted, code):
+            print(f"{label}: {path} made with these arguments on this code, reused",
+                  file=sys.stderr)
         else:
+            path.with_suffix(".code").unlink(missing_ok=True)
             with contextlib.redirect_stdout(sys.stderr):  # its table: ours comes below
                 knowledge.main(learn_args(args, name, pairs, path))
+            path.with_suffix(".code").write_text(code)
         files[label] = path
     starts = [s.partition("=")[0] for s in args.start]
     blocks, lines = [], []

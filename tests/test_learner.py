@@ -301,3 +301,68 @@ def test_garic_tells_how_its_last_update_moved_each_centre():
         critic_moved = critic_moved or bool(parts.critic.any())
         before = after
     assert critic_moved  # the critic identified the response and stepped
+
+
+# ----------------------------------------------------------------------------- room past a range's end
+PHASE_TEXT = (ROOT / "rules/start/sagittal_phase.yaml").read_text()
+
+
+def test_a_centre_with_room_widens_its_range_to_it_and_walks_as_written():
+    from lnhd_cli.fuzzy.engine import Engine
+    from lnhd_cli.knowledge.diff import diff_markdown, diff_rule_bases
+    from lnhd_cli.learning.actor import RuleBaseActor
+
+    base = load_rule_base(PHASE_TEXT)
+    assert base.output.range == (-0.015, 0.015)
+    actor = RuleBaseActor(base, room=0.02)
+    assert actor.limits == (-0.02, 0.02) and RuleBaseActor(base).limits == (-0.015, 0.015)
+    centres = actor.initial_centres.copy()
+    centres[0], centres[4] = 0.0183, 0.025  # past the end; past the room
+    learned = actor.rule_base(centres)
+    assert learned.output.range == (-0.015, 0.02)  # to the centres, no further
+    assert Engine(learned).rule_centre.tolist() == [0.0183, 0.005, 0.005, 0.01, 0.02]
+    again = load_rule_base(learned.to_yaml())  # the file states the centres exactly
+    assert Engine(again).rule_centre.tolist() == [0.0183, 0.005, 0.005, 0.01, 0.02]
+    assert "range [-15.00, 15.00] in A, [-15.00, 20.00] in B" in diff_markdown(diff_rule_bases(base, again))
+    # without room the same centres stop at the range's end and the range stays
+    kept = RuleBaseActor(base).rule_base(centres)
+    assert kept.output.range == (-0.015, 0.015)
+    assert Engine(kept).rule_centre.tolist() == [0.015, 0.005, 0.005, 0.01, 0.015]
+
+
+def test_a_shoulder_keeps_its_centre_when_the_range_widens():
+    """A shoulder's mean of maximum runs to the range's end: where the range widens, the rule
+    on it is closed and moved back, so an unchanged rule walks as before."""
+    from lnhd_cli.fuzzy.engine import Engine
+    from lnhd_cli.learning.actor import RuleBaseActor
+
+    text = PHASE_TEXT.replace("PB: tri(0.01, 0.015, 0.015)", "PB: ramp(0.01, 0.015)")
+    actor = RuleBaseActor(load_rule_base(text), room=0.02)
+    centres = actor.initial_centres.copy()
+    assert centres.tolist() == [0.015, 0.005, 0.005, 0.01, 0.015]
+    centres[1] = -0.0172  # rule 2 past the lower end; rules 1 and 5 stay on PB
+    learned = load_rule_base(actor.rule_base(centres).to_yaml())
+    assert learned.output.range == (-0.0172, 0.015)
+    assert Engine(learned).rule_centre.tolist() == [0.015, -0.0172, 0.005, 0.01, 0.015]
+
+
+def test_widen_lets_a_learner_take_a_centre_to_the_robots_hip_shift_bound(run, tmp_path):
+    from lnhd_cli.learning.learner import Task
+    from lnhd_cli.learning.random_search import RandomSearch
+
+    task = Task(tuple(START), (2, 3), "rules", 0.01, shift_bound=(0.02, 0.012))
+    wide = RandomSearch(task, RandomSearch.Settings(widen=True), np.random.default_rng(0))
+    assert [a.limits for a in wide.actors] == [(-0.02, 0.02), (-0.015, 0.015)]  # frontal: 12 mm
+    narrow = RandomSearch(task, RandomSearch.Settings(), np.random.default_rng(0))
+    assert [a.limits for a in narrow.actors] == [(-0.015, 0.015)] * 2
+    wide.theta[:] = 5.0  # far past every end: walked at the limits
+    walked = wide._rule_bases(wide.theta)
+    assert walked[2].output.range == (-0.015, 0.02) and walked[3].output.range == (-0.015, 0.015)
+    scenario = tmp_path / "short.yaml"
+    scenario.write_text(SHORT_YAML)
+    for learner in ("garic", "random_search"):
+        result = run("--quiet", "train", "--learner", learner, "--set", "widen=true", "--trials",
+                     "2", "--scenario", scenario, "--out", tmp_path / learner)
+        assert result.exit_code == 0, result.stderr
+        settings = json.loads((tmp_path / learner / "metrics.json").read_text())
+        assert '"widen": true' in json.dumps(settings)

@@ -23,7 +23,7 @@ import numpy as np
 from lnhd_cli.fuzzy.engine import Engine
 from lnhd_cli.fuzzy.operators import DEFUZZIFIERS, WEIGHTED_AVERAGE
 from lnhd_cli.fuzzy.relabel import relabel
-from lnhd_cli.fuzzy.rulebase import Inference, RuleBase
+from lnhd_cli.fuzzy.rulebase import Inference, RuleBase, Variable
 
 QUANTUM = 1e-6  # of the output range, rounded down to a power of ten: a learned centre's grid
 
@@ -38,9 +38,15 @@ def as_wavg(base: RuleBase) -> RuleBase:
 
 
 class RuleBaseActor:
-    """One balance rule base as an ASN: ``centres_`` are its rules' consequent centres."""
+    """One balance rule base as an ASN: ``centres_`` are its rules' consequent centres.
 
-    def __init__(self, base: RuleBase):
+    ``room`` (m, > 0): a centre may leave its output's range up to +-room (never less than
+    the range), and the rule base written then has its output's range widened to the
+    centres it holds (docs/learning.md, "Room past a range's end"); None keeps every
+    centre in the range."""
+
+    def __init__(self, base: RuleBase, room: float | None = None):
+        self.room = room
         self._adopt(as_wavg(base))
         if not DEFUZZIFIERS[base.inference.defuzzifier].weighted_mean:
             # walked with wavg, each rule says what the rule base's own defuzzifier says where
@@ -53,6 +59,8 @@ class RuleBaseActor:
         self.engine = Engine(self.template)
         lo, hi = self.template.output.range
         self.quantum = 10.0 ** math.floor(math.log10(QUANTUM * (hi - lo)))  # a decimal grid
+        # where a centre may go: the range, or out to the room on either side
+        self.limits = (lo, hi) if self.room is None else (min(lo, -self.room), max(hi, self.room))
         self.initial_centres = self.quantize(self.engine.rule_centre.copy())
         self.centres_ = self.initial_centres.copy()
 
@@ -62,7 +70,7 @@ class RuleBaseActor:
         return self.engine.n_rules
 
     def quantize(self, centres: np.ndarray) -> np.ndarray:
-        lo, hi = self.template.output.range
+        lo, hi = self.limits
         return np.round(np.round(np.clip(centres, lo, hi) / self.quantum) * self.quantum, 12)
 
     def rule_base(self, centres: np.ndarray | None = None, *, meta: dict | None = None,
@@ -72,12 +80,19 @@ class RuleBaseActor:
         base = self.template
         out = base.output
         lo, hi = out.range
+        if centres.size and (centres.min() < lo or centres.max() > hi):
+            # the range widens to the centres past its ends, no further
+            lo, hi = min(lo, float(centres.min())), max(hi, float(centres.max()))
+            out = Variable(name=out.name, range=(lo, hi), unit=out.unit, terms=out.terms,
+                           mirror=out.mirror)
         terms = dict(out.terms)
         rules = []
         for r, rule in enumerate(base.rules):
             term = rule.consequent
             centre = float(centres[r])
-            if centre == float(self.initial_centres[r]):
+            if centre == float(self.initial_centres[r]) and \
+                    out.terms[term].centre(lo, hi) == base.output.terms[term].centre(
+                        *base.output.range):  # a shoulder's centre moves with a widened end
                 rules.append(rule)
                 continue
             name = f"{term}_{r + 1}"  # a term of its own until relabel names it
@@ -104,14 +119,25 @@ class RuleBaseActor:
 
 
 
-def start_actors(rule_bases: list[RuleBase], init: str, rng: np.random.Generator) -> list[RuleBaseActor]:
+def start_actors(rule_bases: list[RuleBase], init: str, rng: np.random.Generator,
+                 rooms: list[float | None] | None = None) -> list[RuleBaseActor]:
     """One actor per rule base a learner adjusts, at its start: the rules' own centres
-    (``init`` "rules") or centres drawn uniformly on the output range ("random"), in order."""
-    actors = [RuleBaseActor(base) for base in rule_bases]
+    (``init`` "rules") or centres drawn uniformly on the output range ("random"), in order;
+    ``rooms``: each one's room past its range (:class:`RuleBaseActor`), default none."""
+    rooms = rooms or [None] * len(rule_bases)
+    actors = [RuleBaseActor(base, room) for base, room in zip(rule_bases, rooms)]
     if init == "random":
         for actor in actors:
             actor.centres_ = actor.randomized(rng)
     return actors
+
+
+def rooms_for(task, bases: list[RuleBase]) -> list[float]:
+    """Each rule base's room past its range when a learner widens: the robot's hip-shift bound
+    in the plane it drives (``Task.shift_bound``)."""
+    from lnhd_cli.robot.channels import Wiring
+
+    return [task.shift_bound[Wiring.of(base).plane] for base in bases]
 
 
 def with_centres(task, actors: list[RuleBaseActor], centres: list[np.ndarray]) -> list[RuleBase]:

@@ -43,7 +43,7 @@ from typing import Annotated, Literal, Optional
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from lnhd_cli.learning.actor import RuleBaseActor, start_actors, with_centres
+from lnhd_cli.learning.actor import RuleBaseActor, rooms_for, start_actors, with_centres
 from lnhd_cli.numerics import convolve, matmul, solve
 from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk, mean_reinforcement
 from lnhd_cli.robot.channels import Wiring
@@ -80,6 +80,9 @@ class LearnerSettings(Settings):
     trust: bool = False
     # sigma also times 1 - the walk's mean reinforcement: a good walk explores less
     explore_by_reward: bool = False
+    # a centre may leave its output's range, up to the robot's hip-shift bound in its plane;
+    # the learned rule base's range widens to hold it
+    widen: bool = False
 
 
 @dataclass(frozen=True)
@@ -387,7 +390,9 @@ class GaricLearner:
 
     def __init__(self, task: Task, settings: LearnerSettings, rng: np.random.Generator):
         self.task, self.settings = task, settings
-        actors = start_actors([task.rule_bases[i] for i in task.learned], task.init, rng)
+        bases = [task.rule_bases[i] for i in task.learned]
+        actors = start_actors(bases, task.init, rng,
+                              rooms_for(task, bases) if settings.widen else None)
         self.agent = Agent(actors, [Wiring.of(a.template) for a in actors], rng, settings,
                            task.control_tick, task.scale if settings.scale_to_robot else (1.0, 1.0))
         self.initial_rule_bases = self._rule_bases(self.agent.centres)

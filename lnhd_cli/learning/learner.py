@@ -60,6 +60,9 @@ class Task:
     # the robot's sole over the shipped biped's, sagittal and frontal (``Robot.scale``), for a
     # learner whose settings in metres follow the robot as the start's ranges do
     scale: tuple[float, float] = (1.0, 1.0)
+    # m, the robot's hip-shift bound per plane (sagittal, frontal): how far past its range's
+    # end a learner that widens may take a consequent
+    shift_bound: tuple[float, float] = (0.02, 0.02)
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,8 @@ feedback (fuzzy or numeric) GARIC learns from, so the two learners are judged by
 evaluation. Dividing by sigma_R makes the step the same whatever the reward's scale:
 with one direction and ``step = noise / 2`` the update lands on the better walk of the
 pair. Rewards that do not differ (the numeric signal of two walks that both stood) move
-nothing.
+nothing. theta stays in the output ranges, or with ``widen`` out to the robot's hip-shift
+bound in each rule base's plane (``actor.RuleBaseActor``'s room).
 
 Every walk is a proposal of its own, not an exploration: its rules are a controller a
 user may keep (the trainer keeps the best walk by default). The first walk walks the start;
@@ -29,7 +30,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
-from lnhd_cli.learning.actor import start_actors, with_centres
+from lnhd_cli.learning.actor import rooms_for, start_actors, with_centres
 from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk
 
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
@@ -44,6 +45,8 @@ class RandomSearchSettings(Settings):
     directions: Annotated[int, Field(ge=1, le=64)] = 1  # b: pairs of walks per update
     # the directions an update uses (V1-t's top b); 0: all of them
     best: Annotated[int, Field(ge=0, le=64)] = 0
+    # a centre may leave its output's range, up to the robot's hip-shift bound in its plane
+    widen: bool = False
 
     @field_validator("best")
     @classmethod
@@ -61,13 +64,20 @@ class RandomSearch:
 
     def __init__(self, task: Task, settings: RandomSearchSettings, rng: np.random.Generator):
         self.task, self.settings, self.rng = task, settings, rng
-        self.actors = start_actors([task.rule_bases[i] for i in task.learned], task.init, rng)
+        bases = [task.rule_bases[i] for i in task.learned]
+        self.actors = start_actors(bases, task.init, rng,
+                                   rooms_for(task, bases) if settings.widen else None)
         self.sizes = [a.n_rules for a in self.actors]
         ranges = [a.template.output.range for a in self.actors]
         self.middle = np.concatenate([np.full(n, (lo + hi) / 2) for n, (lo, hi) in
                                       zip(self.sizes, ranges)])
         self.half = np.concatenate([np.full(n, (hi - lo) / 2) for n, (lo, hi) in
                                     zip(self.sizes, ranges)])
+        # where theta may go (half ranges): the output ranges, or the room past them
+        self.low = self._normalised(np.concatenate([np.full(n, a.limits[0]) for n, a in
+                                                    zip(self.sizes, self.actors)]))
+        self.high = self._normalised(np.concatenate([np.full(n, a.limits[1]) for n, a in
+                                                     zip(self.sizes, self.actors)]))
         start = np.concatenate([a.centres_ for a in self.actors])
         self.theta = self._normalised(start)  # the search's point, in half ranges
         self.initial_rule_bases = self._rule_bases(self.theta)
@@ -81,9 +91,8 @@ class RandomSearch:
         return (centres - self.middle) / self.half
 
     def _centres(self, theta: np.ndarray) -> list[np.ndarray]:
-        # the output's range bounds a centre: a step past it walks the end (actor.quantize)
-        centres = np.clip(self.middle + self.half * theta, self.middle - self.half,
-                          self.middle + self.half)
+        # the limits bound a centre: a step past them walks the end (actor.quantize)
+        centres = self.middle + self.half * np.clip(theta, self.low, self.high)
         return np.split(centres, np.cumsum(self.sizes)[:-1])
 
     def _rule_bases(self, theta: np.ndarray) -> list:
@@ -122,9 +131,9 @@ class RandomSearch:
         spread = float(np.std(np.concatenate([plus[used], minus[used]])))
         if spread > 0.0:
             move = settings.step / (len(used) * spread) * ((plus[used] - minus[used]) @ deltas[used])
-            # the output's range bounds a centre (walking past it walks its end), so theta
-            # stays in it and no exploration is spent beyond an end
-            self.theta = np.clip(self.theta + move, -1.0, 1.0)
+            # the limits bound a centre (walking past them walks the end), so theta stays
+            # inside and no exploration is spent beyond an end
+            self.theta = np.clip(self.theta + move, self.low, self.high)
         else:
             move = np.zeros_like(self.theta)
         self.updates.append({"rewards_plus": plus.tolist(), "rewards_minus": minus.tolist(),

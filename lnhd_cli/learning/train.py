@@ -225,8 +225,11 @@ class Trainer:
         self.rng_.integers(0, 2**31 - 1)
         self.walk_seed_ = self.scenario.seed
         self.learned_indices_ = self._learned()
+        from lnhd_cli.robot.walker import shift_bounds
+
         task = Task(tuple(self.rule_bases), tuple(self.learned_indices_), self.init,
-                    1.0 / self.scenario.control_rate, self.scenario.biped.scale)
+                    1.0 / self.scenario.control_rate, self.scenario.biped.scale,
+                    shift_bounds(self.scenario.biped))
         self.settings_ = settings
         self.learner_ = learner_class(self.learner)(task, settings, self.rng_)
         self.initial_rule_bases_ = list(self.learner_.initial_rule_bases)
