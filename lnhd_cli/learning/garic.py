@@ -43,7 +43,7 @@ from typing import Annotated, Literal, Optional
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from lnhd_cli.learning.actor import RuleBaseActor, start_actors, with_centres
+from lnhd_cli.learning.actor import RuleBaseActor, rooms_for, start_actors, with_centres
 from lnhd_cli.numerics import convolve, matmul, solve
 from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk, mean_reinforcement
 from lnhd_cli.robot.channels import Wiring
@@ -80,6 +80,20 @@ class LearnerSettings(Settings):
     trust: bool = False
     # sigma also times 1 - the walk's mean reinforcement: a good walk explores less
     explore_by_reward: bool = False
+    # a centre may leave its output's range, up to the robot's hip-shift bound in its plane;
+    # the learned rule base's range widens to hold it
+    widen: bool = False
+
+
+@dataclass(frozen=True)
+class UpdateParts:
+    """How the last update moved each centre (m), for a look inside (benchmarks/learning_stalls.py):
+    the critic's step towards its predicted best centres, SAM's step, and the move made (their
+    sum clipped to ``max_step`` and to the output range, on the centres' grid)."""
+
+    critic: np.ndarray
+    sam: np.ndarray
+    applied: np.ndarray
 
 
 @dataclass
@@ -242,6 +256,7 @@ class Agent:
         self.sigma = settings.sigma0
         self.radius = settings.max_step  # the trust region: the most a centre moves (in metres)
         self.previous: WalkRecord | None = None
+        self.last_update: UpdateParts | None = None  # not state: a look inside the last update
 
     def split(self, flat: np.ndarray) -> list[np.ndarray]:
         return np.split(flat, np.cumsum(self.sizes)[:-1]) if self.sizes else []
@@ -282,13 +297,16 @@ class Agent:
             change = -solve(normal + scale * np.eye(len(normal)),
                             matmul(weighted.T, record.error[:, plane]))
             target[rules] = walked[rules] + change
-        move = s.step * (target - self.centres)
+        critic_move = s.step * (target - self.centres)
         advantage = self.critic.advantage(self.critic.scores(record, influence))
+        sam_move = np.zeros_like(critic_move)
         if delta is not None:  # delta / sigma carries the plane's factor
-            move += s.sam_rate * advantage * delta / self.sigma
+            sam_move = s.sam_rate * advantage * delta / self.sigma
         walk_advantage = self.critic.walk_advantage(record)
         self.sigma = self._sigma(walk_advantage, record)
-        self.centres = self.quantize(self.centres + self._clipped(move))
+        before = self.centres
+        self.centres = self.quantize(self.centres + self._clipped(critic_move + sam_move))
+        self.last_update = UpdateParts(critic_move, sam_move, self.centres - before)
 
     def _sigma(self, walk_advantage: float, record: WalkRecord) -> float:
         """SAM's sigma after a walk: sigma0 exp(-r_hat), with ``explore_by_reward`` times
@@ -335,10 +353,14 @@ class Agent:
             influence[:, rules] = sensitivity
         self.critic.advantage(self.critic.scores(record, influence))
         walk_advantage = self.critic.walk_advantage(record)
+        before = self.centres
+        zero = np.zeros_like(self.centres)
+        sam_move = zero
         if delta is not None:
-            move = s.sam_rate * walk_advantage * delta / self.sigma
-            self.centres = self.quantize(self.centres + self._clipped(move))
+            sam_move = s.sam_rate * walk_advantage * delta / self.sigma
+            self.centres = self.quantize(self.centres + self._clipped(sam_move))
         self.sigma = self._sigma(walk_advantage, record)
+        self.last_update = UpdateParts(zero, sam_move, self.centres - before)
 
     def state(self) -> dict:
         return {"centres": self.centres.tolist(), "sigma": self.sigma, "radius": self.radius,
@@ -368,7 +390,9 @@ class GaricLearner:
 
     def __init__(self, task: Task, settings: LearnerSettings, rng: np.random.Generator):
         self.task, self.settings = task, settings
-        actors = start_actors([task.rule_bases[i] for i in task.learned], task.init, rng)
+        bases = [task.rule_bases[i] for i in task.learned]
+        actors = start_actors(bases, task.init, rng,
+                              rooms_for(task, bases) if settings.widen else None)
         self.agent = Agent(actors, [Wiring.of(a.template) for a in actors], rng, settings,
                            task.control_tick, task.scale if settings.scale_to_robot else (1.0, 1.0))
         self.initial_rule_bases = self._rule_bases(self.agent.centres)

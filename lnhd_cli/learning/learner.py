@@ -60,6 +60,9 @@ class Task:
     # the robot's sole over the shipped biped's, sagittal and frontal (``Robot.scale``), for a
     # learner whose settings in metres follow the robot as the start's ranges do
     scale: tuple[float, float] = (1.0, 1.0)
+    # m, the robot's hip-shift bound per plane (sagittal, frontal): how far past its range's
+    # end a learner that widens may take a consequent
+    shift_bound: tuple[float, float] = (0.02, 0.02)
 
 
 @dataclass(frozen=True)
@@ -168,16 +171,21 @@ class FixedRules:
 LEARNERS = {  # name -> "module:class"; imported when chosen
     "garic": "lnhd_cli.learning.garic:GaricLearner",
     "fixed": "lnhd_cli.learning.learner:FixedRules",
+    "random_search": "lnhd_cli.learning.random_search:RandomSearch",
 }
 DEFAULT_LEARNER = "garic"
+
+
+def learner_names() -> str:
+    """The registered learners' names as an error message lists them ("a, b or c")."""
+    names = list(LEARNERS)
+    return f"{', '.join(names[:-1])} or {names[-1]}" if len(names) > 1 else names[0]
 
 
 def learner_class(name: str) -> type:
     """The learner registered as ``name``."""
     if name not in LEARNERS:
-        names = list(LEARNERS)
-        raise InputError(f"must be {', '.join(names[:-1])} or {names[-1]}, not '{name}'",
-                         field="learner")
+        raise InputError(f"must be {learner_names()}, not '{name}'", field="learner")
     module, _, attribute = LEARNERS[name].partition(":")
     return getattr(importlib.import_module(module), attribute)
 
