@@ -780,7 +780,7 @@ LEARNER_SETTINGS = [  # checked before any file is read or written
     (["--set", "sigmaO=0.1"], "--set sigmaO: not a setting of the garic learner (its settings: "
      "sigma0, sigma_min, explore_every, step, max_step, response_time, ridge, smoothness, "
      "error_floor, sam_rate, baseline_rate, anchor_best, scale_to_robot, explore, trust, "
-     "explore_by_reward)"),
+     "explore_by_reward, widen)"),
     (["--set", "explore_every=1.5"], "--set explore_every: expected a whole number, got 1.5"),
     (["--set", "step=half"], "--set step: expected a number, got 'half'"),
     (["--set", "step=inf"], "--set step: expected a number, got 'inf'"),

@@ -6,6 +6,7 @@ folder that links to the repository's ``rules``, ``data``, ``robots`` and ``swee
 relative paths of the examples resolve as from the root) and takes their outputs.
 """
 
+import os
 import shlex
 
 import pytest
@@ -140,7 +141,14 @@ BEFORE = {"pipeline": stray_file_in_the_out_folder}
 AFTER = {"pipeline": pipeline_report_is_complete}
 
 
-@pytest.mark.parametrize("command", COMMANDS)
+# the quick pipeline and a sweep of process pools: a fifth of the suite's minute between them
+SLOW_EXAMPLES = {"pipeline", "sweep"}
+
+
+@pytest.mark.parametrize("command", [
+    pytest.param(c, marks=pytest.mark.skipif(not os.environ.get("LNHD_SLOW"),
+                                             reason="set LNHD_SLOW=1 (.ci/run)"))
+    if c in SLOW_EXAMPLES else c for c in COMMANDS])
 def test_every_command_help_example_runs(run, at_root_copy, command):
     result = run(command, "--help")
     assert result.exit_code == 0 and result.stderr == ""

@@ -360,9 +360,11 @@ def test_widen_lets_a_learner_take_a_centre_to_the_robots_hip_shift_bound(run, t
     assert walked[2].output.range == (-0.015, 0.02) and walked[3].output.range == (-0.015, 0.015)
     scenario = tmp_path / "short.yaml"
     scenario.write_text(SHORT_YAML)
-    for learner in ("garic", "random_search"):
-        result = run("--quiet", "train", "--learner", learner, "--set", "widen=true", "--trials",
-                     "2", "--scenario", scenario, "--out", tmp_path / learner)
-        assert result.exit_code == 0, result.stderr
-        settings = json.loads((tmp_path / learner / "metrics.json").read_text())
-        assert '"widen": true' in json.dumps(settings)
+    result = run("--quiet", "train", "--set", "widen=true", "--trials", "2", "--scenario",
+                 scenario, "--out", tmp_path / "garic")
+    assert result.exit_code == 0, result.stderr
+    assert '"widen": true' in (tmp_path / "garic/metrics.json").read_text()
+    from lnhd_cli.learning.garic import GaricLearner
+
+    garic = GaricLearner(task, GaricLearner.Settings(widen=True), np.random.default_rng(0))
+    assert [a.limits for a in garic.agent.actors] == [(-0.02, 0.02), (-0.015, 0.015)]

@@ -132,9 +132,12 @@ def test_the_readme_examples_name_the_shipped_folders():
     assert all("--backend ray" in line or "tests/" in line for line in left_out), left_out
 
 
+@pytest.mark.skipif(not os.environ.get("LNHD_SLOW"),
+                    reason="the README's tour, installed, takes a sixth of the minute: set "
+                           "LNHD_SLOW=1 (.ci/run)")
 def test_from_an_examples_folder_every_readme_example_runs(installed, tmp_path):
     """The README's own examples (its tour), from an examples folder; the docs' examples too
-    under LNHD_SLOW (below: .ci/run sets it), whose minute they would take half of."""
+    (below). Both under LNHD_SLOW (.ci/run sets it): they would take a third of the minute."""
     _examples_run(installed, tmp_path, [c for c in readme_examples()
                                         if c in (ROOT / "README.md").read_text()])
 
