@@ -9,7 +9,8 @@ Each ``--learner`` is ``NAME`` or ``LABEL=NAME[:KEY=VALUE,...]`` (a registered l
 settings, as ``lnhd train --learner NAME --set KEY=VALUE``). Per learner this runs
 ``benchmarks/knowledge.py learn`` (every start, task and seed, fuzzy feedback, walks never
 stopped early) into ``OUT/LABEL.json``, reusing a file made with the same arguments on the
-same code (``OUT/LABEL.code``: a digest of lnhd_cli and knowledge.py), then
+same code (``OUT/LABEL.code``: a digest of lnhd_cli, but the other learners' modules, and
+knowledge.py), then
 ``table`` per start: each learner against the first one from that start (walks to the
 target, cost of the first walks, falls, last walk; 95 % bootstrap intervals, seeds
 paired). The columns are defined in benchmarks/knowledge.py.
@@ -48,11 +49,19 @@ def learn_args(args, name: str, pairs: list[str], out: Path) -> list[str]:
     return argv + (["--heldout"] if args.heldout else [])
 
 
-def code_digest() -> str:
-    """A digest of every source a run rests on: the library and benchmarks/knowledge.py."""
+def code_digest(learner: str) -> str:
+    """A digest of every source a run of ``learner`` rests on: the library but the other
+    learners' modules (imported only when chosen), and benchmarks/knowledge.py."""
+    from lnhd_cli.learning import learner as registry
+
+    module = lambda name: registry.LEARNERS[name].partition(":")[0]
+    mine = {module(learner), registry.__name__}  # the registry's module is everyone's
+    others = {ROOT / (module(n).replace(".", "/") + ".py") for n in registry.LEARNERS
+              if module(n) not in mine}
     digest = hashlib.sha256()
     for path in sorted((ROOT / "lnhd_cli").rglob("*.py")) + [ROOT / "benchmarks/knowledge.py"]:
-        digest.update(str(path.relative_to(ROOT)).encode() + b"\0" + path.read_bytes())
+        if path not in others:
+            digest.update(str(path.relative_to(ROOT)).encode() + b"\0" + path.read_bytes())
     return digest.hexdigest()
 
 
@@ -83,9 +92,9 @@ def main(argv=None) -> None:
     if len(set(labels)) != len(labels):
         raise SystemExit(f"learners labelled twice: {labels}")
     out = Path(args.out)
-    code = code_digest()
     files = {}
     for label, name, pairs in learners:
+        code = code_digest(name)
         path = out / f"{label}.json"
         wanted = {"task": args.task, "start": args.start, "seeds": args.seeds,
                   "walks": args.walks, "learner": name, "set": pairs, "heldout": args.heldout}

@@ -2,6 +2,7 @@
 benchmarks/knowledge.py's, walked by hand)."""
 
 import json
+import shutil
 import sys
 
 from conftest import ROOT
@@ -23,8 +24,8 @@ def test_a_run_is_reused_only_with_the_same_arguments_on_the_same_code(tmp_path)
     path = tmp_path / "garic.json"
     wanted = {"task": ["payload"], "start": ["lnhd=rules/start"], "seeds": 2, "walks": 3,
               "learner": "garic", "set": [], "heldout": False}
-    code = learners.code_digest()
-    assert len(code) == 64 and code == learners.code_digest()
+    code = learners.code_digest("garic")
+    assert len(code) == 64 and code == learners.code_digest("garic")
     assert not learners.same_run(path, wanted, code)  # nothing there
     path.write_text(json.dumps({"args": {**wanted, "workers": 1, "out": str(path)}}))
     assert not learners.same_run(path, wanted, code)  # no stamp: made on unknown code
@@ -32,3 +33,21 @@ def test_a_run_is_reused_only_with_the_same_arguments_on_the_same_code(tmp_path)
     assert learners.same_run(path, wanted, code)  # the workers do not matter
     assert not learners.same_run(path, {**wanted, "seeds": 3}, code)
     assert not learners.same_run(path, wanted, "0" * 64)
+
+
+def test_a_change_to_one_learners_module_is_news_to_its_runs_only(tmp_path, monkeypatch):
+    shutil.copytree(ROOT / "lnhd_cli", tmp_path / "lnhd_cli")
+    (tmp_path / "benchmarks").mkdir()
+    shutil.copy(ROOT / "benchmarks/knowledge.py", tmp_path / "benchmarks")
+    monkeypatch.setattr(learners, "ROOT", tmp_path)
+    names = ("garic", "fixed", "random_search")
+    before = {n: learners.code_digest(n) for n in names}
+    assert len(set(before.values())) == 3
+    with open(tmp_path / "lnhd_cli/learning/garic.py", "a") as garic:
+        garic.write("\n")
+    after = {n: learners.code_digest(n) for n in names}
+    assert after["garic"] != before["garic"]
+    assert (after["fixed"], after["random_search"]) == (before["fixed"], before["random_search"])
+    with open(tmp_path / "lnhd_cli/learning/learner.py", "a") as registry:
+        registry.write("\n")  # the registry's own module: news to every learner's runs
+    assert all(learners.code_digest(n) != after[n] for n in names)

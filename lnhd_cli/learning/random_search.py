@@ -32,6 +32,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validat
 
 from lnhd_cli.learning.actor import rooms_for, start_actors, with_centres
 from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk
+from lnhd_cli.numerics import matmul
 
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -130,7 +131,9 @@ class RandomSearch:
         used = order[:settings.best or settings.directions]
         spread = float(np.std(np.concatenate([plus[used], minus[used]])))
         if spread > 0.0:
-            move = settings.step / (len(used) * spread) * ((plus[used] - minus[used]) @ deltas[used])
+            # numerics.matmul, not BLAS: the same bits whatever kernel the CPU picks
+            move = settings.step / (len(used) * spread) * matmul(plus[used] - minus[used],
+                                                                 deltas[used])
             # the limits bound a centre (walking past them walks the end), so theta stays
             # inside and no exploration is spent beyond an end
             self.theta = np.clip(self.theta + move, self.low, self.high)
