@@ -43,27 +43,11 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 from knowledge import load_task, task_path  # noqa: E402  (the same tasks as knowledge.py)
 
 
-def _commands(bases, channels: np.ndarray) -> np.ndarray:
-    """The controller's summed hip-shift command per tick (T, 2) from the channels it read,
-    as FuzzyController adds its rule bases' outputs."""
-    from lnhd_cli.fuzzy.engine import Engine
-    from lnhd_cli.robot.channels import Wiring
-
-    parts = [(Engine(b), Wiring.of(b)) for b in bases]
-    command = np.zeros((len(channels), 2))
-    for t, row in enumerate(channels):
-        for engine, wiring in parts:
-            inputs, sign = wiring.inputs(row)
-            value = engine.evaluate_one(*inputs)
-            if value == value:
-                command[t, wiring.plane] += sign * value
-    return command
-
-
 def run(job: dict) -> dict:
     """One training run with a look at every walk; plain data in and out."""
     from lnhd_cli.fuzzy.rulebase import load_rule_base
     from lnhd_cli.learning.train import Callback, Trainer
+    from lnhd_cli.robot.controllers import FuzzyController
     from lnhd_cli.robot.scenario import Scenario
     from lnhd_cli.robot.walker import RATE_LIMIT, shift_bounds
 
@@ -99,7 +83,8 @@ def run(job: dict) -> dict:
                 lo, hi = actor.template.output.range
                 ends += (np.minimum(centres - lo, hi - centres) <= actor.quantum).tolist()
             row["at_end"] = float(np.mean(ends))
-            command = _commands(walk.proposal.rule_bases, walk.channels)
+            controller = FuzzyController(walk.proposal.rule_bases)  # as the walk added them
+            command = np.array([controller.command(row) for row in walk.channels])
             counted = walk.counted
             error2 = walk.error ** 2
             at_bound = np.abs(command) >= bound - 1e-12

@@ -80,7 +80,8 @@ class RuleBaseActor:
         base = self.template
         out = base.output
         lo, hi = out.range
-        if centres.size and (centres.min() < lo or centres.max() > hi):
+        widened = bool(centres.size) and (centres.min() < lo or centres.max() > hi)
+        if widened:
             # the range widens to the centres past its ends, no further
             lo, hi = min(lo, float(centres.min())), max(hi, float(centres.max()))
             out = Variable(name=out.name, range=(lo, hi), unit=out.unit, terms=out.terms,
@@ -90,9 +91,10 @@ class RuleBaseActor:
         for r, rule in enumerate(base.rules):
             term = rule.consequent
             centre = float(centres[r])
-            if centre == float(self.initial_centres[r]) and \
-                    out.terms[term].centre(lo, hi) == base.output.terms[term].centre(
-                        *base.output.range):  # a shoulder's centre moves with a widened end
+            # a shoulder's centre moves with a widened end: such a rule is moved back
+            if centre == float(self.initial_centres[r]) and (
+                    not widened or out.terms[term].centre(lo, hi)
+                    == base.output.terms[term].centre(*base.output.range)):
                 rules.append(rule)
                 continue
             name = f"{term}_{r + 1}"  # a term of its own until relabel names it

@@ -72,7 +72,11 @@ class FuzzyController:
         self._channels = CHANNELS.reader()  # channels that keep state start the walk afresh
 
     def __call__(self, obs) -> tuple[float, float]:
-        channels = self._channels.values(obs)
+        return self.command(self._channels.values(obs))
+
+    def command(self, channels) -> tuple[float, float]:
+        """The hip shifts (sagittal, frontal) for one vector of channel values (``CHANNELS``'
+        order), each plane the sum of its rule bases' outputs."""
         shift = [0.0, 0.0]
         for engine, wiring in self.parts:
             inputs, sign = wiring.inputs(channels)
