@@ -142,6 +142,14 @@ def rooms_for(task, bases: list[RuleBase]) -> list[float]:
     return [task.shift_bound[Wiring.of(base).plane] for base in bases]
 
 
+def learned_actors(task, rng: np.random.Generator, widen: bool = False) -> list[RuleBaseActor]:
+    """The actors of the rule bases ``task`` learns (``Task.learned``, in order) at its start
+    (``Task.init``); ``widen``: each with room past its range out to the robot's hip-shift
+    bound in its plane (:func:`rooms_for`)."""
+    bases = [task.rule_bases[i] for i in task.learned]
+    return start_actors(bases, task.init, rng, rooms_for(task, bases) if widen else None)
+
+
 def with_centres(task, actors: list[RuleBaseActor], centres: list[np.ndarray]) -> list[RuleBase]:
     """Every rule base of ``task`` (a :class:`~lnhd_cli.learning.learner.Task`), the learned
     ones (one actor each, in order) with the given consequent centres."""

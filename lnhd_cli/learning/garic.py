@@ -43,7 +43,7 @@ from typing import Annotated, Literal, Optional
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from lnhd_cli.learning.actor import RuleBaseActor, rooms_for, start_actors, with_centres
+from lnhd_cli.learning.actor import RuleBaseActor, learned_actors, with_centres
 from lnhd_cli.numerics import convolve, matmul, solve
 from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk, mean_reinforcement
 from lnhd_cli.robot.channels import Wiring
@@ -390,9 +390,7 @@ class GaricLearner:
 
     def __init__(self, task: Task, settings: LearnerSettings, rng: np.random.Generator):
         self.task, self.settings = task, settings
-        bases = [task.rule_bases[i] for i in task.learned]
-        actors = start_actors(bases, task.init, rng,
-                              rooms_for(task, bases) if settings.widen else None)
+        actors = learned_actors(task, rng, settings.widen)
         self.agent = Agent(actors, [Wiring.of(a.template) for a in actors], rng, settings,
                            task.control_tick, task.scale if settings.scale_to_robot else (1.0, 1.0))
         self.initial_rule_bases = self._rule_bases(self.agent.centres)

@@ -146,9 +146,9 @@ class FixedRules:
     Settings = NoSettings
 
     def __init__(self, task: Task, settings: NoSettings, rng: np.random.Generator):
-        from lnhd_cli.learning.actor import start_actors, with_centres
+        from lnhd_cli.learning.actor import learned_actors, with_centres
 
-        actors = start_actors([task.rule_bases[i] for i in task.learned], task.init, rng)
+        actors = learned_actors(task, rng)
         self.initial_rule_bases = with_centres(task, actors, [a.centres_ for a in actors])
 
     def propose(self, trial: int, trials: int) -> Proposal:

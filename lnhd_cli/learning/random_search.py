@@ -30,7 +30,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
-from lnhd_cli.learning.actor import rooms_for, start_actors, with_centres
+from lnhd_cli.learning.actor import learned_actors, with_centres
 from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk
 from lnhd_cli.numerics import matmul
 
@@ -65,9 +65,7 @@ class RandomSearch:
 
     def __init__(self, task: Task, settings: RandomSearchSettings, rng: np.random.Generator):
         self.task, self.settings, self.rng = task, settings, rng
-        bases = [task.rule_bases[i] for i in task.learned]
-        self.actors = start_actors(bases, task.init, rng,
-                                   rooms_for(task, bases) if settings.widen else None)
+        self.actors = learned_actors(task, rng, settings.widen)
         self.sizes = [a.n_rules for a in self.actors]
         ranges = [a.template.output.range for a in self.actors]
         self.middle = np.concatenate([np.full(n, (lo + hi) / 2) for n, (lo, hi) in
