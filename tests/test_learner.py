@@ -143,7 +143,7 @@ def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path)
                                        "learner: garic\nsettings: {sigma0: 0.004}"), "s.yaml", tmp_path)
     assert {(job.learner_name, job.learner["sigma0"]) for job in sw.jobs(garic)} == {("garic", 0.004)}
     assert next(sw.jobs(garic)).fingerprint != next(sw.jobs(plan)).fingerprint
-    for bad, where, message in (("learner: cma", "5:1", "learner: must be garic, fixed or random_search, not 'cma'"),
+    for bad, where, message in (("learner: cma", "5:1", "learner: must be garic, fixed, random_search or experience, not 'cma'"),
                                 ("learner: garic\nsettings: {sigmo: 1}", "6:12",
                                  "settings.sigmo: unknown field"),
                                 ("learner: {sigma0: 0.1}\nsettings: {step: 1}", "6:1",

@@ -79,6 +79,26 @@ def invert(ir: RuleBase, control: str) -> tuple[RuleBase, dict]:
     return dr, report
 
 
+def at_target(dr: RuleBase, target: str, term: str) -> RuleBase:
+    """An inverted DR taken at one target: the rules whose input ``target`` is ``term`` (or
+    that leave it out), that input dropped. The controller that aims every state at that
+    next state (for example zero error: ``at_target(dr, "X_next", "ZE")``)."""
+    if target not in dr.inputs:
+        raise InputError(f"{target}: not an input of {dr.name} "
+                         f"(inputs are {', '.join(dr.inputs)})", field="target")
+    if term not in dr.inputs[target].terms:
+        raise InputError(f"{term}: not a term of {target} "
+                         f"(terms are {', '.join(dr.inputs[target].term_names)})", field="target")
+    if len(dr.inputs) < 2:
+        raise InputError(f"{dr.name} has only {target} as input: nothing is left at one target")
+    rules = [rule.model_copy(update={"antecedent": {n: t for n, t in rule.antecedent.items()
+                                                    if n != target}})
+             for rule in dr.rules if rule.antecedent.get(target, term) == term]
+    inputs = {n: v for n, v in dr.inputs.items() if n != target}
+    meta = dict(dr.meta or {}, target={target: term})
+    return dr.replace(name=f"{dr.name}-at-{term}", inputs=inputs, rules=rules, meta=meta)
+
+
 def report_lines(report: dict) -> list[str]:
     """The warnings ``lnhd invert`` prints: non-monotone states and unreachable targets."""
     control = report["control"]

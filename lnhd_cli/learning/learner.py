@@ -172,6 +172,7 @@ LEARNERS = {  # name -> "module:class"; imported when chosen
     "garic": "lnhd_cli.learning.garic:GaricLearner",
     "fixed": "lnhd_cli.learning.learner:FixedRules",
     "random_search": "lnhd_cli.learning.random_search:RandomSearch",
+    "experience": "lnhd_cli.learning.experience:ExperienceLearner",
 }
 DEFAULT_LEARNER = "garic"
 
