@@ -13,7 +13,10 @@ same code (``OUT/LABEL.code``: a digest of lnhd_cli, but the other learners' mod
 knowledge.py), then
 ``table`` per start: each learner against the first one from that start (walks to the
 target, cost of the first walks, falls, last walk; 95 % bootstrap intervals, seeds
-paired). The columns are defined in benchmarks/knowledge.py.
+paired). The columns are defined in benchmarks/knowledge.py. With a start labelled
+``random`` beside others (the held-out comparison of docs/learning.md), a ``goals-START``
+block per other start holds issue 23's goals on walks to the target, each learner against
+itself from the random start (``goal_lines``).
 """
 
 from __future__ import annotations
@@ -24,6 +27,8 @@ import hashlib
 import json
 import sys
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -75,6 +80,64 @@ def same_run(path: Path, wanted: dict, code: str) -> bool:
     return all(made.get(k) == v for k, v in wanted.items())
 
 
+GOAL_MEDIAN = 5  # issue 23: median walks to the target from a knowledge start at most this
+GOAL_SHARE = 1 / 3  # and at most this share of a random start's walks (interval excluding 0)
+GOAL_TASKS = 6  # on at least this many of the eight held-out tasks
+
+
+def goal_lines(data: dict, labels: list[str], start: str, against: str = "random") -> list[str]:
+    """Issue 23's goals for each learner from ``start`` against the same learner from the
+    random start ``against``: per task the median walks to the target (a run that never got
+    there counts as walks + 1, shown as ``>W``), the ratio of the mean walks with the paired
+    bootstrap interval of their difference, and the falls; then per learner how many tasks
+    meet each goal. ``data`` is the merged runs, starts named ``LABEL-START``."""
+    from lnhd_cli.learning.measures import bootstrap_difference, verdict
+
+    rng = np.random.default_rng(0)
+    walks = data["args"]["walks"]
+    tasks = list(data["references"])
+
+    def per_run(label: str, which: str, task: str) -> list[dict]:
+        target = [0.8 * v for v in data["references"][task]["metrics_mm"]]
+        runs = sorted((r for r in data["results"] if r["task"] == task
+                       and r["start"] == f"{label}-{which}"), key=lambda r: r["seed"])
+        return [knowledge.measures(r, target, walks, 10, knowledge.FALL_COST_MM) for r in runs]
+
+    def median(values) -> str:
+        m = float(np.median(values))
+        return f">{walks}" if m > walks else f"{m:g}"
+
+    lines = [f"| task | {' | '.join(labels)} |", "| --- |" + " --- |" * len(labels)]
+    met = {label: {"median": 0, "share": 0, "falls": 0} for label in labels}
+    for task in tasks:
+        cells = []
+        for label in labels:
+            mine, theirs = per_run(label, start, task), per_run(label, against, task)
+            a = np.array([m["walks"] for m in mine], float)
+            b = np.array([m["walks"] for m in theirs], float)
+            _, low, high = bootstrap_difference(a, b, rng)
+            ratio = a.mean() / b.mean()
+            falls = sum(m["falls"] for m in mine)
+            met[label]["median"] += float(np.median(a)) <= GOAL_MEDIAN
+            met[label]["share"] += ratio <= GOAL_SHARE and high < 0
+            met[label]["falls"] += falls
+            cells.append(f"{median(a)} ({median(b)}), x{ratio:.2f} {verdict(low, high)}"
+                         + (f", {falls} falls" if falls else ""))
+        lines.append(f"| {Path(task).stem} | {' | '.join(cells)} |")
+    lines += ["", f"Per cell: median walks to the target from {start} ({against} in brackets), "
+              f"the ratio of the mean walks and its verdict (95 % bootstrap interval, seeds "
+              f"paired), falls during learning from {start}. Goals (issue 23): a median of at "
+              f"most {GOAL_MEDIAN} walks from {start} on at least {GOAL_TASKS} of {len(tasks)} "
+              f"tasks, at most 1/3 of {against}'s walks (interval excluding 0) on at least "
+              f"{GOAL_TASKS}, 0 falls.", ""]
+    for label in labels:
+        m = met[label]
+        lines.append(f"- {label}: median at most {GOAL_MEDIAN} on {m['median']} of {len(tasks)}, "
+                     f"at most 1/3 of {against}'s on {m['share']} of {len(tasks)}, "
+                     f"{m['falls']} falls from {start}.")
+    return lines
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task", action="append", required=True)
@@ -121,6 +184,13 @@ def main(argv=None) -> None:
                          for line in table).strip()
         blocks.append((start, text))
         lines += [f"\n# start {start}: learners against {labels[0]}", *table]
+    if "random" in starts and len(starts) > 1:
+        data = knowledge.merged_runs([f"{label}={path}" for label, path in files.items()])
+        for start in starts:
+            if start != "random":
+                goals = goal_lines(data, labels, start)
+                blocks.append((f"goals-{start}", "\n".join(goals)))
+                lines += [f"\n# goals from {start} against random", *goals]
     print("\n".join(lines))
     if args.results:
         from lnhd_cli.experiments.results import Block, write_results

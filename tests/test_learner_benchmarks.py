@@ -51,3 +51,27 @@ def test_a_change_to_one_learners_module_is_news_to_its_runs_only(tmp_path, monk
     with open(tmp_path / "lnhd_cli/learning/learner.py", "a") as registry:
         registry.write("\n")  # the registry's own module: news to every learner's runs
     assert all(learners.code_digest(n) != after[n] for n in names)
+
+
+def _run(learner, start, task, seed, walks_to_target, walks=10, fell=False):
+    """A run whose walks are above the target (12 mm) until ``walks_to_target`` (None: never)."""
+    curve = [{"x_mm": 7.0 if walks_to_target and k + 1 >= walks_to_target else 12.0,
+              "y_mm": 7.0 if walks_to_target and k + 1 >= walks_to_target else 12.0,
+              "explored": 0, "fell": int(fell and k == 0)} for k in range(walks)]
+    return {"start": f"{learner}-{start}", "task": task, "seed": seed, "curve": curve}
+
+
+def test_the_goals_count_tasks_by_median_walks_and_by_a_third_of_randoms():
+    tasks = {"easy": (2, 11), "hard": (None, None)}  # walks from lnhd and from random per seed
+    results = [_run("garic", start, task, seed, pair[i])
+               for task, pair in tasks.items() for i, start in enumerate(("lnhd", "random"))
+               for seed in range(10)]
+    results[0]["curve"][0]["fell"] = 1  # one fall from lnhd on easy
+    data = {"args": {"walks": 10}, "results": results,
+            "references": {task: {"metrics_mm": [10.0, 10.0]} for task in tasks}}
+    lines = learners.goal_lines(data, ["garic"], "lnhd")
+    assert lines[:4] == ["| task | garic |", "| --- | --- |",
+                         "| easy | 2 (>10), x0.18 lower, 1 falls |",
+                         "| hard | >10 (>10), x1.00 no measurable difference |"]
+    assert lines[-1] == ("- garic: median at most 5 on 1 of 2, at most 1/3 of random's on 1 of 2, "
+                         "1 falls from lnhd.")
