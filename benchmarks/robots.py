@@ -166,16 +166,21 @@ def notes(found: dict[str, dict], seeds: list[int]) -> str:
     lower = [n for n, m in found.items() if below(m["start"], m["bare"]) == ["lower", "lower"]]
     fell = [n for n, m in found.items() if any(w["fell"] for w in m["start"])]
     quarter = [n for n, m in found.items() if max(m["changes"][0]) <= -25]
-    short = {n: m["changes"][0][0] for n, m in found.items() if n not in quarter}
-    text = (f"The start walked the default scenario {'without a fall' if not fell else 'and fell'} "
-            f"on {len(found) - len(fell)} of {len(found)} robots"
-            f"{' (fell: ' + ', '.join(fell) + ')' if fell else ''} (every perturbed start), below "
-            f"no control in both planes by more than the interval on {len(lower)} of them"
-            f"{' (' + ', '.join(lower) + ')' if lower else ''}. Learning cut the error by at least a quarter in both "
-            f"planes with seed {seeds[0]} on {', '.join(quarter) or 'none'}")
+    # a robot misses a quarter by its plane with the smaller cut
+    short = {n: max(m["changes"][0]) for n, m in found.items() if n not in quarter}
+    text = (f"The start walked the default scenario without a fall on {len(found) - len(fell)} "
+            f"of {len(found)} robots{' (fell: ' + ', '.join(fell) + ')' if fell else ''} (every "
+            f"perturbed start), below no control in both planes by more than the interval on "
+            f"{len(lower)} of them{' (' + ', '.join(lower) + ')' if lower else ''}. Learning cut "
+            f"the error by at least a quarter in both planes with seed {seeds[0]} on ")
+    if not quarter:
+        text += "none of them"
+    else:
+        text += f"{len(quarter)} of them ({', '.join(quarter)})"
     if short:
-        text += (f", not on {', '.join(short)} (sagittal {min(short.values()):+.0f} % to "
-                 f"{max(short.values()):+.0f} %)")
+        others = "" if not quarter else f" on {', '.join(short)}"
+        text += (f"; the smaller cut of the two planes was {min(short.values()):+.0f} % to "
+                 f"{max(short.values()):+.0f} %{others}")
     return text + "."
 
 
