@@ -16,7 +16,9 @@ target, cost of the first walks, falls, last walk; 95 % bootstrap intervals, see
 paired). The columns are defined in benchmarks/knowledge.py. With a start labelled
 ``random`` beside others (the held-out comparison of docs/learning.md), a ``goals-START``
 block per other start holds issue 23's goals on walks to the target, each learner against
-itself from the random start (``goal_lines``).
+itself from the random start (``goal_lines``). ``--ppo JSON`` adds the runs of
+``benchmarks/ppo.py --measure --residual`` on the same tasks as a row of the first start's
+block, measured as the learners are (its first ``--walks`` walks, every one counted).
 """
 
 from __future__ import annotations
@@ -138,6 +140,30 @@ def goal_lines(data: dict, labels: list[str], start: str, against: str = "random
     return lines
 
 
+PPO_LABEL = "ppo_residual"
+
+
+def add_ppo(data: dict, ppo: dict) -> None:
+    """benchmarks/ppo.py --measure runs (a residual on the start) as a start of ``data``
+    named PPO_LABEL, each run's curve cut to the learners' walks: every walk counted, its
+    training walks as exploring ones, measured against the learners' own targets."""
+    if not ppo.get("settings", {}).get("residual"):
+        raise SystemExit("--ppo: the runs are not of a residual on the start (--residual)")
+    walks = data["args"]["walks"]
+    tasks = {Path(t).stem: t for t in data["references"]}
+    missing = sorted({r["task"] for r in ppo["runs"]} ^ set(tasks))
+    if missing:
+        raise SystemExit(f"--ppo: its tasks and the learners' differ: {', '.join(missing)}")
+    data["starts"].append({"name": PPO_LABEL})
+    for run in ppo["runs"]:
+        curve = [{"x_mm": None if w["zmp_rms_x_m"] is None else 1000 * w["zmp_rms_x_m"],
+                  "y_mm": None if w["zmp_rms_y_m"] is None else 1000 * w["zmp_rms_y_m"],
+                  "explored": int(w["explored"]), "fell": int(w["fell"])}
+                 for w in run["curve"][:walks]]
+        data["results"].append({"start": PPO_LABEL, "task": tasks[run["task"]],
+                                "seed": run["seed"], "curve": curve})
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task", action="append", required=True)
@@ -149,6 +175,9 @@ def main(argv=None) -> None:
     parser.add_argument("--heldout", action="store_true")
     parser.add_argument("--out", required=True, help="folder of the runs, one file per learner")
     parser.add_argument("--results", default=None, help="the tables as a results file")
+    parser.add_argument("--ppo", default=None, metavar="JSON",
+                        help="runs of benchmarks/ppo.py --measure --residual on the same tasks: a "
+                             "row PPO_LABEL in the first start's block, against the first learner")
     args = parser.parse_args(argv)
     learners = [parse_learner(s) for s in args.learner]
     labels = [label for label, _, _ in learners]
@@ -174,8 +203,12 @@ def main(argv=None) -> None:
     blocks, lines = [], []
     for start in starts:
         data = knowledge.merged_runs([f"{label}={path}" for label, path in files.items()])
+        if args.ppo and start == starts[0]:
+            add_ppo(data, json.loads(Path(args.ppo).read_text()))
         # one start's runs, each learner's renamed to its label (several starts: LABEL-START)
         keep = {f"{label}-{start}" if len(starts) > 1 else label: label for label in files}
+        if args.ppo and start == starts[0]:
+            keep[PPO_LABEL] = PPO_LABEL
         data["starts"] = [dict(s, name=keep[s["name"]]) for s in data["starts"] if s["name"] in keep]
         data["results"] = [dict(r, start=keep[r["start"]]) for r in data["results"]
                            if r["start"] in keep]
@@ -207,11 +240,15 @@ def main(argv=None) -> None:
                             *(f"--start {s}" for s in args.start),
                             *(f"--learner {s}" for s in args.learner), f"--seeds {args.seeds}",
                             f"--walks {args.walks}", *(["--heldout"] if args.heldout else []),
-                            f"--out {args.out}", f"--results {args.results}"])
+                            f"--out {args.out}", *([f"--ppo {args.ppo}"] if args.ppo else []),
+                            f"--results {args.results}"])
+        if args.ppo:
+            sources.append("benchmarks/ppo.py")
         write_results(args.results, Path(args.results).stem, command,
                       [Block(start, text) for start, text in blocks],
                       options={"task": args.task, "start": args.start, "learner": args.learner,
-                               "seeds": args.seeds, "walks": args.walks},
+                               "seeds": args.seeds, "walks": args.walks,
+                               **({"ppo": args.ppo} if args.ppo else {})},
                       sources=sources, title="Learners compared from the same start",
                       intro=f"`python benchmarks/learners.py` (benchmarks/knowledge.py's runs "
                             f"and columns); one block per start, every learner against "

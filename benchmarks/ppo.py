@@ -93,6 +93,8 @@ from lnhd_cli.learning.measures import (FALL_COST, NO_DIFFERENCE, RESAMPLES, lea
                                         verdict, walks_to_target)
 from lnhd_cli.experiments.pipeline import TARGET_FACTOR, TASK_WALKS, censored, error_map, task_target
 
+WALK_SEEDS = 10  # the error map's walks a target is the mean of, as lnhd pipeline's 10 seeds
+
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_EVAL = [f"robots/scenarios/heldout_{name}.yaml" for name in ("stride", "load", "shove", "downhill")]
 
@@ -441,15 +443,16 @@ def learn_on_task(job: dict) -> dict:
 
 
 def error_map_reference(job: dict) -> dict:
-    """The error-map UFRB's walk on the task (the target's base, as the pipeline walks it) and
-    the target."""
-    from lnhd_cli.robot.controllers import FuzzyController
-    from lnhd_cli.robot.simulate import walk
+    """The error-map UFRB on the task as the pipeline walks it (its walk seeds: the task's
+    noise seed plus k, the perturbed start k, for k below WALK_SEEDS) and the target: the
+    mean of those walks' errors times TARGET_FACTOR (``task_target``)."""
+    from lnhd_cli.experiments.pipeline import walk_seeds
 
-    walker, _ = walk(load_scenario_file(Path(job["task"])),
-                     FuzzyController(error_map(load_rules(job["start_rules"]))))
-    metrics = {k: walker.metrics()[k] for k in ("zmp_rms_x_m", "zmp_rms_y_m", "fell")}
-    return dict(metrics, target_m=list(task_target(metrics)))
+    walked = walk_seeds(error_map(load_rules(job["start_rules"])),
+                        {"task": load_scenario_file(Path(job["task"]))}, WALK_SEEDS)["task"]
+    metrics = {k: float(np.mean([w[k] for w in walked])) for k in ("zmp_rms_x_m", "zmp_rms_y_m")}
+    return dict(metrics, fell=any(w["fell"] for w in walked), walk_seeds=WALK_SEEDS,
+                target_m=list(task_target(walked)))
 
 
 # ----------------------------------------------------------------------------- measures

@@ -2,6 +2,8 @@
 benchmarks/knowledge.py's, walked by hand)."""
 
 import json
+
+import pytest
 import shutil
 import sys
 
@@ -75,3 +77,24 @@ def test_the_goals_count_tasks_by_median_walks_and_by_a_third_of_randoms():
                          "| hard | >10 (>10), x1.00 no measurable difference |"]
     assert lines[-1] == ("- garic: median at most 5 on 1 of 2, at most 1/3 of random's on 1 of 2, "
                          "1 falls from lnhd.")
+
+
+def test_ppo_runs_join_the_learners_table_measured_as_they_are():
+    """benchmarks/ppo.py --measure runs become a start of their own: cut to the learners'
+    walks, millimetres, the training walks marked as exploring; other runs are refused."""
+    data = {"args": {"walks": 2}, "starts": [{"name": "garic"}], "results": [],
+            "references": {"benchmarks/heldout2/wide.yaml": {"metrics_mm": [10.0, 10.0]}}}
+    walks = [{"trial": k + 1, "explored": k % 2, "zmp_rms_x_m": 0.009, "zmp_rms_y_m": None,
+              "fell": 0} for k in range(3)]
+    ppo = {"settings": {"residual": True}, "runs": [{"task": "wide", "seed": 4, "curve": walks}]}
+    learners.add_ppo(data, ppo)
+    assert data["starts"][-1] == {"name": "ppo_residual"}
+    assert data["results"] == [{"start": "ppo_residual", "task": "benchmarks/heldout2/wide.yaml",
+                                "seed": 4, "curve": [
+                                    {"x_mm": 9.0, "y_mm": None, "explored": 0, "fell": 0},
+                                    {"x_mm": 9.0, "y_mm": None, "explored": 1, "fell": 0}]}]
+    for bad, message in (({**ppo, "settings": {"residual": False}}, "not of a residual"),
+                         ({**ppo, "runs": [dict(ppo["runs"][0], task="slow")]},
+                          "its tasks and the learners' differ: slow, wide")):
+        with pytest.raises(SystemExit, match=message):
+            learners.add_ppo(dict(data, starts=[], results=[]), bad)

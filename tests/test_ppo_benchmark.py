@@ -80,3 +80,24 @@ def test_a_compare_file_without_the_start_is_refused_before_any_work(tmp_path):
     done = table(path, "--compare", f"{tmp_path / 'metrics.json'}:random")
     assert done.returncode == 1
     assert done.stderr == f"error: {tmp_path / 'metrics.json'}: no start named random (starts: lnhd)\n"
+
+
+def test_the_ppo_target_is_the_learners_target(tmp_path):
+    """PPO's target on a task is the one benchmarks/knowledge.py gives the learners: 0.8 x the
+    error map's mean error over the pipeline's ten walk seeds (noise seed + k, perturbed
+    start k), so that PPO's runs stand in the learners' table."""
+    import importlib.util
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import knowledge
+
+    spec = importlib.util.spec_from_file_location("ppo_benchmark", SCRIPT)
+    ppo = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ppo)
+    task = tmp_path / "short.yaml"
+    task.write_text("lnhd: 1\nduration: 1.2\ngait: {steps: 1}\nseed: 3\n")
+    start = [str(p) for p in ppo.start_rule_paths(None)]  # rules/start/, as --measure takes it
+    reference = ppo.error_map_reference({"task": str(task), "start_rules": start})
+    theirs = knowledge.reference(str(task))
+    assert [round(1000 * t / 0.8, 9) for t in reference["target_m"]] == [
+        round(v, 9) for v in theirs["metrics_mm"]]
