@@ -392,20 +392,29 @@ def invert(
     control: str = typer.Option(..., "--for", help="The input of the IR that is the control."),
     output: str = typer.Option("-", "-o", "--output", help="DR YAML ('-' for stdout)."),
     report: Optional[str] = typer.Option(None, "--report", help="Write the inversion report JSON."),
+    term: Optional[str] = typer.Option(None, "--at", metavar="TERM", help="A term of the IR's "
+                                       "output: the DR taken at that target, its target input "
+                                       "dropped (a controller that aims every state there)."),
 ):
     """Invert indirect rules (IF state AND control THEN next) into direct rules.
 
     Cells where the model is not monotone in the control, and targets no control
-    reaches, are reported on stderr (and in --report), not guessed.
+    reaches, are reported on stderr (and in --report), not guessed. With --at the DR
+    keeps the rules for one target (ZE: the next error zero) and reads the state alone.
 
-    Example: lnhd invert rules/sagittal_model_ir.yaml --for swing -o dr.yaml
+    Example: lnhd invert rules/sagittal_model_ir.yaml --for swing --at ZE -o dr.yaml
     """
     from lnhd_cli.artifacts import atomic_write, check_outputs, write_json
-    from lnhd_cli.knowledge.invert import invert as invert_rules, report_lines
+    from lnhd_cli.knowledge.invert import at_target, invert as invert_rules, report_lines
 
     check_outputs({"-o": output, "--report": report})
     ir, _ = _load_rules(rules)
     dr, done = invert_rules(ir, control)
+    if term is not None:
+        dr = at_target(dr, ir.output.name, term)
+        # the cells no control reaches that matter now: those of this target
+        done = dict(done, unreachable=[cell for cell in done["unreachable"]
+                                       if cell[ir.output.name] == term])
     for line in report_lines(done):
         console.warn(line)
     console.message(f"{dr.name}: {len(dr.rules)} rules")

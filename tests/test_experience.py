@@ -65,10 +65,11 @@ def test_at_target_takes_the_inverted_model_at_one_next_state():
         "NM": ("NM", 0.8), "NS": ("NS", 0.9), "ZE": ("ZE", 1.0), "PS": ("PS", 0.9),
         "PM": ("PM", 0.8)}
     assert aimed.meta["target"] == {"X_next": "ZE"}
-    for target, term, message in (("DX", "ZE", "DX: not an input"), ("X_next", "BIG",
-                                                                   "BIG: not a term of X_next")):
-        with pytest.raises(InputError, match=message):
+    for target, term, field, message in (("DX", "ZE", "target", "DX: not an input"),
+                                         ("X_next", "BIG", "term", "BIG: not a term of X_next")):
+        with pytest.raises(InputError, match=message) as raised:
             at_target(dr, target, term)
+        assert raised.value.field == field
 
 
 def test_experience_of_a_known_plant_is_fused_into_its_inverse():

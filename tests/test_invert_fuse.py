@@ -236,6 +236,30 @@ def test_cli_errors_for_fuse_and_extract(run):
     assert result.exit_code == 0 and "warning: 6 (state, target) cells no control reaches" in result.stderr
 
 
+
+def test_invert_at_one_target_gives_a_controller_of_the_state_alone(run, tmp_path):
+    """--at ZE: the rules that aim every state at a zero next error, the target input
+    dropped, so that the biped walks the inverted model; only that target's unreachable
+    cells are warned about; a term the output lacks is exit 2 naming --at."""
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+
+    model = ROOT / "rules/sagittal_model_ir.yaml"
+    result = run("invert", model, "--for", "swing", "--at", "ZE", "-o", tmp_path / "dr.yaml")
+    assert (result.exit_code, result.stderr) == (0, "sagittal-model-inverted-at-ZE: 5 rules\n")
+    dr = load_rule_base((tmp_path / "dr.yaml").read_text())
+    assert dr.input_names == ["X"] and dr.output.name == "swing"
+    assert [(r.antecedent, r.consequent) for r in dr.rules] == [
+        ({"X": t}, t) for t in ("NM", "NS", "ZE", "PS", "PM")]
+    result = run("invert", model, "--for", "swing", "--at", "PM", "-o", tmp_path / "pm.yaml")
+    assert result.stderr.splitlines()[0] == (
+        "warning: 2 (state, target) cells no control reaches: X is NM AND X_next is PM; "
+        "X is NS AND X_next is PM")
+    result = run("invert", model, "--for", "swing", "--at", "BIG", "-o", tmp_path / "no.yaml")
+    assert (result.exit_code, result.stderr) == (
+        2, "error: --at BIG: not a term of X_next (terms are NM, NS, ZE, PS, PM)\n")
+    assert not (tmp_path / "no.yaml").exists()
+
+
 def test_fuse_messages_are_sentences():
     from lnhd_cli.cli import _fusion_messages as report_lines
     from lnhd_cli.knowledge.fuse import source_labels

@@ -88,7 +88,7 @@ def at_target(dr: RuleBase, target: str, term: str) -> RuleBase:
                          f"(inputs are {', '.join(dr.inputs)})", field="target")
     if term not in dr.inputs[target].terms:
         raise InputError(f"{term}: not a term of {target} "
-                         f"(terms are {', '.join(dr.inputs[target].term_names)})", field="target")
+                         f"(terms are {', '.join(dr.inputs[target].term_names)})", field="term")
     if len(dr.inputs) < 2:
         raise InputError(f"{dr.name} has only {target} as input: nothing is left at one target")
     rules = [rule.model_copy(update={"antecedent": {n: t for n, t in rule.antecedent.items()
