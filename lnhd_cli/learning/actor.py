@@ -153,7 +153,4 @@ def learned_actors(task, rng: np.random.Generator, widen: bool = False) -> list[
 def with_centres(task, actors: list[RuleBaseActor], centres: list[np.ndarray]) -> list[RuleBase]:
     """Every rule base of ``task`` (a :class:`~lnhd_cli.learning.learner.Task`), the learned
     ones (one actor each, in order) with the given consequent centres."""
-    bases = list(task.rule_bases)
-    for index, actor, part in zip(task.learned, actors, centres):
-        bases[index] = actor.rule_base(part)
-    return bases
+    return task.with_learned([actor.rule_base(part) for actor, part in zip(actors, centres)])

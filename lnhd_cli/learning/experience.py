@@ -157,7 +157,7 @@ class ExperienceLearner:
         self.parts = [_Part(base, task, settings) for base in bases]
         if task.init == "random":
             bases = [self._drawn(base) for base in bases]
-        self.initial_rule_bases = self._all(bases)
+        self.initial_rule_bases = self.task.with_learned(bases)
         self.anchor = list(bases)  # the learned rule bases of the best walk so far
         self.anchor_reward: float | None = None  # its mean reinforcement (None: no walk yet)
         self.fused: list[RuleBase] | None = None  # the anchor fused with the experience
@@ -168,12 +168,6 @@ class ExperienceLearner:
         picks = self.rng.integers(0, len(terms), size=len(base.rules))
         return base.replace(rules=[rule.model_copy(update={"consequent": terms[int(k)]})
                                    for rule, k in zip(base.rules, picks)])
-
-    def _all(self, learned: list[RuleBase]) -> list[RuleBase]:
-        bases = list(self.task.rule_bases)
-        for index, base in zip(self.task.learned, learned):
-            bases[index] = base
-        return bases
 
     def _explored(self, base: RuleBase) -> RuleBase:
         """``base`` with a share ``explore`` of its rules moved one term up or down."""
@@ -191,15 +185,15 @@ class ExperienceLearner:
     # ------------------------------------------------------------------ the interface
     def propose(self, trial: int, trials: int) -> Proposal:
         if trial == 1:
-            return Proposal(self._all(self.anchor))
+            return Proposal(self.task.with_learned(self.anchor))
         fresh = self.fused is not None and any(
             f.to_yaml() != a.to_yaml() for f, a in zip(self.fused, self.anchor))
         explore = self.settings.explore > 0 and trial != trials and (trial % 2 == 0 or not fresh)
         if not explore:
-            return Proposal(self._all(self.fused if fresh else self.anchor))
+            return Proposal(self.task.with_learned(self.fused if fresh else self.anchor))
         step = float(np.median([(b.output.range[1] - b.output.range[0])
                                 / max(len(b.output.terms) - 1, 1) for b in self.anchor]))
-        return Proposal(self._all([self._explored(b) for b in self.anchor]), False, step)
+        return Proposal(self.task.with_learned([self._explored(b) for b in self.anchor]), False, step)
 
     def learn(self, walk: TrainingWalk) -> None:
         walked = [walk.proposal.rule_bases[i] for i in self.task.learned]

@@ -64,6 +64,14 @@ class Task:
     # end a learner that widens may take a consequent
     shift_bound: tuple[float, float] = (0.02, 0.02)
 
+    def with_learned(self, learned: list[RuleBase]) -> list[RuleBase]:
+        """Every rule base the controller walks, the learned ones (in ``learned``'s order)
+        replaced by ``learned``."""
+        bases = list(self.rule_bases)
+        for index, base in zip(self.learned, learned):
+            bases[index] = base
+        return bases
+
 
 @dataclass(frozen=True)
 class Proposal:
