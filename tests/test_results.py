@@ -22,8 +22,10 @@ def fake(monkeypatch, tmp_path):
     """A repository in ``tmp_path`` (README.md, docs/, docs/results/, one source file) whose
     fingerprints rest on a fake probe: ``behaviour["walks"]`` is what the code 'walks'. The
     real probe's cache is left alone."""
-    behaviour = {"walks": "10.7 10.3", "engine": "0.5", "platform": "glibc with FMA"}
+    behaviour = {"walks": "10.7 10.3", "engine": "0.5", "robots": "12.1 14.0",
+                 "platform": "glibc with FMA"}
     monkeypatch.setattr(results, "PROBES", {kind: None for kind in ("walks", "engine")})
+    monkeypatch.setattr(results, "MORE_PROBES", {"robots": None})
     monkeypatch.setattr(results, "probe", lambda kind: results.hashlib.sha256(
         behaviour[kind].encode()).hexdigest())
     monkeypatch.setattr(results, "platform", lambda: results.hashlib.sha256(
@@ -216,7 +218,26 @@ def test_probe_prints_every_part_and_the_platform(fake, capsys):
     assert results.main(["probe"]) == 0
     said = results.json.loads(capsys.readouterr().out)
     assert said == {"walks": results.probe("walks"), "engine": results.probe("engine"),
-                    "platform": results.platform()}
+                    "robots": results.probe("robots"), "platform": results.platform()}
+
+
+def test_the_test_robots_part_counts_only_in_the_files_that_name_it(fake, tmp_path, capsys):
+    """A results file rests on the shipped biped's parts unless it names more: the test
+    robots' part (tests/ is not in a wheel) moves the figures of the files that name it."""
+    results.write_results(tmp_path / "docs/results/biped.md", "biped", "python make.py biped",
+                          [Block("table", TABLE)], options={}, sources=[SOURCE], title="Figures",
+                          probes=("walks", "engine"))
+    results.write_results(tmp_path / "docs/results/robots.md", "robots", "python make.py robots",
+                          [Block("table", TABLE)], options={}, sources=[SOURCE], title="Figures",
+                          probes=("walks", "engine", "robots"))
+    parts = (tmp_path / "docs/results/biped.md").read_text().splitlines()[1]
+    assert parts.startswith("<!-- fingerprint of: probe engine ") and "robots" not in parts
+    fake["robots"] = "12.1 14.1"
+    code, said = check(capsys, "docs/results/biped.md", "docs/results/robots.md")
+    assert code == 1 and said == [
+        "docs/results/robots.md: its figures are not what the current code gives (the probe's "
+        "robots (the test robots walk or train otherwise) changed): remake it with `python "
+        "make.py robots`, then run `python -m lnhd_cli.experiments.results refresh`"], said
 
 
 def test_check_says_to_copy_the_results_file_lnhd_pipeline_writes(fake, tmp_path, capsys):

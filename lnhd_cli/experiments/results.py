@@ -20,8 +20,9 @@ between ``<!-- unchecked: machine -->`` (speed) or ``<!-- unchecked: history COM
 The fingerprint (:func:`fingerprint`) is the sha256 of four parts: a behavioural probe of
 the code (:func:`probe`: the default start built from its sources, its walks of every
 shipped scenario cut to two steps and the standing after them, a short training run, the
-engine on every shipped rule base), the bytes of
-the shipped inputs, the source of the modules that write the figures, and the options that
+engine on every shipped rule base; and, where a file names it, the test robots' walks and a
+short training on one of them), the bytes of the shipped inputs (not their generator
+scripts), the source of the modules that write the figures, and the options that
 choose them (seeds, walks). ``python -m lnhd_cli.experiments.results refresh FILE...`` copies the blocks
 into the quotes; ``check FILE...`` lists what is out of date.
 """
@@ -138,6 +139,53 @@ def _probe_engine() -> list[str]:
     return lines
 
 
+TEST_ROBOTS = "tests/robots"  # the test robots (robots/make_test_robots.py), in a checkout
+PROBE_ROBOT_TRAINING = {**PROBE_TRAINING, "scenario": "order_payload"}
+
+
+def _probe_robots() -> list[str]:
+    """The test robots, which the shipped biped's probe cannot stand for (the numerical IK,
+    another joint order, cylinder, two-box and mesh feet, a robot file): each walks its
+    default scenario from the start lnhd picks for it, cut by :func:`probe_scenario`, and
+    ``order`` trains a few walks on its payload (a change that moves only their walks moved
+    docs/results/robots.md unseen before this part existed)."""
+    from lnhd_cli.errors import WorkError
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.knowledge.start import start_for
+    from lnhd_cli.learning.train import TrainingOptions, build_trainer
+    from lnhd_cli.robot.controllers import FuzzyController
+    from lnhd_cli.robot.scenario import load_scenario
+    from lnhd_cli.robot.simulate import walk
+    from lnhd_cli.shipped import shipped_path
+
+    folder = source_root() / TEST_ROBOTS
+    scenarios = sorted(folder.glob("*_default.yaml"))
+    if not scenarios:
+        raise WorkError(f"the probe's test robots are missing ({folder}: no *_default.yaml; "
+                        "python robots/make_test_robots.py makes them)")
+
+    def load(path):
+        return probe_scenario(load_scenario(path.read_text(), str(path), path.parent))
+
+    lines = []
+    for path in scenarios:
+        scene = load(path)
+        walker, _ = walk(scene, FuzzyController(start_for(scene.biped)[0]))
+        m = walker.metrics()
+        lines.append(path.name + " " + " ".join(_number(m[k]) for k in (
+            "zmp_rms_x_m", "zmp_rms_y_m", "zmp_peak_x_m", "zmp_peak_y_m", "fell", "steps_taken",
+            "distance_walked_m")))
+    p = PROBE_ROBOT_TRAINING
+    scene = load(folder / f"{p['scenario']}.yaml")
+    evaluation = load_rule_base(shipped_path("rules/evaluation.yaml").read_text())
+    options = TrainingOptions(feedback=p["feedback"], learn=p["learn"], seed=p["seed"],
+                              trials=p["trials"])
+    trainer = build_trainer(start_for(scene.biped)[0], scene, options,
+                            evaluation=evaluation).fit()
+    lines += [" ".join(f"{k}={_number(v)}" for k, v in sorted(row.items())) for row in trainer.curve_]
+    return lines + [f"kept {trainer.kept_trial_}"] + [b.to_yaml() for b in trainer.learned_rule_bases_]
+
+
 @functools.lru_cache(maxsize=1)
 def _probe_start() -> tuple:
     """The default start built from its sources (``knowledge/start.py``), not read from
@@ -154,12 +202,21 @@ PROBES = {
     "training": lambda: _probe_training(list(_probe_start())),
     "engine": _probe_engine,
 }
+# parts a results file names only where its figures rest on them (not by default: they read
+# tests/, which an installed wheel lacks); figures of the test robots add "robots"
+MORE_PROBES = {"robots": _probe_robots}
+
+
+def probe_parts() -> dict:
+    """Every part of the probe, by name: :data:`PROBES`, then :data:`MORE_PROBES`."""
+    return {**PROBES, **MORE_PROBES}
 
 
 PROBE_SAYS = {"start": "the default start built from its sources is other rules",
               "walks": "the default start walks the shipped scenarios otherwise",
               "training": "a short training run learns otherwise",
-              "engine": "a shipped rule base infers otherwise"}
+              "engine": "a shipped rule base infers otherwise",
+              "robots": "the test robots walk or train otherwise"}
 
 
 @functools.lru_cache(maxsize=None)
@@ -168,11 +225,11 @@ def probe(kind: str) -> str:
     process (all four about 4 s of CPU): ``start`` the default start built from its sources,
     ``walks`` its walks of every shipped scenario cut by :func:`probe_scenario`, ``training``
     a short training run from it, ``engine`` every shipped rule base on a grid of its inputs."""
-    return hashlib.sha256("\n".join(PROBES[kind]()).encode()).hexdigest()
+    return hashlib.sha256("\n".join(probe_parts()[kind]()).encode()).hexdigest()
 
 
 # the probe's parts that walk, and so rest on the platform's bits as well as on lnhd's code
-SIMULATED = ("walks", "training")
+SIMULATED = ("walks", "training", "robots")
 
 
 @functools.lru_cache(maxsize=1)
@@ -237,14 +294,22 @@ def platform() -> str:
     return digest.hexdigest()
 
 
+GENERATORS = (".py", ".sh")  # shipped scripts that make inputs (robots/make_biped.py, ...)
+
+
 @functools.lru_cache(maxsize=1)
 def inputs_digest() -> str:
-    """The digest of every shipped input (rules/, data/, robots/, sweeps/), names and bytes."""
+    """The digest of every shipped input (rules/, data/, robots/, sweeps/), names and bytes,
+    but the scripts that made them (:data:`GENERATORS`): no walk reads a generator, and what
+    one makes is here by its bytes (a new test robot in robots/make_test_robots.py changed
+    every results file's fingerprint, no figure but its own)."""
     from lnhd_cli.shipped import shipped_files, shipped_root
 
     digest = hashlib.sha256()
     root = shipped_root()
     for name in shipped_files():
+        if name.endswith(GENERATORS):
+            continue
         digest.update(f"{name}\n{hashlib.sha256((root / name).read_bytes()).hexdigest()}\n".encode())
     return digest.hexdigest()
 
@@ -300,9 +365,9 @@ def fingerprint(options: dict, sources: list[str], probes: tuple[str, ...] = tup
     written by the modules ``sources`` (paths relative to :func:`source_root`), resting on the
     parts ``probes`` of the probe and, with ``inputs``, on the shipped files."""
     probes = tuple(sorted(probes))
-    unknown = set(probes) - set(PROBES)
+    unknown = set(probes) - set(probe_parts())
     if unknown or not probes:
-        raise ValueError(f"probes must be some of {', '.join(PROBES)}, not {sorted(unknown)}")
+        raise ValueError(f"probes must be some of {', '.join(probe_parts())}, not {sorted(unknown)}")
     return Fingerprint({kind: probe(kind) for kind in probes}, inputs_digest() if inputs else "none",
                        {p: source_digest(p) for p in sources}, canonical_options(options),
                        platform())
@@ -463,7 +528,7 @@ def not_checked_here(results: Results) -> list[str]:
 def stale_parts(results: Results) -> list[str]:
     """What differs between the code that wrote ``results`` and the current code: empty when
     the fingerprint is the current code's (on another platform: each part it can check)."""
-    unknown = set(results.probe) - set(PROBES)
+    unknown = set(results.probe) - set(probe_parts())
     if unknown:
         return [f"the probe's parts {', '.join(sorted(unknown))} (they no longer exist)"]
     skipped = set(not_checked_here(results))
@@ -716,7 +781,7 @@ def main(argv: list[str] | None = None) -> int:
 
 def _act(args, root: Path) -> int:
     if args.action == "probe":
-        print(json.dumps({**{kind: probe(kind) for kind in PROBES}, "platform": platform()},
+        print(json.dumps({**{kind: probe(kind) for kind in probe_parts()}, "platform": platform()},
                          indent=2))
         return 0
     if args.action == "platform":
