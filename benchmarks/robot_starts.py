@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-ROBOTS = ("kid", "offset", "order", "meshfoot", "reach")
+ROBOTS = ("kid", "offset", "order", "pry", "meshfoot", "reach")
 STARTS = {"experience": "rules/start", "without": "rules/start_without_experience"}
 
 
@@ -134,7 +134,7 @@ def main(argv=None) -> None:
 
 def write_start_results(args, robots: list[str], text: str) -> None:
     sys.path.insert(0, str(ROOT))
-    from lnhd_cli.experiments.results import Block, write_results
+    from lnhd_cli.experiments.results import PROBES, Block, write_results
 
     command = " ".join(["python benchmarks/robot_starts.py", *(f"--robot {r}" for r in args.robot or []),
                         f"--seeds {args.seeds}", *([f"--trials {args.trials}"] if args.trials != 25 else []),
@@ -144,6 +144,7 @@ def write_start_results(args, robots: list[str], text: str) -> None:
     write_results(args.results, "robot_starts", command, [Block("table", text)],
                   options={"robots": robots, "seeds": args.seeds, "trials": args.trials},
                   sources=["benchmarks/robot_starts.py", *robot_files],
+                  probes=(*PROBES, "robots"),  # the test robots' walks and training
                   title="Which shipped start learns further on robots lnhd has not seen",
                   intro="ZMP RMS error in mm, sagittal / frontal, means over seeds: the first "
                         "walk and the kept rules' walk of `lnhd train` on each robot's payload "

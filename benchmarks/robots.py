@@ -13,10 +13,11 @@ table gives ZMP RMS errors in mm, sagittal / frontal, the RL figures of the firs
 evaluation, which the learner raises), and with several seeds each seed's change and their
 mean. ``--set`` goes to
 ``lnhd train``. Goals: no fall in 8 steps, the start below no control in both planes; RL
-at least 25 % below its start in both planes. The five robots walked by default are the
-goal's; ``mini`` (the shipped biped at 0.6 of its size) was made later, to check the
-learner's settings against a robot of another scale. ``--results FILE`` writes the table
-as a results file (docs/cli.md, "Results files"; docs/biped.md quotes
+at least 25 % below its start in both planes. The robots walked by default are the goal's
+five and ``pry`` (issue 22: hip joints in G1's order, a knee offset, cylinder shins);
+``mini`` (the shipped biped at 0.6 of its size) was made later, to check the learner's
+settings against a robot of another scale. ``--results FILE`` writes the table as a
+results file (docs/cli.md, "Results files"; docs/biped.md quotes
 docs/results/robots.md).
 """
 
@@ -32,7 +33,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-ROBOTS = ("kid", "offset", "order", "meshfoot", "reach")
+ROBOTS = ("kid", "offset", "order", "pry", "meshfoot", "reach")
 MORE = ("mini", "biped")
 
 
@@ -113,6 +114,7 @@ def percent(values) -> str:
 DESCRIPTIONS = {"kid": "kid (9.2 kg, legs 0.32 m, 16 x 9 cm feet, arms, head)",
                 "offset": "offset (numerical IK, two-box feet)",
                 "order": "order (roll before yaw, cylinder feet)",
+                "pry": "pry (hip pitch, roll, yaw as G1's; knee offset; cylinder shins)",
                 "meshfoot": "meshfoot (mesh soles on fixed links)",
                 "reach": "reach (robot file, arms held forward)",
                 "mini": "mini (the shipped biped at 0.6 of its size, 0.89 kg)",
@@ -212,7 +214,7 @@ def main():
 
 def write_robot_results(args, seeds: list[int], lines: list[str], said: str) -> None:
     sys.path.insert(0, str(ROOT))
-    from lnhd_cli.experiments.results import Block, write_results
+    from lnhd_cli.experiments.results import PROBES, Block, write_results
 
     robots = args.robot or list(ROBOTS)
     command = " ".join(["python benchmarks/robots.py", *(f"--robot {r}" for r in robots),
@@ -225,6 +227,7 @@ def write_robot_results(args, seeds: list[int], lines: list[str], said: str) -> 
                   options={"robots": robots, "seeds": seeds, "set": args.set, "trials": args.trials,
                            "perturbed": args.perturbed},
                   sources=["benchmarks/robots.py", *(f for r in robots for f in robot_files(r))],
+                  probes=(*PROBES, "robots"),  # the test robots' walks and training
                   title="The start and learning on robots lnhd has not seen",
                   intro="ZMP RMS error in mm, sagittal / frontal: `lnhd simulate` of each "
                         "robot's default scenario with the start made for it and with "

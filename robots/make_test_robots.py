@@ -8,9 +8,11 @@ the mass, arms and a head, the right leg's yaw and roll axes pointing the other 
 ``offset`` (hip axes apart and a knee ahead of the hip: the numerical IK; feet of two
 boxes), ``order`` (hip roll before yaw, ankle roll before pitch, joints named by number;
 cylinder feet), ``meshfoot`` (a mesh sole on a link fixed under the ankle; a trunk link
-fixed on the root), ``reach`` (arms down to the ground: a robot file names the feet and
-holds the arms up), ``mini`` (the shipped biped at 0.6 of its size, made to check the
-learner's settings against another scale). Robots that are no biped, each refused with one line: ``one_leg``,
+fixed on the root), ``pry`` (hip pitch, then roll, then yaw, as many humanoids order them,
+Unitree's G1 among them, with joints named as G1's; a knee 10 mm ahead of the hip; cylinder
+shins), ``reach`` (arms down to the ground: a robot file names the feet and holds the arms
+up), ``mini`` (the shipped biped at 0.6 of its size, made to check the learner's settings
+against another scale). Robots that are no biped, each refused with one line: ``one_leg``,
 ``five_joints``, ``no_ground`` (no collision shapes), ``ambiguous_sides`` (one leg
 behind the other). The scenarios walk them: ``<robot>_default.yaml`` (the default walk)
 and ``<robot>_payload.yaml`` (a payload of 7 % of the robot's mass ahead of the trunk).
@@ -51,6 +53,7 @@ class Biped:
     foot: tuple = (0.12, 0.07, 0.02)
     foot_x: float = 0.01
     feet: str = "box"  # box, boxes, cylinder, mesh
+    shins: str = "box"  # box, cylinder
     foot_mass: float = 0.2
     limb_mass: float = 0.3
     small_mass: float = 0.05
@@ -133,9 +136,10 @@ def _leg(b: Biped, side: str) -> str:
                          [_collision(f"0 0 {-b.thigh / 2:g}", _box((0.04, 0.04, b.thigh - 0.03)))]
                          if b.collide else None)
         elif k == knee_index:  # the shin
+            shape = (f'<cylinder radius="0.02" length="{b.shin - 0.03:g}"/>' if b.shins == "cylinder"
+                     else _box((0.04, 0.04, b.shin - 0.03)))
             out += _link(part, b.limb_mass, f"0 0 {-b.shin / 2:g}", (0.04, 0.04, b.shin - 0.02),
-                         [_collision(f"0 0 {-b.shin / 2:g}", _box((0.04, 0.04, b.shin - 0.03)))]
-                         if b.collide else None)
+                         [_collision(f"0 0 {-b.shin / 2:g}", shape)] if b.collide else None)
         else:
             out += _link(part, m, "0 0 0", small)
         axis = AXES[ROLE_AXIS[role]]
@@ -220,6 +224,8 @@ ROBOTS = [
           link=lambda s, p: f"{s[0].upper()}_{p}", hip_order=("hip_roll", "hip_yaw", "hip_pitch"),
           ankle_order=("ankle_roll", "ankle_pitch"), feet="cylinder", foot=(0.08, 0.08, 0.02),
           foot_x=0.0),
+    Biped("pry", joint=lambda s, r: f"{s}_{r}_joint",
+          hip_order=("hip_pitch", "hip_roll", "hip_yaw"), knee_x=0.01, shins="cylinder"),
     Biped("meshfoot", feet="mesh", root_link="pelvis", trunk_name="torso", head=True),
     Biped("reach", arms=0.41),  # down to the soles' level: 0.06 above the trunk centre to -0.35
     Biped("mini", trunk_size=(0.048, 0.084, 0.096), hip_xy={"left": (0.0, 0.024),
@@ -240,7 +246,7 @@ urdf: reach.urdf
 feet: {left: left_foot, right: right_foot}
 hold: {left_shoulder: -1.4, right_shoulder: -1.4}
 """
-WALKED = {"kid": "kid.urdf", "offset": "offset.urdf", "order": "order.urdf",
+WALKED = {"kid": "kid.urdf", "offset": "offset.urdf", "order": "order.urdf", "pry": "pry.urdf",
           "meshfoot": "meshfoot.urdf", "reach": "reach.yaml", "mini": "mini.urdf"}
 SCENARIO = """# {what} on the {robot} test robot (robots/make_test_robots.py)
 lnhd: 1
@@ -257,7 +263,7 @@ def main():
         (OUT / f"{b.name}.urdf").write_text(urdf(b))
     (OUT / "foot.obj").write_text(foot_obj(next(b for b in ROBOTS if b.feet == "mesh")))
     (OUT / "reach.yaml").write_text(ROBOT_FILE)
-    masses = {"kid": 9.2, "offset": 4.1, "order": 4.1, "meshfoot": 4.8, "reach": 4.7, "mini": 0.89}
+    masses = {"kid": 9.2, "offset": 4.1, "order": 4.1, "pry": 4.1, "meshfoot": 4.8, "reach": 4.7, "mini": 0.89}
     for name, file in WALKED.items():
         (OUT / f"{name}_default.yaml").write_text(SCENARIO.format(
             what="The default walk", robot=name, file=file, payload=""))

@@ -15,6 +15,7 @@ sys.path.insert(0, str(ROOT / "robots"))
 from make_test_robots import Biped, urdf  # noqa: E402  (the generator of tests/robots/)
 
 ROLES = ["hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"]
+PITCH_FIRST = ["hip_pitch", "hip_roll", "hip_yaw", "knee", "ankle_pitch", "ankle_roll"]  # as G1
 
 
 def test_the_shipped_biped_is_found_as_docs_describe_it(run):
@@ -47,6 +48,8 @@ def test_the_shipped_biped_is_found_as_docs_describe_it(run):
     ("order.urdf", [f"leg_L_{k}" for k in range(1, 7)],
      ["hip_roll", "hip_yaw", "hip_pitch", "knee", "ankle_roll", "ankle_pitch"], "numerical",
      ([0.08, 0.08], "a cylinder"), {}),
+    ("pry.urdf", [f"left_{r}_joint" for r in PITCH_FIRST], PITCH_FIRST, "numerical",
+     ([0.12, 0.07], "a box"), {}),
     ("meshfoot.urdf", [f"left_{r}" for r in ROLES], ROLES, "closed form", ([0.12, 0.07], "a mesh"),
      {"neck": 0.0}),
     ("reach.yaml", [f"left_{r}" for r in ROLES], ROLES, "closed form", ([0.12, 0.07], "a box"),
@@ -216,7 +219,8 @@ def test_a_robot_file_may_name_every_role(run, tmp_path):
     assert named["legs"] == found["legs"]
 
 
-@pytest.mark.parametrize("name", ["kid.urdf", "offset.urdf", "order.urdf", "meshfoot.urdf"])
+@pytest.mark.parametrize("name", ["kid.urdf", "offset.urdf", "order.urdf", "pry.urdf",
+                                  "meshfoot.urdf"])
 def test_each_legs_ik_matches_pybullets_forward_kinematics(name):
     from lnhd_cli.robot.bullet import pybullet
     from lnhd_cli.robot.ik import solvers
@@ -255,7 +259,8 @@ def test_each_legs_ik_matches_pybullets_forward_kinematics(name):
         p.disconnect(physicsClientId=client)
 
 
-@pytest.mark.parametrize("name", ["offset.urdf", "order.urdf", "meshfoot.urdf", "reach.yaml"])
+@pytest.mark.parametrize("name", ["offset.urdf", "order.urdf", "pry.urdf", "meshfoot.urdf",
+                                  "reach.yaml"])
 def test_robots_of_other_shapes_walk_with_the_start_made_for_them(run, tmp_path, name):
     scenario = tmp_path / "walk.yaml"
     scenario.write_text(f"robot: {ROBOTS / name}\nduration: 1.5\ngait: {{steps: 1}}\n")
