@@ -16,7 +16,10 @@ target, cost of the first walks, falls, last walk; 95 % bootstrap intervals, see
 paired). The columns are defined in benchmarks/knowledge.py. With a start labelled
 ``random`` beside others (the held-out comparison of docs/learning.md), a ``goals-START``
 block per other start holds issue 23's goals on walks to the target, each learner against
-itself from the random start (``goal_lines``). ``--ppo JSON`` adds the runs of
+itself from the random start (``goal_lines``), and the goal against no control: the rules
+each learner holds after its walks against every task walked without control on the
+reference's ten walk seeds (``no_control``, walked anew each time: 80 short walks).
+``--ppo JSON`` adds the runs of
 ``benchmarks/ppo.py --measure --residual`` on the same tasks as a row of the first start's
 block, measured as the learners are (its first ``--walks`` walks, every one counted).
 """
@@ -87,13 +90,52 @@ GOAL_SHARE = 1 / 3  # and at most this share of a random start's walks (interval
 GOAL_TASKS = 6  # on at least this many of the eight held-out tasks
 
 
-def goal_lines(data: dict, labels: list[str], start: str, against: str = "random") -> list[str]:
+def no_control_walk(job: tuple[str, int]) -> list[float]:
+    """The task walked without control on walk seed ``k`` (the task's noise seed plus k, the
+    perturbed start k, as the error map's reference walks): ZMP RMS (mm) per plane, a fall
+    counting knowledge.FALL_COST_MM in both."""
+    from lnhd_cli.robot.controllers import NoController
+    from lnhd_cli.robot.simulate import walk
+
+    task, k = job
+    scene = knowledge.load_task(task)
+    walker, _ = walk(scene, NoController(), seed=scene.seed + k, perturbation=k)
+    m = walker.metrics()
+    if m["fell"] or m["zmp_rms_x_m"] is None or m["zmp_rms_y_m"] is None:
+        return [knowledge.FALL_COST_MM] * 2
+    return [1000 * m["zmp_rms_x_m"], 1000 * m["zmp_rms_y_m"]]
+
+
+def no_control(tasks: list[str], seeds: int, workers: int) -> dict[str, list[list[float]]]:
+    """Each task without control, walk seeds 0 .. seeds - 1 (:func:`no_control_walk`)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    jobs = [(task, k) for task in tasks for k in range(seeds)]
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        walked = list(pool.map(no_control_walk, jobs))
+    return {task: [w for (t, _), w in zip(jobs, walked) if t == task] for task in tasks}
+
+
+def held_errors(run: dict, walks: int) -> list[float]:
+    """The error (mm per plane) of the rules a run holds after ``walks`` walks: its last walk
+    among them without exploration (a fall, or an unmeasured plane, counts
+    knowledge.FALL_COST_MM)."""
+    held = [w for w in run["curve"][:walks] if not w["explored"]][-1]
+    if held["fell"] or held["x_mm"] is None or held["y_mm"] is None:
+        return [knowledge.FALL_COST_MM] * 2
+    return [held["x_mm"], held["y_mm"]]
+
+
+def goal_lines(data: dict, labels: list[str], start: str, against: str = "random",
+               bare: dict[str, list[list[float]]] | None = None) -> list[str]:
     """Issue 23's goals for each learner from ``start`` against the same learner from the
     random start ``against``: per task the median walks to the target (a run that never got
     there counts as walks + 1, shown as ``>W``), the ratio of the mean walks with the paired
     bootstrap interval of their difference, and the falls; then per learner how many tasks
-    meet each goal. ``data`` is the merged runs, starts named ``LABEL-START``."""
-    from lnhd_cli.learning.measures import bootstrap_difference, verdict
+    meet each goal. ``data`` is the merged runs, starts named ``LABEL-START``. With ``bare``
+    (:func:`no_control`), a second table: the error of the rules each learner holds after
+    the walks (:func:`held_errors`) against the task without control, unpaired intervals."""
+    from lnhd_cli.learning.measures import bootstrap_difference, bootstrap_unpaired, verdict
 
     rng = np.random.default_rng(0)
     walks = data["args"]["walks"]
@@ -132,11 +174,37 @@ def goal_lines(data: dict, labels: list[str], start: str, against: str = "random
               f"most {GOAL_MEDIAN} walks from {start} on at least {GOAL_TASKS} of {len(tasks)} "
               f"tasks, at most 1/3 of {against}'s walks (interval excluding 0) on at least "
               f"{GOAL_TASKS}, 0 falls.", ""]
+    not_worse = {label: 0 for label in labels}
+    if bare is not None:
+        lines += [f"| task | no control | {' | '.join(labels)} |",
+                  "| --- | --- |" + " --- |" * len(labels)]
+        for task in tasks:
+            none = np.array(bare[task], float)
+            cells = [f"{none[:, 0].mean():.1f} / {none[:, 1].mean():.1f}"]
+            for label in labels:
+                held = np.array([held_errors(r, walks) for r in data["results"]
+                                 if r["task"] == task and r["start"] == f"{label}-{start}"], float)
+                words = [verdict(*bootstrap_unpaired(held[:, i], none[:, i], rng)[1:])
+                         for i in (0, 1)]
+                not_worse[label] += "higher" not in words
+                cells.append(f"{held[:, 0].mean():.1f} / {held[:, 1].mean():.1f} ("
+                             + ("both " + words[0] if words[0] == words[1] else " / ".join(words))
+                             + ")")
+            lines.append(f"| {Path(task).stem} | {' | '.join(cells)} |")
+        lines += ["", f"Per cell: ZMP RMS error (mm, sagittal / frontal, mean over seeds) of "
+                  f"the task walked without control ({len(none)} walk seeds) and of the rules "
+                  f"each learner holds after {walks} walks from {start} (its last walk without "
+                  f"exploration), with the verdict of their difference per plane (95 % "
+                  f"bootstrap interval, each side's seeds resampled on their own; a fall "
+                  f"counts {knowledge.FALL_COST_MM:g} mm). Goal (issue 23): no task worse "
+                  f"than no control.", ""]
     for label in labels:
         m = met[label]
         lines.append(f"- {label}: median at most {GOAL_MEDIAN} on {m['median']} of {len(tasks)}, "
                      f"at most 1/3 of {against}'s on {m['share']} of {len(tasks)}, "
-                     f"{m['falls']} falls from {start}.")
+                     f"{m['falls']} falls from {start}"
+                     + (f", not worse than no control on {not_worse[label]} of {len(tasks)}"
+                        if bare is not None else "") + ".")
     return lines
 
 
@@ -219,9 +287,10 @@ def main(argv=None) -> None:
         lines += [f"\n# start {start}: learners against {labels[0]}", *table]
     if "random" in starts and len(starts) > 1:
         data = knowledge.merged_runs([f"{label}={path}" for label, path in files.items()])
+        bare = no_control(list(data["references"]), args.seeds, args.workers)
         for start in starts:
             if start != "random":
-                goals = goal_lines(data, labels, start)
+                goals = goal_lines(data, labels, start, bare=bare)
                 blocks.append((f"goals-{start}", "\n".join(goals)))
                 lines += [f"\n# goals from {start} against random", *goals]
     print("\n".join(lines))

@@ -91,6 +91,7 @@ import numpy as np
 # the pipeline's measures and constants, so that the figures compare with its learning measurement
 from lnhd_cli.learning.measures import (FALL_COST, NO_DIFFERENCE, RESAMPLES, learning_cost, millimetres,
                                         verdict, walks_to_target)
+from lnhd_cli.learning import measures
 from lnhd_cli.experiments.pipeline import TARGET_FACTOR, TASK_WALKS, censored, error_map, task_target
 
 WALK_SEEDS = 10  # the error map's walks a target is the mean of, as lnhd pipeline's 10 seeds
@@ -489,10 +490,7 @@ def bootstrap_unpaired(a, b, rng) -> list[float]:
     """[mean(a) - mean(b), low, high], each group's seeds resampled on their own: PPO's seed k
     and the fuzzy learner's seed k are different random streams, so nothing pairs them
     (lnhd_cli.learning.measures.bootstrap_difference pairs starts of one learner by seed)."""
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    diffs = (a[rng.integers(0, len(a), size=(RESAMPLES, len(a)))].mean(axis=1)
-             - b[rng.integers(0, len(b), size=(RESAMPLES, len(b)))].mean(axis=1))
-    return [float(a.mean() - b.mean()), *(float(v) for v in np.percentile(diffs, [2.5, 97.5]))]
+    return list(measures.bootstrap_unpaired(a, b, rng))
 
 
 def said(interval: list[float]) -> str:

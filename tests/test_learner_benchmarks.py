@@ -79,6 +79,28 @@ def test_the_goals_count_tasks_by_median_walks_and_by_a_third_of_randoms():
                          "1 falls from lnhd.")
 
 
+def test_the_goals_hold_each_learners_rules_against_no_control():
+    """With the tasks walked without control, a second table: the rules each learner holds
+    after its walks (its last walk without exploration) against no control, per plane."""
+    tasks = {"easy": (2, 11), "hard": (None, None)}
+    results = [_run("garic", start, task, seed, pair[i])
+               for task, pair in tasks.items() for i, start in enumerate(("lnhd", "random"))
+               for seed in range(10)]
+    for run in results:
+        if run["start"] == "garic-lnhd" and run["task"] == "easy":
+            run["curve"][-1].update(explored=1, x_mm=50.0)  # an exploring last walk is not held
+    data = {"args": {"walks": 10}, "results": results,
+            "references": {task: {"metrics_mm": [10.0, 10.0]} for task in tasks}}
+    bare = {"easy": [[10.0, 10.0]] * 10, "hard": [[11.0, 13.0]] * 5 + [[11.0, 100.0]] * 5}
+    lines = learners.goal_lines(data, ["garic"], "lnhd", bare=bare)
+    table = lines[lines.index("| task | no control | garic |"):]
+    assert table[:4] == ["| task | no control | garic |", "| --- | --- | --- |",
+                         "| easy | 10.0 / 10.0 | 7.0 / 7.0 (both lower) |",
+                         "| hard | 11.0 / 56.5 | 12.0 / 12.0 (higher / lower) |"]
+    assert lines[-1] == ("- garic: median at most 5 on 1 of 2, at most 1/3 of random's on 1 of 2, "
+                         "0 falls from lnhd, not worse than no control on 1 of 2.")
+
+
 def test_ppo_runs_join_the_learners_table_measured_as_they_are():
     """benchmarks/ppo.py --measure runs become a start of their own: cut to the learners'
     walks, millimetres, the training walks marked as exploring; other runs are refused."""

@@ -82,6 +82,19 @@ def bootstrap_difference(a, b, rng, resamples: int = RESAMPLES) -> tuple[float, 
     return float(a.mean() - b.mean()), float(low), float(high)
 
 
+def bootstrap_unpaired(a, b, rng, resamples: int = RESAMPLES) -> tuple[float, float, float]:
+    """mean(a) - mean(b) and its 95 % percentile interval, each group's seeds resampled on
+    their own: for two sides whose seed k shares nothing (PPO's seeds and a fuzzy learner's,
+    a learner's training walks and walks without control)."""
+    import numpy as np
+
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    differences = (a[rng.integers(0, len(a), size=(resamples, len(a)))].mean(axis=1)
+                   - b[rng.integers(0, len(b), size=(resamples, len(b)))].mean(axis=1))
+    low, high = np.percentile(differences, [2.5, 97.5])
+    return float(a.mean() - b.mean()), float(low), float(high)
+
+
 def verdict(low: float, high: float) -> str:
     """``lower`` or ``higher`` when the interval excludes 0, else "no measurable difference"."""
     return "lower" if high < 0 else "higher" if low > 0 else NO_DIFFERENCE
