@@ -355,3 +355,23 @@ def test_g1_as_shipped_loads_at_its_mass_and_its_json_parses(tmp_path):
     info = json.loads(done.stdout)
     assert info["simulated_mass_kg"] == pytest.approx(info["mass_kg"], rel=1e-3)
     assert info["foot_size_m"] == pytest.approx([0.17, 0.06], abs=0.005)
+
+
+def test_g1_simulated_as_its_robot_file_states_walks_the_whole_plan(tmp_path):
+    """Under PyBullet's defaults G1's joints yield (a 33 kg robot on 0.07 kg ankle links, a
+    42 ms servo lag) and it covers 62 % of the default walk; with the position gain and
+    solver iterations of a robot file's simulation: it walks the whole plan without control
+    and within issue 22's sagittal goal (docs/biped.md, "A full-size humanoid from its maker")."""
+    if not G1:
+        pytest.skip(NO_G1)
+    from lnhd_cli.robot.controllers import NoController
+    from lnhd_cli.robot.scenario import load_scenario
+    from lnhd_cli.robot.simulate import walk
+
+    robot = tmp_path / "g1.yaml"
+    robot.write_text(f"lnhd: 1\nurdf: {G1}\nsimulation: {{position_gain: 0.6, solver_iterations: 300}}\n")
+    text = (ROOT / "robots/scenarios/default.yaml").read_text()
+    scene = load_scenario(text.replace("robot: ../urdf/biped.urdf", f"robot: {robot}"))
+    metrics = walk(scene, NoController())[0].metrics()
+    assert not metrics["fell"] and metrics["distance_walked_m"] >= 0.95 * 0.35, metrics
+    assert metrics["zmp_rms_x_m"] <= 0.2 * 0.17, metrics

@@ -195,6 +195,11 @@ def test_a_step_the_legs_cannot_make_is_exit_2_naming_the_field(run, tmp_path, g
     ("lnhd: 1\nurdf: kid.urdf\nhold: {l_knee: 0.3}\n", "3:8: hold.l_knee: l_knee is a leg joint: "
                                                         "the gait moves it"),
     ("lnhd: 1\nurdf: kid.urdf\ntail: 1\n", "3:1: tail: unknown field"),
+    ("lnhd: 1\nurdf: kid.urdf\nsimulation: {position_gain: 0}\n",
+     "3:14: simulation.position_gain: Input should be greater than 0"),
+    ("lnhd: 1\nurdf: kid.urdf\nsimulation: {solver_iterations: 0.5}\n",
+     "3:14: simulation.solver_iterations: expected a whole number, got 0.5"),
+    ("lnhd: 1\nurdf: kid.urdf\nsimulation: {gain: 1}\n", "3:14: simulation.gain: unknown field"),
 ])
 def test_a_bad_robot_file_is_exit_2_located(run, tmp_path, text, message):
     path = ROBOTS / "bad_robot_file.yaml"
@@ -217,6 +222,34 @@ def test_a_robot_file_may_name_every_role(run, tmp_path):
     named = json.loads(run("robot", path, "--json").stdout)
     found = json.loads(run("robot", ROBOTS / "order.urdf", "--json").stdout)
     assert named["legs"] == found["legs"]
+
+
+def test_a_robot_files_simulation_is_the_walks_and_unset_changes_nothing(run, tmp_path):
+    """simulation: sets PyBullet's position gain and solver iterations for the robot (lnhd
+    robot reports them); a robot file without it walks the URDF's walk bit for bit."""
+    from lnhd_cli.robot.controllers import NoController
+    from lnhd_cli.robot.scenario import load_scenario
+    from lnhd_cli.robot.simulate import walk
+
+    def walked(robot: str) -> dict:
+        scene = load_scenario(f"lnhd: 1\nrobot: {robot}\ngait: {{steps: 1}}\nduration: 1.5\n")
+        metrics = walk(scene, NoController())[0].metrics()
+        return {k: v for k, v in metrics.items() if k not in ("wall_time_s", "real_time_factor")}
+
+    plain, stiff = tmp_path / "plain.yaml", tmp_path / "stiff.yaml"
+    plain.write_text(f"lnhd: 1\nurdf: {ROBOTS / 'kid.urdf'}\n")
+    stiff.write_text(f"lnhd: 1\nurdf: {ROBOTS / 'kid.urdf'}\n"
+                     "simulation: {position_gain: 0.5, solver_iterations: 120}\n")
+    said = json.loads(run("robot", stiff, "--json").stdout)["simulation"]
+    assert said == {"position_gain": 0.5, "solver_iterations": 120}
+    assert json.loads(run("robot", plain, "--json").stdout)["simulation"] == {
+        "position_gain": None, "solver_iterations": None}
+    assert ("simulation: position gain 0.1 (PyBullet's), solver iterations 50 (PyBullet's)"
+            in run("robot", plain).stdout.splitlines())
+    urdf = walked(str(ROBOTS / "kid.urdf"))
+    assert walked(str(plain)) == urdf
+    moved = walked(str(stiff))
+    assert moved["zmp_rms_x_m"] != urdf["zmp_rms_x_m"] and not moved["fell"]
 
 
 @pytest.mark.parametrize("name", ["kid.urdf", "offset.urdf", "order.urdf", "pry.urdf",

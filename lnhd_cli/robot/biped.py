@@ -65,6 +65,23 @@ class Leg:
     sole: Sole
 
 
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Simulation(_Strict):
+    """How PyBullet simulates the robot, where its defaults do not hold it (docs/formats.md,
+    "Robot files"): None keeps PyBullet's. A URDF states neither: a servo's stiffness is not
+    in it, and the solver's iterations a robot needs grow with the ratio of the masses its
+    joints connect (a 33 kg humanoid standing on a 0.07 kg ankle link)."""
+
+    # every joint's position-control gain: the share of its position error closed per physics
+    # step (PyBullet's default 0.1, a lag of 10 steps, 42 ms at 240 Hz)
+    position_gain: float | None = Field(None, gt=0.0, le=1.0)
+    # the constraint solver's iterations per physics step (PyBullet's default 50)
+    solver_iterations: int | None = Field(None, ge=1, le=10000)
+
+
 @dataclass(frozen=True)
 class Robot:
     """What :func:`load_robot` found; ``notes`` are what it could not decide and assumed."""
@@ -80,6 +97,7 @@ class Robot:
     geometry: BipedGeometry
     closed_form: dict[str, str | None]  # side -> None (closed form) or why not
     notes: tuple[str, ...]
+    simulation: Simulation = field(default_factory=Simulation)  # the robot file's, else PyBullet's
 
     @property
     def mass(self) -> float:
@@ -105,10 +123,6 @@ class Robot:
 
 
 # --------------------------------------------------------------------------- robot files
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-
-
 Side = Literal["left", "right"]
 Role = Literal["hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"]
 
@@ -121,6 +135,7 @@ class RobotFile(_Strict):
     legs: dict[Side, dict[Role, str]] | None = None
     feet: dict[Side, str] | None = None
     hold: dict[str, float] = {}
+    simulation: Simulation = Simulation()
 
 
 def is_urdf_text(text: str) -> bool:
@@ -264,7 +279,7 @@ def find_robot(tree: Urdf, spec: RobotFile | None, marks: dict, path: str) -> Ro
     _compare_feet(legs, notes)
     _light_links(tree, notes)
     return Robot(path, tree.path, tree.name, tree, tree.root, legs, held, forces, geometry,
-                 closed, tuple(notes))
+                 closed, tuple(notes), spec.simulation if spec is not None else Simulation())
 
 
 def _feet(tree: Urdf, spec, where: _Where, frames) -> dict[str, str]:

@@ -41,6 +41,7 @@ def describe(path: str | Path) -> dict:
         "foot_size_m": list(g.foot_size), "sole_height_m": g.sole,
         "standing_com_height_m": com_height,
         "held": robot.held, "forces_n_m": robot.forces,
+        "simulation": robot.simulation.model_dump(),  # null: PyBullet's default
         "start_scale": {"sagittal": robot.scale[0], "frontal": robot.scale[1]},
         "undecided": list(robot.notes),
     }
@@ -63,6 +64,11 @@ def describe_text(info: dict) -> str:
     lines.append(f"mass: {info['mass_kg']:.3f} kg in the URDF, {info['simulated_mass_kg']:.3f} kg "
                  "simulated")
     lines.append(f"standing COM height: {info['standing_com_height_m']:.3f} m")
+    sim = info["simulation"]
+    lines.append("simulation: position gain " + (f"{sim['position_gain']:g}" if sim["position_gain"]
+                 is not None else "0.1 (PyBullet's)") + ", solver iterations "
+                 + (f"{sim['solver_iterations']}" if sim["solver_iterations"] is not None
+                    else "50 (PyBullet's)"))
     held = ", ".join(f"{n} at {q:g}" for n, q in info["held"].items()) or "none"
     lines.append(f"held joints: {held}")
     scale = info["start_scale"]

@@ -191,7 +191,9 @@ class Walker:
             self._client = _IDLE_CLIENTS.pop() if _IDLE_CLIENTS else p.connect(p.DIRECT)
         cid = self._client
         p.resetSimulation(physicsClientId=cid)
+        solver = self.model.simulation.solver_iterations  # None: PyBullet's default
         p.setPhysicsEngineParameter(fixedTimeStep=self.dt, deterministicOverlappingPairs=1,
+                                    **({} if solver is None else {"numSolverIterations": solver}),
                                     physicsClientId=cid)
         p.setGravity(0, 0, -9.81, physicsClientId=cid)
         slope = math.radians(sc.physics.slope_deg)
@@ -238,6 +240,8 @@ class Walker:
         self._held_q = list(m.held.values())
         self._motor_ids = self.all_ids + self.held_ids
         self._motor_forces = [m.forces[n] for n in legs + list(m.held)]
+        gain = m.simulation.position_gain  # None: PyBullet's default, not passed
+        self._motor_gains = {} if gain is None else {"positionGains": [gain] * len(self._motor_ids)}
         self.foot_links = {s: self.links[m.legs[s].foot] for s in SIDES}
         self._foot_side = {self.links[name]: s for s in SIDES for name in m.legs[s].foot_links}
         self._sole_points = {s: m.legs[s].sole.points for s in SIDES}
@@ -395,7 +399,8 @@ class Walker:
         trunk_z, slope_tan, foot_rot = self._trunk_z, self._slope_tan, self._foot_rot
         solve_left, solve_right = self._solve_left, self._solve_right
         feet_left, feet_right, held = self._feet_left, self._feet_right, self._held_q
-        motors, mode, motor_forces = self._motor_ids, p.POSITION_CONTROL, self._motor_forces
+        motors, mode, motor_forces, gains = (self._motor_ids, p.POSITION_CONTROL,
+                                             self._motor_forces, self._motor_gains)
         step, contact_points, set_motors = p.stepSimulation, p.getContactPoints, p.setJointMotorControlArray
         foot_side, substeps, min_force = self._foot_side, self.substeps, zmp_tools.MIN_FORCE
         cop_x = cop_y = 0.0
@@ -416,7 +421,7 @@ class Walker:
             q = (solve_left(trunk, _UPRIGHT, feet_left[k], foot_rot)
                  + solve_right(trunk, _UPRIGHT, feet_right[k], foot_rot))
             set_motors(robot, motors, mode, targetPositions=q + held if held else q,
-                       forces=motor_forces, physicsClientId=cid)
+                       forces=motor_forces, physicsClientId=cid, **gains)
             if pushes:
                 self._apply_pushes(k_now * self.dt)
             step(physicsClientId=cid)
