@@ -132,8 +132,8 @@ def main(argv=None) -> None:
         said.append(f"`lnhd train --feedback fuzzy --trials {args.trials} --seed {args.seed}` on "
                     f"the payload task ({DESCRIPTIONS[TRAIN_SIMULATION]}): {robots.mm(before)} "
                     f"mm before, {robots.mm(after)} mm after ({robots.percent(cut)}; the goal: "
-                    f"{GOAL_CUT:+.0f} % or less in each plane), {metrics['kept_trial']} the "
-                    f"walk kept.")
+                    f"{GOAL_CUT:+.0f} % or less in each plane), walk {metrics['kept_trial']} "
+                    f"kept.")
     print("\n" + "\n\n".join(said))
 
 
