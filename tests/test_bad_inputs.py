@@ -791,7 +791,7 @@ LEARNER_SETTINGS = [  # checked before any file is read or written
     (["--set", "step=0.2", "--set", "step=0.3"], "--set step: given twice"),
     (["--learner", "fixed", "--set", "step=0.2"], "--set step: not a setting of the fixed "
      "learner (its settings: none)"),
-    (["--learner", "magic"], "--learner must be garic, fixed, random_search or experience, not 'magic'"),
+    (["--learner", "magic"], "--learner must be garic, fixed, random_search, experience or cmaes, not 'magic'"),
 ]
 
 

@@ -143,7 +143,7 @@ def test_a_sweep_file_sets_the_learner_and_its_errors_are_located(run, tmp_path)
                                        "learner: garic\nsettings: {sigma0: 0.004}"), "s.yaml", tmp_path)
     assert {(job.learner_name, job.learner["sigma0"]) for job in sw.jobs(garic)} == {("garic", 0.004)}
     assert next(sw.jobs(garic)).fingerprint != next(sw.jobs(plan)).fingerprint
-    for bad, where, message in (("learner: cma", "5:1", "learner: must be garic, fixed, random_search or experience, not 'cma'"),
+    for bad, where, message in (("learner: cma", "5:1", "learner: must be garic, fixed, random_search, experience or cmaes, not 'cma'"),
                                 ("learner: garic\nsettings: {sigmo: 1}", "6:12",
                                  "settings.sigmo: unknown field"),
                                 ("learner: {sigma0: 0.1}\nsettings: {step: 1}", "6:1",
@@ -249,6 +249,93 @@ def test_random_search_uses_the_best_directions_and_its_state_resumes():
         twin.load({**learner.state(), "theta": [0.0]})
     with pytest.raises(ValueError):
         twin.load({**learner.state(), "theta": "far"})
+
+
+# ----------------------------------------------------------------------------- CMA-ES
+def _cmaes(**settings):
+    from lnhd_cli.learning.cmaes import Cmaes
+    from lnhd_cli.learning.learner import Task
+
+    task = Task(tuple(START), (2, 3), "rules", 0.01)
+    return Cmaes(task, Cmaes.Settings(**settings), np.random.default_rng(5))
+
+
+def test_cmaes_walks_the_mean_first_and_last_and_generations_between():
+    """Walk 1 is the start; then whole generations of ``population`` samples; a last walk
+    where no whole generation fits walks the mean; none is an exploration (each may be kept)."""
+    learner = _cmaes(population=3)
+    proposals = []
+    for trial in range(1, 7):
+        proposals.append(learner.propose(trial, 6))
+        assert learner.sampling == (trial in (2, 3, 4))
+        learner.learn(_walk_with_reward(trial, proposals[-1], 0.1 * trial))
+    assert len(learner.critic()["updates"]) == 1 and learner.samples == []
+    assert [p.exploration > 0 for p in proposals] == [False, True, True, True, False, False]
+    assert not any(p.explored for p in proposals)
+    start = learner._normalised(_consequent_centres(learner, proposals[0]))
+    assert np.abs(start - learner._normalised(np.concatenate(
+        [a.centres_ for a in learner.actors]))).max() < 1e-9
+
+
+def test_cmaes_with_two_samples_moves_the_mean_to_the_better_one():
+    """Population 2: one parent of weight 1, so the mean lands on the better walk's point."""
+    learner = _cmaes(population=2)
+    learner.learn(_walk_with_reward(1, learner.propose(1, 9), 0.5))
+    worse = learner.propose(2, 9)
+    learner.learn(_walk_with_reward(2, worse, 0.2))
+    better = learner.propose(3, 9)
+    walked = learner._normalised(_consequent_centres(learner, better))
+    learner.learn(_walk_with_reward(3, better, 0.4))
+    assert np.abs(learner.mean - walked).max() < 1e-6
+    assert learner.critic()["updates"][0]["rewards"] == [0.2, 0.4]
+
+
+def test_cmaes_climbs_a_known_reward_and_its_state_resumes():
+    """A reward peaked 0.3 half ranges from the start in every centre (inside the ranges):
+    80 walks take the mean most of the way; a checkpoint mid-generation (the Generator with
+    it) resumes to the same state as the uninterrupted search."""
+    learner, twin = _cmaes(population=6), _cmaes(population=6)
+    target = np.clip(learner.mean + 0.3, -0.95, 0.95)
+
+    def reward(proposal):
+        return float(-np.mean((learner._normalised(_consequent_centres(learner, proposal))
+                               - target) ** 2))
+
+    start_distance = np.linalg.norm(learner.mean - target)
+    for trial in range(1, 81):
+        proposal = learner.propose(trial, 80)
+        learner.learn(_walk_with_reward(trial, proposal, reward(proposal)))
+        if trial == 5:  # walks 2 to 7 are the first generation
+            twin.load(json.loads(json.dumps(learner.state())))
+            twin.rng.bit_generator.state = learner.rng.bit_generator.state
+    assert np.linalg.norm(learner.mean - target) < 0.3 * start_distance
+    assert len(learner.critic()["updates"]) == 13
+    for trial in range(6, 81):
+        proposal = twin.propose(trial, 80)
+        twin.learn(_walk_with_reward(trial, proposal, reward(proposal)))
+    assert twin.state() == learner.state()
+    with pytest.raises(ValueError, match="does not fit"):
+        twin.load({**learner.state(), "mean": [0.0]})
+    with pytest.raises(ValueError):
+        twin.load({**learner.state(), "sigma": "wide"})
+
+
+def test_cmaes_trains_from_the_command_line(run, tmp_path):
+    scenario = tmp_path / "short.yaml"
+    scenario.write_text(SHORT_YAML)
+    out = tmp_path / "cma"
+    result = run("--quiet", "train", "--learner", "cmaes", "--trials", "4", "--set",
+                 "population=3", "--scenario", scenario, "--out", out)
+    assert result.exit_code == 0, result.stderr
+    rows = [row.split(",") for row in (out / "learning_curve.csv").read_text().splitlines()[1:]]
+    assert [row[1] for row in rows] == ["0"] * 4
+    assert [float(row[-1]) > 0 for row in rows] == [False, True, True, True]
+    assert len(json.loads((out / "critic.json").read_text())["updates"]) == 1
+    refused = run("--quiet", "train", "--learner", "cmaes", "--set", "population=1",
+                  "--scenario", scenario, "--out", tmp_path / "no")
+    assert (refused.exit_code, refused.stderr) == (
+        2, "error: --set population: Input should be greater than or equal to 2\n")
+    assert not (tmp_path / "no").exists()
 
 
 def test_random_search_trains_from_the_command_line(run, tmp_path):

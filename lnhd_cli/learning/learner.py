@@ -181,6 +181,7 @@ LEARNERS = {  # name -> "module:class"; imported when chosen
     "fixed": "lnhd_cli.learning.learner:FixedRules",
     "random_search": "lnhd_cli.learning.random_search:RandomSearch",
     "experience": "lnhd_cli.learning.experience:ExperienceLearner",
+    "cmaes": "lnhd_cli.learning.cmaes:Cmaes",
 }
 DEFAULT_LEARNER = "garic"
 
