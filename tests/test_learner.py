@@ -196,14 +196,14 @@ def test_random_search_walks_the_start_then_pairs_and_lands_on_the_better_walk()
     learner = _search(noise=0.1, step=0.05)
     start = learner.propose(1, 6)
     learner.learn(_walk_with_reward(1, start, 0.5))
-    assert learner.theta.tolist() == learner._normalised(_consequent_centres(learner, start)).tolist()
+    assert learner.theta.tolist() == learner.space.normalised(_consequent_centres(learner, start)).tolist()
     plus = learner.propose(2, 6)
     learner.learn(_walk_with_reward(2, plus, 0.2))
     minus = learner.propose(3, 6)
     learner.learn(_walk_with_reward(3, minus, 0.4))  # the - walk is the better one
     assert [plus.exploration, minus.exploration, start.exploration] == [0.0015, 0.0015, 0.0]
     walked_minus = _consequent_centres(learner, minus)
-    assert np.abs(learner.middle + learner.half * learner.theta - walked_minus).max() < 1e-6
+    assert np.abs(learner.space.middle + learner.space.half * learner.theta - walked_minus).max() < 1e-6
     assert len(learner.critic()["updates"]) == 1
     for trial in (4, 5):  # a pair still fits: walks 4 and 5
         learner.learn(_walk_with_reward(trial, learner.propose(trial, 6), 0.1))
@@ -272,8 +272,8 @@ def test_cmaes_walks_the_mean_first_and_last_and_generations_between():
     assert len(learner.critic()["updates"]) == 1 and learner.samples == []
     assert [p.exploration > 0 for p in proposals] == [False, True, True, True, False, False]
     assert not any(p.explored for p in proposals)
-    start = learner._normalised(_consequent_centres(learner, proposals[0]))
-    assert np.abs(start - learner._normalised(np.concatenate(
+    start = learner.space.normalised(_consequent_centres(learner, proposals[0]))
+    assert np.abs(start - learner.space.normalised(np.concatenate(
         [a.centres_ for a in learner.actors]))).max() < 1e-9
 
 
@@ -284,7 +284,7 @@ def test_cmaes_with_two_samples_moves_the_mean_to_the_better_one():
     worse = learner.propose(2, 9)
     learner.learn(_walk_with_reward(2, worse, 0.2))
     better = learner.propose(3, 9)
-    walked = learner._normalised(_consequent_centres(learner, better))
+    walked = learner.space.normalised(_consequent_centres(learner, better))
     learner.learn(_walk_with_reward(3, better, 0.4))
     assert np.abs(learner.mean - walked).max() < 1e-6
     assert learner.critic()["updates"][0]["rewards"] == [0.2, 0.4]
@@ -298,7 +298,7 @@ def test_cmaes_climbs_a_known_reward_and_its_state_resumes():
     target = np.clip(learner.mean + 0.3, -0.95, 0.95)
 
     def reward(proposal):
-        return float(-np.mean((learner._normalised(_consequent_centres(learner, proposal))
+        return float(-np.mean((learner.space.normalised(_consequent_centres(learner, proposal))
                                - target) ** 2))
 
     start_distance = np.linalg.norm(learner.mean - target)
@@ -443,7 +443,7 @@ def test_widen_lets_a_learner_take_a_centre_to_the_robots_hip_shift_bound(run, t
     narrow = RandomSearch(task, RandomSearch.Settings(), np.random.default_rng(0))
     assert [a.limits for a in narrow.actors] == [(-0.015, 0.015)] * 2
     wide.theta[:] = 5.0  # far past every end: walked at the limits
-    walked = wide._rule_bases(wide.theta)
+    walked = wide.space.rule_bases(wide.theta)
     assert walked[2].output.range == (-0.015, 0.02) and walked[3].output.range == (-0.015, 0.015)
     scenario = tmp_path / "short.yaml"
     scenario.write_text(SHORT_YAML)

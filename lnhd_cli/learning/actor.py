@@ -154,3 +154,34 @@ def with_centres(task, actors: list[RuleBaseActor], centres: list[np.ndarray]) -
     """Every rule base of ``task`` (a :class:`~lnhd_cli.learning.learner.Task`), the learned
     ones (one actor each, in order) with the given consequent centres."""
     return task.with_learned([actor.rule_base(part) for actor, part in zip(actors, centres)])
+
+
+class ConsequentVector:
+    """The learned rule bases' consequent centres as one vector, each centre in half its
+    output's range about the range's middle (so a rule base in millimetres and one in
+    radians move alike): what the episodic learners (random_search, cmaes) search. A
+    point's centres are bounded by each actor's limits (the output range, or the room past
+    it): a step past them walks the end (actor.quantize)."""
+
+    def __init__(self, task, actors: list[RuleBaseActor]):
+        self.task, self.actors = task, actors
+        self.sizes = [a.n_rules for a in actors]
+        ranges = [a.template.output.range for a in actors]
+        self.middle = np.concatenate([np.full(n, (lo + hi) / 2) for n, (lo, hi) in
+                                      zip(self.sizes, ranges)])
+        self.half = np.concatenate([np.full(n, (hi - lo) / 2) for n, (lo, hi) in
+                                    zip(self.sizes, ranges)])
+        self.low = self.normalised(np.concatenate([np.full(n, a.limits[0]) for n, a in
+                                                   zip(self.sizes, actors)]))
+        self.high = self.normalised(np.concatenate([np.full(n, a.limits[1]) for n, a in
+                                                    zip(self.sizes, actors)]))
+        self.start = self.normalised(np.concatenate([a.centres_ for a in actors]))
+
+    def normalised(self, centres: np.ndarray) -> np.ndarray:
+        """Centres (their outputs' units) as a point of the vector."""
+        return (centres - self.middle) / self.half
+
+    def rule_bases(self, point: np.ndarray) -> list[RuleBase]:
+        """Every rule base of the task, the learned ones with ``point``'s centres (bounded)."""
+        centres = self.middle + self.half * np.clip(point, self.low, self.high)
+        return with_centres(self.task, self.actors, np.split(centres, np.cumsum(self.sizes)[:-1]))

@@ -30,7 +30,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from lnhd_cli.learning.actor import learned_actors, with_centres
+from lnhd_cli.learning.actor import ConsequentVector, learned_actors
 from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk
 
 Finite = Annotated[float, Field(allow_inf_nan=False)]
@@ -65,19 +65,11 @@ class Cmaes:
     def __init__(self, task: Task, settings: CmaesSettings, rng: np.random.Generator):
         self.task, self.settings, self.rng = task, settings, rng
         self.actors = learned_actors(task, rng, settings.widen)
-        self.sizes = [a.n_rules for a in self.actors]
-        ranges = [a.template.output.range for a in self.actors]
-        self.middle = np.concatenate([np.full(n, (lo + hi) / 2) for n, (lo, hi) in
-                                      zip(self.sizes, ranges)])
-        self.half = np.concatenate([np.full(n, (hi - lo) / 2) for n, (lo, hi) in
-                                    zip(self.sizes, ranges)])
-        self.low = self._normalised(np.concatenate([np.full(n, a.limits[0]) for n, a in
-                                                    zip(self.sizes, self.actors)]))
-        self.high = self._normalised(np.concatenate([np.full(n, a.limits[1]) for n, a in
-                                                     zip(self.sizes, self.actors)]))
+        self.space = ConsequentVector(task, self.actors)
+        self.low, self.high = self.space.low, self.space.high
         n = len(self.low)
-        self.mean = self._normalised(np.concatenate([a.centres_ for a in self.actors]))
-        self.initial_rule_bases = self._rule_bases(self.mean)
+        self.mean = self.space.start
+        self.initial_rule_bases = self.space.rule_bases(self.mean)
         self.sigma = settings.sigma
         self.variances = np.ones(n)  # the diagonal of C
         self.path_sigma, self.path_c = np.zeros(n), np.zeros(n)
@@ -106,13 +98,6 @@ class Cmaes:
         self.expected_norm = math.sqrt(n) * (1 - 1 / (4 * n) + 1 / (21 * n * n))
 
     # ------------------------------------------------------------------ the vector
-    def _normalised(self, centres: np.ndarray) -> np.ndarray:
-        return (centres - self.middle) / self.half
-
-    def _rule_bases(self, point: np.ndarray) -> list:
-        centres = self.middle + self.half * np.clip(point, self.low, self.high)
-        return with_centres(self.task, self.actors, np.split(centres, np.cumsum(self.sizes)[:-1]))
-
     def _point(self, z) -> np.ndarray:
         return self.mean + self.sigma * np.sqrt(self.variances) * np.asarray(z)
 
@@ -127,8 +112,8 @@ class Cmaes:
             z = self.rng.standard_normal(len(self.mean)).tolist()
             self.samples.append(z)
             point = self._point(z)
-            size = self.sigma * float(np.median(np.sqrt(self.variances) * self.half))
-        return Proposal(self._rule_bases(point), False, size)
+            size = self.sigma * float(np.median(np.sqrt(self.variances) * self.space.half))
+        return Proposal(self.space.rule_bases(point), False, size)
 
     def learn(self, walk: TrainingWalk) -> None:
         if not self.sampling:

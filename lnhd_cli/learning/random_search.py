@@ -30,7 +30,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
-from lnhd_cli.learning.actor import learned_actors, with_centres
+from lnhd_cli.learning.actor import ConsequentVector, learned_actors
 from lnhd_cli.learning.learner import Proposal, Settings, Task, TrainingWalk
 from lnhd_cli.numerics import matmul
 
@@ -66,36 +66,13 @@ class RandomSearch:
     def __init__(self, task: Task, settings: RandomSearchSettings, rng: np.random.Generator):
         self.task, self.settings, self.rng = task, settings, rng
         self.actors = learned_actors(task, rng, settings.widen)
-        self.sizes = [a.n_rules for a in self.actors]
-        ranges = [a.template.output.range for a in self.actors]
-        self.middle = np.concatenate([np.full(n, (lo + hi) / 2) for n, (lo, hi) in
-                                      zip(self.sizes, ranges)])
-        self.half = np.concatenate([np.full(n, (hi - lo) / 2) for n, (lo, hi) in
-                                    zip(self.sizes, ranges)])
-        # where theta may go (half ranges): the output ranges, or the room past them
-        self.low = self._normalised(np.concatenate([np.full(n, a.limits[0]) for n, a in
-                                                    zip(self.sizes, self.actors)]))
-        self.high = self._normalised(np.concatenate([np.full(n, a.limits[1]) for n, a in
-                                                     zip(self.sizes, self.actors)]))
-        start = np.concatenate([a.centres_ for a in self.actors])
-        self.theta = self._normalised(start)  # the search's point, in half ranges
-        self.initial_rule_bases = self._rule_bases(self.theta)
+        self.space = ConsequentVector(task, self.actors)
+        self.theta = self.space.start  # the search's point, in half ranges
+        self.initial_rule_bases = self.space.rule_bases(self.theta)
         self.directions: list[list[float]] = []  # this update's delta_k
         self.rewards: list[float] = []  # the rewards of this update's walks, + then - per k
         self.updates: list[dict] = []  # what each update saw and did (critic.json)
         self.searching = False  # the walk proposed last is one of a pair
-
-    # ------------------------------------------------------------------ the vector
-    def _normalised(self, centres: np.ndarray) -> np.ndarray:
-        return (centres - self.middle) / self.half
-
-    def _centres(self, theta: np.ndarray) -> list[np.ndarray]:
-        # the limits bound a centre: a step past them walks the end (actor.quantize)
-        centres = self.middle + self.half * np.clip(theta, self.low, self.high)
-        return np.split(centres, np.cumsum(self.sizes)[:-1])
-
-    def _rule_bases(self, theta: np.ndarray) -> list:
-        return with_centres(self.task, self.actors, self._centres(theta))
 
     # ------------------------------------------------------------------ the interface
     def propose(self, trial: int, trials: int) -> Proposal:
@@ -110,8 +87,8 @@ class RandomSearch:
             sign = 1.0 if pending % 2 == 0 else -1.0
             noise = self.settings.noise
             theta = self.theta + sign * noise * np.array(self.directions[-1])
-        median_half = float(np.median(self.half))
-        return Proposal(self._rule_bases(theta), False, noise * median_half)
+        median_half = float(np.median(self.space.half))
+        return Proposal(self.space.rule_bases(theta), False, noise * median_half)
 
     def learn(self, walk: TrainingWalk) -> None:
         if not self.searching:
@@ -134,7 +111,7 @@ class RandomSearch:
                                                                  deltas[used])
             # the limits bound a centre (walking past them walks the end), so theta stays
             # inside and no exploration is spent beyond an end
-            self.theta = np.clip(self.theta + move, self.low, self.high)
+            self.theta = np.clip(self.theta + move, self.space.low, self.space.high)
         else:
             move = np.zeros_like(self.theta)
         self.updates.append({"rewards_plus": plus.tolist(), "rewards_minus": minus.tolist(),
