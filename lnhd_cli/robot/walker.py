@@ -399,8 +399,7 @@ class Walker:
         trunk_z, slope_tan, foot_rot = self._trunk_z, self._slope_tan, self._foot_rot
         solve_left, solve_right = self._solve_left, self._solve_right
         feet_left, feet_right, held = self._feet_left, self._feet_right, self._held_q
-        motors, mode, motor_forces, gains = (self._motor_ids, p.POSITION_CONTROL,
-                                             self._motor_forces, self._motor_gains)
+        motors, mode, motor_forces, gains = self._motor_ids, p.POSITION_CONTROL, self._motor_forces, self._motor_gains
         step, contact_points, set_motors = p.stepSimulation, p.getContactPoints, p.setJointMotorControlArray
         foot_side, substeps, min_force = self._foot_side, self.substeps, zmp_tools.MIN_FORCE
         cop_x = cop_y = 0.0
