@@ -185,6 +185,7 @@ def test_every_citation_of_the_docs_names_a_file_and_heading_that_exist():
     found = 0
     for path in texts:
         for name, section in cited.findall(path.read_text()):
+            section = " ".join(section.split())  # a citation wrapped over lines, as prose is
             doc = ROOT / "docs" / f"{name}.md"
             assert doc.exists(), (path, name)
             if section:

@@ -14,9 +14,8 @@ the nearest end.
 
 Written here rather than taken from the ``cma`` package: cma's sampling, recombination and
 eigendecomposition call BLAS and LAPACK, whose kernels differ in the last bit from machine
-to machine, and a walk moved by one bit is another walk
-(docs/biped.md, "Same walks on every machine"). This one is elementwise, its sums in a
-fixed order.
+to machine, and a walk moved by one bit is another walk (docs/biped.md, "Same walks on every
+machine"). This one is elementwise, its sums in a fixed order.
 
 Every walk is a proposal of its own, not an exploration. The first walk walks the start
 (the mean); the last, where no whole generation fits, walks the mean. Everything random
