@@ -82,41 +82,58 @@ def probe_scenario(scene):
     return scene.with_changes(gait=gait.model_dump(), duration=min(scene.duration, end))
 
 
+def _load_probe_scenario(path: Path):
+    from lnhd_cli.robot.scenario import load_scenario
+
+    return probe_scenario(load_scenario(path.read_text(), str(path), path.parent))
+
+
+def _walk_line(name: str, scene, rule_bases) -> str:
+    """One probe walk of ``scene`` with ``rule_bases``: its figures after the scenario's name."""
+    from lnhd_cli.robot.controllers import FuzzyController
+    from lnhd_cli.robot.simulate import walk
+
+    walker, _ = walk(scene, FuzzyController(rule_bases))
+    m = walker.metrics()
+    return name + " " + " ".join(_number(m[k]) for k in (
+        "zmp_rms_x_m", "zmp_rms_y_m", "zmp_peak_x_m", "zmp_peak_y_m", "fell", "steps_taken",
+        "distance_walked_m"))
+
+
+def _training_lines(rule_bases, scene) -> list[str]:
+    """A short training run (:data:`PROBE_TRAINING`'s settings) of ``rule_bases`` on
+    ``scene``: its learning curve, the walk kept and the learned rules."""
+    from lnhd_cli.fuzzy.rulebase import load_rule_base
+    from lnhd_cli.learning.train import TrainingOptions, build_trainer
+    from lnhd_cli.shipped import shipped_path
+
+    p = PROBE_TRAINING
+    evaluation = load_rule_base(shipped_path("rules/evaluation.yaml").read_text())
+    options = TrainingOptions(feedback=p["feedback"], learn=p["learn"], seed=p["seed"],
+                              trials=p["trials"])
+    trainer = build_trainer(rule_bases, scene, options, evaluation=evaluation).fit()
+    lines = [" ".join(f"{k}={_number(v)}" for k, v in sorted(row.items())) for row in trainer.curve_]
+    return lines + [f"kept {trainer.kept_trial_}"] + [b.to_yaml() for b in trainer.learned_rule_bases_]
+
+
 def _probe_walks(start) -> list[str]:
     """The default start on every shipped scenario (:func:`probe_scenario`): its figures."""
     from lnhd_cli.knowledge.start import scaled_for_robot
-    from lnhd_cli.robot.controllers import FuzzyController
-    from lnhd_cli.robot.scenario import load_scenario
-    from lnhd_cli.robot.simulate import walk
     from lnhd_cli.shipped import shipped_path
 
     lines = []
     for path in sorted(shipped_path("robots/scenarios").glob("*.yaml")):
-        scene = probe_scenario(load_scenario(path.read_text(), str(path), path.parent))
-        walker, _ = walk(scene, FuzzyController(scaled_for_robot(start, scene.biped)))
-        m = walker.metrics()
-        lines.append(path.name + " " + " ".join(_number(m[k]) for k in (
-            "zmp_rms_x_m", "zmp_rms_y_m", "zmp_peak_x_m", "zmp_peak_y_m", "fell", "steps_taken",
-            "distance_walked_m")))
+        scene = _load_probe_scenario(path)
+        lines.append(_walk_line(path.name, scene, scaled_for_robot(start, scene.biped)))
     return lines
 
 
 def _probe_training(start) -> list[str]:
     """A short training run from the default start: its learning curve and learned rules."""
-    from lnhd_cli.fuzzy.rulebase import load_rule_base
-    from lnhd_cli.learning.train import TrainingOptions, build_trainer
-    from lnhd_cli.robot.scenario import load_scenario
     from lnhd_cli.shipped import shipped_path
 
-    p = PROBE_TRAINING
-    path = shipped_path(f"robots/scenarios/{p['scenario']}.yaml")
-    scene = probe_scenario(load_scenario(path.read_text(), str(path), path.parent))
-    evaluation = load_rule_base(shipped_path("rules/evaluation.yaml").read_text())
-    options = TrainingOptions(feedback=p["feedback"], learn=p["learn"], seed=p["seed"],
-                              trials=p["trials"])
-    trainer = build_trainer(start, scene, options, evaluation=evaluation).fit()
-    lines = [" ".join(f"{k}={_number(v)}" for k, v in sorted(row.items())) for row in trainer.curve_]
-    return lines + [f"kept {trainer.kept_trial_}"] + [b.to_yaml() for b in trainer.learned_rule_bases_]
+    path = shipped_path(f"robots/scenarios/{PROBE_TRAINING['scenario']}.yaml")
+    return _training_lines(start, _load_probe_scenario(path))
 
 
 def _probe_engine() -> list[str]:
@@ -140,7 +157,7 @@ def _probe_engine() -> list[str]:
 
 
 TEST_ROBOTS = "tests/robots"  # the test robots (robots/make_test_robots.py), in a checkout
-PROBE_ROBOT_TRAINING = {**PROBE_TRAINING, "scenario": "order_payload"}
+PROBE_ROBOT_SCENARIO = "order_payload"  # the test robot scenario the probe trains on, as PROBE_TRAINING
 
 
 def _probe_robots() -> list[str]:
@@ -150,40 +167,19 @@ def _probe_robots() -> list[str]:
     ``order`` trains a few walks on its payload (a change that moves only their walks moved
     docs/results/robots.md unseen before this part existed)."""
     from lnhd_cli.errors import WorkError
-    from lnhd_cli.fuzzy.rulebase import load_rule_base
     from lnhd_cli.knowledge.start import start_for
-    from lnhd_cli.learning.train import TrainingOptions, build_trainer
-    from lnhd_cli.robot.controllers import FuzzyController
-    from lnhd_cli.robot.scenario import load_scenario
-    from lnhd_cli.robot.simulate import walk
-    from lnhd_cli.shipped import shipped_path
 
     folder = source_root() / TEST_ROBOTS
     scenarios = sorted(folder.glob("*_default.yaml"))
     if not scenarios:
         raise WorkError(f"the probe's test robots are missing ({folder}: no *_default.yaml; "
                         "python robots/make_test_robots.py makes them)")
-
-    def load(path):
-        return probe_scenario(load_scenario(path.read_text(), str(path), path.parent))
-
     lines = []
     for path in scenarios:
-        scene = load(path)
-        walker, _ = walk(scene, FuzzyController(start_for(scene.biped)[0]))
-        m = walker.metrics()
-        lines.append(path.name + " " + " ".join(_number(m[k]) for k in (
-            "zmp_rms_x_m", "zmp_rms_y_m", "zmp_peak_x_m", "zmp_peak_y_m", "fell", "steps_taken",
-            "distance_walked_m")))
-    p = PROBE_ROBOT_TRAINING
-    scene = load(folder / f"{p['scenario']}.yaml")
-    evaluation = load_rule_base(shipped_path("rules/evaluation.yaml").read_text())
-    options = TrainingOptions(feedback=p["feedback"], learn=p["learn"], seed=p["seed"],
-                              trials=p["trials"])
-    trainer = build_trainer(start_for(scene.biped)[0], scene, options,
-                            evaluation=evaluation).fit()
-    lines += [" ".join(f"{k}={_number(v)}" for k, v in sorted(row.items())) for row in trainer.curve_]
-    return lines + [f"kept {trainer.kept_trial_}"] + [b.to_yaml() for b in trainer.learned_rule_bases_]
+        scene = _load_probe_scenario(path)
+        lines.append(_walk_line(path.name, scene, start_for(scene.biped)[0]))
+    scene = _load_probe_scenario(folder / f"{PROBE_ROBOT_SCENARIO}.yaml")
+    return lines + _training_lines(start_for(scene.biped)[0], scene)
 
 
 @functools.lru_cache(maxsize=1)
